@@ -1,0 +1,3 @@
+from ltlmanip.cli.main import main
+
+main()

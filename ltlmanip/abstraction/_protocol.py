@@ -1,0 +1,72 @@
+"""What every discrete abstraction of a scene offers the product search.
+
+An abstraction is an implicit graph: nodes are ints (packed however the
+abstraction likes), generated on demand from a start node. The product search
+only ever calls :meth:`Abstraction.start`, :meth:`Abstraction.successors` and
+:meth:`Abstraction.letter`; the synergy layer calls :meth:`Abstraction.decode`
+to turn guide nodes back into world states.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+GRIPPER = "@gripper"
+"""The 'location' of an object that is held."""
+
+
+class Action(enum.Enum):
+    """Action field of a manipulation-abstraction node (thesis §4.1)."""
+
+    GRASP = "grasp"
+    HOLD = "hold"
+    PLACE = "place"
+    MOVE = "move"
+
+
+@dataclass(frozen=True)
+class AbstractState:
+    """A decoded abstraction node: where everything is."""
+
+    objects: tuple[str, ...]
+    """Location of each object, in scene order: a location name or :data:`GRIPPER`."""
+    ee: str
+    """Node of the location graph the end effector is at (location or area)."""
+    grasped: str | None
+    """Name of the grasped object, or None."""
+    action: Action | None
+    """The node's action (manipulation abstraction), or None (naive abstraction)."""
+
+
+class Abstraction(Protocol):
+    """An implicit graph over world states, with letters over given propositions."""
+
+    name: str
+    """Registry name ('manip', 'naive')."""
+    propositions: tuple[str, ...]
+    """Propositions ``obj@label`` the letters are over; bit i of a letter is propositions[i]."""
+    object_names: tuple[str, ...]
+    """Objects in the order of :attr:`AbstractState.objects`."""
+
+    def start(self) -> int:
+        """The start node."""
+        ...
+
+    def successors(self, node: int) -> Sequence[tuple[int, float]]:
+        """Successor nodes with their initial (unlearned) transition weight."""
+        ...
+
+    def letter(self, node: int) -> int:
+        """Bit mask over :attr:`propositions` of the propositions that hold at ``node``."""
+        ...
+
+    def decode(self, node: int) -> AbstractState:
+        """The world state a node stands for."""
+        ...
+
+    def encode(self, state: AbstractState) -> int:
+        """Inverse of :meth:`decode`."""
+        ...

@@ -1,0 +1,118 @@
+"""One error hierarchy for everything a user can get wrong or run into.
+
+Only :mod:`ltlmanip.cli` turns these into messages and exit codes; library
+code raises them and never prints or exits. Each error carries the exit code
+the CLI uses for it (documented in ``docs/exit-codes.md``).
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+from pathlib import Path
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_BAD_INPUT = 2
+EXIT_NO_PLAN = 3
+EXIT_TIMEOUT = 4
+EXIT_INVALID_PLAN = 5
+EXIT_BATCH_FAILED = 6
+EXIT_INTERRUPTED = 130
+
+
+def did_you_mean(name: str, choices: Iterable[str]) -> str:
+    """Return ' (did you mean X?)' for the closest choice, or ''."""
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def list_names(choices: Iterable[str]) -> str:
+    """Format valid names for an error message: 'a, b, c' or '(none)'."""
+    names = sorted(set(choices))
+    return ", ".join(names) if names else "(none)"
+
+
+class LtlManipError(Exception):
+    """Base of every error ltlmanip raises on purpose."""
+
+    exit_code: int = EXIT_INTERNAL
+
+
+class InputError(LtlManipError):
+    """Something a user gave (file, option, formula) is wrong."""
+
+    exit_code = EXIT_BAD_INPUT
+
+
+class SpecSyntaxError(InputError):
+    """A spec does not parse; carries file, line and column (1-based)."""
+
+    def __init__(self, message: str, *, source: str, text: str, line: int, column: int):
+        self.source = source
+        self.text = text
+        self.line = line
+        self.column = column
+        lines = text.splitlines() or [""]
+        shown = lines[line - 1] if 0 < line <= len(lines) else ""
+        caret = " " * (column - 1) + "^"
+        super().__init__(f"{source}:{line}:{column}: {message}\n  {shown}\n  {caret}")
+
+
+class NotCoSafeError(InputError):
+    """A formula is not syntactically co-safe, so no finite plan can witness it."""
+
+
+class UnknownNameError(InputError):
+    """A name (object, label, planner, ...) is not one of the valid choices."""
+
+    def __init__(self, what: str, name: str, choices: Iterable[str], *, where: str = ""):
+        choices = list(choices)
+        prefix = f"{where}: " if where else ""
+        super().__init__(
+            f"{prefix}unknown {what} {name!r}{did_you_mean(name, choices)}; "
+            f"valid {what}s: {list_names(choices)}"
+        )
+
+
+class SceneError(InputError):
+    """A scene file is malformed or inconsistent; names the file and key path."""
+
+    def __init__(self, path: Path | str, key: str, message: str):
+        self.path = str(path)
+        self.key = key
+        where = f"{path}: {key}" if key else f"{path}"
+        super().__init__(f"{where}: {message}")
+
+
+class RobotError(InputError):
+    """The robot (URDF, links, joints, start configuration) is unusable."""
+
+
+class PlanFileError(InputError):
+    """A plan or manifest file cannot be read or is of the wrong version."""
+
+
+class OutputExistsError(InputError):
+    """Refusing to overwrite an existing output file without --force."""
+
+    def __init__(self, path: Path | str):
+        super().__init__(f"{path} exists; pass --force to overwrite it")
+
+
+class UnsatisfiableError(LtlManipError):
+    """The reachable product has no accepting node: no plan exists in this scene."""
+
+    exit_code = EXIT_NO_PLAN
+
+
+class PlanningTimeoutError(LtlManipError):
+    """The global time limit ran out before a full plan was found."""
+
+    exit_code = EXIT_TIMEOUT
+
+
+class PlanInvalidError(LtlManipError):
+    """Independent validation of a plan failed."""
+
+    exit_code = EXIT_INVALID_PLAN

@@ -1,0 +1,31 @@
+"""Scenes: frozen data (``_model``) and the TOML loader (``_load``)."""
+
+from ltlmanip.scene._model import (
+    Box,
+    Cylinder,
+    Geometry,
+    Location,
+    LocationGraph,
+    Mesh,
+    Obstacle,
+    PlannerSettings,
+    RobotSpec,
+    Scene,
+    SceneObject,
+    Sphere,
+)
+
+__all__ = [
+    "Box",
+    "Cylinder",
+    "Geometry",
+    "Location",
+    "LocationGraph",
+    "Mesh",
+    "Obstacle",
+    "PlannerSettings",
+    "RobotSpec",
+    "Scene",
+    "SceneObject",
+    "Sphere",
+]

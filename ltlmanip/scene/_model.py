@@ -1,0 +1,172 @@
+"""The scene as plain frozen data: what the TOML loader produces and the core reads.
+
+Nothing here knows TOML, URDF parsing, FCL or OMPL. Paths are absolute
+(resolved against the scene file by the loader).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ltlmanip.geometry import Pose
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box centred on its pose."""
+
+    size: tuple[float, float, float]
+    """Full edge lengths (x, y, z) in metres."""
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A cylinder along its pose's z axis, centred on the pose."""
+
+    radius: float
+    """Radius in metres."""
+    length: float
+    """Length along z in metres."""
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """A sphere centred on its pose."""
+
+    radius: float
+    """Radius in metres."""
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A triangle mesh file (STL, OBJ, DAE, ... anything trimesh reads)."""
+
+    path: Path
+    """Absolute path of the mesh file."""
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    """Per-axis scale applied to the mesh vertices."""
+
+
+Geometry = Box | Cylinder | Sphere | Mesh
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A static, non-manipulable obstacle."""
+
+    name: str
+    geometry: Geometry
+    pose: Pose
+    """``T_world_obstacle``."""
+    color: tuple[float, float, float] = (0.6, 0.6, 0.6)
+    """RGB in [0, 1], for the viewer."""
+
+
+@dataclass(frozen=True)
+class Location:
+    """A location of interest: a place an object can rest, with labels."""
+
+    name: str
+    pose: Pose
+    """``T_world_object`` of an object placed here (the object's frame, not the gripper's)."""
+    labels: frozenset[str]
+    """Labels carried by this location (may be empty)."""
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """A manipulable object."""
+
+    name: str
+    geometry: Geometry
+    initial: str
+    """Name of the location the object starts at."""
+    grasp: Pose
+    """``T_object_gripper``: the end-effector frame relative to the object when grasped."""
+    color: tuple[float, float, float] = (0.8, 0.3, 0.2)
+    """RGB in [0, 1], for the viewer."""
+
+
+@dataclass(frozen=True)
+class LocationGraph:
+    """Graph over locations of interest and intermediate areas (thesis §4.1)."""
+
+    areas: tuple[str, ...]
+    """Names of intermediate areas (default: ``("I",)``)."""
+    edges: tuple[tuple[str, str], ...]
+    """Undirected edges between node names (locations or areas)."""
+    area_positions: dict[str, tuple[float, float, float]] = field(default_factory=dict, hash=False)
+    """Optional world positions of areas, for the viewer."""
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """The robot as the scene file names it; the URDF is loaded by an adapter."""
+
+    urdf: Path
+    """Absolute path of the URDF."""
+    base: Pose
+    """``T_world_base``."""
+    ee_link: str
+    """Name of the end-effector link; its frame is the gripper frame of grasp poses."""
+    joints: tuple[str, ...]
+    """Planning joints, in order; configurations are vectors over these."""
+    start: tuple[float, ...]
+    """Start configuration over ``joints`` (radians / metres)."""
+    approach: float = 0.08
+    """Pre-image offset in metres: how far the gripper is raised above a grasp pose."""
+    package_dirs: tuple[Path, ...] = ()
+    """Directories searched for ``package://NAME/...`` mesh URIs."""
+    fixed_joints: dict[str, float] = field(default_factory=dict, hash=False)
+    """Values for movable non-planning joints (e.g. gripper fingers); default 0 or the lower limit."""
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Planner defaults a scene may set; CLI options override them."""
+
+    planner: str = "KPIECE1"
+    """OMPL geometric planner name."""
+    query_time: float = 2.0
+    """Seconds per motion query attempt."""
+    time_limit: float = 120.0
+    """Global limit in seconds for one ``plan`` run."""
+    resolution: float = 0.002
+    """OMPL state-validity resolution as a fraction of the space extent."""
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A complete scene: robot, obstacles, locations, objects and location graph."""
+
+    name: str
+    description: str
+    path: Path | None
+    """File the scene came from (None if built in code)."""
+    robot: RobotSpec | None
+    """None for task-only scenes (no geometry)."""
+    obstacles: tuple[Obstacle, ...]
+    locations: tuple[Location, ...]
+    objects: tuple[SceneObject, ...]
+    graph: LocationGraph
+    start_area: str
+    """Node of the location graph where the end effector starts."""
+    planner: PlannerSettings = PlannerSettings()
+
+    @property
+    def labels(self) -> frozenset[str]:
+        """All labels carried by some location."""
+        return frozenset(lab for loc in self.locations for lab in loc.labels)
+
+    def location(self, name: str) -> Location:
+        for loc in self.locations:
+            if loc.name == name:
+                return loc
+        raise KeyError(name)
+
+    def object(self, name: str) -> SceneObject:
+        for obj in self.objects:
+            if obj.name == name:
+                return obj
+        raise KeyError(name)

@@ -1,0 +1,109 @@
+"""What the synergy loop needs from the continuous side, as plain data and Protocols.
+
+The loop (pure core) never imports OMPL, FCL or yourdfpy: it talks to a
+:class:`MotionBackend`, which :mod:`ltlmanip.motion` implements with them.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Protocol
+
+Config = tuple[float, ...]
+"""A configuration over the planning joints (radians / metres)."""
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """Where the manipulable objects are during one motion."""
+
+    placements: tuple[tuple[str, str], ...]
+    """(object, location) of every object resting at a location, sorted by object name."""
+    held: str | None
+    """Object attached to the end effector (with its grasp transform), or None."""
+
+
+class PreimageStatus(enum.Enum):
+    OK = "ok"
+    INFEASIBLE = "infeasible"
+
+
+@dataclass(frozen=True)
+class Preimage:
+    """The grasp/place controller of one (object, location) pair."""
+
+    obj: str
+    location: str
+    status: PreimageStatus
+    config: Config | None
+    """Pre-image: gripper at the grasp pose raised by the approach distance."""
+    contact: Config | None
+    """Gripper at the grasp pose itself."""
+    approach: tuple[Config, ...] = ()
+    """Checked straight path from ``config`` to ``contact`` (both included)."""
+    reason: str = ""
+    """Why the pair is infeasible (empty when OK)."""
+
+
+@dataclass(frozen=True)
+class MotionQuery:
+    """Plan from ``start`` to ``goal`` with the world as given."""
+
+    start: Config
+    goal: Config
+    world: WorldState
+
+    @property
+    def key(self) -> tuple:
+        """What determines the query; the cache and resumable planners are keyed by it."""
+        return (tuple(round(v, 9) for v in self.start), tuple(round(v, 9) for v in self.goal),
+                self.world)
+
+
+class MotionStatus(enum.Enum):
+    SOLVED = "solved"
+    TIMEOUT = "timeout"
+    INVALID = "invalid"
+    """Start or goal is in collision / out of limits; planning cannot succeed."""
+
+
+@dataclass(frozen=True)
+class MotionResult:
+    """Outcome of one (possibly resumed) motion query attempt."""
+
+    status: MotionStatus
+    path: tuple[Config, ...]
+    """Waypoints from start to goal, densely re-validated (empty unless SOLVED)."""
+    time: float
+    """Seconds spent in this attempt."""
+    total_time: float
+    """Seconds spent on this query over all attempts (resumes included)."""
+    tree_size: int = 0
+    """Planner states after the attempt (0 if not reported)."""
+    message: str = ""
+
+
+class MotionBackend(Protocol):
+    """Grasp/place pre-images and motion queries for one scene."""
+
+    joint_names: tuple[str, ...]
+    start_config: Config
+    velocity_limits: tuple[float, ...]
+    """Per planning joint, from the URDF (rad/s or m/s)."""
+
+    def preimage(self, obj: str, location: str) -> Preimage:
+        """Controller pre-image of grasping/placing ``obj`` at ``location`` (cached)."""
+        ...
+
+    def plan(self, query: MotionQuery, budget: float) -> MotionResult:
+        """Plan for at most ``budget`` seconds; a repeated timed-out query resumes its tree."""
+        ...
+
+    def check_path(self, path: tuple[Config, ...], world: WorldState) -> str | None:
+        """Dense independent re-validation; None if valid, else what failed and where."""
+        ...
+
+    def close(self) -> None:
+        """Release planner objects (silences nanobind leak warnings at exit)."""
+        ...
