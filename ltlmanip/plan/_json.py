@@ -1,0 +1,131 @@
+"""``plan.json``: versioned JSON of a :class:`~ltlmanip.plan.Plan` (docs/plan-format.md)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from ltlmanip.errors import OutputExistsError, PlanFileError
+from ltlmanip.plan._model import (
+    PLAN_FORMAT,
+    PLAN_VERSION,
+    IterationStats,
+    Plan,
+    PlanAction,
+    PlanStatus,
+    Totals,
+    Trajectory,
+)
+
+
+def plan_to_dict(plan: Plan) -> dict:
+    """The JSON document of a plan."""
+    return {
+        "format": PLAN_FORMAT,
+        "version": PLAN_VERSION,
+        "status": plan.status.value,
+        "inputs": plan.inputs,
+        "options": plan.options,
+        "actions": [_action_to_dict(a) for a in plan.actions],
+        "word": [list(letter) for letter in plan.word],
+        "dfa_run": list(plan.dfa_run),
+        "iterations": [_iteration_to_dict(it) for it in plan.iterations],
+        "totals": vars(plan.totals).copy(),
+        "diagnostics": list(plan.diagnostics),
+    }
+
+
+def _action_to_dict(action: PlanAction) -> dict:
+    traj = action.trajectory
+    return {
+        "kind": action.kind,
+        "object": action.obj,
+        "location": action.location,
+        "source": action.source,
+        "placements": {obj: loc for obj, loc in action.placements},
+        "trajectory": None
+        if traj is None
+        else {
+            "joint_names": list(traj.joint_names),
+            "positions": [list(q) for q in traj.positions],
+            "times": list(traj.times),
+        },
+    }
+
+
+def _iteration_to_dict(it: IterationStats) -> dict:
+    out = vars(it).copy()
+    out["weight_changes"] = list(it.weight_changes)
+    return out
+
+
+def plan_from_dict(doc: dict, *, source: str = "<plan>") -> Plan:
+    """Parse a plan document; raises PlanFileError naming what is wrong."""
+    if not isinstance(doc, dict) or doc.get("format") != PLAN_FORMAT:
+        raise PlanFileError(f"{source}: not an ltlmanip plan (missing 'format': {PLAN_FORMAT!r})")
+    if doc.get("version") != PLAN_VERSION:
+        raise PlanFileError(
+            f"{source}: plan format version {doc.get('version')!r} is not supported "
+            f"(this ltlmanip reads version {PLAN_VERSION})"
+        )
+    try:
+        return Plan(
+            status=PlanStatus(doc["status"]),
+            inputs=dict(doc["inputs"]),
+            options=dict(doc["options"]),
+            actions=tuple(_action_from_dict(a) for a in doc["actions"]),
+            word=tuple(tuple(letter) for letter in doc["word"]),
+            dfa_run=tuple(int(s) for s in doc["dfa_run"]),
+            iterations=tuple(
+                IterationStats(**{**it, "weight_changes": tuple(it.get("weight_changes", ()))})
+                for it in doc["iterations"]
+            ),
+            totals=Totals(**doc["totals"]),
+            diagnostics=tuple(doc.get("diagnostics", ())),
+        )
+    except (KeyError, TypeError, ValueError) as err:
+        raise PlanFileError(f"{source}: malformed plan document: {err!r}") from None
+
+
+def _action_from_dict(doc: dict) -> PlanAction:
+    traj = doc["trajectory"]
+    return PlanAction(
+        kind=doc["kind"],
+        obj=doc["object"],
+        location=doc["location"],
+        source=doc["source"],
+        placements=tuple(sorted(doc.get("placements", {}).items())),
+        trajectory=None
+        if traj is None
+        else Trajectory(
+            joint_names=tuple(traj["joint_names"]),
+            positions=tuple(tuple(float(v) for v in q) for q in traj["positions"]),
+            times=tuple(float(t) for t in traj["times"]),
+        ),
+    )
+
+
+def load_plan(path: str | Path) -> Plan:
+    """Read ``plan.json``."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise PlanFileError(f"{path}: no such plan file") from None
+    except json.JSONDecodeError as err:
+        raise PlanFileError(f"{path}:{err.lineno}:{err.colno}: invalid JSON: {err.msg}") from None
+    return plan_from_dict(doc, source=str(path))
+
+
+def write_plan(plan: Plan, path: str | Path, *, force: bool = False) -> None:
+    """Write ``plan.json`` atomically; refuses to overwrite unless ``force``."""
+    path = Path(path)
+    if path.exists() and not force:
+        raise OutputExistsError(path)
+    text = json.dumps(plan_to_dict(plan), indent=1)
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text + "\n")
+    os.replace(tmp, path)
