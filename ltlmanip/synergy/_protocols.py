@@ -10,6 +10,8 @@ import enum
 from dataclasses import dataclass
 from typing import Protocol
 
+from ltlmanip.geometry import Pose
+
 Config = tuple[float, ...]
 """A configuration over the planning joints (radians / metres)."""
 
@@ -57,8 +59,11 @@ class MotionQuery:
     @property
     def key(self) -> tuple:
         """What determines the query; the cache and resumable planners are keyed by it."""
-        return (tuple(round(v, 9) for v in self.start), tuple(round(v, 9) for v in self.goal),
-                self.world)
+        return (
+            tuple(round(v, 9) for v in self.start),
+            tuple(round(v, 9) for v in self.goal),
+            self.world,
+        )
 
 
 class MotionStatus(enum.Enum):
@@ -91,6 +96,12 @@ class MotionBackend(Protocol):
     start_config: Config
     velocity_limits: tuple[float, ...]
     """Per planning joint, from the URDF (rad/s or m/s)."""
+    joint_limits: tuple[tuple[float, float], ...]
+    """(lower, upper) per planning joint, from the URDF."""
+
+    def ee_pose(self, config: Config) -> Pose:
+        """``T_world_ee`` of the end-effector link at ``config`` (forward kinematics)."""
+        ...
 
     def preimage(self, obj: str, location: str) -> Preimage:
         """Controller pre-image of grasping/placing ``obj`` at ``location`` (cached)."""

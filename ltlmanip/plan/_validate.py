@@ -1,0 +1,186 @@
+"""Independent validation of a plan: replay it in the scene, check everything.
+
+Shares nothing with the planner but the scene, the DFA and a collision
+checker: the world of every action is rebuilt from the replay (not read from
+the plan), every trajectory is re-validated densely, and the word the replay
+produces must be accepted by the DFA.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
+from ltlmanip.scene import Scene
+from ltlmanip.synergy._protocols import Config, MotionBackend, WorldState
+
+START_TOLERANCE = 1e-6
+"""Max joint gap (rad / m) between one trajectory's end and the next one's start."""
+POSITION_TOLERANCE = 0.005
+"""Max distance (m) between the gripper and a grasp/place pose at contact."""
+ANGLE_TOLERANCE = 0.05
+"""Max rotation (rad) between the gripper and a grasp/place pose at contact."""
+
+
+@dataclass(frozen=True)
+class ValidationReport:
+    ok: bool
+    findings: tuple[str, ...]
+    """What failed and where; empty when ``ok``."""
+    actions: int
+    """Actions replayed."""
+    waypoints: int
+    """Waypoints checked."""
+    accepted: bool
+    """The replayed word is accepted by the DFA."""
+
+
+def letter_of(scene: Scene, propositions: Sequence[str], placements: dict[str, str]) -> tuple:
+    """Sorted propositions (of ``propositions``) that hold with objects at ``placements``."""
+    true = {f"{obj}@{lab}" for obj, loc in placements.items() for lab in scene.location(loc).labels}
+    return tuple(p for p in sorted(propositions) if p in true)
+
+
+class _Replay:
+    def __init__(self, scene: Scene, dfa, plan: Plan, checker: MotionBackend | None):
+        self.scene, self.dfa, self.plan, self.checker = scene, dfa, plan, checker
+        self.findings: list[str] = []
+        self.placements = {o.name: o.initial for o in scene.objects}
+        self.held: str | None = None
+        self.q: Config | None = None if checker is None else tuple(checker.start_config)
+        self.waypoints = 0
+
+    def fail(self, where: str, what: str) -> None:
+        self.findings.append(f"{where}: {what}")
+
+    def world(self, *, carrying: str | None = None) -> WorldState:
+        held = carrying or self.held
+        return WorldState(
+            tuple(sorted((o, l) for o, l in self.placements.items() if o != held)), held
+        )
+
+    def run(self) -> ValidationReport:
+        letters = [letter_of(self.scene, self.dfa.propositions, self.placements)]
+        for i, action in enumerate(self.plan.actions):
+            self.action(f"action {i + 1} ({action.kind})", action)
+            letters.append(letter_of(self.scene, self.dfa.propositions, self.placements))
+        state = self.dfa.initial
+        run = []
+        for letter in letters:
+            state = self.dfa.step(state, letter)
+            run.append(state)
+        accepted = self.dfa.is_accepting(state)
+        if not accepted:
+            self.fail(
+                "word", f"the replayed word ends in DFA state {state}, which is not accepting"
+            )
+        if tuple(letters) != tuple(tuple(x) for x in self.plan.word):
+            self.fail("word", "the plan's word differs from the word of the replay")
+        if tuple(run) != tuple(self.plan.dfa_run):
+            self.fail(
+                "dfa_run",
+                f"the plan's DFA run {list(self.plan.dfa_run)} differs from the replay's {run}",
+            )
+        return ValidationReport(
+            not self.findings,
+            tuple(self.findings),
+            len(self.plan.actions),
+            self.waypoints,
+            accepted,
+        )
+
+    def action(self, where: str, action: PlanAction) -> None:
+        if action.kind in ("grasp", "place"):
+            self.manipulate(where, action)
+        elif action.kind == "move" and self.held is not None:
+            self.fail(where, f"moves with an empty gripper but {self.held!r} is held")
+        elif action.kind == "hold" and self.held != action.obj:
+            self.fail(where, f"holds {action.obj!r} but the gripper holds {self.held!r}")
+        if action.kind in ("move", "hold"):
+            self.trajectory(where, action, self.world())
+        if dict(action.placements) and dict(action.placements) != {
+            o: l for o, l in self.placements.items() if o != self.held
+        }:
+            self.fail(where, "the plan's object placements differ from the replay's")
+
+    def manipulate(self, where: str, action: PlanAction) -> None:
+        obj, loc = action.obj, action.location
+        if obj not in self.placements:
+            self.fail(where, f"unknown object {obj!r}")
+            return
+        if action.kind == "grasp":
+            if self.held is not None:
+                self.fail(where, f"grasps {obj!r} while holding {self.held!r}")
+            if self.placements[obj] != loc:
+                self.fail(where, f"grasps {obj!r} at {loc!r} but it is at {self.placements[obj]!r}")
+            self.trajectory(where, action, self.world(carrying=obj), contact=(obj, loc))
+            self.held = obj
+        else:
+            if self.held != obj:
+                self.fail(where, f"places {obj!r} but the gripper holds {self.held!r}")
+            others = [o for o, l in self.placements.items() if l == loc and o != obj]
+            if others:
+                self.fail(where, f"places {obj!r} at {loc!r}, occupied by {others[0]!r}")
+            self.trajectory(where, action, self.world(carrying=obj), contact=(obj, loc))
+            self.placements[obj] = loc
+            self.held = None
+
+    def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
+        traj = action.trajectory
+        if self.checker is None:
+            return
+        if traj is None or not traj.positions:
+            self.fail(where, "has no trajectory")
+            return
+        checker = self.checker
+        if tuple(traj.joint_names) != tuple(checker.joint_names):
+            self.fail(
+                where,
+                f"trajectory joints {list(traj.joint_names)} are not the planning "
+                f"joints {list(checker.joint_names)}",
+            )
+            return
+        if len(traj.times) != len(traj.positions) or any(
+            b < a for a, b in zip(traj.times, traj.times[1:], strict=False)
+        ):
+            self.fail(where, "trajectory times are missing or decrease")
+        gap = max(abs(a - b) for a, b in zip(traj.positions[0], self.q, strict=True))
+        if gap > START_TOLERANCE:
+            self.fail(where, f"starts {gap:.3g} away from where the previous action ended")
+        for k, q in enumerate(traj.positions):
+            for name, v, (lo, hi) in zip(traj.joint_names, q, checker.joint_limits, strict=True):
+                if not lo - 1e-9 <= v <= hi + 1e-9:
+                    self.fail(where, f"waypoint {k}: joint {name} = {v:.4f} outside [{lo}, {hi}]")
+        problem = checker.check_path(tuple(traj.positions), world)
+        if problem:
+            self.fail(where, f"collision check failed: {problem}")
+        if contact is not None:
+            self.contact(where, traj.positions, *contact)
+        self.waypoints += len(traj.positions)
+        self.q = tuple(traj.positions[-1])
+
+    def contact(self, where: str, positions, obj: str, loc: str) -> None:
+        target = self.scene.location(loc).pose.matrix() @ self.scene.object(obj).grasp.matrix()
+        best = math.inf, math.inf
+        for q in positions:
+            pose = self.checker.ee_pose(q).matrix()
+            dist = float(np.linalg.norm(pose[:3, 3] - target[:3, 3]))
+            cos = (np.trace(pose[:3, :3].T @ target[:3, :3]) - 1) / 2
+            best = min(best, (dist, math.acos(max(-1.0, min(1.0, cos)))))
+        if best[0] > POSITION_TOLERANCE or best[1] > ANGLE_TOLERANCE:
+            self.fail(
+                where,
+                f"never reaches the grasp pose of {obj!r} at {loc!r} "
+                f"(closest: {best[0] * 1000:.1f} mm, {best[1]:.3f} rad)",
+            )
+
+
+def validate_plan(scene: Scene, dfa, plan: Plan, checker: MotionBackend | None) -> ValidationReport:
+    """Replay ``plan`` in ``scene``; ``checker`` None checks the task level only."""
+    if checker is None and plan.status is not PlanStatus.TASK_ONLY:
+        raise ValueError("a motion plan needs a collision checker to validate")
+    return _Replay(scene, dfa, plan, checker).run()
