@@ -100,6 +100,22 @@ class OutputExistsError(InputError):
         super().__init__(f"{path} exists; pass --force to overwrite it")
 
 
+class ManifestError(InputError):
+    """A batch manifest is malformed; names the file and the key path."""
+
+    def __init__(self, path: Path | str, key: str, message: str):
+        self.path = str(path)
+        self.key = key
+        where = f"{path}: {key}" if key else f"{path}"
+        super().__init__(f"{where}: {message}")
+
+
+class BatchFailedError(LtlManipError):
+    """A batch finished but a ``--fail-on`` condition (error, timeout, regression) held."""
+
+    exit_code = EXIT_BATCH_FAILED
+
+
 class UnsatisfiableError(LtlManipError):
     """The reachable product has no accepting node: no plan exists in this scene."""
 
