@@ -60,7 +60,7 @@ class _Replay:
     def world(self, *, carrying: str | None = None) -> WorldState:
         held = carrying or self.held
         return WorldState(
-            tuple(sorted((o, l) for o, l in self.placements.items() if o != held)), held
+            tuple(sorted((o, loc) for o, loc in self.placements.items() if o != held)), held
         )
 
     def run(self) -> ValidationReport:
@@ -103,7 +103,7 @@ class _Replay:
         if action.kind in ("move", "hold"):
             self.trajectory(where, action, self.world())
         if dict(action.placements) and dict(action.placements) != {
-            o: l for o, l in self.placements.items() if o != self.held
+            o: at for o, at in self.placements.items() if o != self.held
         }:
             self.fail(where, "the plan's object placements differ from the replay's")
 
@@ -122,7 +122,7 @@ class _Replay:
         else:
             if self.held != obj:
                 self.fail(where, f"places {obj!r} but the gripper holds {self.held!r}")
-            others = [o for o, l in self.placements.items() if l == loc and o != obj]
+            others = [o for o, at in self.placements.items() if at == loc and o != obj]
             if others:
                 self.fail(where, f"places {obj!r} at {loc!r}, occupied by {others[0]!r}")
             self.trajectory(where, action, self.world(carrying=obj), contact=(obj, loc))

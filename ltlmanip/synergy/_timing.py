@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 
 from ltlmanip.synergy._protocols import Config
@@ -16,7 +17,7 @@ def time_path(path: Sequence[Config], velocity_limits: Sequence[float]) -> tuple
     Each straight segment takes the time its slowest joint needs at constant speed.
     """
     times = [0.0]
-    for a, b in zip(path, path[1:], strict=False):
+    for a, b in itertools.pairwise(path):
         dt = max(
             (
                 abs(y - x) / (VELOCITY_SCALE * v)
