@@ -5,7 +5,32 @@
 
 from __future__ import annotations
 
+import hashlib
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+
+from ltlmanip.abstraction._protocol import GRIPPER
+from ltlmanip.errors import UnsatisfiableError
+from ltlmanip.plan._model import (
+    IterationStats,
+    Plan,
+    PlanAction,
+    PlanStatus,
+    Totals,
+    Trajectory,
+)
+from ltlmanip.plan._validate import letter_of
+from ltlmanip.synergy._loop import (
+    LoopConfig,
+    LoopResult,
+    LoopStatus,
+    SolvedSegment,
+    SynergyLoop,
+)
+from ltlmanip.synergy._segments import world_of
+from ltlmanip.synergy._timing import time_path
 
 
 @dataclass(frozen=True)
@@ -26,3 +51,247 @@ class PlanOptions:
     """Seed for the motion planner's random number generator."""
     task_only: bool = False
     """Compute only the first guide (no motion planning)."""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A loaded (scene, spec) pair with its DFA."""
+
+    scene: object
+    """The :class:`ltlmanip.scene.Scene`."""
+    formula: object
+    """The parsed, co-safe formula (negation normal form)."""
+    dfa: object
+    """The minimal :class:`ltlmanip.automaton.Dfa`."""
+    inputs: dict
+    """Paths and SHA-256 of the scene and spec files, and the formula text."""
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
+    """Load and check a scene and a spec: names in the spec must exist in the scene."""
+    from ltlmanip.automaton import build_dfa
+    from ltlmanip.ltl import check_cosafe, check_names, parse_file
+    from ltlmanip.scene import load_scene
+
+    scene_path, spec_path = Path(scene_path), Path(spec_path)
+    scene = load_scene(scene_path)
+    formula = parse_file(spec_path)
+    check_names(formula, [o.name for o in scene.objects], scene.labels, source=str(spec_path))
+    formula = check_cosafe(formula)
+    dfa = build_dfa(formula)
+    inputs = {
+        "scene": str(scene_path),
+        "scene_sha256": _sha256(scene_path),
+        "spec": str(spec_path),
+        "spec_sha256": _sha256(spec_path),
+        "formula": str(formula),
+    }
+    return Problem(scene, formula, dfa, inputs)
+
+
+def plan_files(
+    scene_path: str | Path,
+    spec_path: str | Path,
+    options: PlanOptions = PlanOptions(),
+    *,
+    progress: Callable | None = None,
+) -> Plan:
+    """Plan a problem given as files. Raises UnsatisfiableError when no plan exists.
+
+    A run that hits the time limit returns a plan with status PARTIAL.
+    """
+    return plan_problem(load_problem(scene_path, spec_path), options, progress=progress)
+
+
+def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Plan:
+    """Plan a loaded problem (see :func:`plan_files`)."""
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.errors import UnknownNameError
+    from ltlmanip.planning import SEARCHES, Weights
+
+    if options.abstraction not in ABSTRACTIONS:
+        raise UnknownNameError("abstraction", options.abstraction, ABSTRACTIONS)
+    if options.search not in SEARCHES:
+        raise UnknownNameError("search", options.search, SEARCHES)
+    scene, dfa = problem.scene, problem.dfa
+    abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
+    search = SEARCHES[options.search]
+    settings = scene.planner
+    resolved = {
+        "abstraction": options.abstraction,
+        "search": options.search,
+        "planner": options.planner or settings.planner,
+        "seed": options.seed,
+        "query_time": options.query_time or settings.query_time,
+        "time_limit": options.time_limit or settings.time_limit,
+        "task_only": options.task_only,
+    }
+    t0 = time.perf_counter()
+    if options.task_only:
+        return _task_only_plan(problem, abstraction, search, Weights(abstraction), resolved, t0)
+    if scene.robot is None:
+        from ltlmanip.errors import SceneError
+
+        raise SceneError(scene.path, "robot", "this scene has no [robot]; use --task-only")
+    from ltlmanip.motion import build_backend
+
+    backend = build_backend(scene, planner=resolved["planner"], seed=options.seed)
+    try:
+        loop = SynergyLoop(
+            abstraction,
+            dfa,
+            search,
+            Weights(abstraction),
+            backend,
+            LoopConfig(query_time=resolved["query_time"], time_limit=resolved["time_limit"]),
+            progress=progress,
+        )
+        result = loop.run()
+        return assemble_plan(problem, abstraction, backend, result, resolved, t0)
+    finally:
+        backend.close()
+
+
+def _task_only_plan(problem, abstraction, search, weights, resolved, t0) -> Plan:
+    result = search(abstraction, problem.dfa, weights)
+    stats = result.stats
+    if result.guide is None:
+        raise UnsatisfiableError(
+            f"{problem.inputs['spec']}: unsatisfiable in this scene: no reachable world state "
+            f"satisfies the spec ({stats.generated} product nodes generated, the whole "
+            "reachable product)"
+        )
+    guide = result.guide
+    it = IterationStats(
+        1, guide.cost, stats.generated, stats.expanded, stats.time, 0.0, 0, 0, 0, 0, 0, 0
+    )
+    actions = tuple(
+        PlanAction(
+            a.kind,
+            a.obj,
+            a.location,
+            a.source,
+            None,
+            tuple(sorted(world_of(abstraction.object_names, guide.states[a.start]).placements)),
+        )
+        for a in guide.actions
+    )
+    word, run = _word_and_run(
+        problem, abstraction, [guide.states[0]] + [guide.states[a.end] for a in guide.actions]
+    )
+    return Plan(
+        PlanStatus.TASK_ONLY,
+        problem.inputs,
+        resolved,
+        actions,
+        word,
+        run,
+        (it,),
+        Totals(problem.dfa.size, stats.generated, stats.time, 0.0, 1, time.perf_counter() - t0),
+    )
+
+
+def _word_and_run(problem, abstraction, states):
+    scene, dfa = problem.scene, problem.dfa
+    word, run = [], []
+    z = dfa.initial
+    for state in states:
+        placements = {
+            o: loc
+            for o, loc in zip(abstraction.object_names, state.objects, strict=True)
+            if loc != GRIPPER
+        }
+        letter = letter_of(scene, dfa.propositions, placements)
+        z = dfa.step(z, letter)
+        word.append(letter)
+        run.append(z)
+    return tuple(word), tuple(run)
+
+
+def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t0) -> Plan:
+    """Turn the loop's result into a :class:`Plan` (raises UnsatisfiableError for no plan)."""
+    if result.status is LoopStatus.NO_PLAN:
+        reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
+        raise UnsatisfiableError(f"{problem.inputs['spec']}: no plan exists: {reasons}")
+    names = tuple(backend.joint_names)
+    placements = {o.name: o.initial for o in problem.scene.objects}
+    held = None
+    actions = []
+    for item in result.items:
+        if isinstance(item, SolvedSegment):
+            seg = item.segment
+            kind = "hold" if seg.held else "move"
+            source = None if seg.before is None else seg.before.location
+            act = PlanAction(
+                kind,
+                seg.held,
+                seg.after.location,
+                source,
+                _trajectory(names, item.path, backend),
+                seg.world.placements,
+            )
+        else:
+            a = item.action
+            resting = tuple(
+                sorted((o, at) for o, at in placements.items() if o not in (held, a.obj))
+            )
+            act = PlanAction(
+                a.kind, a.obj, a.location, None, _trajectory(names, item.path, backend), resting
+            )
+            if a.kind == "grasp":
+                held = a.obj
+                placements.pop(a.obj, None)
+            else:
+                held = None
+                placements[a.obj] = a.location
+        actions.append(act)
+    word, run = _replay_word(problem, actions)
+    status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
+    totals = Totals(
+        dfa_size=problem.dfa.size,
+        generated=sum(it.generated for it in result.iterations),
+        task_time=result.task_time,
+        motion_time=result.motion_time,
+        iterations=len(result.iterations),
+        wall_time=time.perf_counter() - t0,
+    )
+    return Plan(
+        status,
+        problem.inputs,
+        resolved,
+        tuple(actions),
+        word,
+        run,
+        result.iterations,
+        totals,
+        result.diagnostics,
+    )
+
+
+def _trajectory(names, path, backend) -> Trajectory:
+    return Trajectory(
+        names,
+        tuple(tuple(float(v) for v in q) for q in path),
+        time_path(path, backend.velocity_limits),
+    )
+
+
+def _replay_word(problem, actions):
+    scene, dfa = problem.scene, problem.dfa
+    placements = {o.name: o.initial for o in scene.objects}
+    letters = [letter_of(scene, dfa.propositions, placements)]
+    for act in actions:
+        if act.kind == "grasp":
+            placements.pop(act.obj, None)
+        elif act.kind == "place":
+            placements[act.obj] = act.location
+        letters.append(letter_of(scene, dfa.propositions, placements))
+    run, z = [], dfa.initial
+    for letter in letters:
+        z = dfa.step(z, letter)
+        run.append(z)
+    return tuple(letters), tuple(run)

@@ -94,6 +94,9 @@ class _Replay:
         )
 
     def action(self, where: str, action: PlanAction) -> None:
+        resting = {o: at for o, at in self.placements.items() if o not in (self.held, action.obj)}
+        if action.placements and dict(action.placements) != resting:
+            self.fail(where, "the plan's object placements differ from the replay's")
         if action.kind in ("grasp", "place"):
             self.manipulate(where, action)
         elif action.kind == "move" and self.held is not None:
@@ -102,10 +105,6 @@ class _Replay:
             self.fail(where, f"holds {action.obj!r} but the gripper holds {self.held!r}")
         if action.kind in ("move", "hold"):
             self.trajectory(where, action, self.world())
-        if dict(action.placements) and dict(action.placements) != {
-            o: at for o, at in self.placements.items() if o != self.held
-        }:
-            self.fail(where, "the plan's object placements differ from the replay's")
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location

@@ -136,7 +136,7 @@ class SynergyLoop:
         guide, items = None, ()
         while True:
             result = self.search(self.abstraction, self.dfa, self.weights)
-            task_time += result.time
+            task_time += result.stats.time
             if result.guide is None:
                 status = LoopStatus.NO_PLAN
                 break
@@ -155,9 +155,9 @@ class SynergyLoop:
                 IterationStats(
                     iteration=len(iterations) + 1,
                     guide_cost=guide.cost,
-                    generated=result.generated,
-                    expanded=result.expanded,
-                    task_time=result.time,
+                    generated=result.stats.generated,
+                    expanded=result.stats.expanded,
+                    task_time=result.stats.time,
                     motion_time=it.motion_time,
                     segments=n_seg,
                     tried=it.tried,
@@ -295,7 +295,7 @@ class SynergyLoop:
             it.timed_out += 1
             extra = self.config.penalty * result.time / self.config.query_time
             for u, v in (*seg.transitions, seg.after.transition):
-                self.weights.set(u, v, self.weights.get(u, v) + extra)
+                self.weights.set(u, v, self.weights.weight(u, v) + extra)
             weight = extra
             log.info(
                 "%s timed out after %.2f s (%.2f s in all)", label, result.time, result.total_time
