@@ -11,7 +11,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ltlmanip.abstraction._protocol import GRIPPER
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.plan._model import (
     IterationStats,
@@ -180,9 +179,7 @@ def _task_only_plan(problem, abstraction, search, weights, resolved, t0) -> Plan
         )
         for a in guide.actions
     )
-    word, run = _word_and_run(
-        problem, abstraction, [guide.states[0]] + [guide.states[a.end] for a in guide.actions]
-    )
+    word, run = _replay_word(problem, actions)
     return Plan(
         PlanStatus.TASK_ONLY,
         problem.inputs,
@@ -193,23 +190,6 @@ def _task_only_plan(problem, abstraction, search, weights, resolved, t0) -> Plan
         (it,),
         Totals(problem.dfa.size, stats.generated, stats.time, 0.0, 1, time.perf_counter() - t0),
     )
-
-
-def _word_and_run(problem, abstraction, states):
-    scene, dfa = problem.scene, problem.dfa
-    word, run = [], []
-    z = dfa.initial
-    for state in states:
-        placements = {
-            o: loc
-            for o, loc in zip(abstraction.object_names, state.objects, strict=True)
-            if loc != GRIPPER
-        }
-        letter = letter_of(scene, dfa.propositions, placements)
-        z = dfa.step(z, letter)
-        word.append(letter)
-        run.append(z)
-    return tuple(word), tuple(run)
 
 
 def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t0) -> Plan:
