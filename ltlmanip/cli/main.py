@@ -18,6 +18,7 @@ from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
 
 COMMANDS: dict[str, str] = {
     "dfa": "ltlmanip.cli._dfa:dfa",
+    "validate": "ltlmanip.cli._validate:validate",
 }
 """Command name -> ``module:attribute`` of its click command."""
 
@@ -34,6 +35,14 @@ class LazyGroup(click.Group):
             return None
         module_name, attr = target.split(":")
         return getattr(importlib.import_module(module_name), attr)
+
+    def invoke(self, ctx: click.Context):
+        """Run the command; an ltlmanip error becomes its message and exit code."""
+        try:
+            return super().invoke(ctx)
+        except LtlManipError as err:
+            click.echo(f"error: {err}", err=True)
+            ctx.exit(err.exit_code)
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

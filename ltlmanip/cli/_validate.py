@@ -1,0 +1,48 @@
+"""``ltlmanip validate SCENE SPEC PLAN``: replay a plan and check everything, independently."""
+
+from __future__ import annotations
+
+import click
+
+from ltlmanip.errors import PlanInvalidError
+
+
+@click.command()
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
+def validate(scene: str, spec: str, plan_file: str) -> None:
+    """Check PLAN against SCENE and SPEC, independently of the planner.
+
+    Replays the plan: every trajectory must start where the last ended, stay
+    within joint limits and be collision-free under dense re-validation;
+    objects move only while grasped; the resulting word must be accepted by
+    the spec's DFA. Exit 0 only when all of this holds, 5 otherwise.
+    """
+    from ltlmanip.api import load_problem
+    from ltlmanip.plan import PlanStatus, load_plan
+    from ltlmanip.plan._validate import validate_plan
+
+    problem = load_problem(scene, spec)
+    plan = load_plan(plan_file)
+    checker = None
+    if plan.status is not PlanStatus.TASK_ONLY:
+        from ltlmanip.motion import build_backend
+
+        checker = build_backend(problem.scene)
+    try:
+        report = validate_plan(problem.scene, problem.dfa, plan, checker)
+    finally:
+        if checker is not None:
+            checker.close()
+    if plan.inputs.get("scene_sha256") not in (None, problem.inputs["scene_sha256"]):
+        click.echo(f"note: {scene} changed since the plan was made", err=True)
+    if plan.inputs.get("spec_sha256") not in (None, problem.inputs["spec_sha256"]):
+        click.echo(f"note: {spec} changed since the plan was made", err=True)
+    if not report.ok:
+        lines = "\n".join(f"  {f}" for f in report.findings)
+        raise PlanInvalidError(f"{plan_file} is not a valid plan:\n{lines}")
+    click.echo(
+        f"{plan_file}: valid ({report.actions} actions, {report.waypoints} waypoints "
+        "re-validated, word accepted)"
+    )
