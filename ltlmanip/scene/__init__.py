@@ -1,5 +1,6 @@
 """Scenes: frozen data (``_model``) and the TOML loader (``_load``)."""
 
+from ltlmanip.scene._load import load_scene, parse_scene
 from ltlmanip.scene._model import (
     Box,
     Cylinder,
@@ -28,4 +29,6 @@ __all__ = [
     "Scene",
     "SceneObject",
     "Sphere",
+    "load_scene",
+    "parse_scene",
 ]

@@ -1,0 +1,137 @@
+"""The manipulation abstraction of thesis §4.1 as an implicit graph over packed ints.
+
+Node fields, low bits first: action (2 bits), end-effector graph node,
+grasped object (``none`` = nothing), the location of each object (a location
+index or ``gripper``), and the node's letter. Edges follow the action graph
+(rules 1-6 of DESIGN.md); unmentioned fields stay the same.
+"""
+
+from __future__ import annotations
+
+from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._protocol import GRIPPER, AbstractState, Action
+from ltlmanip.scene import Scene
+
+MOVE, GRASP, HOLD, PLACE = 0, 1, 2, 3
+_ACTIONS = (Action.MOVE, Action.GRASP, Action.HOLD, Action.PLACE)
+_CODES = {a: i for i, a in enumerate(_ACTIONS)}
+
+
+class ManipulationAbstraction:
+    """Nodes (object locations, ee, grasped, action); moves along the location graph."""
+
+    name = "manip"
+
+    def __init__(self, scene: Scene, propositions: tuple[str, ...]):
+        self.scene = scene
+        self.propositions = tuple(propositions)
+        lay = self.layout = build_layout(scene, self.propositions)
+        self.object_names = lay.object_names
+        n, m = len(lay.location_names), len(lay.object_names)
+        self._n, self._m = n, m
+        self._ee_shift = 2
+        self._ee_mask = (1 << bits_for(len(lay.node_names))) - 1
+        self._g_shift = 2 + bits_for(len(lay.node_names))
+        self._g_mask = (1 << bits_for(m + 1)) - 1
+        self._o_shift = self._g_shift + bits_for(m + 1)
+        self._o_bits = lay.obj_bits
+        self._o_mask = (1 << self._o_bits) - 1
+        self.letter_shift = self._o_shift + m * self._o_bits
+        """Bits below the letter; ``letter(node) == node >> letter_shift``."""
+        self._moves = tuple(
+            tuple((nb - ee) << self._ee_shift for nb in lay.neighbours[ee])
+            for ee in range(len(lay.node_names))
+        )
+
+    # -- the protocol -------------------------------------------------------
+
+    def start(self) -> int:
+        lay = self.layout
+        return self._pack(lay.initial, lay.start_node, None, MOVE)
+
+    def letter(self, node: int) -> int:
+        return node >> self.letter_shift
+
+    def successors(self, node: int) -> list[tuple[int, float]]:
+        action = node & 3
+        ee = (node >> self._ee_shift) & self._ee_mask
+        if not action & 1:  # MOVE (0) or HOLD (2)
+            out = [(node + d, 1.0) for d in self._moves[ee]]
+            if ee < self._n:
+                out.append((node + 1, 0.0))  # move -> grasp, hold -> place
+            return out
+        if action == GRASP:
+            i = self._object_at(node, ee)
+            if i < 0:
+                return []
+            return [(self._pick(node, i, ee) + 1, 0.0)]  # grasp -> hold
+        g = (node >> self._g_shift) & self._g_mask
+        if self._object_at(node, ee) >= 0:
+            return []
+        return [(self._drop(node, g, ee) - 3, 0.0)]  # place -> move
+
+    def decode(self, node: int) -> AbstractState:
+        lay = self.layout
+        locs = []
+        for i in range(self._m):
+            v = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
+            locs.append(GRIPPER if v == self._n else lay.location_names[v])
+        g = (node >> self._g_shift) & self._g_mask
+        return AbstractState(
+            objects=tuple(locs),
+            ee=lay.node_names[(node >> self._ee_shift) & self._ee_mask],
+            grasped=None if g == self._m else lay.object_names[g],
+            action=_ACTIONS[node & 3],
+        )
+
+    def encode(self, state: AbstractState) -> int:
+        lay = self.layout
+        locs = [self._n if s == GRIPPER else lay.location_names.index(s) for s in state.objects]
+        assert state.action is not None, "manipulation nodes carry an action"
+        return self._pack(locs, lay.node_names.index(state.ee), state.grasped, _CODES[state.action])
+
+    @staticmethod
+    def reachable_size(scene: Scene) -> int:
+        """Reachable nodes from the start (connected graph, |L| > |O|): (|G| + |L|) P(|L|+1, |O|).
+
+        Move and hold nodes put the end effector at any of the |G| graph nodes,
+        grasp and place nodes at any of the |L| locations; the objects take any
+        arrangement with at most one in the gripper.
+        """
+        size = len(scene.locations) + len(scene.graph.areas)
+        return (size + len(scene.locations)) * arrangements(scene)
+
+    # -- packing ------------------------------------------------------------
+
+    def _pack(self, locs, ee: int, grasped: str | None, action: int) -> int:
+        lay = self.layout
+        g = self._m if grasped is None else lay.object_names.index(grasped)
+        node = action | (ee << self._ee_shift) | (g << self._g_shift)
+        letter = 0
+        for i, v in enumerate(locs):
+            node |= v << (self._o_shift + i * self._o_bits)
+            if v != self._n:
+                letter |= lay.masks[i][v]
+        return node | (letter << self.letter_shift)
+
+    def _object_at(self, node: int, loc: int) -> int:
+        """Index of the object resting at ``loc``, or -1."""
+        shift, bits, mask = self._o_shift, self._o_bits, self._o_mask
+        for i in range(self._m):
+            if (node >> (shift + i * bits)) & mask == loc:
+                return i
+        return -1
+
+    def _pick(self, node: int, i: int, loc: int) -> int:
+        """Object i from ``loc`` into the gripper: grasped = i, letter loses its mask."""
+        shift = self._o_shift + i * self._o_bits
+        node += (self._n - loc) << shift
+        node += (i - self._m) << self._g_shift
+        return node - (self.layout.masks[i][loc] << self.letter_shift)
+
+    def _drop(self, node: int, i: int, loc: int) -> int:
+        """Object i from the gripper to ``loc``: grasped = none, letter gains its mask."""
+        shift = self._o_shift + i * self._o_bits
+        node -= (self._n - loc) << shift
+        node += (self._m - i) << self._g_shift
+        return node + (self.layout.masks[i][loc] << self.letter_shift)

@@ -1,0 +1,128 @@
+"""The naive abstraction of thesis §5.5: no action field, no intermediate area.
+
+Node fields, low bits first: robot position (a location index, or ``n`` for
+its start area when that is not a location), grasped object, the location of
+each object, and the node's letter. The robot moves between any two
+locations (weight 1); it grasps the object at its location when nothing is
+grasped, and places the grasped object at its location when that is free
+(weight 0).
+"""
+
+from __future__ import annotations
+
+from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._protocol import GRIPPER, AbstractState
+from ltlmanip.scene import Scene
+
+
+class NaiveAbstraction:
+    """Nodes (object locations, robot location, grasped); moves between any two locations."""
+
+    name = "naive"
+
+    def __init__(self, scene: Scene, propositions: tuple[str, ...]):
+        self.scene = scene
+        self.propositions = tuple(propositions)
+        lay = self.layout = build_layout(scene, self.propositions)
+        self.object_names = lay.object_names
+        n, m = len(lay.location_names), len(lay.object_names)
+        self._n, self._m = n, m
+        self._start_area = lay.node_names[lay.start_node]
+        self._r_mask = (1 << bits_for(n + 1)) - 1
+        self._g_shift = bits_for(n + 1)
+        self._g_mask = (1 << bits_for(m + 1)) - 1
+        self._o_shift = self._g_shift + bits_for(m + 1)
+        self._o_bits = lay.obj_bits
+        self._o_mask = (1 << self._o_bits) - 1
+        self.letter_shift = self._o_shift + m * self._o_bits
+        """Bits below the letter; ``letter(node) == node >> letter_shift``."""
+        self._moves = tuple(tuple(t - r for t in range(n) if t != r) for r in range(n + 1))
+
+    def start(self) -> int:
+        lay = self.layout
+        r = lay.start_node if lay.start_node < self._n else self._n
+        return self._pack(lay.initial, r, None)
+
+    def letter(self, node: int) -> int:
+        return node >> self.letter_shift
+
+    def successors(self, node: int) -> list[tuple[int, float]]:
+        r = node & self._r_mask
+        out = [(node + d, 1.0) for d in self._moves[r]]
+        if r == self._n:
+            return out
+        g = (node >> self._g_shift) & self._g_mask
+        i = self._object_at(node, r)
+        if g == self._m:
+            if i >= 0:
+                out.append((self._pick(node, i, r), 0.0))
+        elif i < 0:
+            out.append((self._drop(node, g, r), 0.0))
+        return out
+
+    def decode(self, node: int) -> AbstractState:
+        lay = self.layout
+        locs = []
+        for i in range(self._m):
+            v = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
+            locs.append(GRIPPER if v == self._n else lay.location_names[v])
+        r = node & self._r_mask
+        g = (node >> self._g_shift) & self._g_mask
+        return AbstractState(
+            objects=tuple(locs),
+            ee=self._start_area if r == self._n else lay.location_names[r],
+            grasped=None if g == self._m else lay.object_names[g],
+            action=None,
+        )
+
+    def encode(self, state: AbstractState) -> int:
+        lay = self.layout
+        locs = [self._n if s == GRIPPER else lay.location_names.index(s) for s in state.objects]
+        if state.ee in lay.location_names:
+            r = lay.location_names.index(state.ee)
+        elif state.ee == self._start_area:
+            r = self._n
+        else:
+            raise ValueError(f"naive abstraction has no robot position {state.ee!r}")
+        return self._pack(locs, r, state.grasped)
+
+    @staticmethod
+    def reachable_size(scene: Scene) -> int:
+        """Reachable nodes from the start (|L| > |O|): |L| P(|L|+1, |O|), +1 for a start area.
+
+        The robot stands at any of the |L| locations with the objects in any
+        arrangement with at most one in the gripper; the start node (robot at
+        an intermediate area) is never re-entered.
+        """
+        start_is_location = scene.start_area in {loc.name for loc in scene.locations}
+        return len(scene.locations) * arrangements(scene) + (0 if start_is_location else 1)
+
+    def _pack(self, locs, r: int, grasped: str | None) -> int:
+        lay = self.layout
+        g = self._m if grasped is None else lay.object_names.index(grasped)
+        node = r | (g << self._g_shift)
+        letter = 0
+        for i, v in enumerate(locs):
+            node |= v << (self._o_shift + i * self._o_bits)
+            if v != self._n:
+                letter |= lay.masks[i][v]
+        return node | (letter << self.letter_shift)
+
+    def _object_at(self, node: int, loc: int) -> int:
+        shift, bits, mask = self._o_shift, self._o_bits, self._o_mask
+        for i in range(self._m):
+            if (node >> (shift + i * bits)) & mask == loc:
+                return i
+        return -1
+
+    def _pick(self, node: int, i: int, loc: int) -> int:
+        shift = self._o_shift + i * self._o_bits
+        node += (self._n - loc) << shift
+        node += (i - self._m) << self._g_shift
+        return node - (self.layout.masks[i][loc] << self.letter_shift)
+
+    def _drop(self, node: int, i: int, loc: int) -> int:
+        shift = self._o_shift + i * self._o_bits
+        node -= (self._n - loc) << shift
+        node += (self._m - i) << self._g_shift
+        return node + (self.layout.masks[i][loc] << self.letter_shift)

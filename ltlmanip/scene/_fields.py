@@ -1,0 +1,132 @@
+"""Typed, key-path-aware reading of one TOML table, for the scene loader.
+
+Every read names the file and the key path (``objects[2].grasp.rpy``) in its
+error; :meth:`Table.done` rejects keys nobody read, with "did you mean".
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ltlmanip.errors import SceneError, did_you_mean, list_names
+from ltlmanip.geometry import Pose, quat_from_rpy
+
+_MISSING = object()
+
+
+class Table:
+    """A TOML table being read: ``file``, its key path, and the keys still unread."""
+
+    def __init__(self, file: Path, key: str, data: object):
+        if not isinstance(data, dict):
+            raise SceneError(file, key, f"must be a table, got {_kind(data)}")
+        self.file, self.key, self.data = file, key, data
+        self._read: set[str] = set()
+
+    def path(self, name: str) -> str:
+        return f"{self.key}.{name}" if self.key else name
+
+    def error(self, name: str, message: str) -> SceneError:
+        return SceneError(self.file, self.path(name), message)
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str, default=_MISSING):
+        self._read.add(name)
+        if name not in self.data:
+            if default is _MISSING:
+                raise SceneError(self.file, self.key or "(top level)", f"missing key {name!r}")
+            return default
+        return self.data[name]
+
+    def string(self, name: str, default=_MISSING) -> str:
+        value = self.raw(name, default)
+        if not isinstance(value, str) or not value:
+            raise self.error(name, f"must be a non-empty string, got {_kind(value)}")
+        return value
+
+    def number(self, name: str, default=_MISSING, *, positive: bool = False) -> float:
+        value = self.raw(name, default)
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+        ):
+            raise self.error(name, f"must be a finite number, got {_kind(value)}")
+        if positive and value <= 0:
+            raise self.error(name, f"must be > 0, got {value}")
+        return float(value)
+
+    def vector(self, name: str, length: int | None, default=_MISSING) -> tuple[float, ...]:
+        value = self.raw(name, default)
+        ok = isinstance(value, list) and all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            for v in value
+        )
+        if not ok or (length is not None and len(value) != length):
+            size = f"{length} numbers" if length is not None else "numbers"
+            raise self.error(name, f"must be a list of {size}, got {_kind(value)}")
+        return tuple(float(v) for v in value)
+
+    def strings(self, name: str, default=_MISSING) -> tuple[str, ...]:
+        value = self.raw(name, default)
+        if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+            raise self.error(name, f"must be a list of non-empty strings, got {_kind(value)}")
+        return tuple(value)
+
+    def table(self, name: str, default=_MISSING) -> Table:
+        return Table(self.file, self.path(name), self.raw(name, default))
+
+    def tables(self, name: str) -> list[Table]:
+        value = self.raw(name, [])
+        if not isinstance(value, list):
+            raise self.error(name, f"must be an array of tables ([[{name}]]), got {_kind(value)}")
+        return [Table(self.file, f"{self.path(name)}[{i}]", v) for i, v in enumerate(value)]
+
+    def color(self, default: tuple[float, float, float]) -> tuple[float, float, float]:
+        rgb = self.vector("color", 3, list(default))
+        if not all(0.0 <= c <= 1.0 for c in rgb):
+            raise self.error("color", f"RGB values must be in [0, 1], got {list(rgb)}")
+        return rgb  # type: ignore[return-value]
+
+    def pose(self, name: str, default=_MISSING) -> Pose:
+        """``{xyz = [..], rpy = [..]}`` or ``{xyz = [..], quat = [w, x, y, z]}``."""
+        if default is not _MISSING and name not in self.data:
+            self._read.add(name)
+            return default
+        t = self.table(name)
+        xyz = t.vector("xyz", 3, [0.0, 0.0, 0.0])
+        if t.has("rpy") and t.has("quat"):
+            raise t.error("quat", "give either rpy or quat, not both")
+        if t.has("quat"):
+            q = t.vector("quat", 4)
+            norm = math.sqrt(sum(v * v for v in q))
+            if norm < 1e-9:
+                raise t.error("quat", "quaternion (w, x, y, z) must not be zero")
+            quat = tuple(v / norm for v in q)
+        else:
+            quat = quat_from_rpy(*t.vector("rpy", 3, [0.0, 0.0, 0.0]))
+        t.done()
+        return Pose(xyz, quat)  # type: ignore[arg-type]
+
+    def done(self) -> None:
+        """Reject keys that were never read."""
+        for name in self.data:
+            if name not in self._read:
+                allowed = sorted(self._read)
+                raise SceneError(
+                    self.file,
+                    self.path(name),
+                    f"unknown key{did_you_mean(name, allowed)}; allowed keys here: "
+                    f"{list_names(allowed)}",
+                )
+
+
+def _kind(value: object) -> str:
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return f"{type(value).__name__} {value!r}"
