@@ -1,0 +1,14 @@
+"""Collision checking with python-fcl (the only package that imports it)."""
+
+from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, interpolate
+from ltlmanip.collision._self import checked_pairs
+from ltlmanip.collision._world import Allowance, CollisionWorld
+
+__all__ = [
+    "DENSE_RESOLUTION",
+    "Allowance",
+    "CollisionWorld",
+    "StateChecker",
+    "checked_pairs",
+    "interpolate",
+]

@@ -1,0 +1,56 @@
+"""Plain shapes -> FCL geometry."""
+
+from __future__ import annotations
+
+import fcl
+import numpy as np
+
+from ltlmanip.robot._model import LinkShape
+from ltlmanip.robot._urdf import read_mesh
+from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, Sphere
+
+
+def _bvh(vertices: np.ndarray, faces: np.ndarray) -> fcl.BVHModel:
+    model = fcl.BVHModel()
+    model.beginModel(len(vertices), len(faces))
+    model.addSubModel(
+        np.ascontiguousarray(vertices, dtype=float), np.ascontiguousarray(faces, dtype=np.int32)
+    )
+    model.endModel()
+    return model
+
+
+def link_geometry(shape: LinkShape):
+    """FCL geometry of a robot collision shape (in its own frame)."""
+    if shape.kind == "box":
+        return fcl.Box(*shape.params)
+    if shape.kind == "cylinder":
+        return fcl.Cylinder(*shape.params)
+    if shape.kind == "sphere":
+        return fcl.Sphere(*shape.params)
+    return _bvh(shape.vertices, shape.faces)
+
+
+def scene_geometry(geometry: Geometry):
+    """FCL geometry of a scene obstacle or object, and its bounding radius."""
+    if isinstance(geometry, Box):
+        return fcl.Box(*geometry.size), 0.5 * float(np.linalg.norm(geometry.size))
+    if isinstance(geometry, Cylinder):
+        return fcl.Cylinder(geometry.radius, geometry.length), float(
+            np.hypot(geometry.radius, geometry.length / 2)
+        )
+    if isinstance(geometry, Sphere):
+        return fcl.Sphere(geometry.radius), geometry.radius
+    if isinstance(geometry, Mesh):
+        verts, faces = read_mesh(geometry.path, geometry.scale)
+        return _bvh(verts, faces), float(np.linalg.norm(verts, axis=1).max())
+    raise TypeError(f"unsupported geometry {geometry!r}")
+
+
+def placed(geom, T: np.ndarray) -> fcl.CollisionObject:
+    """A collision object at pose ``T`` (4x4)."""
+    return fcl.CollisionObject(geom, fcl.Transform(T[:3, :3], T[:3, 3]))
+
+
+def collide(a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
+    return fcl.collide(a, b, fcl.CollisionRequest(), fcl.CollisionResult()) > 0

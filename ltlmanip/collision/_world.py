@@ -1,0 +1,120 @@
+"""The scene in FCL: static obstacles, objects at locations, the robot's shapes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import fcl
+import numpy as np
+
+from ltlmanip.collision._shapes import collide, link_geometry, placed, scene_geometry
+from ltlmanip.robot import RobotModel
+from ltlmanip.scene import Scene
+from ltlmanip.synergy import WorldState
+
+if TYPE_CHECKING:
+    from ltlmanip.collision._checker import StateChecker
+
+
+@dataclass(frozen=True)
+class Allowance:
+    """Contacts a grasp/place controller may make (empty for ordinary motion)."""
+
+    gripper_touches: str | None = None
+    """Object (at its location) the gripper shapes may touch: the one being grasped."""
+    held_support: str | None = None
+    """Location whose supporting obstacles the held object may touch: where it is placed."""
+
+
+NO_ALLOWANCE = Allowance()
+
+
+@dataclass
+class Body:
+    name: str
+    """Obstacle name, or object name."""
+    obj: fcl.CollisionObject
+    center: np.ndarray
+    radius: float
+
+
+def _manager(bodies: list[Body]) -> fcl.DynamicAABBTreeCollisionManager:
+    mgr = fcl.DynamicAABBTreeCollisionManager()
+    if bodies:
+        mgr.registerObjects([b.obj for b in bodies])
+    mgr.setup()
+    return mgr
+
+
+class CollisionWorld:
+    """FCL geometry of one scene and one robot; hands out :class:`StateChecker` objects.
+
+    Robot shapes on the end effector's moving frame form the *gripper*: a held
+    object is never checked against them (they move rigidly together), and
+    during a grasp approach they may touch the object being grasped.
+    """
+
+    def __init__(self, scene: Scene, model: RobotModel, self_pairs: tuple[tuple[str, str], ...]):
+        self.scene, self.model = scene, model
+        self.obstacles = []
+        for ob in scene.obstacles:
+            geom, r = scene_geometry(ob.geometry)
+            T = ob.pose.matrix()
+            self.obstacles.append(Body(ob.name, placed(geom, T), T[:3, 3], r))
+        self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
+        self.T_gripper_object = {o.name: np.linalg.inv(o.grasp.matrix()) for o in scene.objects}
+        self.ee_frame = model.link_frame[model.ee_link][0]
+        self.gripper_mask = np.array([s.frame == self.ee_frame for s in model.shapes])
+        self.self_pairs = self._shape_pairs(self_pairs)
+        self._supports: dict[tuple[str, str], tuple[str, ...]] = {}
+        self._checkers: dict[tuple, StateChecker] = {}
+
+    def _shape_pairs(self, link_pairs) -> np.ndarray:
+        wanted = {frozenset(p) for p in link_pairs}
+        shapes = self.model.shapes
+        pairs = [
+            (i, j)
+            for i in range(len(shapes))
+            for j in range(i + 1, len(shapes))
+            if frozenset((shapes[i].link, shapes[j].link)) in wanted
+        ]
+        return np.array(pairs, dtype=int).reshape(-1, 2)
+
+    def object_body(self, name: str, location: str) -> Body:
+        geom, r = self.object_geom[name]
+        T = self.scene.location(location).pose.matrix()
+        return Body(name, placed(geom, T), T[:3, 3], r)
+
+    def supports(self, obj: str, location: str) -> tuple[str, ...]:
+        """Obstacles an object resting at ``location`` touches (it may touch them)."""
+        key = (obj, location)
+        if key not in self._supports:
+            body = self.object_body(obj, location)
+            self._supports[key] = tuple(o.name for o in self.obstacles if collide(body.obj, o.obj))
+        return self._supports[key]
+
+    def env_bodies(self, world: WorldState, *, without: set[str] = frozenset()) -> list[Body]:
+        bodies = [o for o in self.obstacles if o.name not in without]
+        bodies += [
+            self.object_body(o, loc)
+            for o, loc in world.placements
+            if o != world.held and o not in without
+        ]
+        return bodies
+
+    def checker(self, world: WorldState, allow: Allowance | None = None) -> StateChecker:
+        """A (cached) validity checker for the robot in ``world``."""
+        from ltlmanip.collision._checker import StateChecker
+
+        allow = allow or NO_ALLOWANCE
+        key = (world, allow)
+        if key not in self._checkers:
+            self._checkers[key] = StateChecker(self, world, allow)
+        return self._checkers[key]
+
+    def link_objects(self) -> list[fcl.CollisionObject]:
+        return [fcl.CollisionObject(link_geometry(s), fcl.Transform()) for s in self.model.shapes]
+
+
+__all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld", "_manager"]

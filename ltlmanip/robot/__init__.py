@@ -1,0 +1,23 @@
+"""Robot models: URDF loaded once into plain arrays, numpy FK, IK.
+
+yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf`, and
+only while loading.
+"""
+
+from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
+from ltlmanip.robot._ik import IkResult, solve_ik
+from ltlmanip.robot._model import LinkShape, RobotModel
+from ltlmanip.robot._urdf import load_robot
+
+__all__ = [
+    "IkResult",
+    "LinkShape",
+    "RobotModel",
+    "all_link_poses",
+    "frames",
+    "frames_batch",
+    "link_pose",
+    "link_poses_batch",
+    "load_robot",
+    "solve_ik",
+]

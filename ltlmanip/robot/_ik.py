@@ -1,0 +1,139 @@
+"""Inverse kinematics: bounded least squares over our FK, several seeds, nearest to a reference."""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ltlmanip.robot._fk import frames
+from ltlmanip.robot._model import RobotModel
+
+POS_TOL = 1e-4
+"""Position error (m) below which a solution is accepted."""
+ROT_TOL = 1e-3
+"""Rotation error (rad) below which a solution is accepted."""
+
+
+class IkStatus(enum.Enum):
+    OK = "ok"
+    UNREACHABLE = "unreachable"
+    """No seed converged to the target pose within limits."""
+    REJECTED = "rejected"
+    """Solutions exist, but every one was rejected by ``accept`` (e.g. in collision)."""
+
+
+@dataclass(frozen=True)
+class IkResult:
+    status: IkStatus
+    config: tuple[float, ...] | None
+    """The chosen solution (closest to the reference), or None."""
+    position_error: float
+    """Metres, of the best attempt."""
+    rotation_error: float
+    """Radians, of the best attempt."""
+    solutions: int = 0
+    """Distinct converged solutions found."""
+    reason: str = ""
+    """Why no solution was returned (empty when OK)."""
+
+
+def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Rotation vector of ``R_target^T R``. Shape: (3,)."""
+    E = R_target.T @ R
+    cos = np.clip((np.trace(E) - 1.0) / 2.0, -1.0, 1.0)
+    angle = np.arccos(cos)
+    v = np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
+    s = np.sin(angle)
+    if s < 1e-6:
+        if cos > 0:
+            return 0.5 * v
+        # angle near pi: axis from the diagonal
+        axis = np.sqrt(np.maximum((np.diag(E) + 1.0) / 2.0, 0.0))
+        i = int(np.argmax(axis))
+        axis = E[:, i] + np.eye(3)[i]
+        return angle * axis / np.linalg.norm(axis)
+    return angle * v / (2.0 * s)
+
+
+def solve_ik(
+    model: RobotModel,
+    T_world_target: np.ndarray,
+    *,
+    reference,
+    seeds: int = 16,
+    rng_seed: int = 0,
+    accept: Callable[[np.ndarray], bool] | None = None,
+    link: str | None = None,
+) -> IkResult:
+    """Configuration putting ``link`` (default: the EE) at ``T_world_target``.
+
+    Tries the reference first, then random seeds within the joint limits;
+    among converged solutions that ``accept`` allows, returns the one
+    closest to ``reference`` (joint-space Euclidean distance).
+    """
+    frame, T_fl = model.link_frame[link or model.ee_link]
+    p_t, R_t = T_world_target[:3, 3], T_world_target[:3, :3]
+    lo, hi = model.lower, model.upper
+    ref = np.clip(np.asarray(reference, dtype=float), lo, hi)
+
+    def residual(q):
+        T = frames(model, q)[frame] @ T_fl
+        return np.concatenate([T[:3, 3] - p_t, 0.5 * rotation_error(R_t, T[:3, :3])])
+
+    rng = np.random.default_rng(rng_seed)
+    starts = [ref] + [rng.uniform(lo, hi) for _ in range(seeds - 1)]
+    found: list[np.ndarray] = []
+    best = (np.inf, np.inf)
+    rejected = 0
+    for q0 in starts:
+        sol = least_squares(
+            residual,
+            np.clip(q0, lo + 1e-9, hi - 1e-9),
+            bounds=(lo, hi),
+            xtol=1e-12,
+            ftol=1e-12,
+            gtol=1e-12,
+            max_nfev=200,
+        )
+        r = sol.fun
+        perr, rerr = float(np.linalg.norm(r[:3])), float(2 * np.linalg.norm(r[3:]))
+        if perr + rerr < sum(best):
+            best = (perr, rerr)
+        if perr > POS_TOL or rerr > ROT_TOL:
+            continue
+        if any(np.allclose(sol.x, f, atol=1e-3) for f in found):
+            continue
+        if accept is not None and not accept(sol.x):
+            rejected += 1
+            continue
+        found.append(sol.x)
+    if not found:
+        if rejected:
+            return IkResult(
+                IkStatus.REJECTED,
+                None,
+                *best,
+                0,
+                f"all {rejected} IK solutions found are in collision",
+            )
+        return IkResult(
+            IkStatus.UNREACHABLE,
+            None,
+            *best,
+            0,
+            f"no IK solution within joint limits from {len(starts)} seeds "
+            f"(closest: {best[0] * 1000:.1f} mm, {best[1]:.3f} rad off)",
+        )
+    q = min(found, key=lambda f: float(np.linalg.norm(f - ref)))
+    r = residual(q)
+    return IkResult(
+        IkStatus.OK,
+        tuple(float(v) for v in q),
+        float(np.linalg.norm(r[:3])),
+        float(2 * np.linalg.norm(r[3:])),
+        len(found),
+    )
