@@ -19,6 +19,7 @@ from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
 COMMANDS: dict[str, str] = {
     "dfa": "ltlmanip.cli._dfa:dfa",
     "validate": "ltlmanip.cli._validate:validate",
+    "batch": "ltlmanip.cli._batch:batch",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

@@ -1,0 +1,45 @@
+"""Batch runs: TOML manifests of sweeps, isolated worker processes, resumable JSONL results.
+
+``ltlmanip batch`` (``docs/batch.md``) is a thin layer over these functions.
+"""
+
+from ltlmanip.batch._batch import BatchOutcome, Engine, run_batch
+from ltlmanip.batch._check import FAIL_ON, Failure, check, load_baseline
+from ltlmanip.batch._engine_dask import DaskEngine
+from ltlmanip.batch._engine_local import LocalEngine
+from ltlmanip.batch._manifest import Manifest, RunSpec, load_manifest, run_id
+from ltlmanip.batch._process import WorkerProcess, execute
+from ltlmanip.batch._results import ResultsFile, read_rows, row_content
+from ltlmanip.batch._run import STATUSES, run_one
+from ltlmanip.batch._summary import RENDERERS, GroupSummary, Stat, summarise
+
+ENGINES = ("local", "dask")
+"""Engine names for ``--engine``."""
+
+__all__ = [
+    "ENGINES",
+    "FAIL_ON",
+    "RENDERERS",
+    "STATUSES",
+    "BatchOutcome",
+    "DaskEngine",
+    "Engine",
+    "Failure",
+    "GroupSummary",
+    "LocalEngine",
+    "Manifest",
+    "ResultsFile",
+    "RunSpec",
+    "Stat",
+    "WorkerProcess",
+    "check",
+    "execute",
+    "load_baseline",
+    "load_manifest",
+    "read_rows",
+    "row_content",
+    "run_batch",
+    "run_id",
+    "run_one",
+    "summarise",
+]

@@ -1,0 +1,119 @@
+"""One batch run inside its worker process: plan, then flatten the plan into a result row.
+
+A row is a flat JSON object: the run's inputs, its status, every statistic of
+the plan's totals, the per-iteration statistics, and (added by the parent
+process) wall time and peak memory. ``docs/batch.md`` lists the fields.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+from ltlmanip import __version__
+from ltlmanip.batch._manifest import RunSpec
+from ltlmanip.errors import LtlManipError, PlanningTimeoutError, UnsatisfiableError
+
+log = logging.getLogger(__name__)
+
+STATUSES = (
+    "complete",
+    "partial",
+    "task_only",
+    "unsatisfiable",
+    "timeout",
+    "error",
+    "crash",
+)
+"""Row statuses: the plan's own three, then no plan exists, killed or out of time,
+bad input (an ltlmanip error), and the worker died without a result."""
+
+INPUT_FIELDS = (
+    "sweep",
+    "scene",
+    "spec",
+    "abstraction",
+    "search",
+    "planner",
+    "seed",
+    "task_only",
+    "time_limit",
+    "query_time",
+)
+TOTAL_FIELDS = ("dfa_size", "generated", "task_time", "motion_time", "iterations", "plan_time")
+"""Plan totals copied into a row (``plan_time`` is the plan's own ``totals.wall_time``)."""
+ITERATION_SUMS = ("expanded", "segments", "tried", "solved", "timed_out", "cached", "infeasible")
+"""Per-iteration counters that a row also carries summed over iterations."""
+
+
+def base_row(spec: RunSpec) -> dict:
+    """The input part of a row, the same for every outcome."""
+    row = {"run_id": spec.run_id}
+    row.update({k: getattr(spec, k) for k in INPUT_FIELDS})
+    row["version"] = __version__
+    return row
+
+
+def run_one(spec_doc: dict) -> dict:
+    """Plan one run in this process and return its row (without wall time / memory)."""
+    from ltlmanip.api import PlanOptions, plan_files
+
+    spec = RunSpec.from_dict(spec_doc)
+    options = PlanOptions(
+        abstraction=spec.abstraction,
+        search=spec.search,
+        planner=spec.planner,
+        query_time=spec.query_time,
+        time_limit=spec.time_limit,
+        seed=spec.seed,
+        task_only=spec.task_only,
+    )
+    row = base_row(spec)
+    start = time.perf_counter()
+    try:
+        plan = plan_files(spec.scene_path, spec.spec_path, options)
+    except UnsatisfiableError as err:
+        row.update(status="unsatisfiable", error=str(err))
+    except PlanningTimeoutError as err:
+        row.update(status="timeout", error=str(err))
+    except LtlManipError as err:
+        row.update(status="error", error=f"{type(err).__name__}: {err}")
+    else:
+        row.update(plan_row(plan))
+    row["run_time"] = time.perf_counter() - start
+    row.update(scene_size(spec.scene_path))
+    return row
+
+
+def plan_row(plan) -> dict:
+    """Status and statistics of a :class:`~ltlmanip.plan.Plan` as flat row fields."""
+    totals = vars(plan.totals)
+    row = {"status": plan.status.value, "error": None}
+    for k in TOTAL_FIELDS:
+        row[k] = totals["wall_time" if k == "plan_time" else k]
+    row["actions"] = len(plan.actions)
+    row["scene_sha256"] = plan.inputs.get("scene_sha256")
+    row["spec_sha256"] = plan.inputs.get("spec_sha256")
+    its = [_iteration(it) for it in plan.iterations]
+    for k in ITERATION_SUMS:
+        row[k] = sum(it[k] for it in its)
+    row["iteration_stats"] = its
+    row["diagnostics"] = len(plan.diagnostics)
+    return row
+
+
+def _iteration(it) -> dict:
+    out = {k: v for k, v in vars(it).items() if k != "weight_changes"}
+    out["weight_changes"] = len(it.weight_changes)
+    return out
+
+
+def scene_size(scene_path: str) -> dict:
+    """Number of objects and locations of the scene, for plots against scene size."""
+    from ltlmanip.scene import load_scene
+
+    try:
+        scene = load_scene(scene_path, check_files=False)
+    except LtlManipError:
+        return {"n_objects": None, "n_locations": None}
+    return {"n_objects": len(scene.objects), "n_locations": len(scene.locations)}

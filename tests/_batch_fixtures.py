@@ -1,0 +1,49 @@
+"""Tiny task-only scenes, specs and manifests written into a temporary folder for batch tests."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def write_scene(folder: Path, name: str, n_objects: int, n_locations: int) -> Path:
+    """A geometry-free serving-like scene: objects on the first locations, labels on the last."""
+    lines = [f'name = "{name}"', ""]
+    for i in range(n_locations):
+        labels = {n_locations - 1: '["cus1"]', n_locations - 2: '["trash"]'}.get(i, "[]")
+        lines += [
+            "[[locations]]",
+            f'name = "L{i}"',
+            f"pose = {{ xyz = [{0.1 * i:.1f}, 0.5, 0.0] }}",
+            f"labels = {labels}",
+            "",
+        ]
+    for j in range(n_objects):
+        lines += [
+            "[[objects]]",
+            f'name = "o{j}"',
+            f'initial = "L{j}"',
+            'geometry = { type = "box", size = [0.05, 0.05, 0.1] }',
+            "",
+        ]
+    path = folder / f"{name}.toml"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def write_spec(folder: Path, name: str, formula: str) -> Path:
+    path = folder / f"{name}.ltl"
+    path.write_text(f"# {name}\n{formula}\n")
+    return path
+
+
+def write_manifest(folder: Path, body: str, name: str = "m.toml") -> Path:
+    path = folder / name
+    path.write_text(body)
+    return path
+
+
+def small_problem(folder: Path) -> tuple[Path, Path]:
+    """A 2-object, 4-location scene and a two-step spec: fast task-only runs."""
+    scene = write_scene(folder, "small", 2, 4)
+    spec = write_spec(folder, "serve", "F (o0@cus1 & F o1@trash)")
+    return scene, spec
