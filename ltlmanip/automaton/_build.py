@@ -1,0 +1,100 @@
+"""Co-safe formula -> minimal DFA: symbolic progression, then minimisation."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+from ltlmanip import ltl
+from ltlmanip.automaton._dfa import Cube, Dfa, Transition
+from ltlmanip.automaton._diagram import Diagrams
+from ltlmanip.automaton._minimise import coarsest_partition
+from ltlmanip.automaton._symbolic import SymbolicStep
+from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
+
+
+def build_dfa(formula: ltl.Formula, *, source: str = "<formula>") -> Dfa:
+    """The minimal DFA of a co-safe formula (raises NotCoSafeError otherwise).
+
+    States are the residuals reachable by progression (canonically simplified),
+    explored symbolically; the result is minimised and numbered breadth-first
+    from the initial state, following each state's transitions letter-order.
+    """
+    nnf = ltl.check_cosafe(formula, source=source)
+    props = tuple(sorted(ltl.atoms(formula)))
+    terms, diagrams = Terms(props), Diagrams()
+    states, functions = _explore(terms, diagrams, terms.from_nnf(nnf))
+    blocks = coarsest_partition(diagrams, functions, [t.kind == TRUE for t in states])
+    return _quotient(terms, diagrams, states, functions, blocks)
+
+
+def _explore(terms: Terms, diagrams: Diagrams, initial: Term) -> tuple[list[Term], list[int]]:
+    """Reachable residuals (breadth-first) and their diagrams over state numbers."""
+    symbolic = SymbolicStep(terms, diagrams)
+    states, number, by_uid = [initial], {initial.uid: 0}, []
+    i = 0
+    while i < len(states):
+        function = symbolic.transitions(states[i])
+        by_uid.append(function)
+        for uid in diagrams.leaves(function):
+            if uid not in number:
+                number[uid] = len(states)
+                states.append(symbolic.residuals[uid])
+        i += 1
+    memo: dict[int, int] = {}
+    return states, [diagrams.relabel(f, number.__getitem__, memo) for f in by_uid]
+
+
+def _quotient(
+    terms: Terms, diagrams: Diagrams, states: list[Term], functions: list[int], blocks: list[int]
+) -> Dfa:
+    members: dict[int, list[int]] = defaultdict(list)
+    for s, b in enumerate(blocks):
+        members[b].append(s)
+    memo: dict[int, int] = {}
+    on_blocks = {
+        b: diagrams.relabel(functions[m[0]], blocks.__getitem__, memo) for b, m in members.items()
+    }
+    order = [blocks[0]]
+    new_id = {blocks[0]: 0}
+    for b in order:
+        for nxt in diagrams.leaves(on_blocks[b]):
+            if nxt not in new_id:
+                new_id[nxt] = len(order)
+                order.append(nxt)
+    memo = {}
+    final = [diagrams.relabel(on_blocks[b], new_id.__getitem__, memo) for b in order]
+    labels, accepting, rejecting = [], set(), None
+    for s, b in enumerate(order):
+        kinds = {states[m].kind for m in members[b]}
+        if TRUE in kinds:
+            accepting.add(s)
+        if final[s] == -1 - s and TRUE not in kinds:
+            rejecting = s
+        label = "true" if TRUE in kinds else "false" if FALSE in kinds else None
+        labels.append(label or str(terms.to_formula(states[members[b][0]])))
+    return Dfa(
+        propositions=terms.props,
+        initial=0,
+        accepting=frozenset(accepting),
+        rejecting=rejecting,
+        num_states=len(order),
+        transitions=_transitions(terms.props, diagrams, final),
+        state_labels=tuple(labels),
+    )
+
+
+def _transitions(props: tuple[str, ...], diagrams: Diagrams, final: list[int]) -> tuple:
+    out = []
+    for src, function in enumerate(final):
+        by_dst: dict[int, list[Cube]] = defaultdict(list)
+        for pos, neg, dst in diagrams.paths(function):
+            by_dst[dst].append(_cube(props, pos, neg))
+        out.extend(Transition(src, dst, tuple(by_dst[dst])) for dst in sorted(by_dst))
+    return tuple(out)
+
+
+def _cube(props: tuple[str, ...], pos: int, neg: int) -> Cube:
+    return Cube(
+        frozenset(p for i, p in enumerate(props) if pos >> i & 1),
+        frozenset(p for i, p in enumerate(props) if neg >> i & 1),
+    )

@@ -1,0 +1,72 @@
+"""Step a formula's automaton lazily: progression memoised on (state, letter)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from ltlmanip import ltl
+from ltlmanip.automaton._progress import progress
+from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
+
+
+class LazyDfa:
+    """The (unminimised) progression automaton of a co-safe formula, built on demand.
+
+    States are numbered as they are discovered; state 0 is the formula itself.
+    Same language as :func:`~ltlmanip.automaton.build_dfa`, same stepping interface.
+    """
+
+    def __init__(self, formula: ltl.Formula, *, source: str = "<formula>"):
+        nnf = ltl.check_cosafe(formula, source=source)
+        self.propositions: tuple[str, ...] = tuple(sorted(ltl.atoms(formula)))
+        """Sorted propositions; bit i of a letter mask is ``propositions[i]``."""
+        self._terms = Terms(self.propositions)
+        self._index = {p: i for i, p in enumerate(self.propositions)}
+        self._states: list[Term] = []
+        self._number: dict[int, int] = {}
+        self._rows: list[dict[int, int]] = []
+        self.initial: int = self._state(self._terms.from_nnf(nnf))
+        """The initial state (nothing read yet)."""
+
+    def _state(self, term: Term) -> int:
+        found = self._number.get(term.uid)
+        if found is None:
+            found = self._number[term.uid] = len(self._states)
+            self._states.append(term)
+            self._rows.append({})
+        return found
+
+    @property
+    def num_states(self) -> int:
+        """States discovered so far."""
+        return len(self._states)
+
+    def state_label(self, state: int) -> str:
+        """The residual formula of ``state``."""
+        return str(self._terms.to_formula(self._states[state]))
+
+    def mask(self, letter: Iterable[str]) -> int:
+        return sum(1 << self._index[p] for p in set(letter) if p in self._index)
+
+    def step(self, state: int, letter: Iterable[str]) -> int:
+        return self.step_mask(state, self.mask(letter))
+
+    def step_mask(self, state: int, mask: int) -> int:
+        try:
+            return self._rows[state][mask]
+        except KeyError:
+            dst = self._state(progress(self._terms, self._states[state], mask))
+            self._rows[state][mask] = dst
+            return dst
+
+    def is_accepting(self, state: int) -> bool:
+        return self._states[state].kind == TRUE
+
+    def is_rejecting(self, state: int) -> bool:
+        return self._states[state].kind == FALSE
+
+    def accepts(self, word: Iterable[Iterable[str]]) -> bool:
+        state = self.initial
+        for letter in word:
+            state = self.step(state, letter)
+        return self.is_accepting(state)

@@ -1,0 +1,45 @@
+"""Progress a state through all letters at once, as a decision diagram.
+
+The transition function of a state ``t`` is the diagram over propositions
+whose leaf for a letter is the residual term's uid. It is built by Shannon
+expansion of ``expand(t)`` on the smallest proposition still occurring in it,
+so propositions the residual does not depend on are never split on: a state
+of ``F a1 & … & F ak`` over ``n`` propositions costs ``2^k`` leaves, not ``2^n``.
+"""
+
+from __future__ import annotations
+
+from ltlmanip.automaton._diagram import Diagrams, leaf
+from ltlmanip.automaton._progress import Stepper
+from ltlmanip.automaton._terms import Term, Terms
+
+
+class SymbolicStep:
+    """Builds transition diagrams (leaves = residual uids) and remembers the residuals."""
+
+    def __init__(self, terms: Terms, diagrams: Diagrams):
+        self.stepper = Stepper(terms)
+        self.diagrams = diagrams
+        self.residuals: dict[int, Term] = {}
+        """uid -> residual term, for every leaf produced so far."""
+        self._memo: dict[int, int] = {}
+
+    def transitions(self, state: Term) -> int:
+        """The diagram of ``letter -> uid of progress(state, letter)``."""
+        return self._split(self.stepper.expand(state))
+
+    def _split(self, e: Term) -> int:
+        hit = self._memo.get(e.uid)
+        if hit is not None:
+            return hit
+        if e.cur == 0:
+            residual = self.stepper.unwrap(e)
+            self.residuals[residual.uid] = residual
+            out = leaf(residual.uid)
+        else:
+            var = (e.cur & -e.cur).bit_length() - 1
+            low = self._split(self.stepper.restrict(e, var, False))
+            high = self._split(self.stepper.restrict(e, var, True))
+            out = self.diagrams.node(var, low, high)
+        self._memo[e.uid] = out
+        return out

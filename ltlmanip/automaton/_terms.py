@@ -1,0 +1,160 @@
+"""Hash-consed formulas in canonical simplified form: the states of the DFA.
+
+A :class:`Terms` table builds every formula once, so structurally equal
+formulas are the same object and compare by identity. Constructors simplify
+with rules that are sound for the finite-trace semantics of
+:mod:`ltlmanip.ltl._semantics` (``true`` also holds at the end of a trace), so
+a residual that holds on the empty rest of a word is always the term ``true``:
+``&``/``|`` are flattened, deduplicated and sorted, constants absorbed,
+``p & !p`` is ``false``; ``F true = true``, ``F F φ = F φ``, ``X false =
+false``, ``φ U true = true``, ``false U ψ = ψ``, ``true U ψ = F ψ``.
+(``p | !p`` is *not* ``true``: it still needs a letter.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ltlmanip import ltl
+
+TRUE, FALSE, LIT, NEXT, EVENTUALLY, UNTIL, AND, OR = range(8)
+
+
+@dataclass(frozen=True, eq=False, slots=True)
+class Term:
+    """One canonical formula node; equal terms of one table are identical."""
+
+    kind: int
+    """TRUE, FALSE, LIT, NEXT, EVENTUALLY, UNTIL, AND or OR."""
+    args: tuple
+    """LIT: (prop index, positive); NEXT/EVENTUALLY: (φ,); UNTIL: (φ, ψ); AND/OR: children."""
+    uid: int
+    """Creation number within the table (children have smaller uids)."""
+    cur: int
+    """Bit mask of propositions in literals not under a temporal operator."""
+
+
+class Terms:
+    """A hash-consing table of terms over fixed propositions (bit i = ``props[i]``)."""
+
+    def __init__(self, props: tuple[str, ...]):
+        self.props = props
+        self.index = {p: i for i, p in enumerate(props)}
+        self._table: dict[tuple, Term] = {}
+        self.true = self._make(TRUE, ())
+        self.false = self._make(FALSE, ())
+
+    def _make(self, kind: int, args: tuple, cur: int = 0) -> Term:
+        key = (kind, args)
+        term = self._table.get(key)
+        if term is None:
+            term = Term(kind, args, len(self._table), cur)
+            self._table[key] = term
+        return term
+
+    def lit(self, prop: int, positive: bool) -> Term:
+        return self._make(LIT, (prop, positive), 1 << prop)
+
+    def next(self, f: Term) -> Term:
+        return f if f is self.false else self._make(NEXT, (f,))
+
+    def eventually(self, f: Term) -> Term:
+        if f.kind in (TRUE, FALSE, EVENTUALLY):
+            return f
+        return self._make(EVENTUALLY, (f,))
+
+    def until(self, f: Term, g: Term) -> Term:
+        if g.kind in (TRUE, FALSE) or f is self.false or f is g:
+            return g
+        if f is self.true:
+            return self.eventually(g)
+        return self._make(UNTIL, (f, g))
+
+    def conj(self, parts) -> Term:
+        return self._junction(AND, parts, self.true, self.false)
+
+    def disj(self, parts) -> Term:
+        return self._junction(OR, parts, self.false, self.true)
+
+    def _junction(self, kind: int, parts, unit: Term, zero: Term) -> Term:
+        seen: dict[int, Term] = {}
+        for part in parts:
+            for sub in part.args if part.kind == kind else (part,):
+                if sub is zero:
+                    return zero
+                if sub is not unit:
+                    seen[sub.uid] = sub
+        if kind == AND and self._clash(seen.values()):
+            return self.false
+        if not seen:
+            return unit
+        if len(seen) == 1:
+            return next(iter(seen.values()))
+        children = tuple(seen[k] for k in sorted(seen))
+        cur = 0
+        for c in children:
+            cur |= c.cur
+        return self._make(kind, children, cur)
+
+    @staticmethod
+    def _clash(parts) -> bool:
+        pos = neg = 0
+        for p in parts:
+            if p.kind == LIT:
+                if p.args[1]:
+                    pos |= 1 << p.args[0]
+                else:
+                    neg |= 1 << p.args[0]
+        return bool(pos & neg)
+
+    def from_nnf(self, f: ltl.Formula) -> Term:
+        """The term of a co-safe NNF formula (as :func:`ltlmanip.ltl.check_cosafe` returns)."""
+        if isinstance(f, ltl.TrueF):
+            return self.true
+        if isinstance(f, ltl.FalseF):
+            return self.false
+        if isinstance(f, ltl.Atom):
+            return self.lit(self.index[f.name], True)
+        if isinstance(f, ltl.Not) and isinstance(f.operand, ltl.Atom):
+            return self.lit(self.index[f.operand.name], False)
+        if isinstance(f, ltl.And):
+            return self.conj((self.from_nnf(f.left), self.from_nnf(f.right)))
+        if isinstance(f, ltl.Or):
+            return self.disj((self.from_nnf(f.left), self.from_nnf(f.right)))
+        if isinstance(f, ltl.Next):
+            return self.next(self.from_nnf(f.operand))
+        if isinstance(f, ltl.Finally):
+            return self.eventually(self.from_nnf(f.operand))
+        if isinstance(f, ltl.Until):
+            return self.until(self.from_nnf(f.left), self.from_nnf(f.right))
+        raise TypeError(f"not a co-safe NNF formula: {f}")
+
+    def to_formula(self, t: Term) -> ltl.Formula:
+        """The term as a spec-language formula (children of &, | in text order)."""
+        if t.kind == TRUE:
+            return ltl.TrueF()
+        if t.kind == FALSE:
+            return ltl.FalseF()
+        if t.kind == LIT:
+            obj, label = self.props[t.args[0]].split("@")
+            atom = ltl.Atom(obj, label)
+            return atom if t.args[1] else ltl.Not(atom)
+        if t.kind in (NEXT, EVENTUALLY):
+            op = ltl.Next if t.kind == NEXT else ltl.Finally
+            return op(self.to_formula(t.args[0]))
+        if t.kind == UNTIL:
+            return ltl.Until(self.to_formula(t.args[0]), self.to_formula(t.args[1]))
+        op = ltl.And if t.kind == AND else ltl.Or
+        parts = sorted((self.to_formula(c) for c in t.args), key=_text_order)
+        out = parts[0]
+        for p in parts[1:]:
+            out = op(out, p)
+        return out
+
+
+def _text_order(f: ltl.Formula) -> tuple[bool, str]:
+    """Literals before temporal subformulas, then alphabetical."""
+    literal = isinstance(f, ltl.Atom) or (
+        isinstance(f, ltl.Not) and isinstance(f.operand, ltl.Atom)
+    )
+    return (not literal, str(f))

@@ -1,0 +1,28 @@
+"""Check a formula's atoms against the objects and labels of a scene."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from ltlmanip.errors import UnknownNameError
+from ltlmanip.ltl._ast import Atom, Formula
+
+
+def check_names(
+    formula: Formula, objects: Iterable[str], labels: Iterable[str], *, source: str
+) -> None:
+    """Raise :class:`UnknownNameError` for the first atom naming an unknown object or label.
+
+    ``obj@label`` needs ``obj`` among ``objects`` and ``label`` among ``labels``;
+    the error names the spec position and lists the valid names.
+    """
+    objects, labels = sorted(set(objects)), sorted(set(labels))
+    for node in formula.walk():
+        if not isinstance(node, Atom):
+            continue
+        where = f"{source}:{node.span[0]}:{node.span[1]}" if node.span else source
+        where = f"{where}: in atom '{node.name}'"
+        if node.obj not in objects:
+            raise UnknownNameError("object", node.obj, objects, where=where)
+        if node.label not in labels:
+            raise UnknownNameError("label", node.label, labels, where=where)

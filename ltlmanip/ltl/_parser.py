@@ -1,0 +1,145 @@
+"""Recursive-descent parser of the spec language.
+
+Precedence, loosest first: ``<->`` (left-assoc), ``->`` (right-assoc),
+``|`` (left), ``&`` (left), ``U`` (right), then the unary ``!``, ``X``, ``F``,
+``G``, which bind tightest.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ltlmanip.errors import InputError, SpecSyntaxError
+from ltlmanip.ltl._ast import (
+    And,
+    Atom,
+    FalseF,
+    Finally,
+    Formula,
+    Globally,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    TrueF,
+    Until,
+)
+from ltlmanip.ltl._lexer import Token, tokenize
+
+_UNARY = {"!": Not, "X": Next, "F": Finally, "G": Globally}
+_LEFT_ASSOC = {"<->": Iff, "|": Or, "&": And}
+_RIGHT_ASSOC = {"->": Implies, "U": Until}
+_LEVELS = ("<->", "->", "|", "&", "U")
+"""Binary operators, loosest first; index = precedence level."""
+
+
+class _Parser:
+    def __init__(self, text: str, source: str):
+        self.text, self.source = text, source
+        self.tokens = tokenize(text, source)
+        self.i = 0
+
+    @property
+    def tok(self) -> Token:
+        return self.tokens[self.i]
+
+    def error(self, message: str, tok: Token) -> SpecSyntaxError:
+        return SpecSyntaxError(
+            message, source=self.source, text=self.text, line=tok.line, column=tok.column
+        )
+
+    def parse(self) -> Formula:
+        if self.tok.kind == "end":
+            raise self.error("empty spec: expected a formula", self.tok)
+        formula = self.binary(0)
+        if self.tok.kind == ")":
+            raise self.error("unmatched ')'", self.tok)
+        if self.tok.kind != "end":
+            raise self.error(
+                f"unexpected {self.describe(self.tok)} after a complete formula "
+                "(missing operator between two formulas?)",
+                self.tok,
+            )
+        return formula
+
+    def binary(self, level: int) -> Formula:
+        if level == len(_LEVELS):
+            return self.unary()
+        op = _LEVELS[level]
+        left = self.binary(level + 1)
+        if op in _RIGHT_ASSOC:
+            if self.tok.kind != op:
+                return left
+            tok = self.take()
+            right = self.binary(level)
+            return _RIGHT_ASSOC[op](left, right, span=(tok.line, tok.column))
+        while self.tok.kind == op:
+            tok = self.take()
+            right = self.binary(level + 1)
+            left = _LEFT_ASSOC[op](left, right, span=(tok.line, tok.column))
+        return left
+
+    def unary(self) -> Formula:
+        tok = self.tok
+        if tok.kind in _UNARY:
+            self.take()
+            return _UNARY[tok.kind](self.unary(), span=(tok.line, tok.column))
+        return self.primary()
+
+    def primary(self) -> Formula:
+        tok = self.tok
+        span = (tok.line, tok.column)
+        if tok.kind == "atom":
+            self.take()
+            obj, label = tok.text.split("@")
+            return Atom(obj, label, span=span)
+        if tok.kind in ("true", "false"):
+            self.take()
+            return TrueF(span=span) if tok.kind == "true" else FalseF(span=span)
+        if tok.kind == "(":
+            self.take()
+            inner = self.binary(0)
+            if self.tok.kind != ")":
+                raise self.error(
+                    f"expected ')' to close the '(' at line {tok.line}, column {tok.column}, "
+                    f"found {self.describe(self.tok)}",
+                    self.tok,
+                )
+            self.take()
+            return inner
+        raise self.error(self.expected_formula(), tok)
+
+    def expected_formula(self) -> str:
+        tok, prev = self.tok, self.tokens[self.i - 1] if self.i else None
+        after = f" after '{prev.text}'" if prev is not None else ""
+        return (
+            f"expected a formula{after}, found {self.describe(tok)}; a formula starts with "
+            "an atom obj@label, true, false, '(', '!', 'X', 'F' or 'G'"
+        )
+
+    @staticmethod
+    def describe(tok: Token) -> str:
+        return "the end of the input" if tok.kind == "end" else f"'{tok.text}'"
+
+    def take(self) -> Token:
+        tok = self.tok
+        self.i += 1
+        return tok
+
+
+def parse(text: str, *, source: str = "<formula>") -> Formula:
+    """Parse one formula; raise :class:`SpecSyntaxError` with file:line:col and a caret."""
+    return _Parser(text, source).parse()
+
+
+def parse_file(path: Path | str) -> Formula:
+    """Parse the one formula of a ``.ltl`` file (``#`` comments, free whitespace)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"{path}: spec file not found") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: cannot read spec file: {err}") from None
+    return parse(text, source=str(path))
