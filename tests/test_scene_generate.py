@@ -1,0 +1,49 @@
+"""The scene generator reproduces the bundled files and the thesis' scene sizes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from ltlmanip.scene import load_scene, parse_scene
+from ltlmanip.scene._generate import bar_scene, bundled, serving_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_bundled_files_are_what_the_generator_writes():
+    for name, text in bundled().items():
+        assert (ROOT / "scenes" / name).read_text() == text, f"regenerate scenes/{name}"
+
+
+@pytest.mark.parametrize(
+    ("locations", "objects"), [(6, 3), (8, 3), (10, 3), (12, 3), (6, 4), (6, 5)]
+)
+def test_serving_variants_have_the_table_5_2_sizes(locations, objects):
+    import tomllib
+
+    data = tomllib.loads(serving_scene(locations, objects))
+    scene = parse_scene(data, file=ROOT / "scenes" / "x.toml")
+    assert (len(scene.locations), len(scene.objects)) == (locations, objects)
+    assert scene.labels == {"cus1", "cus2", "trash"}
+    spots = [loc.pose.xyz for loc in scene.locations]
+    gaps = [((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) ** 0.5 for a in spots for b in spots if a < b]
+    assert min(gaps) >= 0.15
+
+
+@pytest.mark.parametrize("k", range(2, 7))
+def test_bar_has_two_locations_per_customer_and_two_prep(k):
+    import tomllib
+
+    scene = parse_scene(tomllib.loads(bar_scene(k)), file=ROOT / "scenes" / "x.toml")
+    assert len(scene.locations) == 2 * k + 2
+    for label in ["prep", *(f"cus{i}" for i in range(1, k + 1))]:
+        assert sum(label in loc.labels for loc in scene.locations) == 2
+    assert {o.name for o in scene.objects} == {"drink1", "drink2", "snack", "tipjar"}
+
+
+def test_figure_5_1_variant_fills_both_cus1_spots():
+    scene = load_scene(ROOT / "scenes" / "bar_k3_occupied.toml")
+    at = {o.name: scene.location(o.initial).labels for o in scene.objects}
+    assert at == {"drink1": {"prep"}, "tipjar": {"prep"}, "drink2": {"cus1"}, "snack": {"cus1"}}

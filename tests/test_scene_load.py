@@ -1,0 +1,234 @@
+"""Scene TOML loading: bundled scenes load; every kind of bad file gets a clear error."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from ltlmanip.errors import InputError, SceneError, UnknownNameError
+from ltlmanip.scene import Box, Cylinder, load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+GOOD = """
+name = "mini"
+labels = ["cus1", "trash"]
+
+[[obstacles]]
+name = "block"
+geometry = { type = "box", size = [0.1, 0.1, 0.1] }
+pose = { xyz = [0.8, 0, 0.05], quat = [2, 0, 0, 0] }
+
+[[locations]]
+name = "T1"
+pose = { xyz = [0.5, 0, 0.06] }
+
+[[locations]]
+name = "T2"
+pose = { xyz = [0.5, 0.2, 0.06], rpy = [0, 0, 1.5707963] }
+labels = ["cus1"]
+
+[[locations]]
+name = "T3"
+pose = { xyz = [0.5, -0.2, 0.06] }
+labels = ["trash"]
+
+[[objects]]
+name = "can"
+geometry = { type = "cylinder", radius = 0.03, length = 0.12 }
+initial = "T1"
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "scene.toml"
+    path.write_text(text)
+    return path
+
+
+def test_minimal_scene_loads_with_defaults(tmp_path):
+    scene = load_scene(write(tmp_path, GOOD))
+    assert scene.name == "mini" and scene.robot is None
+    assert scene.graph.areas == ("I",) and scene.start_area == "I"
+    assert set(scene.graph.edges) == {("I", "T1"), ("I", "T2"), ("I", "T3")}
+    assert scene.labels == {"cus1", "trash"}
+    assert isinstance(scene.objects[0].geometry, Cylinder)
+    assert isinstance(scene.obstacles[0].geometry, Box)
+    assert scene.obstacles[0].pose.quat == (1.0, 0.0, 0.0, 0.0)  # normalised
+    w, x, y, z = scene.location("T2").pose.quat
+    assert math.isclose(w, math.cos(math.pi / 4), abs_tol=1e-6) and math.isclose(z, w, abs_tol=1e-6)
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "scenes").glob("*.toml")), ids=lambda p: p.stem)
+def test_bundled_scenes_load_with_their_robot(path):
+    scene = load_scene(path)
+    assert scene.robot is not None and scene.robot.urdf.is_file()
+    assert len(scene.robot.start) == len(scene.robot.joints)
+    assert len({o.initial for o in scene.objects}) == len(scene.objects)
+
+
+def test_explicit_graph_with_two_areas(tmp_path):
+    text = (
+        GOOD
+        + """
+[graph]
+areas = ["A", "B"]
+edges = [["A", "T1"], ["A", "T2"], ["A", "B"], ["B", "T3"]]
+start = "B"
+area_positions = { A = [0.4, 0, 0.3] }
+"""
+    )
+    scene = load_scene(write(tmp_path, text))
+    assert scene.graph.areas == ("A", "B") and scene.start_area == "B"
+    assert scene.graph.area_positions == {"A": (0.4, 0.0, 0.3)}
+
+
+BAD = [
+    # (what, replace this, with this, error type, words the message must contain)
+    (
+        "unknown top key",
+        'name = "mini"',
+        'name = "mini"\nobject = 1',
+        SceneError,
+        ["scene.toml: object", "unknown key", "did you mean 'objects'"],
+    ),
+    (
+        "unknown nested key",
+        'initial = "T1"',
+        'initial = "T1"\ngrasp_pose = 1',
+        SceneError,
+        ["objects[0].grasp_pose", "did you mean 'grasp'"],
+    ),
+    (
+        "unknown initial location",
+        'initial = "T1"',
+        'initial = "T9"',
+        UnknownNameError,
+        ["objects[0].initial", "unknown location 'T9'", "T1, T2, T3"],
+    ),
+    (
+        "duplicate location",
+        'name = "T3"',
+        'name = "T2"',
+        SceneError,
+        ["locations[2].name", "duplicate name 'T2'"],
+    ),
+    (
+        "label with no location",
+        '"cus1", "trash"]',
+        '"cus1", "trash", "cus2"]',
+        SceneError,
+        ["label 'cus2' is declared but no location has it"],
+    ),
+    (
+        "undeclared label",
+        'labels = ["trash"]',
+        'labels = ["trsh"]',
+        UnknownNameError,
+        ["locations[2].labels", "unknown label 'trsh'", "did you mean 'trash'"],
+    ),
+    (
+        "bad geometry type",
+        '"cylinder"',
+        '"cilinder"',
+        SceneError,
+        ["objects[0].geometry.type", "did you mean 'cylinder'", "box, cylinder, sphere, mesh"],
+    ),
+    (
+        "rpy and quat",
+        "quat = [2, 0, 0, 0]",
+        "quat = [1, 0, 0, 0], rpy = [0, 0, 0]",
+        SceneError,
+        ["obstacles[0].pose.quat", "either rpy or quat"],
+    ),
+    (
+        "wrong vector length",
+        "xyz = [0.8, 0, 0.05]",
+        "xyz = [0.8, 0]",
+        SceneError,
+        ["obstacles[0].pose.xyz", "list of 3 numbers"],
+    ),
+    (
+        "negative size",
+        "size = [0.1, 0.1, 0.1]",
+        "size = [0.1, -0.1, 0.1]",
+        SceneError,
+        ["obstacles[0].geometry.size", "must be > 0"],
+    ),
+    ("not TOML", 'name = "mini"', "name = = mini", SceneError, ["not valid TOML"]),
+]
+
+
+@pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
+def test_bad_scene_gets_a_clear_error(tmp_path, case):
+    _, old, new, kind, words = case
+    assert old in GOOD
+    with pytest.raises(kind) as info:
+        load_scene(write(tmp_path, GOOD.replace(old, new, 1)))
+    for word in words:
+        assert word in str(info.value)
+
+
+def test_two_objects_sharing_a_location(tmp_path):
+    text = (
+        GOOD
+        + """
+[[objects]]
+name = "snack"
+geometry = { type = "sphere", radius = 0.03 }
+initial = "T1"
+"""
+    )
+    with pytest.raises(
+        SceneError, match=r"objects\[1\].initial: 'snack' starts at 'T1', where 'can'"
+    ):
+        load_scene(write(tmp_path, text))
+
+
+def test_duplicate_object_names(tmp_path):
+    text = (
+        GOOD
+        + """
+[[objects]]
+name = "can"
+geometry = { type = "sphere", radius = 0.03 }
+initial = "T2"
+"""
+    )
+    with pytest.raises(SceneError, match=r"objects\[1\].name: duplicate name 'can'"):
+        load_scene(write(tmp_path, text))
+
+
+def test_disconnected_location_graph(tmp_path):
+    text = GOOD + '\n[graph]\nedges = [["I", "T1"], ["I", "T2"]]\n'
+    with pytest.raises(SceneError, match="does not connect T3 to start 'I'"):
+        load_scene(write(tmp_path, text))
+
+
+def test_graph_edge_to_unknown_node(tmp_path):
+    text = GOOD + '\n[graph]\nedges = [["I", "T1"], ["I", "T2"], ["I", "T4"]]\n'
+    with pytest.raises(UnknownNameError, match=r"graph.edges\[2\]: unknown graph node 'T4'"):
+        load_scene(write(tmp_path, text))
+
+
+def test_missing_urdf_is_reported_unless_files_are_not_checked(tmp_path):
+    text = GOOD + '\n[robot]\nurdf = "nope.urdf"\nee_link = "tcp"\njoints = ["j1"]\n'
+    path = write(tmp_path, text)
+    with pytest.raises(SceneError, match=r"robot.urdf: file not found"):
+        load_scene(path)
+    assert load_scene(path, check_files=False).robot.joints == ("j1",)
+
+
+def test_start_of_wrong_length(tmp_path):
+    text = GOOD + '\n[robot]\nurdf = "x.urdf"\nee_link = "tcp"\njoints = ["j1"]\nstart = [0, 1]\n'
+    with pytest.raises(SceneError, match=r"robot.start: must be a list of 1 numbers"):
+        load_scene(write(tmp_path, text), check_files=False)
+
+
+def test_missing_file_and_required_key(tmp_path):
+    with pytest.raises(SceneError, match="no such scene file"):
+        load_scene(tmp_path / "absent.toml")
+    with pytest.raises(InputError, match=r"objects\[0\]: missing key 'initial'"):
+        load_scene(write(tmp_path, GOOD.replace('initial = "T1"', "")))
