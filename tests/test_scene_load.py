@@ -57,7 +57,7 @@ def test_minimal_scene_loads_with_defaults(tmp_path):
     assert isinstance(scene.objects[0].geometry, Cylinder)
     assert isinstance(scene.obstacles[0].geometry, Box)
     assert scene.obstacles[0].pose.quat == (1.0, 0.0, 0.0, 0.0)  # normalised
-    w, x, y, z = scene.location("T2").pose.quat
+    w, _, _, z = scene.location("T2").pose.quat
     assert math.isclose(w, math.cos(math.pi / 4), abs_tol=1e-6) and math.isclose(z, w, abs_tol=1e-6)
 
 
