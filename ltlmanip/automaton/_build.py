@@ -84,17 +84,18 @@ def _quotient(
 
 
 def _transitions(props: tuple[str, ...], diagrams: Diagrams, final: list[int]) -> tuple:
+    names: dict[int, frozenset[str]] = {}
+
+    def named(mask: int) -> frozenset[str]:
+        found = names.get(mask)
+        if found is None:
+            found = names[mask] = frozenset(p for i, p in enumerate(props) if mask >> i & 1)
+        return found
+
     out = []
     for src, function in enumerate(final):
         by_dst: dict[int, list[Cube]] = defaultdict(list)
         for pos, neg, dst in diagrams.paths(function):
-            by_dst[dst].append(_cube(props, pos, neg))
+            by_dst[dst].append(Cube(named(pos), named(neg)))
         out.extend(Transition(src, dst, tuple(by_dst[dst])) for dst in sorted(by_dst))
     return tuple(out)
-
-
-def _cube(props: tuple[str, ...], pos: int, neg: int) -> Cube:
-    return Cube(
-        frozenset(p for i, p in enumerate(props) if pos >> i & 1),
-        frozenset(p for i, p in enumerate(props) if neg >> i & 1),
-    )

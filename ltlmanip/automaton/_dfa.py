@@ -84,11 +84,21 @@ class Dfa:
         self._validate()
         bit = {p: 1 << i for i, p in enumerate(self.propositions)}
         cubes: list[list[tuple[int, int, int]]] = [[] for _ in range(self.num_states)]
+        masks: dict[frozenset[str], int] = {}
+
+        def mask(names: frozenset[str]) -> int:
+            found = masks.get(names)
+            if found is None:
+                unknown = names - bit.keys()
+                if unknown:
+                    raise ValueError(f"guard uses {sorted(unknown)}, not in {self.propositions}")
+                found = masks[names] = sum(bit[p] for p in names)
+            return found
+
         for t in self.transitions:
+            row = cubes[t.src]
             for c in t.guard:
-                pos = sum(bit[p] for p in c.pos)
-                neg = sum(bit[p] for p in c.neg)
-                cubes[t.src].append((pos, neg, t.dst))
+                row.append((mask(c.pos), mask(c.neg), t.dst))
         object.__setattr__(self, "_cubes", cubes)
         object.__setattr__(self, "_rows", [{} for _ in range(self.num_states)])
 
@@ -99,13 +109,9 @@ class Dfa:
             raise ValueError(f"DFA states must be 0..{n - 1} with one label each")
         if list(self.propositions) != sorted(set(self.propositions)):
             raise ValueError("DFA propositions must be sorted and distinct")
-        known = set(self.propositions)
         for t in self.transitions:
             if not (0 <= t.src < n and 0 <= t.dst < n):
                 raise ValueError(f"transition {t.src} -> {t.dst} leaves the states 0..{n - 1}")
-            for c in t.guard:
-                if not (c.pos | c.neg) <= known:
-                    raise ValueError(f"guard {c} uses propositions not in {self.propositions}")
 
     @property
     def size(self) -> int:

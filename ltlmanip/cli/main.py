@@ -60,7 +60,8 @@ def cli() -> None:
 def main() -> None:
     """Console-script entry: run the group, map ltlmanip errors to exit codes."""
     try:
-        cli.main(standalone_mode=False)
+        code = cli.main(standalone_mode=False)  # returns the code of a ctx.exit(code)
+        sys.exit(code if isinstance(code, int) else 0)
     except LtlManipError as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(err.exit_code)
