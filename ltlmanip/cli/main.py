@@ -20,6 +20,9 @@ COMMANDS: dict[str, str] = {
     "dfa": "ltlmanip.cli._dfa:dfa",
     "validate": "ltlmanip.cli._validate:validate",
     "batch": "ltlmanip.cli._batch:batch",
+    "check": "ltlmanip.cli._check:check",
+    "compare": "ltlmanip.cli._compare:compare",
+    "plan": "ltlmanip.cli._plan:plan",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

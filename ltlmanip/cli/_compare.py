@@ -1,0 +1,129 @@
+"""``ltlmanip compare SCENE SPEC --task-only``: manipulation vs naive abstraction (Table 5.2)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import statistics
+from typing import Literal
+
+import click
+
+from ltlmanip.errors import InputError
+
+COLUMNS = (
+    "abstraction",
+    "generated",
+    "expanded",
+    "time_mean_s",
+    "time_std_s",
+    "speedup_pct",
+    "cost",
+    "grasps",
+    "places",
+    "moves",
+    "actions",
+)
+
+
+@click.command()
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.option("--task-only", is_flag=True, help="Compare task planning only (required for now).")
+@click.option(
+    "--runs",
+    type=click.IntRange(min=1),
+    default=5,
+    show_default=True,
+    help="Searches per abstraction for the timing mean and spread.",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "csv", "json"]),
+    default="table",
+    show_default=True,
+)
+def compare(
+    scene: str, spec: str, task_only: bool, runs: int, fmt: Literal["table", "csv", "json"]
+) -> None:
+    """Search SPEC in SCENE with each abstraction; print |P|, time, cost and actions.
+
+    The speed-up column is the thesis' Table 5.2 one: how much longer the
+    naive abstraction's search takes, in percent of this abstraction's time.
+    """
+    if not task_only:
+        raise InputError(
+            "compare: comparing full (motion) plans is not available yet; "
+            "pass --task-only to compare the task planners"
+        )
+    rows = compare_rows(scene, spec, runs=runs)
+    click.echo(render(rows, fmt), nl=fmt != "csv")
+
+
+def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") -> list[dict]:
+    """One row per abstraction: first-guide statistics over ``runs`` searches."""
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import load_problem
+    from ltlmanip.errors import UnsatisfiableError
+    from ltlmanip.planning import SEARCHES, check_guide
+
+    problem = load_problem(scene, spec)
+    rows = []
+    for name, cls in ABSTRACTIONS.items():
+        graph = cls(problem.scene, tuple(problem.dfa.propositions))
+        results = [SEARCHES[search](graph, problem.dfa) for _ in range(runs)]
+        first = results[0]
+        if first.guide is None:
+            raise UnsatisfiableError(
+                f"{spec}: unsatisfiable in this scene {scene} "
+                f"({first.stats.generated} product nodes, {name})"
+            )
+        check_guide(problem.scene, problem.dfa, first.guide, abstraction=name)
+        assert all(r.guide.nodes == first.guide.nodes for r in results), "search not deterministic"
+        times = [r.stats.time for r in results]
+        counts = first.guide.counts()
+        rows.append(
+            {
+                "abstraction": name,
+                "generated": first.stats.generated,
+                "expanded": first.stats.expanded,
+                "time_mean_s": statistics.fmean(times),
+                "time_std_s": statistics.stdev(times) if len(times) > 1 else 0.0,
+                "cost": first.stats.cost,
+                "grasps": counts["grasp"],
+                "places": counts["place"],
+                "moves": counts["move"] + counts["hold"],
+                "actions": [a.describe() for a in first.guide.actions],
+            }
+        )
+    naive = next(r["time_mean_s"] for r in rows if r["abstraction"] == "naive")
+    for row in rows:
+        row["speedup_pct"] = 100.0 * (naive / row["time_mean_s"] - 1.0)
+    return [{k: row[k] for k in COLUMNS} for row in rows]
+
+
+def render(rows: list[dict], fmt: str) -> str:
+    if fmt == "json":
+        return json.dumps(rows, indent=2)
+    if fmt == "csv":
+        out = io.StringIO()
+        writer = csv.DictWriter(out, fieldnames=COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({**row, "actions": "; ".join(row["actions"])})
+        return out.getvalue()
+    head = f"{'abstraction':<12}{'|P|':>10}{'expanded':>10}{'time (s)':>18}{'% speed-up':>12}"
+    head += f"{'cost':>7}{'grasps':>8}{'places':>8}{'moves':>7}"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        timing = f"{r['time_mean_s']:.4f} ± {r['time_std_s']:.4f}"
+        speed = "-" if r["abstraction"] == "naive" else f"{r['speedup_pct']:.1f}"
+        lines.append(
+            f"{r['abstraction']:<12}{r['generated']:>10,}{r['expanded']:>10,}{timing:>18}"
+            f"{speed:>12}{r['cost']:>7g}{r['grasps']:>8}{r['places']:>8}{r['moves']:>7}"
+        )
+    for r in rows:
+        lines.append(f"{r['abstraction']} guide: " + ", ".join(r["actions"]))
+    return "\n".join(lines)
