@@ -26,6 +26,8 @@ class DaskEngine:
     """Scheduler address such as ``tcp://10.0.0.5:8786``; None starts a LocalCluster."""
     jobs: int = 1
     """Worker processes of the LocalCluster started when ``address`` is None."""
+    connect_timeout: float = 10.0
+    """Seconds to wait for the scheduler before giving up."""
 
     name = "dask"
 
@@ -44,7 +46,9 @@ class DaskEngine:
                 processes=True,
             )
         try:
-            client = _connect(distributed, self.address or cluster.scheduler_address)
+            client = _connect(
+                distributed, self.address or cluster.scheduler_address, self.connect_timeout
+            )
             try:
                 futures = [
                     client.submit(
@@ -79,8 +83,8 @@ def _import_distributed():
     return distributed
 
 
-def _connect(distributed, address: str):
+def _connect(distributed, address: str, timeout: float):
     try:
-        return distributed.Client(address, timeout="10s")
+        return distributed.Client(address, timeout=f"{timeout}s")
     except (OSError, TimeoutError) as err:
         raise InputError(f"cannot reach the Dask scheduler at {address}: {err}") from None

@@ -13,6 +13,7 @@ import json
 import statistics
 from collections import Counter
 from dataclasses import dataclass
+from pathlib import PurePath
 
 GROUP_FIELDS = ("sweep", "scene", "spec", "abstraction", "search", "planner", "task_only")
 METRICS = (
@@ -145,6 +146,8 @@ def render_csv(groups: list[GroupSummary]) -> str:
 
 _COLUMNS = (
     ("sweep", None),
+    ("scene", None),
+    ("spec", None),
     ("abstraction", None),
     ("search", None),
     ("runs", None),
@@ -160,12 +163,17 @@ _COLUMNS = (
 
 
 def _cells(g: GroupSummary) -> list[str]:
-    out = [str(g.key["sweep"]), str(g.key["abstraction"]), str(g.key["search"]), str(g.runs)]
+    out = [str(g.key["sweep"]), _stem(g.key["scene"]), _stem(g.key["spec"])]
+    out += [str(g.key["abstraction"]), str(g.key["search"]), str(g.runs)]
     out.append(" ".join(f"{k}={v}" for k, v in g.statuses.items()))
-    for _, metric in _COLUMNS[5:]:
+    for _, metric in _COLUMNS[7:]:
         s = g.metrics.get(metric)
         out.append("-" if s is None else _fmt_stat(metric, s))
     return out
+
+
+def _stem(path) -> str:
+    return PurePath(str(path)).stem
 
 
 def _fmt_stat(metric: str, s: Stat) -> str:

@@ -1,0 +1,139 @@
+"""The local engine, and a batch really killed half-way then resumed: no lost or duplicate rows."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from _batch_fixtures import small_problem, write_manifest
+
+from ltlmanip.batch import LocalEngine, load_manifest, read_rows, row_content, run_batch
+
+ROOT = Path(__file__).resolve().parents[1]
+MANIFEST = """
+[batch]
+output = "res.jsonl"
+task_only = true
+time_limit = 60
+
+[[sweep]]
+name = "small"
+scenes = "small.toml"
+specs = "serve.ltl"
+abstractions = ["manip", "naive"]
+runs = {runs}
+"""
+
+
+def _manifest(tmp_path, runs):
+    small_problem(tmp_path)
+    return write_manifest(tmp_path, MANIFEST.format(runs=runs))
+
+
+def _start_batch(manifest: Path) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.Popen(
+        [sys.executable, "-m", "ltlmanip", "batch", str(manifest), "-j", "1"],
+        cwd=manifest.parent,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _wait_for_rows(path: Path, n: int, proc: subprocess.Popen, limit: float = 60.0) -> None:
+    end = time.monotonic() + limit
+    while time.monotonic() < end:
+        if path.exists() and path.read_text().count("\n") >= n:
+            return
+        assert proc.poll() is None, "the batch ended before it could be interrupted"
+        time.sleep(0.02)
+    raise AssertionError(f"no {n} rows within {limit} s")
+
+
+def _worker_pids(tag: str) -> list[int]:
+    """Live worker processes whose command line mentions ``tag`` (a run id)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            cmd = (entry / "cmdline").read_bytes().decode(errors="replace")
+            state = (entry / "stat").read_text().split(") ")[-1][:1]
+        except OSError:
+            continue
+        if "ltlmanip.batch._child" in cmd and tag in cmd and state != "Z":
+            pids.append(int(entry.name))
+    return pids
+
+
+def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
+    m = load_manifest(manifest)
+    done = subprocess.run(
+        [sys.executable, "-m", "ltlmanip", "batch", str(manifest), "-j", "2", "--no-progress"],
+        cwd=manifest.parent,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"skipped {len(before)} already done" in done.stderr
+    rows = read_rows(m.output)
+    ids = [r["run_id"] for r in rows]
+    assert sorted(ids) == sorted(r.run_id for r in m.runs)  # none lost, none twice
+    assert rows[: len(before)] == before  # finished rows are kept untouched
+    assert all(r["status"] == "task_only" for r in rows)
+
+
+@pytest.mark.slow
+def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
+    manifest = _manifest(tmp_path, runs=4)
+    out = tmp_path / "res.jsonl"
+    proc = _start_batch(manifest)
+    runs = load_manifest(manifest).runs
+    _wait_for_rows(out, 2, proc)
+    end = time.monotonic() + 10
+    while not any(_worker_pids(r.run_id) for r in runs) and time.monotonic() < end:
+        time.sleep(0.01)
+    assert any(_worker_pids(r.run_id) for r in runs), "no worker running to orphan"
+    proc.kill()
+    proc.communicate(timeout=30)
+    before = read_rows(out)
+    assert 2 <= len(before) < 8
+    end = time.monotonic() + 10
+    while any(_worker_pids(r.run_id) for r in runs) and time.monotonic() < end:
+        time.sleep(0.05)
+    assert not any(_worker_pids(r.run_id) for r in runs), "orphaned worker outlived the batch"
+    _rerun_and_check(manifest, before)
+
+
+@pytest.mark.slow
+def test_sigint_half_way_exits_130_and_rerun_finishes_the_rest(tmp_path):
+    manifest = _manifest(tmp_path, runs=4)
+    out = tmp_path / "res.jsonl"
+    proc = _start_batch(manifest)
+    _wait_for_rows(out, 2, proc)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    before = read_rows(out)
+    assert 2 <= len(before) < 8
+    _rerun_and_check(manifest, before)
+
+
+def test_jobs_do_not_change_results(tmp_path):
+    manifest = load_manifest(_manifest(tmp_path, runs=2))
+    one = run_batch(manifest, LocalEngine(jobs=1), output=tmp_path / "a.jsonl", progress=False)
+    two = run_batch(manifest, LocalEngine(jobs=2), output=tmp_path / "b.jsonl", progress=False)
+    assert one.ran == two.ran == 4 and one.skipped == 0
+    assert [row_content(r) for r in one.rows] == [row_content(r) for r in two.rows]
+    again = run_batch(manifest, LocalEngine(jobs=2), output=tmp_path / "b.jsonl", progress=False)
+    assert again.ran == 0 and again.skipped == 4 and again.rows == two.rows
