@@ -16,6 +16,8 @@ POS_TOL = 1e-4
 """Position error (m) below which a solution is accepted."""
 ROT_TOL = 1e-3
 """Rotation error (rad) below which a solution is accepted."""
+W_ROT = 0.3
+"""Weight (m) of the rotation-matrix residual against the position residual."""
 
 
 class IkStatus(enum.Enum):
@@ -39,6 +41,8 @@ class IkResult:
     """Distinct converged solutions found."""
     reason: str = ""
     """Why no solution was returned (empty when OK)."""
+    candidates: tuple[tuple[float, ...], ...] = ()
+    """All accepted solutions, closest to the reference first (``config`` is the first)."""
 
 
 def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:
@@ -59,6 +63,15 @@ def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:
     return angle * v / (2.0 * s)
 
 
+def _chain(model: RobotModel, frame: int) -> list[int]:
+    """Moving frames from ``frame`` back to the base (excluding frame 0)."""
+    out = []
+    while frame > 0:
+        out.append(frame)
+        frame = int(model.parent[frame])
+    return out
+
+
 def solve_ik(
     model: RobotModel,
     T_world_target: np.ndarray,
@@ -68,12 +81,14 @@ def solve_ik(
     rng_seed: int = 0,
     accept: Callable[[np.ndarray], bool] | None = None,
     link: str | None = None,
+    enough: int = 4,
 ) -> IkResult:
     """Configuration putting ``link`` (default: the EE) at ``T_world_target``.
 
     Tries the reference first, then random seeds within the joint limits;
-    among converged solutions that ``accept`` allows, returns the one
-    closest to ``reference`` (joint-space Euclidean distance).
+    among converged solutions that ``accept`` allows (stopping after
+    ``enough`` of them), returns the one closest to ``reference``
+    (joint-space Euclidean distance).
     """
     frame, T_fl = model.link_frame[link or model.ee_link]
     p_t, R_t = T_world_target[:3, 3], T_world_target[:3, :3]
@@ -82,7 +97,31 @@ def solve_ik(
 
     def residual(q):
         T = frames(model, q)[frame] @ T_fl
-        return np.concatenate([T[:3, 3] - p_t, 0.5 * rotation_error(R_t, T[:3, :3])])
+        return np.concatenate([T[:3, 3] - p_t, W_ROT * (T[:3, :3] - R_t).ravel()])
+
+    def errors(q) -> tuple[float, float]:
+        T = frames(model, q)[frame] @ T_fl
+        return (
+            float(np.linalg.norm(T[:3, 3] - p_t)),
+            float(np.linalg.norm(rotation_error(R_t, T[:3, :3]))),
+        )
+
+    chain = _chain(model, frame)
+
+    def jacobian(q):
+        F = frames(model, q)
+        p = (F[frame] @ T_fl)[:3, 3]
+        R = (F[frame] @ T_fl)[:3, :3]
+        J = np.zeros((12, model.n_joints))
+        for k in chain:
+            a = F[k, :3, :3] @ model.axis[k]
+            i, mk = model.qindex[k], model.multiplier[k]
+            if model.prismatic[k]:
+                J[:3, i] += mk * a
+            else:
+                J[:3, i] += mk * np.cross(a, p - F[k, :3, 3])
+                J[3:, i] += mk * W_ROT * np.cross(a[None, :], R.T).T.ravel()
+        return J
 
     rng = np.random.default_rng(rng_seed)
     starts = [ref] + [rng.uniform(lo, hi) for _ in range(seeds - 1)]
@@ -90,17 +129,19 @@ def solve_ik(
     best = (np.inf, np.inf)
     rejected = 0
     for q0 in starts:
+        if len(found) >= enough:
+            break
         sol = least_squares(
             residual,
             np.clip(q0, lo + 1e-9, hi - 1e-9),
+            jac=jacobian,
             bounds=(lo, hi),
             xtol=1e-12,
             ftol=1e-12,
             gtol=1e-12,
-            max_nfev=200,
+            max_nfev=50,
         )
-        r = sol.fun
-        perr, rerr = float(np.linalg.norm(r[:3])), float(2 * np.linalg.norm(r[3:]))
+        perr, rerr = errors(sol.x)
         if perr + rerr < sum(best):
             best = (perr, rerr)
         if perr > POS_TOL or rerr > ROT_TOL:
@@ -128,12 +169,14 @@ def solve_ik(
             f"no IK solution within joint limits from {len(starts)} seeds "
             f"(closest: {best[0] * 1000:.1f} mm, {best[1]:.3f} rad off)",
         )
-    q = min(found, key=lambda f: float(np.linalg.norm(f - ref)))
-    r = residual(q)
+    found.sort(key=lambda f: float(np.linalg.norm(f - ref)))
+    q = found[0]
+    perr, rerr = errors(q)
     return IkResult(
         IkStatus.OK,
         tuple(float(v) for v in q),
-        float(np.linalg.norm(r[:3])),
-        float(2 * np.linalg.norm(r[3:])),
+        perr,
+        rerr,
         len(found),
+        candidates=tuple(tuple(float(v) for v in f) for f in found),
     )

@@ -75,6 +75,8 @@ class RobotModel:
     """True where the frame's joint translates. Shape: (n_frames,)."""
     A: np.ndarray
     """Joint constants (A0, A1, A2) per moving frame. Shape: (n_frames, 3, 4, 4)."""
+    axis: np.ndarray
+    """Joint axis of each moving frame in that frame's coordinates. Shape: (n_frames, 3)."""
     link_frame: dict[str, tuple[int, np.ndarray]]
     """Every link: (moving frame, ``T_frame_link`` of shape (4, 4))."""
     shapes: tuple[LinkShape, ...]

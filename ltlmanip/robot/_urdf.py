@@ -121,6 +121,7 @@ class _Builder:
             [False],
             [np.zeros((3, 4, 4))],
         )
+        axes = [np.zeros(3)]
         queue = [root]
         while queue:
             plink = queue.pop(0)
@@ -148,6 +149,7 @@ class _Builder:
                 mult.append(m)
                 off.append(o)
                 pris.append(j.type == "prismatic")
+                axes.append(axis)
                 A.append(np.stack([A0, A0 @ K, A0 @ K2]))
                 link_frame[j.child] = (len(parent) - 1, np.eye(4))
         shapes = tuple(s for name in link_frame for s in self.link_shapes(name, link_frame[name]))
@@ -170,6 +172,7 @@ class _Builder:
             offset=np.array(off),
             prismatic=np.array(pris),
             A=np.array(A),
+            axis=np.array(axes),
             link_frame=link_frame,
             shapes=shapes,
             ee_link=ee_link,

@@ -1,0 +1,227 @@
+"""The :class:`MotionBackend` of a scene: OMPL over our FK + FCL checks."""
+
+from __future__ import annotations
+
+import atexit
+import logging
+import weakref
+
+import numpy as np
+
+from ltlmanip.collision import DENSE_RESOLUTION, CollisionWorld, checked_pairs
+from ltlmanip.errors import RobotError, UnknownNameError
+from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
+from ltlmanip.motion._preimage import compute_preimage
+from ltlmanip.robot import load_robot
+from ltlmanip.scene import Scene
+from ltlmanip.synergy import (
+    Config,
+    MotionQuery,
+    MotionResult,
+    MotionStatus,
+    Preimage,
+    WorldState,
+)
+
+log = logging.getLogger(__name__)
+_open: weakref.WeakSet = weakref.WeakSet()
+atexit.register(lambda: [b.close() for b in list(_open)])
+
+REPAIRS = 3
+"""Segments of a returned path that fail dense re-validation are re-planned at most this often."""
+
+
+def build_backend(scene: Scene, *, planner: str = "KPIECE1", seed: int = 0) -> OmplBackend:
+    """Load the scene's robot and geometry; raise :class:`RobotError` if it is unusable."""
+    return OmplBackend(scene, planner=planner, seed=seed)
+
+
+class OmplBackend:
+    """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries."""
+
+    def __init__(self, scene: Scene, *, planner: str = "KPIECE1", seed: int = 0):
+        if planner not in PLANNERS:
+            raise UnknownNameError("planner", planner, PLANNERS)
+        spec = scene.robot
+        where = str(scene.path or scene.name)
+        if spec is None:
+            raise RobotError(f"{where}: the scene has no [robot]; motion planning needs one")
+        self.scene, self.planner_name, self.seed = scene, planner, seed
+        self.model = load_robot(
+            spec.urdf,
+            ee_link=spec.ee_link,
+            joints=spec.joints,
+            T_world_base=spec.base.matrix(),
+            package_dirs=spec.package_dirs,
+            fixed_joints=spec.fixed_joints,
+        )
+        m = self.model
+        self.joint_names = m.joint_names
+        self.velocity_limits = tuple(float(v) for v in m.velocity)
+        self.start_config: Config = tuple(float(v) for v in spec.start)
+        if len(spec.start) != m.n_joints:
+            raise RobotError(
+                f"{where}: robot.start has {len(spec.start)} values but robot.joints"
+                f" names {m.n_joints}: {', '.join(m.joint_names)}"
+            )
+        for name, v, lo, hi in zip(m.joint_names, spec.start, m.lower, m.upper, strict=True):
+            if not lo - 1e-9 <= v <= hi + 1e-9:
+                raise RobotError(
+                    f"{where}: robot.start: {name} = {v} is outside its limits [{lo:.4f}, {hi:.4f}]"
+                )
+        self.world = CollisionWorld(scene, m, checked_pairs(m))
+        initial = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+        checker = self.world.checker(initial)
+        if not checker.valid(self.start_config):
+            raise RobotError(
+                f"{where}: robot.start is in collision: {checker.explain(self.start_config)}"
+            )
+        seed_ompl(seed)
+        self.resolution = scene.planner.resolution
+        self._preimages: dict[tuple[str, str], Preimage] = {}
+        self._queries: dict[tuple, OmplQuery] = {}
+        self._solved: dict[tuple, MotionResult] = {}
+        _open.add(self)
+
+    # -- grasp/place ----------------------------------------------------------------------
+    def preimage(self, obj: str, location: str) -> Preimage:
+        names = [o.name for o in self.scene.objects]
+        if obj not in names:
+            raise UnknownNameError("object", obj, names)
+        locs = [loc.name for loc in self.scene.locations]
+        if location not in locs:
+            raise UnknownNameError("location", location, locs)
+        key = (obj, location)
+        if key not in self._preimages:
+            pre = compute_preimage(
+                self.world,
+                obj,
+                location,
+                approach=self.scene.robot.approach,
+                reference=self.start_config,
+            )
+            if pre.reason:
+                log.info("infeasible: %s", pre.reason)
+            self._preimages[key] = pre
+        return self._preimages[key]
+
+    # -- motion ---------------------------------------------------------------------------
+    def plan(self, query: MotionQuery, budget: float) -> MotionResult:
+        key = query.key
+        if key in self._solved:
+            return self._solved[key]
+        checker = self.world.checker(query.world)
+        for what, q in (("start", query.start), ("goal", query.goal)):
+            if not checker.valid(q):
+                return MotionResult(
+                    MotionStatus.INVALID,
+                    (),
+                    0.0,
+                    0.0,
+                    0,
+                    f"{what} configuration invalid: {checker.explain(q)}",
+                )
+        oq = self._queries.get(key)
+        if oq is None:
+            oq = self._query(checker, query.start, query.goal, self.planner_name)
+            self._queries[key] = oq
+        out = oq.solve(budget)
+        if not out.solved:
+            return MotionResult(
+                MotionStatus.TIMEOUT,
+                (),
+                out.time,
+                oq.total_time,
+                out.tree_size,
+                f"no path within {budget:g} s",
+            )
+        path, extra, why = self._repair(checker, out.path)
+        oq.total_time += extra
+        if path is None:
+            return MotionResult(
+                MotionStatus.TIMEOUT,
+                (),
+                out.time + extra,
+                oq.total_time,
+                out.tree_size,
+                f"path failed dense re-validation: {why}",
+            )
+        result = MotionResult(
+            MotionStatus.SOLVED, path, out.time + extra, oq.total_time, out.tree_size
+        )
+        self._solved[key] = result
+        self._queries.pop(key).close()
+        return result
+
+    def _query(self, checker, start, goal, planner: str, resolution: float | None = None):
+        m = self.model
+        dims = 3 if not m.revolute[0] else 2
+        return OmplQuery(
+            m.lower,
+            m.upper,
+            checker.valid_in_bounds,
+            start,
+            goal,
+            planner=planner,
+            resolution=resolution or self.resolution,
+            projection_dims=dims,
+        )
+
+    def _repair(self, checker, path):
+        """Re-plan path segments that fail the dense check, finer each time."""
+        spent = 0.0
+        path = list(path)
+        span = extent(self.model.lower, self.model.upper)
+        for attempt in range(REPAIRS + 1):
+            bad = next(
+                (k for k in range(len(path) - 1) if not checker.edge_valid(path[k], path[k + 1])),
+                None,
+            )
+            if bad is None:
+                return tuple(path), spent, ""
+            if attempt == REPAIRS:
+                break
+            fine = DENSE_RESOLUTION / span
+            out = plan_once(
+                self.model.lower,
+                self.model.upper,
+                checker.valid_in_bounds,
+                path[bad],
+                path[bad + 1],
+                1.0,
+                planner="RRTConnect",
+                resolution=fine,
+            )
+            spent += out.time
+            if not out.solved:
+                break
+            path[bad : bad + 2] = out.path
+        k = next(k for k in range(len(path) - 1) if not checker.edge_valid(path[k], path[k + 1]))
+        return (
+            None,
+            spent,
+            f"segment {k}: {checker.explain(_first_bad(checker, path[k], path[k + 1]))}",
+        )
+
+    def check_path(self, path: tuple[Config, ...], world: WorldState) -> str | None:
+        return self.world.checker(world).check_path(path)
+
+    def close(self) -> None:
+        for q in self._queries.values():
+            q.close()
+        self._queries.clear()
+        _open.discard(self)
+
+    def __enter__(self) -> OmplBackend:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _first_bad(checker, a, b):
+    from ltlmanip.collision import interpolate
+
+    Q = interpolate(a, b)
+    i = checker.first_invalid(Q)
+    return np.asarray(Q[i if i is not None else -1])

@@ -1,0 +1,87 @@
+"""Grasp/place controllers: pre-image, contact configuration and the straight approach.
+
+The pre-image puts the end effector at the object's grasp pose at the
+location, raised by the approach distance along world z. The contact
+configuration puts it at the grasp pose itself. The approach is a Cartesian
+straight line between them, solved by IK every :data:`APPROACH_STEP` metres
+(each solve seeded by the previous one). Everything is checked against the
+scene's obstacles and the object itself, in both directions of use: object at
+its location (the gripper may touch it: grasp descent / place retreat) and
+object held (it may touch its support: place descent / grasp retreat).
+Other objects are not part of the check: where they are depends on the world
+state, so motion queries check pre-images against the actual world.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ltlmanip.collision import Allowance, CollisionWorld
+from ltlmanip.robot import solve_ik
+from ltlmanip.synergy import Preimage, PreimageStatus, WorldState
+
+APPROACH_STEP = 0.01
+"""Metres between IK waypoints of the approach."""
+MAX_JOINT_JUMP = 0.25
+"""Largest joint change (rad) between approach waypoints before the approach is rejected."""
+
+
+def _fail(obj: str, loc: str, reason: str) -> Preimage:
+    return Preimage(
+        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{obj} at {loc}: {reason}"
+    )
+
+
+def compute_preimage(
+    world: CollisionWorld, obj: str, loc: str, *, approach: float, reference, seeds: int = 16
+) -> Preimage:
+    """The controller of grasping/placing ``obj`` at ``loc`` (see module docstring)."""
+    scene, model = world.scene, world.model
+    T_contact = scene.location(loc).pose.matrix() @ scene.object(obj).grasp.matrix()
+    T_pre = T_contact.copy()
+    T_pre[2, 3] += approach
+    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(WorldState((), obj)))
+    touch = (
+        world.checker(WorldState(((obj, loc),), None), Allowance(gripper_touches=obj)),
+        world.checker(WorldState((), obj), Allowance(held_support=loc)),
+    )
+
+    pre = solve_ik(
+        model,
+        T_pre,
+        reference=reference,
+        seeds=seeds,
+        accept=lambda q: all(c.valid(q) for c in free),
+    )
+    if pre.config is None:
+        return _fail(obj, loc, f"pre-image: {pre.reason}")
+    last = "no pre-image candidate"
+    for q_pre in pre.candidates[:4]:
+        path, why = _approach(model, T_pre, T_contact, q_pre, seeds)
+        if path is None:
+            last = why
+            continue
+        bad = next((c.check_path(path) for c in touch if c.check_path(path)), None)
+        if bad:
+            last = f"approach in collision: {bad}"
+            continue
+        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path)
+    return _fail(obj, loc, last)
+
+
+def _approach(model, T_pre, T_contact, q_pre, seeds):
+    n = max(1, math.ceil(float(np.linalg.norm(T_contact[:3, 3] - T_pre[:3, 3])) / APPROACH_STEP))
+    path = [tuple(q_pre)]
+    for k in range(1, n + 1):
+        T = T_pre.copy()
+        T[:3, 3] = T_pre[:3, 3] + (T_contact[:3, 3] - T_pre[:3, 3]) * (k / n)
+        r = solve_ik(model, T, reference=path[-1], seeds=1)
+        if r.config is None:
+            return None, f"approach waypoint {k}/{n}: {r.reason}"
+        jump = float(np.max(np.abs(np.subtract(r.config, path[-1]))))
+        if jump > MAX_JOINT_JUMP:
+            return None, f"approach waypoint {k}/{n}: joints jump {jump:.2f} rad"
+        path.append(r.config)
+    return tuple(path), ""
