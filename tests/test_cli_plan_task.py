@@ -1,0 +1,67 @@
+"""``ltlmanip plan SCENE SPEC --task-only`` through CliRunner and as a subprocess."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from ltlmanip.cli._plan import task_only_plan
+from ltlmanip.cli.main import cli
+from ltlmanip.errors import EXIT_BAD_INPUT, EXIT_NO_PLAN
+
+ROOT = Path(__file__).resolve().parent.parent
+SERVING = str(ROOT / "scenes" / "serving.toml")
+PHI4 = str(ROOT / "specs" / "serving_phi4.ltl")
+
+
+def test_prints_numbered_actions_of_a_checked_guide():
+    result = CliRunner().invoke(cli, ["plan", SERVING, PHI4, "--task-only"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[:4] == [
+        "1. move to T4",
+        "2. grasp can at T4",
+        "3. hold to T3",
+        "4. place can at T3",
+    ]
+    assert "checked" in lines[-1] and "|P| =" in lines[-1]
+    guide = task_only_plan(SERVING, PHI4, abstraction="manip", search="dijkstra").guide
+    assert len(lines) == len(guide.actions) + 1
+
+
+def test_naive_abstraction_gives_the_same_actions():
+    runner = CliRunner()
+    manip = runner.invoke(cli, ["plan", SERVING, PHI4, "--task-only"]).output.splitlines()
+    naive = runner.invoke(cli, ["plan", SERVING, PHI4, "--task-only", "--abstraction", "naive"])
+    assert naive.exit_code == 0
+    assert naive.output.splitlines()[:-1] == manip[:-1]
+
+
+def test_unsatisfiable_spec_exits_3_quickly(tmp_path):
+    spec = tmp_path / "unsat.ltl"
+    spec.write_text("F(can@trash & can@cus1)\n")
+    t0 = time.perf_counter()
+    proc = subprocess.run(
+        [sys.executable, "-m", "ltlmanip", "plan", SERVING, str(spec), "--task-only"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
+    )
+    elapsed = time.perf_counter() - t0
+    assert proc.returncode == EXIT_NO_PLAN, proc.stderr
+    assert "unsatisfiable in this scene" in proc.stderr and "Traceback" not in proc.stderr
+    print(f"unsatisfiable reported in {elapsed:.2f} s (process start included)")
+
+
+def test_without_task_only_and_with_bad_names():
+    runner = CliRunner()
+    result = runner.invoke(cli, ["plan", SERVING, PHI4])
+    assert result.exit_code == EXIT_BAD_INPUT and "--task-only" in result.output
+    spec = ROOT / "specs" / "bar_phi1.ltl"  # drink1 is not in the serving scene
+    result = runner.invoke(cli, ["plan", SERVING, str(spec), "--task-only"])
+    assert result.exit_code == EXIT_BAD_INPUT and "drink1" in result.output
