@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ltlmanip.planning._astar import astar, wastar
 from ltlmanip.planning._checker import check_guide, letter_of
 from ltlmanip.planning._dijkstra import build_guide, dijkstra
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
@@ -18,6 +19,8 @@ from ltlmanip.planning._weights import Weights
 
 SEARCHES: dict[str, Callable[..., SearchResult]] = {
     "dijkstra": dijkstra,
+    "astar": astar,
+    "wastar": wastar,
 }
 """Search registry name -> search function."""
 
@@ -32,9 +35,11 @@ __all__ = [
     "SearchStatus",
     "Weights",
     "actions_of",
+    "astar",
     "build_guide",
     "check_guide",
     "dijkstra",
     "letter_of",
     "plan_task",
+    "wastar",
 ]

@@ -1,0 +1,175 @@
+"""An admissible, consistent heuristic for the product search: exact distances in a relaxed product.
+
+:class:`ProductHeuristic` maps each concrete product node (u, q) to a node
+(alpha(u), q) of the product of the relaxed graph (:mod:`._relaxed`) with
+the DFA, and returns the cost of a cheapest path from there to an accepting
+DFA state in that small product, computed once by a backward Dijkstra.
+
+Each relaxed edge costs the minimum, under the *current* weights, of every
+concrete transition mapped onto it: its initial cost (1 for a move, else 0,
+the same for every concrete transition it stands for) lowered by any
+weight override of such a transition (a solved segment's 0, say). Every
+relaxed node also has a free "stutter" edge that reads its own letter again,
+standing in for concrete transitions that stay inside one relaxed node. So
+every concrete product edge e = (u,q) -> (v,q') has a relaxed product edge
+(alpha(u),q) -> (alpha(v),q') of cost <= w(e), and
+
+    h(u, q) <= w(e) + h(v, q')          (consistent)
+    h(goal) = 0                         (so admissible)
+
+at every iteration of the synergy loop, whatever the weights became, since
+:meth:`ProductHeuristic.sync` lowers relaxed costs when overrides go below
+them and keeps the old lower cost when an override goes up (still a lower
+bound). Lowering costs only lowers distances; :meth:`sync` repairs them
+with a decrease-only Dijkstra from the changed edges. Relaxed product nodes
+with no accepting continuation get ``inf``: no concrete node mapped onto
+them can reach acceptance either, so the search prunes them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable, Mapping
+from heapq import heappop, heappush
+
+from ltlmanip.planning._product import SteppableDfa
+from ltlmanip.planning._relaxed import RelaxedGraph
+
+
+class ProductHeuristic:
+    """h(u, q) for one (abstraction, DFA) pair; :meth:`sync` it with the weights before a search."""
+
+    def __init__(self, abstraction, dfa: SteppableDfa):
+        self.abstraction = abstraction
+        self.graph = graph = RelaxedGraph(abstraction)
+        self.num_nodes = len(graph.nodes)
+        """Relaxed nodes (the stride of :attr:`values`)."""
+        letters = sorted(set(graph.letters))
+        index = {letter: i for i, letter in enumerate(letters)}
+        self._node_letter = [index[x] for x in graph.letters]
+        self.states, self._table = _dfa_states(dfa, letters)
+        """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
+        self.state_index: dict[Hashable, int] = {q: i for i, q in enumerate(self.states)}
+        self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
+        self._inverse = _inverse(self._table, len(letters))
+        self.cost = [c for _, _, c in graph.edges]
+        """Current cost of each relaxed edge (lower bound of the concrete weights)."""
+        self._edge = {(a, b): e for e, (a, b, _) in enumerate(graph.edges)}
+        self._preds: list[list[tuple[int, int]]] = [[] for _ in graph.nodes]
+        for e, (a, b, _) in enumerate(graph.edges):
+            self._preds[b].append((a, e))
+        self._alpha: dict[int, int] = {}
+        self._seen: dict[tuple[int, int], float] = {}
+        self.values = [math.inf] * (len(self.states) * self.num_nodes)
+        """h of relaxed product node (a, qi) at ``qi * num_nodes + a``."""
+        seeds = []
+        for qi, acc in enumerate(self._accepting):
+            if acc:
+                for a in range(self.num_nodes):
+                    self.values[qi * self.num_nodes + a] = 0.0
+                    seeds.append((0.0, qi * self.num_nodes + a))
+        self._propagate(seeds)
+
+    # -- lookups ------------------------------------------------------------
+
+    def alpha(self, node: int) -> int:
+        """Relaxed node index of a concrete abstraction node (memoised)."""
+        found = self._alpha.get(node)
+        if found is None:
+            state = self.abstraction.decode(node)
+            found = self._alpha[node] = self.graph.index[self.graph.alpha_state(state)]
+        return found
+
+    def __call__(self, node: int, state: Hashable) -> float:
+        """h of concrete product node (abstraction node, DFA state)."""
+        qi = self.state_index[state]
+        return self.values[qi * self.num_nodes + self.alpha(node)]
+
+    # -- weights ------------------------------------------------------------
+
+    def sync(self, overrides: Mapping[tuple[int, int], float]) -> int:
+        """Lower relaxed costs to the overrides seen since the last call; returns edges lowered."""
+        lowered: list[int] = []
+        seen = self._seen
+        for key, w in overrides.items():
+            if seen.get(key) == w:
+                continue
+            seen[key] = w
+            a, b = self.alpha(key[0]), self.alpha(key[1])
+            if a == b:
+                continue
+            e = self._edge[(a, b)]  # a missing edge would break the relaxation
+            if w < self.cost[e]:
+                self.cost[e] = w
+                lowered.append(e)
+        if lowered:
+            self._repair(lowered)
+        return len(lowered)
+
+    def _repair(self, lowered: list[int]) -> None:
+        n, values, table = self.num_nodes, self.values, self._table
+        seeds = []
+        for e in lowered:
+            a, b, _ = self.graph.edges[e]
+            c, lb = self.cost[e], self._node_letter[b]
+            for qi, row in enumerate(table):
+                nd = c + values[row[lb] * n + b]
+                if nd < values[qi * n + a]:
+                    values[qi * n + a] = nd
+                    seeds.append((nd, qi * n + a))
+        self._propagate(seeds)
+
+    def _propagate(self, heap: list[tuple[float, int]]) -> None:
+        """Backward Dijkstra from ``heap`` (labels already written to :attr:`values`)."""
+        n, values, cost = self.num_nodes, self.values, self.cost
+        preds, inverse, node_letter = self._preds, self._inverse, self._node_letter
+        heap.sort()
+        while heap:
+            d, idx = heappop(heap)
+            if d > values[idx]:
+                continue
+            qj, b = divmod(idx, n)
+            sources = inverse[node_letter[b]][qj]
+            if not sources:
+                continue
+            for qi in sources:  # stutter: (b, qi) reads L(b) again for free
+                k = qi * n + b
+                if d < values[k]:
+                    values[k] = d
+                    heappush(heap, (d, k))
+            for a, e in preds[b]:
+                nd = d + cost[e]
+                for qi in sources:
+                    k = qi * n + a
+                    if nd < values[k]:
+                        values[k] = nd
+                        heappush(heap, (nd, k))
+
+
+def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[Hashable], list[list[int]]]:
+    """DFA states reachable from the initial one on ``letters``, and the step table."""
+    states: list[Hashable] = [dfa.initial]
+    index = {dfa.initial: 0}
+    table: list[list[int]] = []
+    i = 0
+    while i < len(states):
+        row = []
+        for letter in letters:
+            nxt = dfa.step_mask(states[i], letter)
+            j = index.get(nxt)
+            if j is None:
+                j = index[nxt] = len(states)
+                states.append(nxt)
+            row.append(j)
+        table.append(row)
+        i += 1
+    return states, table
+
+
+def _inverse(table: list[list[int]], n_letters: int) -> list[list[list[int]]]:
+    """``inverse[li][qj]``: the states qi with ``table[qi][li] == qj``."""
+    out: list[list[list[int]]] = [[[] for _ in table] for _ in range(n_letters)]
+    for qi, row in enumerate(table):
+        for li, qj in enumerate(row):
+            out[li][qj].append(qi)
+    return out
