@@ -13,7 +13,8 @@ from pathlib import Path
 
 PANDA_JOINTS = [f"panda_joint{i}" for i in range(1, 8)]
 PANDA_START = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
-GRASP = "{ xyz = [0.0, 0.0, 0.0], rpy = [3.14159265, 0.0, 0.0] }"
+GRASP = "{ xyz = [0.0, 0.0, 0.025], rpy = [3.14159265, 0.0, 0.0] }"
+"""T_object_gripper: top-down, fingertips 2.5 cm above the object centre."""
 HEIGHT = 0.12
 """Length of every object cylinder; locations sit at half this height."""
 
@@ -42,7 +43,8 @@ def _robot(urdf: str, joints: list[str], start: list[float]) -> str:
         "base = { xyz = [0.0, 0.0, 0.0], rpy = [0.0, 0.0, 0.0] }\n"
         f"joints = [{', '.join(repr(j).replace(chr(39), chr(34)) for j in joints)}]\n"
         f"start = {_fmt(start)}\n"
-        "approach = 0.08\n\n"
+        "approach = 0.08\n"
+        "fixed_joints = { panda_finger_joint1 = 0.04 }\n\n"
         "[planner]\n"
         'planner = "KPIECE1"\nquery_time = 2.0\ntime_limit = 120.0\nresolution = 0.002\n'
     )
