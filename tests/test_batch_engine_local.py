@@ -129,6 +129,7 @@ def test_sigint_half_way_exits_130_and_rerun_finishes_the_rest(tmp_path):
     _rerun_and_check(manifest, before)
 
 
+@pytest.mark.slow
 def test_jobs_do_not_change_results(tmp_path):
     manifest = load_manifest(_manifest(tmp_path, runs=2))
     one = run_batch(manifest, LocalEngine(jobs=1), output=tmp_path / "a.jsonl", progress=False)

@@ -1,8 +1,9 @@
 """Plots of task time and |P| against scene size (``pip install 'ltlmanip[plot]'``).
 
-One line per (abstraction, search); the x axis is the scene size
+One colour per (abstraction, search); the x axis is the scene size
 (objects, locations) of the runs, ordered by objects then locations, as in
-the thesis' Table 5.2 sweep. Error bars are one standard deviation.
+the thesis' Table 5.2 sweep; points with the same number of objects are
+joined. Error bars are one standard deviation.
 """
 
 from __future__ import annotations
@@ -31,18 +32,23 @@ def plot_scaling(rows: list[dict], path: str | Path) -> Path:
     xs = {size: i for i, size in enumerate(sizes)}
     fig, axes = plt.subplots(1, len(PANELS), figsize=(11, 4))
     for ax, (metric, title) in zip(axes, PANELS, strict=True):
-        for name, by_size in sorted(series.items()):
-            pts = sorted((xs[s], v) for s, v in by_size.items() if v.get(metric))
-            if not pts:
-                continue
-            ax.errorbar(
-                [x for x, _ in pts],
-                [statistics.fmean(v[metric]) for _, v in pts],
-                yerr=[_sd(v[metric]) for _, v in pts],
-                marker="o",
-                capsize=3,
-                label=name,
-            )
+        for k, (name, by_size) in enumerate(sorted(series.items())):
+            color = f"C{k}"
+            for n_obj in sorted({s[0] for s in by_size}):  # a line per object count
+                pts = sorted(
+                    (xs[s], v) for s, v in by_size.items() if s[0] == n_obj and v.get(metric)
+                )
+                if not pts:
+                    continue
+                ax.errorbar(
+                    [x for x, _ in pts],
+                    [statistics.fmean(v[metric]) for _, v in pts],
+                    yerr=[_sd(v[metric]) for _, v in pts],
+                    marker="o",
+                    capsize=3,
+                    color=color,
+                    label=name if n_obj == min(s[0] for s in by_size) else None,
+                )
         ax.set_xticks(range(len(sizes)), [f"{o} obj\n{n} loc" for o, n in sizes])
         ax.set_xlabel("scene size")
         ax.set_ylabel(title)
