@@ -19,10 +19,12 @@ from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
 COMMANDS: dict[str, str] = {
     "dfa": "ltlmanip.cli._dfa:dfa",
     "validate": "ltlmanip.cli._validate:validate",
+    "view": "ltlmanip.cli._view:view",
     "batch": "ltlmanip.cli._batch:batch",
     "check": "ltlmanip.cli._check:check",
     "compare": "ltlmanip.cli._compare:compare",
     "plan": "ltlmanip.cli._plan:plan",
+    "motion": "ltlmanip.cli._motion:motion",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

@@ -1,0 +1,118 @@
+"""Draw a scene into a viser server and move it to a :class:`Moment`."""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+import viser
+from viser.extras import ViserUrdf
+
+from ltlmanip.errors import SceneError
+from ltlmanip.geometry import Pose
+from ltlmanip.geometry._pose import pose_from_matrix
+from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, Scene, Sphere
+from ltlmanip.view._robot import ViewRobot
+from ltlmanip.view._timeline import Moment
+
+LOCATION_COLOR = (40, 120, 220)
+AREA_COLOR = (150, 150, 150)
+
+
+class SceneDrawing:
+    """Handles of everything drawn for one scene; :meth:`show` poses the moving parts."""
+
+    def __init__(self, server: viser.ViserServer, scene: Scene):
+        self.scene = scene
+        self.server = server
+        sc = server.scene
+        sc.set_up_direction("+z")
+        # Shadows cost a lot in software WebGL (headless browsers, VMs) and add little here.
+        sc.configure_default_lights(enabled=True, cast_shadow=False)
+        sc.add_grid("/ground", width=4.0, height=4.0, cell_size=0.1, plane="xy")
+        for obs in scene.obstacles:
+            _add_geometry(sc, f"/obstacles/{obs.name}", obs.geometry, obs.pose, obs.color)
+        for loc in scene.locations:
+            _add_location(sc, loc.name, loc.pose, loc.labels)
+        for area, xyz in scene.graph.area_positions.items():
+            sc.add_icosphere(f"/areas/{area}", radius=0.015, color=AREA_COLOR, position=xyz)
+            sc.add_label(f"/areas/{area}/label", f"{area} (area)", position=(0, 0, 0.03))
+        self.objects = {}
+        for obj in scene.objects:
+            frame = sc.add_frame(f"/objects/{obj.name}", show_axes=False)
+            _add_geometry(sc, f"/objects/{obj.name}/shape", obj.geometry, Pose(), obj.color)
+            sc.add_label(f"/objects/{obj.name}/label", obj.name, position=(0, 0, 0.06))
+            self.objects[obj.name] = frame
+        self.robot: ViewRobot | None = None
+        self.urdf: ViserUrdf | None = None
+        if scene.robot is not None:
+            self.robot = ViewRobot(scene.robot)
+            base = scene.robot.base
+            sc.add_frame("/robot", show_axes=False, wxyz=base.quat, position=base.xyz)
+            self.urdf = ViserUrdf(server, self.robot.urdf, root_node_name="/robot")
+        _aim_camera(server, scene)
+
+    def show(self, moment: Moment) -> None:
+        """Pose the robot and the objects as they are at ``moment``."""
+        T_world_ee = None
+        if self.robot is not None and self.urdf is not None:
+            self.urdf.update_cfg(self.robot.full_config(moment.config))
+            T_world_ee = self.robot.T_world_ee(moment.config)
+        resting = dict(moment.resting)
+        for name, frame in self.objects.items():
+            if name == moment.held and T_world_ee is not None:
+                T_object_gripper = self.scene.object(name).grasp.matrix()
+                pose = pose_from_matrix(T_world_ee @ np.linalg.inv(T_object_gripper))
+            elif name in resting:
+                pose = self.scene.location(resting[name]).pose
+            else:
+                frame.visible = False
+                continue
+            frame.visible = True
+            frame.position = pose.xyz
+            frame.wxyz = pose.quat
+
+
+def _add_geometry(sc, name: str, geometry: Geometry, pose: Pose, color) -> None:
+    rgb = tuple(float(c) for c in color)
+    common = {"color": rgb, "wxyz": pose.quat, "position": pose.xyz}
+    if isinstance(geometry, Box):
+        sc.add_box(name, dimensions=geometry.size, **common)
+    elif isinstance(geometry, Cylinder):
+        sc.add_cylinder(name, radius=geometry.radius, height=geometry.length, **common)
+    elif isinstance(geometry, Sphere):
+        sc.add_icosphere(name, radius=geometry.radius, **common)
+    elif isinstance(geometry, Mesh):
+        try:
+            mesh = trimesh.load(geometry.path, force="mesh")
+        except (OSError, ValueError) as err:
+            raise SceneError(geometry.path, "", f"cannot read mesh: {err}") from None
+        mesh.apply_scale(geometry.scale)
+        sc.add_mesh_simple(name, mesh.vertices, mesh.faces, **common)
+    else:  # pragma: no cover - Geometry is a closed union
+        raise TypeError(f"unknown geometry {geometry!r}")
+
+
+def _add_location(sc, name: str, pose: Pose, labels: frozenset[str]) -> None:
+    """A thin disc under the rest pose of an object, and the location's name and labels."""
+    frame = f"/locations/{name}"
+    sc.add_frame(frame, show_axes=False, position=pose.xyz)
+    sc.add_cylinder(
+        f"{frame}/marker", radius=0.045, height=0.004, color=LOCATION_COLOR, opacity=0.55
+    )
+    text = f"{name} [{', '.join(sorted(labels))}]" if labels else name
+    sc.add_label(f"{frame}/label", text, position=(0, 0, -0.03), anchor="top-center")
+
+
+def _aim_camera(server: viser.ViserServer, scene: Scene) -> None:
+    """Look at the middle of the scene from the front-right, far enough to see all of it."""
+    points = [loc.pose.xyz for loc in scene.locations]
+    points += [obs.pose.xyz for obs in scene.obstacles]
+    if scene.robot is not None:
+        points.append(scene.robot.base.xyz)
+    if not points:
+        return
+    pts = np.array(points, dtype=float)
+    centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
+    radius = max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) / 2, 0.5)
+    server.initial_camera.look_at = tuple(centre)
+    server.initial_camera.position = tuple(centre + radius * np.array([1.6, -1.3, 1.2]))

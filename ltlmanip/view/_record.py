@@ -1,0 +1,66 @@
+"""A self-contained HTML page that plays a plan with no server (viser's scene serializer)."""
+
+from __future__ import annotations
+
+import logging
+import os
+import tempfile
+from pathlib import Path
+
+import viser
+
+from ltlmanip.errors import OutputExistsError
+from ltlmanip.plan import Plan
+from ltlmanip.scene import Scene
+from ltlmanip.view._draw import SceneDrawing
+from ltlmanip.view._panel import overlay_js
+from ltlmanip.view._quiet import start_server, stop_server
+from ltlmanip.view._timeline import Timeline
+
+log = logging.getLogger(__name__)
+
+RECORD_FPS = 20.0
+"""Frames per second of plan time written into the page."""
+
+
+def record_html(scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_FPS) -> str:
+    """The HTML text of a page showing ``scene`` and playing ``plan`` in a loop."""
+    timeline = Timeline(scene, plan)
+    server = start_server("127.0.0.1", None)
+    try:
+        drawing = SceneDrawing(server, scene)
+        first = timeline.at(0.0)
+        drawing.show(first)
+        serializer = server.get_scene_serializer()
+        run_js = server._websock_server.queue_message  # the only route for recorded JS
+        last_panel = None
+        previous = 0.0
+        for t in timeline.sample_times(fps):
+            serializer.insert_sleep(t - previous)
+            previous = t
+            moment = timeline.at(t)
+            drawing.show(moment)
+            panel = (moment.action, moment.held, moment.dfa_state)
+            if plan is not None and panel != last_panel:
+                run_js(viser._messages.RunJavascriptMessage(source=overlay_js(timeline, moment)))
+                last_panel = panel
+        if plan is not None:
+            serializer.insert_sleep(max(timeline.duration - previous, 0.0))
+        return serializer.as_html()
+    finally:
+        stop_server(server)
+
+
+def write_html(scene: Scene, plan: Plan | None, path: str | Path, *, force: bool = False) -> Path:
+    """Write the self-contained page to ``path``; refuses to overwrite unless ``force``."""
+    path = Path(path)
+    if path.exists() and not force:
+        raise OutputExistsError(path)
+    text = record_html(scene, plan)
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+    log.info("wrote %s (%d bytes)", path, len(text))
+    return path
