@@ -38,7 +38,7 @@ class PlanOptions:
 
     abstraction: str = "manip"
     """Abstraction registry name: 'manip' or 'naive'."""
-    search: str = "dijkstra"
+    search: str = "astar"
     """Product-search registry name."""
     planner: str | None = None
     """OMPL geometric planner name (scene default: KPIECE1)."""

@@ -1,18 +1,41 @@
-"""``ltlmanip plan SCENE SPEC --task-only``: the first guide as numbered actions."""
+"""``ltlmanip plan SCENE SPEC``: the main job — a full plan, or with --task-only a guide."""
 
 from __future__ import annotations
+
+import sys
+from pathlib import Path
 
 import click
 
 from ltlmanip.abstraction import ABSTRACTIONS
-from ltlmanip.errors import InputError, UnsatisfiableError
+from ltlmanip.errors import (
+    OutputExistsError,
+    PlanInvalidError,
+    PlanningTimeoutError,
+    UnsatisfiableError,
+)
 from ltlmanip.planning import SEARCHES, SearchResult
+
+DEFAULT_SEARCH = "astar"
 
 
 @click.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
 @click.argument("spec", type=click.Path(dir_okay=False))
-@click.option("--task-only", is_flag=True, help="Only search the product for a guide (no motion).")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default="plan.json",
+    show_default=True,
+    help="Where to write the plan (JSON, docs/plan-format.md).",
+)
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@click.option(
+    "--task-only",
+    is_flag=True,
+    help="Only search the product for a guide and print its actions (no motion).",
+)
 @click.option(
     "--abstraction",
     type=click.Choice(sorted(ABSTRACTIONS)),
@@ -23,22 +46,146 @@ from ltlmanip.planning import SEARCHES, SearchResult
 @click.option(
     "--search",
     type=click.Choice(sorted(SEARCHES)),
-    default="dijkstra",
+    default=DEFAULT_SEARCH,
     show_default=True,
-    help="Product search.",
+    help="Product search (dijkstra is the reference).",
 )
-def plan(scene: str, spec: str, task_only: bool, abstraction: str, search: str) -> None:
-    """Plan SPEC in SCENE; with --task-only print the guide's actions.
+@click.option(
+    "--planner", default=None, help="OMPL geometric planner [default: the scene's, else KPIECE1]."
+)
+@click.option(
+    "--query-time",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Seconds per motion-query attempt [default: scene's, else 2].",
+)
+@click.option(
+    "--time-limit",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Global time limit in seconds [default: scene's, else 120].",
+)
+@click.option(
+    "--seed",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Seed of the motion planner's random number generator.",
+)
+@click.option(
+    "--no-validate", is_flag=True, help="Skip the independent validation of the finished plan."
+)
+@click.option("--view", is_flag=True, help="Open the web view on the plan when done.")
+@click.option(
+    "--html",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Also write a self-contained HTML page that plays the plan.",
+)
+@click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
+@click.option("-v", "--verbose", is_flag=True, help="Print every step of the loop.")
+def plan(
+    scene,
+    spec,
+    output,
+    force,
+    task_only,
+    abstraction,
+    search,
+    planner,
+    query_time,
+    time_limit,
+    seed,
+    no_validate,
+    view,
+    html,
+    quiet,
+    verbose,
+) -> None:
+    """Plan SPEC (co-safe LTL) in SCENE and write the plan to --output.
 
-    Exit 3 when the spec is unsatisfiable in the scene.
+    Runs the synergy loop: search the product of the spec's DFA and the
+    scene's abstraction for a guide, plan each of its motions with OMPL,
+    feed failures back as weights, repeat until every motion is solved.
+    Exit 0 with a validated plan, 3 if no plan exists, 4 if the time limit
+    ran out (the partial plan is still written).
     """
-    if not task_only:
-        raise InputError(
-            "plan: motion planning is not wired into this command yet; "
-            "pass --task-only for the task-level guide"
+    if task_only:
+        for line in task_only_lines(scene, spec, abstraction=abstraction, search=search):
+            click.echo(line)
+        return
+    from ltlmanip.api import PlanOptions, load_problem, plan_problem
+    from ltlmanip.plan import PlanStatus, write_plan
+
+    out = Path(output)
+    if out.exists() and not force:
+        raise OutputExistsError(out)
+    if html is not None and Path(html).exists() and not force:
+        raise OutputExistsError(html)
+    if planner is not None:
+        from ltlmanip.motion import PLANNERS
+
+        if planner not in PLANNERS:
+            from ltlmanip.errors import UnknownNameError
+
+            raise UnknownNameError("planner", planner, PLANNERS, where="--planner")
+    problem = load_problem(scene, spec)
+    options = PlanOptions(
+        abstraction=abstraction,
+        search=search,
+        planner=planner,
+        query_time=query_time,
+        time_limit=time_limit,
+        seed=seed,
+    )
+    reporter = _Reporter(quiet=quiet, verbose=verbose)
+    try:
+        result = plan_problem(problem, options, progress=reporter)
+    finally:
+        reporter.close()
+    write_plan(result, out, force=force)
+    t = result.totals
+    if not quiet:
+        click.echo(
+            f"wrote {out}: {len(result.actions)} actions, {t.iterations} iterations, "
+            f"|A| = {t.dfa_size}, |P| = {t.generated}, task {t.task_time:.2f} s, "
+            f"motion {t.motion_time:.2f} s, total {t.wall_time:.2f} s"
         )
-    for line in task_only_lines(scene, spec, abstraction=abstraction, search=search):
-        click.echo(line)
+        for note in result.diagnostics:
+            click.echo(f"note: {note}", err=True)
+    if result.status is PlanStatus.PARTIAL:
+        raise PlanningTimeoutError(
+            f"time limit reached before every motion was solved; partial plan in {out}"
+        )
+    if not no_validate:
+        _validate(problem, result, out, quiet=quiet)
+    if view or html:
+        from ltlmanip.view import show_plan
+
+        show_plan(
+            problem.scene,
+            result,
+            html=html,
+            force=force,
+            view=view,
+            announce=lambda s: click.echo(s, err=quiet),
+        )
+
+
+def _validate(problem, result, out, *, quiet: bool) -> None:
+    from ltlmanip.motion import build_backend
+    from ltlmanip.plan._validate import validate_plan
+
+    checker = build_backend(problem.scene)
+    try:
+        report = validate_plan(problem.scene, problem.dfa, result, checker)
+    finally:
+        checker.close()
+    if not report.ok:
+        lines = "\n".join(f"  {f}" for f in report.findings)
+        raise PlanInvalidError(f"{out} failed its independent validation:\n{lines}")
+    if not quiet:
+        click.echo(f"validated: {report.waypoints} waypoints re-checked, word accepted")
 
 
 def task_only_plan(scene: str, spec: str, *, abstraction: str, search: str) -> SearchResult:
@@ -72,3 +219,51 @@ def task_only_lines(scene: str, spec: str, *, abstraction: str, search: str) -> 
         f"({abstraction}, {search}); checked"
     )
     return lines
+
+
+class _Reporter:
+    """Progress of the synergy loop: a live line on a terminal, plain lines otherwise."""
+
+    def __init__(self, *, quiet: bool, verbose: bool):
+        self.quiet, self.verbose = quiet, verbose
+        self.tty = sys.stderr.isatty()
+        self._last = None
+        self._progress = None
+        if self.tty and not quiet:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(
+                TextColumn("[bold]iteration {task.fields[iteration]}[/] cost {task.fields[cost]}"),
+                BarColumn(),
+                TextColumn("{task.completed}/{task.total} segments"),
+                TimeElapsedColumn(),
+                TextColumn("{task.fields[message]}"),
+                transient=True,
+            )
+            self._progress.start()
+            self._task = self._progress.add_task("plan", total=1, iteration=0, cost="-", message="")
+
+    def __call__(self, p) -> None:
+        if self.quiet:
+            return
+        if self._progress is not None:
+            self._progress.update(
+                self._task,
+                total=max(p.total, 1),
+                completed=p.solved,
+                iteration=p.iteration,
+                cost=f"{p.guide_cost:g}",
+                message=p.message,
+            )
+            return
+        line = (
+            f"iteration {p.iteration}: guide cost {p.guide_cost:g}, "
+            f"{p.solved}/{p.total} segments solved, {p.elapsed:.1f} s"
+        )
+        if (self.verbose or p.solved in (0, p.total)) and line != self._last:
+            click.echo(line, err=True)
+            self._last = line
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()

@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.plan._model import IterationStats
 from ltlmanip.synergy._protocols import (
     Config,
@@ -135,7 +136,20 @@ class SynergyLoop:
         task_time = motion_time = 0.0
         guide, items = None, ()
         while True:
-            result = self.search(self.abstraction, self.dfa, self.weights)
+            try:
+                result = self.search(
+                    self.abstraction,
+                    self.dfa,
+                    self.weights,
+                    deadline=self._start + self.config.time_limit,
+                )
+            except PlanningTimeoutError:
+                status = LoopStatus.TIMEOUT
+                self.diagnostics.append(
+                    f"time limit of {self.config.time_limit:g} s reached during the product "
+                    f"search of iteration {len(iterations) + 1}"
+                )
+                break
             task_time += result.stats.time
             if result.guide is None:
                 status = LoopStatus.NO_PLAN
