@@ -80,3 +80,5 @@ def test_table_and_markdown_show_every_group_and_metric():
     md = render_markdown(groups).splitlines()
     assert md[0].startswith("| sweep |") and md[1].startswith("|---|")
     assert len(md) == 4 and "timeout=1" in md[3]
+    assert "\\|P\\|" in md[0]  # escaped, so the header keeps one cell per column
+    assert all(line.replace("\\|", "").count("|") == len(md[1]) // 4 + 1 for line in md)

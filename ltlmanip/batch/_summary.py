@@ -194,10 +194,14 @@ def render_table(groups: list[GroupSummary]) -> str:
 
 
 def render_markdown(groups: list[GroupSummary]) -> str:
-    heads = [c for c, _ in _COLUMNS]
+    heads = [_md(c) for c, _ in _COLUMNS]
     lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
-    lines += ["| " + " | ".join(_cells(g)) + " |" for g in groups]
+    lines += ["| " + " | ".join(_md(c) for c in _cells(g)) + " |" for g in groups]
     return "\n".join(lines) + "\n"
+
+
+def _md(cell: str) -> str:
+    return cell.replace("|", "\\|")
 
 
 RENDERERS = {
