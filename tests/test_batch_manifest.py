@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from _batch_fixtures import small_problem, write_manifest, write_scene
 
+from ltlmanip.api import PlanOptions
 from ltlmanip.batch import load_manifest, run_id
 from ltlmanip.errors import ManifestError
 
@@ -56,7 +57,8 @@ time_limit = 5
     }
     assert [r.seed for r in b] == [7, 9]
     assert all(r.task_only and r.time_limit == 5.0 for r in b)
-    assert all(r.time_limit == 30.0 and r.search == "dijkstra" and r.planner is None for r in a)
+    assert all(r.time_limit == 30.0 and r.planner is None for r in a)
+    assert all(r.search == PlanOptions.search and r.abstraction in ("manip", "naive") for r in a)
     assert all(r.scene_path == str((tmp_path / r.scene).resolve()) for r in m.runs)
     assert len({r.run_id for r in m.runs}) == len(m.runs)
 

@@ -33,7 +33,8 @@ def _wait(proc, limit=60.0):
 def test_a_run_row_carries_inputs_plan_statistics_time_and_memory(tmp_path):
     (spec,) = _runs(tmp_path, "time_limit = 60\n")
     row = execute(spec.to_dict())
-    plan = plan_files(spec.scene_path, spec.spec_path, PlanOptions(task_only=True))
+    options = PlanOptions(search=spec.search, task_only=True)
+    plan = plan_files(spec.scene_path, spec.spec_path, options)
     assert row["run_id"] == spec.run_id and row["seed"] == 0 and row["scene"] == "small.toml"
     assert row["status"] == "task_only" and row["error"] is None
     assert row["dfa_size"] == plan.totals.dfa_size

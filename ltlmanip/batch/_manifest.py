@@ -15,6 +15,7 @@ import tomllib
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ltlmanip.api import PlanOptions
 from ltlmanip.errors import ManifestError, did_you_mean, list_names
 
 SWEEP_KEYS = (
@@ -168,10 +169,10 @@ def _expand(path, key, base, sweep, registries, *, default_name):
         raise ManifestError(path, f"{key}.name", "must be a non-empty string")
     scenes = [_file(path, f"{key}.scenes", base, s) for s in _strings(path, key, sweep, "scenes")]
     specs = [_file(path, f"{key}.specs", base, s) for s in _strings(path, key, sweep, "specs")]
-    abstractions = _strings(path, key, sweep, "abstractions", default=["manip"])
+    abstractions = _strings(path, key, sweep, "abstractions", default=[PlanOptions.abstraction])
     for j, a in enumerate(abstractions):
         _choice(path, f"{key}.abstractions[{j}]", "abstraction", a, abstraction_names)
-    search_names = _strings(path, key, sweep, "searches", default=["dijkstra"])
+    search_names = _strings(path, key, sweep, "searches", default=[PlanOptions.search])
     for j, s in enumerate(search_names):
         _choice(path, f"{key}.searches[{j}]", "search", s, search_names_valid)
     planners = _strings(path, key, sweep, "planners", default=[None])
