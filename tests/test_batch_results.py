@@ -7,7 +7,7 @@ import json
 import pytest
 
 from ltlmanip.batch import ResultsFile, read_rows, row_content
-from ltlmanip.errors import PlanFileError
+from ltlmanip.errors import InputError, PlanFileError
 
 
 def _row(i, **extra):
@@ -72,3 +72,13 @@ def test_row_content_drops_only_volatile_fields():
         "dfa_size": 4,
         "iteration_stats": [{"iteration": 1, "generated": 5}],
     }
+
+
+def test_a_second_writer_on_the_same_file_is_refused(tmp_path):
+    path = tmp_path / "r.jsonl"
+    with ResultsFile(path) as f:
+        f.append(_row(1))
+        with pytest.raises(InputError, match="another batch is writing to this file"):
+            ResultsFile(path)
+    with ResultsFile(path) as f:
+        assert f.done == {"id1"}

@@ -24,6 +24,7 @@ name = "small"
 scenes = "small.toml"
 specs = "serve.ltl"
 abstractions = ["manip", "naive"]
+searches = "astar"
 runs = 2
 """
 
@@ -113,7 +114,8 @@ def test_fail_on_regression_against_a_baseline(tmp_path, manifest):
     doc["groups"][0]["metrics"]["generated"]["mean"] /= 2  # the baseline was twice as good
     base.write_text(json.dumps(doc))
     worse = _invoke("--summary", results, "--fail-on", "regression", "--baseline", base)
-    assert worse.exit_code == 6 and "regression: small (manip, dijkstra): generated" in worse.output
+    assert worse.exit_code == 6
+    assert "regression: small (manip, astar): generated mean" in worse.output
     loose = ["--fail-on", "regression", "--baseline", base, "--ratio", "2.5"]
     assert _invoke("--summary", results, *loose).exit_code == 0
 

@@ -8,11 +8,12 @@ for resuming, so it never fuses with the next row.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 from pathlib import Path
 
-from ltlmanip.errors import PlanFileError
+from ltlmanip.errors import InputError, PlanFileError
 
 VOLATILE_FIELDS = frozenset(
     {"wall_time", "run_time", "plan_time", "task_time", "motion_time", "peak_rss_mb", "host"}
@@ -66,13 +67,18 @@ class ResultsFile:
     def __init__(self, path: str | Path, *, resume: bool = True):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        if resume and self.path.exists():
+        self._fh = open(self.path, "a")  # noqa: SIM115 - closed in close()
+        try:
+            fcntl.flock(self._fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self._fh.close()
+            raise InputError(f"{self.path}: another batch is writing to this file") from None
+        if resume:
             _cut_torn_tail(self.path)
             self.done = {row["run_id"] for row in read_rows(self.path)}
         else:
-            self.path.write_text("")
+            self._fh.truncate(0)
             self.done = set()
-        self._fh = open(self.path, "a")  # noqa: SIM115 - closed in close()
 
     def append(self, row: dict) -> bool:
         """Write one row (once per run id); returns False if that run is already recorded."""
