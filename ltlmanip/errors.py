@@ -89,6 +89,10 @@ class RobotError(InputError):
     """The robot (URDF, links, joints, start configuration) is unusable."""
 
 
+class UnknownRobotPartError(UnknownNameError, RobotError):
+    """A link or joint name that the robot's URDF does not have."""
+
+
 class PlanFileError(InputError):
     """A plan or manifest file cannot be read or is of the wrong version."""
 

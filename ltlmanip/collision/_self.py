@@ -1,6 +1,6 @@
 """Self-collision link pairs worth checking, found by sampling (as MoveIt's setup assistant does).
 
-A link pair is disabled when the links are adjacent in the kinematic tree
+A link pair is disabled when the links move rigidly together, are adjacent in the kinematic tree
 (directly, or through links without collision geometry), always in contact
 (in at least :data:`ALWAYS_FRACTION` of the samples), or never in contact over
 :data:`SAMPLES` random configurations within the joint limits. The remaining
@@ -25,7 +25,7 @@ log = logging.getLogger(__name__)
 
 SAMPLES = 3000
 ALWAYS_FRACTION = 0.95
-VERSION = 1
+VERSION = 2
 
 
 def cache_dir() -> Path:
@@ -100,10 +100,13 @@ def checked_pairs(
             log.warning("ignoring unreadable self-collision cache %s", path)
     adjacent = adjacent_pairs(model)
     counts = sample_contacts(model, samples)
+    frame = {s.link: s.frame for s in model.shapes}
     checked = sorted(
         tuple(sorted(p))
         for p, c in counts.items()
-        if p not in adjacent and 0 < c < ALWAYS_FRACTION * samples
+        if p not in adjacent
+        and len({frame[lk] for lk in p}) == 2  # links on one rigid frame never move apart
+        and 0 < c < ALWAYS_FRACTION * samples
     )
     if use_cache:
         try:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ltlmanip.errors import RobotError, UnknownNameError
+from ltlmanip.errors import RobotError, UnknownRobotPartError
 from ltlmanip.robot._model import LinkShape, RobotModel
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -44,11 +44,11 @@ def load_robot(
         raise RobotError(f"{path}: cannot parse URDF: {err}") from err
     links = robot.link_map
     if ee_link not in links:
-        raise UnknownNameError("link", ee_link, links, where=f"{path}: ee_link")
+        raise UnknownRobotPartError("link", ee_link, links, where=f"{path}: ee_link")
     movable = [n for n, j in robot.joint_map.items() if j.type in MOVABLE]
     for name in joints:
         if name not in robot.joint_map:
-            raise UnknownNameError("joint", name, movable, where=f"{path}: robot.joints")
+            raise UnknownRobotPartError("joint", name, movable, where=f"{path}: robot.joints")
         if robot.joint_map[name].type not in MOVABLE:
             kind = robot.joint_map[name].type
             raise RobotError(
@@ -62,7 +62,7 @@ def load_robot(
     fixed = dict(fixed_joints or {})
     for name in fixed:
         if name not in movable or name in joints:
-            raise UnknownNameError(
+            raise UnknownRobotPartError(
                 "fixed joint", name, set(movable) - set(joints), where=f"{path}: robot.fixed_joints"
             )
     builder = _Builder(robot, path, list(joints), fixed, [Path(p) for p in package_dirs])

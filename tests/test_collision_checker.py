@@ -1,0 +1,133 @@
+"""Known colliding and free configurations, attached objects, edges, dense paths."""
+
+import numpy as np
+import pytest
+
+from ltlmanip.collision import Allowance, CollisionWorld, checked_pairs, interpolate
+from ltlmanip.geometry import Pose
+from ltlmanip.robot import link_pose, load_robot, solve_ik
+from ltlmanip.scene import Box, Obstacle
+from ltlmanip.synergy import WorldState
+from tests._motion_scene import START, serving_scene
+
+DOWN = np.diag([1.0, -1.0, -1.0])  # gripper z pointing down
+
+
+@pytest.fixture(scope="module")
+def setup(tmp_path_factory):
+    import os
+
+    os.environ["LTLMANIP_CACHE_DIR"] = str(tmp_path_factory.mktemp("cache"))
+    wall = Obstacle("wall", Box((0.3, 0.02, 0.3)), Pose((0.5, -0.15, 0.35)))
+    scene = serving_scene(extra=(wall,))
+    spec = scene.robot
+    model = load_robot(
+        spec.urdf, ee_link=spec.ee_link, joints=spec.joints, fixed_joints=spec.fixed_joints
+    )
+    return scene, model, CollisionWorld(scene, model, checked_pairs(model))
+
+
+def tcp_at(model, xyz, ref=START):
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = DOWN, xyz
+    r = solve_ik(model, T, reference=ref)
+    assert r.config is not None, r.reason
+    return r.config
+
+
+def placements(scene, skip=()):
+    return tuple(sorted((o.name, o.initial) for o in scene.objects if o.name not in skip))
+
+
+def test_start_free(setup):
+    scene, _, world = setup
+    assert world.checker(WorldState(placements(scene), None)).valid(START)
+
+
+def test_gripper_into_table(setup):
+    scene, model, world = setup
+    c = world.checker(WorldState((), None))
+    q = tcp_at(model, (0.45, 0.2, 0.0))  # fingertips 9 mm below the table top
+    assert not c.valid(q)
+    assert "collides with table" in c.explain(q)
+
+
+def test_gripper_into_object_and_grasp_allowance(setup):
+    scene, model, world = setup
+    cup = scene.object("cup2")
+    T = scene.location(cup.initial).pose.matrix() @ cup.grasp.matrix()
+    q = solve_ik(model, T, reference=START).config
+    assert world.checker(WorldState(placements(scene), None)).valid(q)  # fingers straddle it
+    T[2, 3] -= 0.03  # now the hand's underside is inside the cup's top
+    q = solve_ik(model, T, reference=START).config
+    plain = world.checker(WorldState(placements(scene), None))
+    assert not plain.valid(q) and "collides with cup2" in plain.explain(q)
+    grasping = world.checker(WorldState(placements(scene), None), Allowance(gripper_touches="cup2"))
+    assert grasping.valid(q)
+
+
+def test_out_of_limits(setup):
+    _, model, world = setup
+    q = np.array(START)
+    q[3] = 0.5
+    c = world.checker(WorldState((), None))
+    assert not c.valid(q) and "panda_joint4" in c.explain(q)
+
+
+def test_self_collision(setup):
+    _, model, world = setup
+    c = world.checker(WorldState((), None))
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(model.lower, model.upper, (400, 7)):
+        if c.explain(q).startswith("self-collision"):
+            assert not c.valid(q)
+            return
+    pytest.fail("no self-colliding sample among 400")
+
+
+def test_held_object_hits_obstacle_gripper_free(setup):
+    scene, model, world = setup
+    # TCP 0.2 m above the table on the wall's side: the gripper clears the wall top
+    # (z=0.5) only if the held cup (hanging 0.085 m below the TCP) does not.
+    q = tcp_at(model, (0.5, -0.15, 0.56))
+    empty = world.checker(WorldState((), None))
+    holding = world.checker(WorldState((), "cup0"))
+    assert empty.valid(q)
+    assert not holding.valid(q)
+    assert "held object cup0 collides with wall" in holding.explain(q)
+
+
+def test_held_object_not_checked_against_gripper(setup):
+    scene, model, world = setup
+    holding = world.checker(WorldState((), "cup0"))
+    q = tcp_at(model, (0.45, 0.3, 0.3))
+    assert holding.valid(q)
+
+
+def test_edge_and_batch_agree_with_single(setup):
+    scene, model, world = setup
+    c = world.checker(WorldState(placements(scene), None))
+    a = tcp_at(model, (0.52, 0.15, 0.25))
+    b = tcp_at(model, (0.52, 0.15, -0.05), ref=a)
+    Q = interpolate(a, b, 0.01)
+    first = c.first_invalid(Q)
+    singles = [c.valid(q) for q in Q]
+    assert first is not None and singles.index(False) == first
+    assert not c.edge_valid(a, b)
+    assert c.edge_valid(a, Q[first - 1])
+
+
+def test_check_path_reports_where(setup):
+    scene, model, world = setup
+    c = world.checker(WorldState(placements(scene), None))
+    a = tcp_at(model, (0.52, 0.15, 0.25))
+    b = tcp_at(model, (0.52, 0.15, -0.05), ref=a)
+    assert c.check_path((START, a)) is None
+    msg = c.check_path((START, a, b))
+    assert msg.startswith("segment 1 (of 2)") and "table" in msg
+
+
+def test_resting_object_touches_support(setup):
+    _, _, world = setup
+    assert world.supports("cup0", "l0") == ("table",)
+    assert link_pose(world.model, START)[2, 3] > 0.3

@@ -1,0 +1,138 @@
+"""OMPL motion queries through build_backend: held objects, clutter, resume, errors."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.errors import RobotError, UnknownNameError
+from ltlmanip.geometry import Pose
+from ltlmanip.motion import PLANNERS, build_backend
+from ltlmanip.scene import Box, Obstacle
+from ltlmanip.synergy import MotionQuery, MotionStatus, PreimageStatus, WorldState
+from tests._motion_scene import START, robot_spec, serving_scene
+
+CLUTTER = (
+    Obstacle("post1", Box((0.04, 0.04, 0.45)), Pose((0.52, -0.15, 0.225))),
+    Obstacle("post2", Box((0.04, 0.04, 0.45)), Pose((0.52, 0.15, 0.225))),
+    Obstacle("beam", Box((0.04, 0.34, 0.04)), Pose((0.52, 0.0, 0.47))),
+)
+
+
+@pytest.fixture(scope="module")
+def backend(tmp_path_factory):
+    import os
+
+    os.environ.setdefault("LTLMANIP_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+    b = build_backend(serving_scene(extra=CLUTTER), seed=3)
+    yield b
+    b.close()
+
+
+def independent_check(backend, path, world):
+    """Re-validate at 0.001 rad with a fresh collision world (not the planner's objects)."""
+    scene = backend.scene
+    w = CollisionWorld(scene, backend.model, checked_pairs(backend.model))
+    return w.checker(world).check_path(path, resolution=0.001)
+
+
+@pytest.mark.slow
+def test_held_query_through_clutter_passes_dense_check(backend):
+    a, b = backend.preimage("cup0", "l0"), backend.preimage("cup0", "l2")
+    assert a.status is b.status is PreimageStatus.OK
+    world = WorldState((("cup1", "l1"), ("cup2", "l5")), "cup0")
+    result = backend.plan(MotionQuery(a.config, b.config, world), 20.0)
+    assert result.status is MotionStatus.SOLVED, result.message
+    assert np.allclose(result.path[0], a.config) and np.allclose(result.path[-1], b.config)
+    assert independent_check(backend, result.path, world) is None
+    # the straight line is blocked by the posts and the beam, the plan is not
+    assert backend.check_path((a.config, b.config), world) is not None
+
+
+@pytest.mark.slow
+def test_timeout_then_resume(backend):
+    a, b = backend.preimage("cup1", "l3"), backend.preimage("cup1", "l2")
+    world = WorldState((("cup0", "l0"), ("cup2", "l5")), "cup1")
+    query = MotionQuery(a.config, b.config, world)
+    first = backend.plan(query, 0.001)
+    if first.status is MotionStatus.SOLVED:
+        pytest.skip("solved within 1 ms; nothing to resume")
+    assert first.status is MotionStatus.TIMEOUT and first.total_time > 0
+    second = backend.plan(query, 20.0)
+    assert second.total_time > first.total_time
+    assert second.tree_size >= first.tree_size
+    assert second.status is MotionStatus.SOLVED
+
+
+def test_invalid_goal(backend):
+    world = WorldState((("cup0", "l0"),), None)
+    goal = backend.preimage("cup0", "l0").contact  # gripper touching cup0, not allowed here
+    q = list(START)
+    q[3] = -0.01  # outside panda_joint4's limits
+    r = backend.plan(MotionQuery(START, tuple(q), world), 1.0)
+    assert r.status is MotionStatus.INVALID and "panda_joint4" in r.message
+    assert goal is not None
+
+
+def test_preimage_contact_and_approach(backend):
+    p = backend.preimage("cup1", "l3")
+    assert p.status is PreimageStatus.OK
+    assert p.approach[0] == p.config and p.approach[-1] == p.contact
+    assert backend.preimage("cup1", "l3") is p  # cached
+
+
+def test_unreachable_pair_is_reported():
+    far = dataclasses.replace(
+        serving_scene(),
+        locations=tuple(
+            dataclasses.replace(loc, pose=Pose((1.6, 0.0, 0.06))) if loc.name == "l5" else loc
+            for loc in serving_scene().locations
+        ),
+    )
+    with build_backend(far) as b:
+        p = b.preimage("cup0", "l5")
+        assert p.status is PreimageStatus.INFEASIBLE and p.config is None
+        assert p.reason.startswith("cup0 at l5: pre-image: no IK solution")
+        with pytest.raises(UnknownNameError, match="valid locations"):
+            b.preimage("cup0", "nowhere")
+
+
+def test_planner_registry_and_unknown_planner():
+    assert {"KPIECE1", "RRTConnect", "BKPIECE1", "RRT", "PRM"} <= set(PLANNERS)
+    with pytest.raises(UnknownNameError, match="unknown planner 'KPIECE'.*KPIECE1"):
+        build_backend(serving_scene(), planner="KPIECE")
+
+
+@pytest.mark.parametrize("name", ["RRTConnect", "BKPIECE1", "RRT", "PRM"])
+def test_other_planners_solve(name):
+    with build_backend(serving_scene(), planner=name) as b:
+        a, g = b.preimage("cup0", "l0"), b.preimage("cup0", "l1")
+        r = b.plan(MotionQuery(a.config, g.config, WorldState((), "cup0")), 5.0)
+        assert (
+            r.status is MotionStatus.SOLVED and b.check_path(r.path, WorldState((), "cup0")) is None
+        )
+
+
+def test_start_out_of_limits():
+    spec = robot_spec(start=(0.0, -0.785, 0.0, 0.3, 0.0, 1.571, 0.785))
+    with pytest.raises(RobotError, match=r"robot.start: panda_joint4 = 0.3 is outside"):
+        build_backend(serving_scene(spec))
+
+
+def test_start_in_collision():
+    spec = robot_spec(
+        start=(0.0, 1.7, 0.0, -0.1, 0.0, 1.571, 0.785)
+    )  # TCP 2 cm under the table top
+    with pytest.raises(RobotError, match="robot.start is in collision: link .* collides with"):
+        build_backend(serving_scene(spec))
+
+
+def test_start_wrong_length():
+    with pytest.raises(RobotError, match="robot.start has 3 values"):
+        build_backend(serving_scene(robot_spec(start=(0.0, 0.0, 0.0))))
+
+
+def test_no_robot():
+    with pytest.raises(RobotError, match="no \\[robot\\]"):
+        build_backend(dataclasses.replace(serving_scene(), robot=None))

@@ -1,0 +1,80 @@
+"""Bad robot input gets a clear RobotError; a mesh URDF with package:// URIs loads."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from ltlmanip.errors import RobotError
+from ltlmanip.robot import link_pose, load_robot
+from tests._motion_scene import JOINTS, PANDA
+
+MESH_URDF = """<?xml version="1.0"?>
+<robot name="meshbot">
+  <link name="base"><collision><geometry><mesh filename="package://meshbot/meshes/base.stl"/>
+  </geometry></collision></link>
+  <link name="lift"/>
+  <link name="arm"><collision><origin xyz="0.15 0 0"/><geometry>
+    <mesh filename="meshes/arm.stl" scale="1 1 1"/></geometry></collision></link>
+  <link name="tip"/>
+  <joint name="j1" type="prismatic"><parent link="base"/><child link="lift"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0.3" velocity="0.5" effort="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="lift"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="j3" type="fixed"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.3 0 0"/></joint>
+</robot>
+"""
+
+
+def write_mesh_robot(tmp_path):
+    pkg = tmp_path / "pkgs" / "meshbot"
+    (pkg / "meshes").mkdir(parents=True)
+    trimesh.creation.cylinder(radius=0.05, height=0.3).export(pkg / "meshes" / "base.stl")
+    trimesh.creation.box((0.3, 0.05, 0.05)).export(pkg / "meshes" / "arm.stl")
+    urdf = pkg / "meshbot.urdf"
+    urdf.write_text(MESH_URDF)
+    return urdf, tmp_path / "pkgs"
+
+
+def test_mesh_urdf_loads(tmp_path):
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    model = load_robot(urdf, ee_link="tip", joints=("j1", "j2"), package_dirs=[pkgs])
+    assert [s.kind for s in model.shapes] == ["mesh", "mesh"]
+    assert model.shapes[0].faces.shape[1] == 3
+    T = link_pose(model, [0.1, np.pi / 2])
+    assert np.allclose(T[:3, 3], [0.0, 0.3, 0.4], atol=1e-12)
+
+
+def test_mesh_package_not_found(tmp_path):
+    urdf, _ = write_mesh_robot(tmp_path)
+    (tmp_path / "pkgs" / "meshbot" / "meshes" / "base.stl").unlink()
+    with pytest.raises(RobotError, match="package://meshbot/meshes/base.stl.*not found"):
+        load_robot(urdf, ee_link="tip", joints=("j1",))
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(RobotError, match="URDF file not found"):
+        load_robot(tmp_path / "nope.urdf", ee_link="x", joints=())
+
+
+def test_malformed_file(tmp_path):
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot><link name='a'>")
+    with pytest.raises(RobotError, match="cannot parse URDF"):
+        load_robot(bad, ee_link="a", joints=())
+
+
+def test_unknown_ee_link():
+    with pytest.raises(RobotError, match=r"unknown link 'panda_tpc' \(did you mean 'panda_tcp'"):
+        load_robot(PANDA, ee_link="panda_tpc", joints=JOINTS)
+
+
+def test_unknown_joint():
+    with pytest.raises(RobotError, match="unknown joint 'panda_joint9'.*valid joints: .*panda_j"):
+        load_robot(PANDA, ee_link="panda_tcp", joints=(*JOINTS[:6], "panda_joint9"))
+
+
+def test_fixed_joint_as_planning_joint():
+    with pytest.raises(RobotError, match="panda_joint8.*is fixed, not movable"):
+        load_robot(PANDA, ee_link="panda_tcp", joints=("panda_joint8",))
