@@ -45,7 +45,7 @@ def test_start_free(setup):
 
 
 def test_gripper_into_table(setup):
-    scene, model, world = setup
+    _scene, model, world = setup
     c = world.checker(WorldState((), None))
     q = tcp_at(model, (0.45, 0.2, 0.0))  # fingertips 9 mm below the table top
     assert not c.valid(q)
@@ -67,7 +67,7 @@ def test_gripper_into_object_and_grasp_allowance(setup):
 
 
 def test_out_of_limits(setup):
-    _, model, world = setup
+    _, _model, world = setup
     q = np.array(START)
     q[3] = 0.5
     c = world.checker(WorldState((), None))
@@ -86,7 +86,7 @@ def test_self_collision(setup):
 
 
 def test_held_object_hits_obstacle_gripper_free(setup):
-    scene, model, world = setup
+    _scene, model, world = setup
     # TCP 0.2 m above the table on the wall's side: the gripper clears the wall top
     # (z=0.5) only if the held cup (hanging 0.085 m below the TCP) does not.
     q = tcp_at(model, (0.5, -0.15, 0.56))
@@ -98,7 +98,7 @@ def test_held_object_hits_obstacle_gripper_free(setup):
 
 
 def test_held_object_not_checked_against_gripper(setup):
-    scene, model, world = setup
+    _scene, model, world = setup
     holding = world.checker(WorldState((), "cup0"))
     q = tcp_at(model, (0.45, 0.3, 0.3))
     assert holding.valid(q)

@@ -100,7 +100,7 @@ def test_unreachable_pair_is_reported():
 
 def test_planner_registry_and_unknown_planner():
     assert {"KPIECE1", "RRTConnect", "BKPIECE1", "RRT", "PRM"} <= set(PLANNERS)
-    with pytest.raises(UnknownNameError, match="unknown planner 'KPIECE'.*KPIECE1"):
+    with pytest.raises(UnknownNameError, match=r"unknown planner 'KPIECE'.*KPIECE1"):
         build_backend(serving_scene(), planner="KPIECE")
 
 
@@ -124,12 +124,12 @@ def test_start_in_collision():
     spec = robot_spec(
         start=(0.0, 1.7, 0.0, -0.1, 0.0, 1.571, 0.785)
     )  # TCP 2 cm under the table top
-    with pytest.raises(RobotError, match="robot.start is in collision: link .* collides with"):
+    with pytest.raises(RobotError, match=r"robot.start is in collision: link .* collides with"):
         build_backend(serving_scene(spec))
 
 
 def test_start_wrong_length():
-    with pytest.raises(RobotError, match="robot.start has 3 values"):
+    with pytest.raises(RobotError, match=r"robot.start has 3 values"):
         build_backend(serving_scene(robot_spec(start=(0.0, 0.0, 0.0))))
 
 

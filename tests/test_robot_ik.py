@@ -1,4 +1,4 @@
-"""IK reaches its target within 1 mm / 0.01 rad: a unit case and every bundled (object, location)."""
+"""IK reaches its target within 1 mm / 0.01 rad, for a unit case and every bundled pair."""
 
 import numpy as np
 import pytest

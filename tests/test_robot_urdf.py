@@ -49,7 +49,7 @@ def test_mesh_urdf_loads(tmp_path):
 def test_mesh_package_not_found(tmp_path):
     urdf, _ = write_mesh_robot(tmp_path)
     (tmp_path / "pkgs" / "meshbot" / "meshes" / "base.stl").unlink()
-    with pytest.raises(RobotError, match="package://meshbot/meshes/base.stl.*not found"):
+    with pytest.raises(RobotError, match=r"package://meshbot/meshes/base.stl.*not found"):
         load_robot(urdf, ee_link="tip", joints=("j1",))
 
 
@@ -71,10 +71,10 @@ def test_unknown_ee_link():
 
 
 def test_unknown_joint():
-    with pytest.raises(RobotError, match="unknown joint 'panda_joint9'.*valid joints: .*panda_j"):
+    with pytest.raises(RobotError, match=r"unknown joint 'panda_joint9'.*valid joints: .*panda_j"):
         load_robot(PANDA, ee_link="panda_tcp", joints=(*JOINTS[:6], "panda_joint9"))
 
 
 def test_fixed_joint_as_planning_joint():
-    with pytest.raises(RobotError, match="panda_joint8.*is fixed, not movable"):
+    with pytest.raises(RobotError, match=r"panda_joint8.*is fixed, not movable"):
         load_robot(PANDA, ee_link="panda_tcp", joints=("panda_joint8",))

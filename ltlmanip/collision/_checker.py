@@ -76,8 +76,9 @@ class StateChecker:
         """:meth:`valid` for a ``q`` known to be within limits (the planner's samples)."""
         return self._valid_frames(frames(self.model, q))
 
-    def _place(self, F: np.ndarray) -> np.ndarray:
-        P = F[self.idx] @ self.consts
+    def _place(self, F: np.ndarray, P: np.ndarray | None = None) -> np.ndarray:
+        if P is None:
+            P = F[self.idx] @ self.consts
         for o, R, t in zip(self.objs, list(P[:, :3, :3]), list(P[:, :3, 3]), strict=True):
             o.setRotation(R)
             o.setTranslation(t)
@@ -85,8 +86,8 @@ class StateChecker:
         self.grip_mgr.update()
         return P
 
-    def _valid_frames(self, F: np.ndarray) -> bool:
-        P = self._place(F)
+    def _valid_frames(self, F: np.ndarray, P: np.ndarray | None = None) -> bool:
+        P = self._place(F, P)
         if _hits(self.arm_mgr, self.env_mgr) or _hits(self.grip_mgr, self.grip_env_mgr):
             return False
         if len(self.sa):
@@ -119,8 +120,9 @@ class StateChecker:
         )
         limit = int(bad[0]) if len(bad) else len(Q)
         F = frames_batch(self.model, Q[:limit])
+        P = F[:, self.idx] @ self.consts
         for i in range(limit):
-            if not self._valid_frames(F[i]):
+            if not self._valid_frames(F[i], P[i]):
                 return i
         return None if limit == len(Q) else limit
 
