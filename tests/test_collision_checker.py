@@ -131,3 +131,16 @@ def test_resting_object_touches_support(setup):
     _, _, world = setup
     assert world.supports("cup0", "l0") == ("table",)
     assert link_pose(world.model, START)[2, 3] > 0.3
+
+
+@pytest.mark.parametrize("held", [None, "cup0"])
+def test_broadphase_agrees_with_brute_force(setup, held):
+    """The pruned check equals testing every shape against every body (``explain``)."""
+    scene, model, world = setup
+    c = world.checker(WorldState(placements(scene, skip=(held,)), held))
+    Q = np.random.default_rng(7).uniform(model.lower, model.upper, (300, 7))
+    fast = [c.valid(q) for q in Q]
+    assert fast == [c.explain(q) == "valid" for q in Q]
+    first = c.first_invalid(Q)
+    assert first == (fast.index(False) if False in fast else None)
+    assert 0 < sum(fast) < len(fast)

@@ -18,12 +18,6 @@ DENSE_RESOLUTION = 0.002
 _CB = fcl.defaultCollisionCallback
 
 
-def _hits(a, b) -> bool:
-    data = fcl.CollisionData()
-    a.collide(b, data, _CB)
-    return data.result.is_collision
-
-
 class StateChecker:
     """Collision checks of the robot (and a held object) for one :class:`WorldState`."""
 
@@ -37,10 +31,12 @@ class StateChecker:
         )
         self.radii = np.array([s.radius for s in m.shapes])
         grip = world.gripper_mask
+        self.grip = grip.tolist()
         self.arm_ids = np.flatnonzero(~grip)
-        self.arm_mgr = _manager_of([self.objs[i] for i in self.arm_ids])
-        self.grip_mgr = _manager_of([self.objs[i] for i in np.flatnonzero(grip)])
         self.env = world.env_bodies(state)
+        self.env_lo = np.array([b.center - b.half for b in self.env]).reshape(-1, 3)
+        self.env_hi = np.array([b.center + b.half for b in self.env]).reshape(-1, 3)
+        self.r2 = self.radii**2
         self.env_mgr = _manager(self.env)
         if allow.gripper_touches:
             self.grip_env = world.env_bodies(state, without={allow.gripper_touches})
@@ -53,7 +49,7 @@ class StateChecker:
         self.srad = self.radii[self.sa] + self.radii[self.sb]
         self.held = None
         if state.held is not None:
-            geom, r = world.object_geom[state.held]
+            geom, r, _ = world.object_geom[state.held]
             frame, T_fe = m.link_frame[m.ee_link]
             self.held = fcl.CollisionObject(geom, fcl.Transform())
             self.held_radius = r
@@ -76,27 +72,36 @@ class StateChecker:
         """:meth:`valid` for a ``q`` known to be within limits (the planner's samples)."""
         return self._valid_frames(frames(self.model, q))
 
-    def _place(self, F: np.ndarray, P: np.ndarray | None = None) -> np.ndarray:
+    def _candidates(self, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Shapes whose bounding sphere meets some world body's box, and self pairs whose
+        bounding spheres meet, for shape centres ``C`` of shape (..., n_shapes, 3)."""
+        near = np.clip(C[..., :, None, :], self.env_lo, self.env_hi) - C[..., :, None, :]
+        env = np.any(np.einsum("...k,...k->...", near, near) <= self.r2[:, None], axis=-1)
+        d = C[..., self.sa, :] - C[..., self.sb, :]
+        pairs = np.einsum("...k,...k->...", d, d) <= self.srad**2
+        return env, pairs
+
+    def _valid_frames(self, F: np.ndarray, P=None, env=None, pairs=None) -> bool:
         if P is None:
             P = F[self.idx] @ self.consts
-        for o, R, t in zip(self.objs, list(P[:, :3, :3]), list(P[:, :3, 3]), strict=True):
-            o.setRotation(R)
-            o.setTranslation(t)
-        self.arm_mgr.update()
-        self.grip_mgr.update()
-        return P
+            env, pairs = self._candidates(P[:, :3, 3])
+        objs, placed = self.objs, set()
 
-    def _valid_frames(self, F: np.ndarray, P: np.ndarray | None = None) -> bool:
-        P = self._place(F, P)
-        if _hits(self.arm_mgr, self.env_mgr) or _hits(self.grip_mgr, self.grip_env_mgr):
-            return False
-        if len(self.sa):
-            c = P[:, :3, 3]
-            d = np.linalg.norm(c[self.sa] - c[self.sb], axis=1)
-            objs = self.objs
-            for i in np.flatnonzero(d <= self.srad).tolist():
-                if collide(objs[self.sa[i]], objs[self.sb[i]]):
-                    return False
+        def put(i: int):
+            if i not in placed:
+                objs[i].setRotation(P[i, :3, :3])
+                objs[i].setTranslation(P[i, :3, 3])
+                placed.add(i)
+            return objs[i]
+
+        for i in np.flatnonzero(env).tolist():
+            data = fcl.CollisionData()
+            (self.grip_env_mgr if self.grip[i] else self.env_mgr).collide(put(i), data, _CB)
+            if data.result.is_collision:
+                return False
+        for k in np.flatnonzero(pairs).tolist():
+            if collide(put(int(self.sa[k])), put(int(self.sb[k]))):
+                return False
         if self.held is not None:
             T = F[self.held_frame] @ self.T_frame_held
             self.held.setRotation(T[:3, :3])
@@ -107,7 +112,7 @@ class StateChecker:
                 return False
             d = np.linalg.norm(P[self.arm_ids, :3, 3] - T[:3, 3], axis=1)
             for i in self.arm_ids[d <= self.radii[self.arm_ids] + self.held_radius].tolist():
-                if collide(self.held, self.objs[i]):
+                if collide(self.held, put(i)):
                     return False
         return True
 
@@ -121,8 +126,9 @@ class StateChecker:
         limit = int(bad[0]) if len(bad) else len(Q)
         F = frames_batch(self.model, Q[:limit])
         P = F[:, self.idx] @ self.consts
+        env, pairs = self._candidates(P[:, :, :3, 3])
         for i in range(limit):
-            if not self._valid_frames(F[i], P[i]):
+            if not self._valid_frames(F[i], P[i], env[i], pairs[i]):
                 return i
         return None if limit == len(Q) else limit
 
@@ -149,8 +155,14 @@ class StateChecker:
         for j, name in enumerate(m.joint_names):
             if not m.lower[j] - 1e-9 <= q[j] <= m.upper[j] + 1e-9:
                 return f"joint {name} = {q[j]:.4f} outside [{m.lower[j]:.4f}, {m.upper[j]:.4f}]"
-        F = frames(m, q)
-        self._valid_frames(F)
+        P = frames(m, q)[self.idx] @ self.consts
+        for o, T in zip(self.objs, P, strict=True):
+            o.setRotation(T[:3, :3])
+            o.setTranslation(T[:3, 3])
+        if self.held is not None:
+            T = frames(m, q)[self.held_frame] @ self.T_frame_held
+            self.held.setRotation(T[:3, :3])
+            self.held.setTranslation(T[:3, 3])
         shapes = m.shapes
         grip = self.world.gripper_mask
         for i, o in enumerate(self.objs):
@@ -168,14 +180,6 @@ class StateChecker:
                 if collide(self.held, self.objs[i]):
                     return f"held object {self.state.held} collides with link {shapes[i].link}"
         return "valid"
-
-
-def _manager_of(objs) -> fcl.DynamicAABBTreeCollisionManager:
-    mgr = fcl.DynamicAABBTreeCollisionManager()
-    if objs:
-        mgr.registerObjects(objs)
-    mgr.setup()
-    return mgr
 
 
 def interpolate(q0, q1, resolution: float = DENSE_RESOLUTION) -> np.ndarray:

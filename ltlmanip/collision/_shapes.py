@@ -32,19 +32,29 @@ def link_geometry(shape: LinkShape):
 
 
 def scene_geometry(geometry: Geometry):
-    """FCL geometry of a scene obstacle or object, and its bounding radius."""
+    """FCL geometry of a scene obstacle or object, its bounding radius about its origin,
+    and the half extents of a box around it in its own frame (shape (3,))."""
     if isinstance(geometry, Box):
-        return fcl.Box(*geometry.size), 0.5 * float(np.linalg.norm(geometry.size))
+        half = np.asarray(geometry.size, dtype=float) / 2
+        return fcl.Box(*geometry.size), float(np.linalg.norm(half)), half
     if isinstance(geometry, Cylinder):
-        return fcl.Cylinder(geometry.radius, geometry.length), float(
-            np.hypot(geometry.radius, geometry.length / 2)
+        r, h = geometry.radius, geometry.length / 2
+        return (
+            fcl.Cylinder(geometry.radius, geometry.length),
+            float(np.hypot(r, h)),
+            np.array([r, r, h]),
         )
     if isinstance(geometry, Sphere):
-        return fcl.Sphere(geometry.radius), geometry.radius
+        return fcl.Sphere(geometry.radius), geometry.radius, np.full(3, geometry.radius)
     if isinstance(geometry, Mesh):
         verts, faces = read_mesh(geometry.path, geometry.scale)
-        return _bvh(verts, faces), float(np.linalg.norm(verts, axis=1).max())
+        return _bvh(verts, faces), float(np.linalg.norm(verts, axis=1).max()), np.abs(verts).max(0)
     raise TypeError(f"unsupported geometry {geometry!r}")
+
+
+def world_half_extents(half: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """Half extents of the world-axis-aligned box around a local box ``half`` posed at ``T``."""
+    return np.abs(T[:3, :3]) @ half
 
 
 def placed(geom, T: np.ndarray) -> fcl.CollisionObject:

@@ -8,7 +8,13 @@ from typing import TYPE_CHECKING
 import fcl
 import numpy as np
 
-from ltlmanip.collision._shapes import collide, link_geometry, placed, scene_geometry
+from ltlmanip.collision._shapes import (
+    collide,
+    link_geometry,
+    placed,
+    scene_geometry,
+    world_half_extents,
+)
 from ltlmanip.robot import RobotModel
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import WorldState
@@ -36,7 +42,9 @@ class Body:
     """Obstacle name, or object name."""
     obj: fcl.CollisionObject
     center: np.ndarray
-    radius: float
+    """World centre of the box ``center ± half`` that contains the body."""
+    half: np.ndarray
+    """Half extents of that world-axis-aligned box. Shape: (3,)."""
 
 
 def _manager(bodies: list[Body]) -> fcl.DynamicAABBTreeCollisionManager:
@@ -59,9 +67,11 @@ class CollisionWorld:
         self.scene, self.model = scene, model
         self.obstacles = []
         for ob in scene.obstacles:
-            geom, r = scene_geometry(ob.geometry)
+            geom, _, half = scene_geometry(ob.geometry)
             T = ob.pose.matrix()
-            self.obstacles.append(Body(ob.name, placed(geom, T), T[:3, 3], r))
+            self.obstacles.append(
+                Body(ob.name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
+            )
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
         self.T_gripper_object = {o.name: np.linalg.inv(o.grasp.matrix()) for o in scene.objects}
         self.ee_frame = model.link_frame[model.ee_link][0]
@@ -82,9 +92,9 @@ class CollisionWorld:
         return np.array(pairs, dtype=int).reshape(-1, 2)
 
     def object_body(self, name: str, location: str) -> Body:
-        geom, r = self.object_geom[name]
+        geom, _, half = self.object_geom[name]
         T = self.scene.location(location).pose.matrix()
-        return Body(name, placed(geom, T), T[:3, 3], r)
+        return Body(name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
         """Obstacles an object resting at ``location`` touches (it may touch them)."""
