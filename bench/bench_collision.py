@@ -11,6 +11,7 @@ queries (start -> pre-image, pre-image -> pre-image with the object held).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -27,10 +28,11 @@ from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
 
 
 def rate(fn, items) -> float:
-    t = time.perf_counter()
+    """Items per CPU second of this process (the machine may be shared; see the header)."""
+    t = time.process_time()
     for x in items:
         fn(x)
-    return len(items) / (time.perf_counter() - t)
+    return len(items) / (time.process_time() - t)
 
 
 def naive_rate(backend, checker, Q) -> float:
@@ -78,19 +80,15 @@ def main() -> None:
     free = [q for q in Q[:4000] if checker.valid(q)]
     edges = [interpolate(free[i], free[i + 1]) for i in range(0, 400, 2)]
     states = sum(len(e) for e in edges)
-    best = 0.0
+    # first_invalid stops at the first collision, so count only the states actually checked
+    edge_rate = 0.0
     for _ in range(3):
-        t = time.perf_counter()
+        checked = 0
+        t = time.process_time()
         for e in edges:
-            checker.first_invalid(e)
-        best = max(best, states / (time.perf_counter() - t))
-    # (first_invalid stops at the first collision, so count only states actually checked)
-    checked = 0
-    t = time.perf_counter()
-    for e in edges:
-        i = checker.first_invalid(e)
-        checked += len(e) if i is None else i + 1
-    edge_rate = checked / (time.perf_counter() - t)
+            i = checker.first_invalid(e)
+            checked += len(e) if i is None else i + 1
+        edge_rate = max(edge_rate, checked / (time.process_time() - t))
 
     # grasp/place queries
     objs = scene.objects
@@ -130,8 +128,8 @@ def main() -> None:
         ),
         (
             "edge validation, batch FK+FCL",
-            f"{max(best, edge_rate):,.0f} states/s",
-            f"{len(edges)} edges at 0.002 rad, {checked} states checked",
+            f"{edge_rate:,.0f} states/s",
+            f"{len(edges)} edges at 0.002 rad, {checked} of {states} states checked",
         ),
         ("naive yourdfpy FK + same FCL", f"{naive:,.0f} checks/s", "for comparison"),
         (
@@ -141,6 +139,10 @@ def main() -> None:
         ),
     ]
     w = max(len(r[0]) for r in rows)
+    print(
+        f"rates per CPU second of this process (load average {os.getloadavg()[0]:.1f} on "
+        f"{os.cpu_count()} cores); solve times are wall clock"
+    )
     print(
         f"{scene.name}: {m.n_joints} joints, {len(m.shapes)} robot shapes, "
         f"{len(backend.world.self_pairs)} self-collision shape pairs, "
