@@ -8,11 +8,12 @@ import weakref
 
 import numpy as np
 
-from ltlmanip.collision import DENSE_RESOLUTION, CollisionWorld, checked_pairs
+from ltlmanip.collision import DENSE_RESOLUTION, Allowance, CollisionWorld, checked_pairs
 from ltlmanip.errors import RobotError, UnknownNameError
+from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
 from ltlmanip.motion._preimage import compute_preimage
-from ltlmanip.robot import load_robot
+from ltlmanip.robot import link_pose, load_robot
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import (
     Config,
@@ -58,6 +59,9 @@ class OmplBackend:
         m = self.model
         self.joint_names = m.joint_names
         self.velocity_limits = tuple(float(v) for v in m.velocity)
+        self.joint_limits = tuple(
+            (float(lo), float(hi)) for lo, hi in zip(m.lower, m.upper, strict=True)
+        )
         self.start_config: Config = tuple(float(v) for v in spec.start)
         if len(spec.start) != m.n_joints:
             raise RobotError(
@@ -203,8 +207,19 @@ class OmplBackend:
             f"segment {k}: {checker.explain(_first_bad(checker, path[k], path[k + 1]))}",
         )
 
-    def check_path(self, path: tuple[Config, ...], world: WorldState) -> str | None:
-        return self.world.checker(world).check_path(path)
+    def check_path(
+        self,
+        path: tuple[Config, ...],
+        world: WorldState,
+        *,
+        touches: str | None = None,
+        support: str | None = None,
+    ) -> str | None:
+        allowance = Allowance(gripper_touches=touches, held_support=support)
+        return self.world.checker(world, allowance).check_path(path)
+
+    def ee_pose(self, config: Config) -> Pose:
+        return pose_from_matrix(link_pose(self.model, config))
 
     def close(self) -> None:
         for q in self._queries.values():

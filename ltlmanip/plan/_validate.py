@@ -54,6 +54,10 @@ class _Replay:
         self.q: Config | None = None if checker is None else tuple(checker.start_config)
         self.waypoints = 0
 
+    def letter(self) -> tuple:
+        resting = {o: at for o, at in self.placements.items() if o != self.held}
+        return letter_of(self.scene, self.dfa.propositions, resting)
+
     def fail(self, where: str, what: str) -> None:
         self.findings.append(f"{where}: {what}")
 
@@ -64,10 +68,10 @@ class _Replay:
         )
 
     def run(self) -> ValidationReport:
-        letters = [letter_of(self.scene, self.dfa.propositions, self.placements)]
+        letters = [self.letter()]
         for i, action in enumerate(self.plan.actions):
             self.action(f"action {i + 1} ({action.kind})", action)
-            letters.append(letter_of(self.scene, self.dfa.propositions, self.placements))
+            letters.append(self.letter())
         state = self.dfa.initial
         run = []
         for letter in letters:
@@ -116,7 +120,8 @@ class _Replay:
                 self.fail(where, f"grasps {obj!r} while holding {self.held!r}")
             if self.placements[obj] != loc:
                 self.fail(where, f"grasps {obj!r} at {loc!r} but it is at {self.placements[obj]!r}")
-            self.trajectory(where, action, self.world(carrying=obj), contact=(obj, loc))
+            resting, carried = self.world(), self.world(carrying=obj)
+            self.trajectory(where, action, resting, contact=(obj, loc, resting, carried))
             self.held = obj
         else:
             if self.held != obj:
@@ -124,9 +129,11 @@ class _Replay:
             others = [o for o, at in self.placements.items() if at == loc and o != obj]
             if others:
                 self.fail(where, f"places {obj!r} at {loc!r}, occupied by {others[0]!r}")
-            self.trajectory(where, action, self.world(carrying=obj), contact=(obj, loc))
+            carried = self.world(carrying=obj)
             self.placements[obj] = loc
             self.held = None
+            resting = self.world()
+            self.trajectory(where, action, carried, contact=(obj, loc, carried, resting))
 
     def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
         traj = action.trajectory
@@ -154,28 +161,50 @@ class _Replay:
             for name, v, (lo, hi) in zip(traj.joint_names, q, checker.joint_limits, strict=True):
                 if not lo - 1e-9 <= v <= hi + 1e-9:
                     self.fail(where, f"waypoint {k}: joint {name} = {v:.4f} outside [{lo}, {hi}]")
-        problem = checker.check_path(tuple(traj.positions), world)
-        if problem:
-            self.fail(where, f"collision check failed: {problem}")
-        if contact is not None:
-            self.contact(where, traj.positions, *contact)
+        if contact is None:
+            problem = checker.check_path(tuple(traj.positions), world)
+            if problem:
+                self.fail(where, f"collision check failed: {problem}")
+        else:
+            self.controller(where, action.kind, tuple(traj.positions), *contact)
         self.waypoints += len(traj.positions)
         self.q = tuple(traj.positions[-1])
 
-    def contact(self, where: str, positions, obj: str, loc: str) -> None:
-        target = self.scene.location(loc).pose.matrix() @ self.scene.object(obj).grasp.matrix()
-        best = math.inf, math.inf
-        for q in positions:
-            pose = self.checker.ee_pose(q).matrix()
-            dist = float(np.linalg.norm(pose[:3, 3] - target[:3, 3]))
-            cos = (np.trace(pose[:3, :3].T @ target[:3, :3]) - 1) / 2
-            best = min(best, (dist, math.acos(max(-1.0, min(1.0, cos)))))
-        if best[0] > POSITION_TOLERANCE or best[1] > ANGLE_TOLERANCE:
+    def controller(self, where, kind, positions, obj, loc, world_in, world_out) -> None:
+        """A grasp/place: reach the grasp pose, then leave with/without the object.
+
+        Up to contact the gripper may touch the object at rest (grasp) or the
+        held object its support (place); after contact the other way round.
+        """
+        k, dist, angle = self.contact(positions, obj, loc)
+        if dist > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE:
             self.fail(
                 where,
                 f"never reaches the grasp pose of {obj!r} at {loc!r} "
-                f"(closest: {best[0] * 1000:.1f} mm, {best[1]:.3f} rad)",
+                f"(closest: {dist * 1000:.1f} mm, {angle:.3f} rad)",
             )
+        resting_first = kind == "grasp"
+        parts = (
+            (positions[: k + 1], world_in, resting_first),
+            (positions[k:], world_out, not resting_first),
+        )
+        for part, world, resting in parts:
+            problem = self.checker.check_path(
+                part, world, touches=obj if resting else None, support=None if resting else loc
+            )
+            if problem:
+                self.fail(where, f"collision check failed: {problem}")
+
+    def contact(self, positions, obj: str, loc: str) -> tuple[int, float, float]:
+        """Waypoint closest to the grasp pose of ``obj`` at ``loc``: (index, metres, radians)."""
+        target = self.scene.location(loc).pose.matrix() @ self.scene.object(obj).grasp.matrix()
+        best = (math.inf, math.inf, 0)
+        for i, q in enumerate(positions):
+            pose = self.checker.ee_pose(q).matrix()
+            dist = float(np.linalg.norm(pose[:3, 3] - target[:3, 3]))
+            cos = (np.trace(pose[:3, :3].T @ target[:3, :3]) - 1) / 2
+            best = min(best, (dist, math.acos(max(-1.0, min(1.0, cos))), i))
+        return best[2], best[0], best[1]
 
 
 def validate_plan(scene: Scene, dfa, plan: Plan, checker: MotionBackend | None) -> ValidationReport:

@@ -111,8 +111,20 @@ class MotionBackend(Protocol):
         """Plan for at most ``budget`` seconds; a repeated timed-out query resumes its tree."""
         ...
 
-    def check_path(self, path: tuple[Config, ...], world: WorldState) -> str | None:
-        """Dense independent re-validation; None if valid, else what failed and where."""
+    def check_path(
+        self,
+        path: tuple[Config, ...],
+        world: WorldState,
+        *,
+        touches: str | None = None,
+        support: str | None = None,
+    ) -> str | None:
+        """Dense independent re-validation; None if valid, else what failed and where.
+
+        A grasp/place controller may let the gripper ``touches`` the object at rest
+        it grasps/releases, and the held object touch the ``support`` of the
+        location it is lifted from / set down at.
+        """
         ...
 
     def close(self) -> None:
