@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import atexit
 import logging
+import time
 import weakref
 
 import numpy as np
@@ -125,6 +126,21 @@ class OmplBackend:
                     0,
                     f"{what} configuration invalid: {checker.explain(q)}",
                 )
+        t0 = time.perf_counter()
+        if key not in self._queries and checker.edge_valid(query.start, query.goal):
+            # The straight joint-space edge is free (checked densely, in one batch):
+            # no sampling-based planner needed.
+            spent = time.perf_counter() - t0
+            result = MotionResult(
+                MotionStatus.SOLVED,
+                (tuple(query.start), tuple(query.goal)),
+                spent,
+                spent,
+                0,
+                "straight edge",
+            )
+            self._solved[key] = result
+            return result
         oq = self._queries.get(key)
         if oq is None:
             oq = self._query(checker, query.start, query.goal, self.planner_name)

@@ -18,12 +18,16 @@ import math
 
 import numpy as np
 
-from ltlmanip.collision import Allowance, CollisionWorld
-from ltlmanip.robot import solve_ik
+from ltlmanip.collision import Allowance, CollisionWorld, interpolate
+from ltlmanip.robot import link_poses_batch, solve_ik
 from ltlmanip.synergy import Preimage, PreimageStatus, WorldState
 
 APPROACH_STEP = 0.01
 """Metres between IK waypoints of the approach."""
+LINE_TOLERANCE = 0.001
+"""Max distance (m) of the gripper from the straight Cartesian approach line."""
+APPROACH_JOINT_STEP = 0.02
+"""Joint step (rad) between the approach's waypoints when it is a joint-space line."""
 MAX_JOINT_JUMP = 0.25
 """Largest joint change (rad) between approach waypoints before the approach is rejected."""
 
@@ -72,6 +76,20 @@ def compute_preimage(
 
 
 def _approach(model, T_pre, T_contact, q_pre, seeds):
+    """Approach from ``q_pre`` to contact: a joint-space line if it stays on the Cartesian one."""
+    r = solve_ik(model, T_contact, reference=q_pre, seeds=1)
+    if r.config is not None:
+        Q = interpolate(q_pre, r.config, APPROACH_JOINT_STEP)
+        P = link_poses_batch(model, Q)[:, :3, 3]
+        a, b = T_pre[:3, 3], T_contact[:3, 3]
+        t = np.clip((P - a) @ (b - a) / float((b - a) @ (b - a)), 0.0, 1.0)
+        off = np.linalg.norm(P - (a + t[:, None] * (b - a)), axis=1)
+        if float(off.max()) <= LINE_TOLERANCE:
+            return tuple(tuple(float(v) for v in q) for q in Q), ""
+    return _approach_by_waypoints(model, T_pre, T_contact, q_pre)
+
+
+def _approach_by_waypoints(model, T_pre, T_contact, q_pre):
     n = max(1, math.ceil(float(np.linalg.norm(T_contact[:3, 3] - T_pre[:3, 3])) / APPROACH_STEP))
     path = [tuple(q_pre)]
     for k in range(1, n + 1):
