@@ -46,7 +46,7 @@ def record_html(scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_F
                 last_panel = panel
         if plan is not None:
             serializer.insert_sleep(max(timeline.duration - previous, 0.0))
-        return serializer.as_html()
+        return _with_seek_param(serializer.as_html())
     finally:
         stop_server(server)
 
@@ -64,3 +64,32 @@ def write_html(scene: Scene, plan: Plan | None, path: str | Path, *, force: bool
     os.replace(tmp, path)
     log.info("wrote %s (%d bytes)", path, len(text))
     return path
+
+
+_SEEK_JS = """<script>
+// ltlmanip: open the page paused at ?t=SECONDS by typing it into viser's playback time box.
+// window.ltlmanipSeek(t) does the same from a console (or a test driving the page).
+window.ltlmanipSeek = function (t) {
+  var tries = 0;
+  var timer = setInterval(function () {
+    var slider = document.querySelector(".mantine-Slider-root");
+    var input = slider && slider.parentElement.querySelector("input");
+    if (input || ++tries > 600) clearInterval(timer);
+    if (!input) return;
+    var setter = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    setter.call(input, String(t));
+    input.dispatchEvent(new Event("input", { bubbles: true }));
+    input.blur();
+  }, 50);
+};
+(function () {
+  var t = parseFloat(new URLSearchParams(window.location.search).get("t"));
+  if (isFinite(t)) window.ltlmanipSeek(t);
+})();
+</script>"""
+
+
+def _with_seek_param(page: str) -> str:
+    """Add the ``?t=`` URL parameter (open paused at that time) to viser's page."""
+    head, sep, tail = page.rpartition("</body>")
+    return head + _SEEK_JS + sep + tail if sep else page + _SEEK_JS

@@ -1,0 +1,69 @@
+"""The live view: a real viser server seen by real headless Chromium."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from _browser import assert_scene_drawn, changed_fraction, page, pixels  # noqa: F401
+from _view_scene import view_plan, view_scene
+
+from ltlmanip.errors import InputError
+from ltlmanip.view import serve
+
+PANEL = "document.body.innerText"
+
+
+def test_serve_picks_a_free_port_and_stops():
+    with serve(view_scene()) as server:
+        assert server.url.startswith("http://127.0.0.1:")
+        assert int(server.url.rsplit(":", 1)[1]) > 0
+
+
+def test_a_taken_port_is_a_clear_error():
+    with serve(view_scene()) as first:
+        port = int(first.url.rsplit(":", 1)[1])
+        with pytest.raises(InputError, match=f"port {port} .* in use"):
+            serve(view_scene(), port=port)
+
+
+def test_seek_and_playback_move_the_clock():
+    with serve(view_scene(), view_plan(move_time=1.0)) as server:
+        server.pause()
+        server.seek(2.25)
+        assert server.time == 2.25
+        server.seek(99.0)
+        assert server.time == server.timeline.duration
+        server.seek(0.0)
+        server.play()
+        time.sleep(0.5)
+        assert server.time > 0.0
+
+
+@pytest.mark.slow
+def test_live_view_shows_scene_timeline_and_motion(page):  # noqa: F811
+    with serve(view_scene(), view_plan(move_time=1.0)) as server:
+        server.pause()
+        server.seek(0.5)
+        page.goto(server.url)
+        page.wait_for(
+            f"!!document.querySelector('canvas') && {PANEL}.includes('DFA state')",
+            what="the canvas and the status panel",
+        )
+        early = pixels(page.settled_capture())
+        text = page.evaluate(PANEL)
+        assert "time (s)" in text and "speed" in text, "no playback controls in the panel"
+        assert "move → counter" in text
+
+        server.seek(2.0)
+        page.wait_for(
+            f"{PANEL}.includes('holding** can') || {PANEL}.includes('holding can')",
+            what="the status after seeking to t=2.0",
+        )
+        late = pixels(page.settled_capture())
+        assert "q1" in page.evaluate(PANEL)
+
+    assert_scene_drawn(early)
+    assert_scene_drawn(late)
+    moved = changed_fraction(early, late)
+    assert moved > 0.005, f"the arm did not visibly move between t=0.5 and t=2.0 ({moved:.2%})"
