@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
@@ -81,7 +82,7 @@ def test_sample_times_cover_the_timeline_and_every_action_start():
     tl = Timeline(view_scene(), view_plan(move_time=1.0))
     times = tl.sample_times(fps=10)
     assert times[0] == 0.0 and times[-1] == pytest.approx(tl.duration)
-    assert all(b > a for a, b in zip(times, times[1:], strict=False))
+    assert all(b > a for a, b in itertools.pairwise(times))
     assert {round(tl.action_start(i), 6) for i in range(5)} <= set(times)
 
 

@@ -16,6 +16,8 @@ from ltlmanip.view._timeline import Moment
 
 LOCATION_COLOR = (40, 120, 220)
 AREA_COLOR = (150, 150, 150)
+REACH_HEIGHT = 0.9
+"""Metres above the robot base the camera keeps in view (an arm's height)."""
 
 
 class SceneDrawing:
@@ -104,15 +106,18 @@ def _add_location(sc, name: str, pose: Pose, labels: frozenset[str]) -> None:
 
 
 def _aim_camera(server: viser.ViserServer, scene: Scene) -> None:
-    """Look at the middle of the scene from the front-right, far enough to see all of it."""
+    """Look at the middle of the workspace from in front of the robot, seeing all of it."""
     points = [loc.pose.xyz for loc in scene.locations]
     points += [obs.pose.xyz for obs in scene.obstacles]
     if scene.robot is not None:
-        points.append(scene.robot.base.xyz)
+        base = np.array(scene.robot.base.xyz, dtype=float)
+        points += [tuple(base), tuple(base + np.array([0.0, 0.0, REACH_HEIGHT]))]
     if not points:
         return
     pts = np.array(points, dtype=float)
     centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
-    radius = max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) / 2, 0.5)
+    radius = max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) / 2, 0.4)
+    direction = np.array([1.0, -0.6, 0.55])
+    direction /= np.linalg.norm(direction)
     server.initial_camera.look_at = tuple(centre)
-    server.initial_camera.position = tuple(centre + radius * np.array([1.6, -1.3, 1.2]))
+    server.initial_camera.position = tuple(centre + 2.4 * radius * direction)

@@ -183,6 +183,13 @@ class BrowserPage:
                 raise LtlManipError(f"page never showed {what} within {self.timeout:.0f} s")
             time.sleep(0.2)
 
+    def dismiss_notifications(self) -> None:
+        """Close viser's toasts (e.g. 'Software WebGL rendering detected')."""
+        self.evaluate(
+            "document.querySelectorAll('.mantine-Notification-closeButton')"
+            ".forEach(function (b) { b.click(); })"
+        )
+
     def capture(self) -> bytes:
         """PNG bytes of the page as it is now."""
         return base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
@@ -212,3 +219,27 @@ class BrowserPage:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def page_screenshot(
+    html: str | Path, out: str | Path, *, at: float, size: tuple[int, int] = (1280, 800)
+) -> Path:
+    """Screenshot a page written by ``write_html``, paused at ``at`` seconds (docs images)."""
+    out = Path(out)
+    with BrowserPage(size=size, timeout=300.0) as page:
+        page.goto(f"{Path(html).resolve().as_uri()}?t={at}")
+        page.wait_for(
+            "!!document.getElementById('ltlmanip-panel')"
+            " && !!document.querySelector('.mantine-Slider-root')",
+            what="the plan's panel and playback bar",
+        )
+        time.sleep(1.0)
+        page.dismiss_notifications()
+        out.write_bytes(page.settled_capture())
+    return out
+
+
+if __name__ == "__main__":  # python -m ltlmanip.view._screenshot PAGE.html OUT.png SECONDS
+    import sys
+
+    print(page_screenshot(sys.argv[1], sys.argv[2], at=float(sys.argv[3])))
