@@ -106,21 +106,24 @@ def solve_ik(
             float(np.linalg.norm(rotation_error(R_t, T[:3, :3]))),
         )
 
-    chain = _chain(model, frame)
+    chain = np.asarray(_chain(model, frame), dtype=int)
+    cols = np.asarray([model.qindex[k] for k in chain], dtype=int)
+    mult = np.asarray([model.multiplier[k] for k in chain], dtype=float)
+    prism = np.asarray([bool(model.prismatic[k]) for k in chain])
+    axes = np.asarray([model.axis[k] for k in chain], dtype=float)
 
     def jacobian(q):
+        """d residual / dq, all joints at once. Shape: (12, n_joints)."""
         F = frames(model, q)
-        p = (F[frame] @ T_fl)[:3, 3]
-        R = (F[frame] @ T_fl)[:3, :3]
+        T = F[frame] @ T_fl
+        p, R = T[:3, 3], T[:3, :3]
+        A = np.einsum("kij,kj->ki", F[chain, :3, :3], axes)  # world joint axes
+        lin = np.where(prism[:, None], A, np.cross(A, p - F[chain, :3, 3]))
+        rot = np.cross(A[:, None, :], R.T[None, :, :]).transpose(0, 2, 1).reshape(-1, 9)
+        rot[prism] = 0.0
+        block = np.concatenate([lin, W_ROT * rot], axis=1) * mult[:, None]  # (k, 12)
         J = np.zeros((12, model.n_joints))
-        for k in chain:
-            a = F[k, :3, :3] @ model.axis[k]
-            i, mk = model.qindex[k], model.multiplier[k]
-            if model.prismatic[k]:
-                J[:3, i] += mk * a
-            else:
-                J[:3, i] += mk * np.cross(a, p - F[k, :3, 3])
-                J[3:, i] += mk * W_ROT * np.cross(a[None, :], R.T).T.ravel()
+        np.add.at(J.T, cols, block)
         return J
 
     rng = np.random.default_rng(rng_seed)
