@@ -22,7 +22,7 @@ def build_dfa(formula: ltl.Formula, *, source: str = "<formula>") -> Dfa:
     nnf = ltl.check_cosafe(formula, source=source)
     props = tuple(sorted(ltl.atoms(formula)))
     terms, diagrams = Terms(props), Diagrams()
-    states, functions = _explore(terms, diagrams, terms.from_nnf(nnf))
+    states, functions = _explore(terms, diagrams, terms.dnf(terms.from_nnf(nnf)))
     blocks = coarsest_partition(diagrams, functions, [t.kind == TRUE for t in states])
     return _quotient(terms, diagrams, states, functions, blocks)
 

@@ -25,7 +25,7 @@ class LazyDfa:
         self._states: list[Term] = []
         self._number: dict[int, int] = {}
         self._rows: list[dict[int, int]] = []
-        self.initial: int = self._state(self._terms.from_nnf(nnf))
+        self.initial: int = self._state(self._terms.dnf(self._terms.from_nnf(nnf)))
         """The initial state (nothing read yet)."""
 
     def _state(self, term: Term) -> int:

@@ -48,7 +48,7 @@ def progress(terms: Terms, t: Term, mask: int) -> Term:
         memo[u.uid] = out
         return out
 
-    return go(t)
+    return terms.dnf(go(t))
 
 
 class Stepper:

@@ -33,7 +33,7 @@ class SymbolicStep:
         if hit is not None:
             return hit
         if e.cur == 0:
-            residual = self.stepper.unwrap(e)
+            residual = self.stepper.terms.dnf(self.stepper.unwrap(e))
             self.residuals[residual.uid] = residual
             out = leaf(residual.uid)
         else:

@@ -43,6 +43,7 @@ class Terms:
         self._table: dict[tuple, Term] = {}
         self.true = self._make(TRUE, ())
         self.false = self._make(FALSE, ())
+        self._dnf: dict[int, Term] = {}
 
     def _make(self, kind: int, args: tuple, cur: int = 0) -> Term:
         key = (kind, args)
@@ -107,6 +108,32 @@ class Terms:
                     neg |= 1 << p.args[0]
         return bool(pos & neg)
 
+    def dnf(self, t: Term) -> Term:
+        """``t`` as a disjunction of conjunctions of temporal atoms (LIT, NEXT, EVENTUALLY,
+        UNTIL), without subsumed clauses. Residuals are kept in this form: there are only
+        finitely many over the subterms of a formula, so progression always terminates."""
+        hit = self._dnf.get(t.uid)
+        if hit is None:
+            hit = self.disj(self.conj(clause) for clause in self._clauses(t))
+            self._dnf[t.uid] = hit
+        return hit
+
+    def _clauses(self, t: Term) -> list[frozenset[Term]]:
+        if t.kind == TRUE:
+            return [frozenset()]
+        if t.kind == FALSE:
+            return []
+        if t.kind == OR:
+            return _minimal([c for child in t.args for c in self._clauses(child)])
+        if t.kind == AND:
+            clauses = [frozenset()]
+            for child in t.args:
+                clauses = _minimal(
+                    [a | b for a in clauses for b in self._clauses(child) if not self._clash(a | b)]
+                )
+            return clauses
+        return [frozenset((t,))]
+
     def from_nnf(self, f: ltl.Formula) -> Term:
         """The term of a co-safe NNF formula (as :func:`ltlmanip.ltl.check_cosafe` returns)."""
         if isinstance(f, ltl.TrueF):
@@ -158,3 +185,12 @@ def _text_order(f: ltl.Formula) -> tuple[bool, str]:
         isinstance(f, ltl.Not) and isinstance(f.operand, ltl.Atom)
     )
     return (not literal, str(f))
+
+
+def _minimal(clauses: list[frozenset[Term]]) -> list[frozenset[Term]]:
+    """The clauses not implied by another (drop duplicates and strict supersets)."""
+    out: list[frozenset[Term]] = []
+    for c in sorted(set(clauses), key=len):
+        if not any(kept <= c for kept in out):
+            out.append(c)
+    return out

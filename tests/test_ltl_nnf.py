@@ -1,0 +1,54 @@
+"""Negation normal form and the co-safety check."""
+
+from __future__ import annotations
+
+import pytest
+
+from ltlmanip.errors import NotCoSafeError
+from ltlmanip.ltl import And, Atom, Finally, Next, Not, Or, Until, check_cosafe, parse
+
+a, b = Atom("a", "x"), Atom("b", "x")
+
+
+@pytest.mark.parametrize(
+    ("text", "nnf"),
+    [
+        ("!(a@x & b@x)", Or(Not(a), Not(b))),
+        ("!(a@x | !b@x)", And(Not(a), b)),
+        ("a@x -> F b@x", Or(Not(a), Finally(b))),
+        ("!(a@x -> !b@x)", And(a, b)),
+        ("!G a@x", Finally(Not(a))),
+        ("!X a@x", Next(Not(a))),
+        ("!!F a@x", Finally(a)),
+        ("a@x <-> b@x", Or(And(a, b), And(Not(a), Not(b)))),
+        ("!(a@x <-> b@x)", Or(And(a, Not(b)), And(Not(a), b))),
+        ("a@x U !b@x", Until(a, Not(b))),
+    ],
+)
+def test_nnf(text, nnf):
+    assert check_cosafe(parse(text)) == nnf
+
+
+@pytest.mark.parametrize(
+    ("text", "culprit", "why"),
+    [
+        ("G a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
+        ("F a@x & !F b@x", "'!F b@x' (a negated subformula)", "means 'G !φ'"),
+        ("!(a@x U b@x)", "'!(a@x U b@x)' (a negated subformula)", "release"),
+        ("F a@x -> b@x", "'!F a@x' (a negated subformula)", "means 'G !φ'"),
+        ("X (a@x & G b@x)", "'G b@x'", "hold forever"),
+        ("a@x <-> F b@x", "'!F b@x'", "means 'G !φ'"),
+    ],
+)
+def test_rejected_formulas_name_the_culprit(text, culprit, why):
+    with pytest.raises(NotCoSafeError) as info:
+        check_cosafe(parse(text), source="s.ltl")
+    message = str(info.value)
+    assert message.startswith("s.ltl:1:")
+    assert culprit in message and why in message
+    assert "a finite plan cannot witness it" in message
+
+
+def test_culprit_position():
+    with pytest.raises(NotCoSafeError, match=r"^s\.ltl:2:5: 'G b@x'"):
+        check_cosafe(parse("F a@x &\n  X G b@x", source="s.ltl"), source="s.ltl")

@@ -1,0 +1,120 @@
+"""Parser: precedence, associativity, comments, positions and every syntax error."""
+
+from __future__ import annotations
+
+import pytest
+
+from ltlmanip.errors import InputError, SpecSyntaxError
+from ltlmanip.ltl import (
+    And,
+    Atom,
+    FalseF,
+    Finally,
+    Globally,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    TrueF,
+    Until,
+    parse,
+    parse_file,
+)
+
+a, b, c, d = (Atom(o, "x") for o in "abcd")
+
+
+@pytest.mark.parametrize(
+    ("text", "tree"),
+    [
+        ("a@x & b@y".replace("b@y", "b@x"), And(a, b)),
+        ("a@x | b@x & c@x", Or(a, And(b, c))),
+        ("a@x & b@x | c@x", Or(And(a, b), c)),
+        ("a@x -> b@x | c@x", Implies(a, Or(b, c))),
+        ("a@x <-> b@x -> c@x", Iff(a, Implies(b, c))),
+        ("a@x U b@x & c@x", And(Until(a, b), c)),
+        ("!a@x U b@x", Until(Not(a), b)),
+        ("F a@x U b@x", Until(Finally(a), b)),
+        ("X F G !a@x", Next(Finally(Globally(Not(a))))),
+        ("a@x & b@x & c@x", And(And(a, b), c)),
+        ("a@x | b@x | c@x", Or(Or(a, b), c)),
+        ("a@x -> b@x -> c@x", Implies(a, Implies(b, c))),
+        ("a@x U b@x U c@x", Until(a, Until(b, c))),
+        ("a@x <-> b@x <-> c@x", Iff(Iff(a, b), c)),
+        ("F (a@x & b@x)", Finally(And(a, b))),
+        ("!(a@x)", Not(a)),
+        ("true & !false", And(TrueF(), Not(FalseF()))),
+        ("((a@x))", a),
+        ("X@x", Atom("X", "x")),
+        ("F F@G", Finally(Atom("F", "G"))),
+        ("obj_1@Label9", Atom("obj_1", "Label9")),
+    ],
+)
+def test_precedence_and_associativity(text, tree):
+    assert parse(text) == tree
+
+
+def test_comments_and_free_whitespace():
+    text = "# serve both\nF (a@x   # first\n\t& F b@x)\n# done\n"
+    assert parse(text) == Finally(And(a, Finally(b)))
+
+
+def test_spans_point_at_tokens():
+    f = parse("\n  F a@x")
+    assert f.span == (2, 3)
+    assert f.operand.span == (2, 5)
+
+
+def _error(text: str) -> SpecSyntaxError:
+    with pytest.raises(SpecSyntaxError) as info:
+        parse(text, source="t.ltl")
+    return info.value
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "column", "words"),
+    [
+        ("F (a@x &", 1, 9, "expected a formula after '&', found the end of the input"),
+        ("", 1, 1, "empty spec"),
+        ("# only a comment\n", 2, 1, "empty spec"),
+        ("a@x & $", 1, 7, "unexpected character '$'"),
+        ("a@x - b@x", 1, 5, "did you mean '->'"),
+        ("a@x < b@x", 1, 5, "did you mean '<->'"),
+        ("Fa@x & Gb", 1, 8, "'Gb' is neither an atom nor an operator"),
+        ("a", 1, 1, "atoms are written obj@label"),
+        ("a@", 1, 3, "expected a label after 'a@'"),
+        ("@x", 1, 1, "expected an object name before '@'"),
+        ("(a@x & b@x", 1, 11, "expected ')' to close the '(' at line 1, column 1"),
+        ("a@x)", 1, 4, "unmatched ')'"),
+        ("a@x b@x", 1, 5, "unexpected 'b@x' after a complete formula"),
+        ("F\n  & a@x", 2, 3, "expected a formula after 'F', found '&'"),
+        ("a@x U", 1, 6, "expected a formula after 'U'"),
+    ],
+)
+def test_syntax_errors(text, line, column, words):
+    err = _error(text)
+    assert (err.line, err.column) == (line, column)
+    assert words in str(err)
+    assert str(err).startswith(f"t.ltl:{line}:{column}: ")
+
+
+def test_error_shows_line_and_caret():
+    err = _error("F a@x &\n  (b@x | )\n")
+    shown, caret = str(err).splitlines()[1:3]
+    assert shown == "    (b@x | )"
+    assert caret.index("^") == shown.index(")")
+
+
+def test_parse_file(tmp_path):
+    spec = tmp_path / "s.ltl"
+    spec.write_text("# comment\nF a@x & # tail\n  F b@x\n")
+    assert parse_file(spec) == And(Finally(a), Finally(b))
+    spec.write_text("# comment\nF a@x &\n")
+    with pytest.raises(SpecSyntaxError, match=rf"{spec}:3:1: expected a formula"):
+        parse_file(spec)
+
+
+def test_parse_file_missing(tmp_path):
+    with pytest.raises(InputError, match="spec file not found"):
+        parse_file(tmp_path / "nope.ltl")
