@@ -71,7 +71,6 @@ def test_hand_checked(text, letters, changes):
 @given(formula_and_words(max_props=3))
 def test_match_brute_force(case):
     _, formula, _ = case
-    print("FORMULA", formula, flush=True)
     dfa = build_dfa(formula)
     assert list(dfa.letters_to_accept) == _brute_letters(dfa)
     assert list(dfa.changes_to_accept) == _brute_changes(dfa)
