@@ -90,7 +90,7 @@ def _reachable(dfa) -> set[int]:
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(formula_and_words())
 def test_language_is_the_finite_trace_semantics(case):
-    names, formula, words = case
+    _, formula, words = case
     dfa, lazy = build_dfa(formula), LazyDfa(formula)
     for word in words:
         expected = evaluate(formula, word)

@@ -29,7 +29,7 @@ def test_unknown_object_lists_valid_objects():
 
 def test_unknown_label_lists_valid_labels():
     with pytest.raises(
-        UnknownNameError, match="unknown label 'bin'.*valid labels: cus1, cus2, trash"
+        UnknownNameError, match=r"unknown label 'bin'.*valid labels: cus1, cus2, trash"
     ):
         check_names(parse("F cup@bin"), OBJECTS, LABELS, source="s.ltl")
 

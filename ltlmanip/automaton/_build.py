@@ -94,8 +94,40 @@ def _transitions(props: tuple[str, ...], diagrams: Diagrams, final: list[int]) -
 
     out = []
     for src, function in enumerate(final):
-        by_dst: dict[int, list[Cube]] = defaultdict(list)
+        by_dst: dict[int, list[tuple[int, int]]] = defaultdict(list)
         for pos, neg, dst in diagrams.paths(function):
-            by_dst[dst].append(Cube(named(pos), named(neg)))
-        out.extend(Transition(src, dst, tuple(by_dst[dst])) for dst in sorted(by_dst))
+            by_dst[dst].append((pos, neg))
+        for dst in sorted(by_dst):
+            cubes = _merge(by_dst[dst]) if len(by_dst[dst]) <= MERGE_LIMIT else by_dst[dst]
+            guard = tuple(Cube(named(pos), named(neg)) for pos, neg in cubes)
+            out.append(Transition(src, dst, guard))
     return tuple(out)
+
+
+MERGE_LIMIT = 64
+"""Guards with more cubes than this are left as the diagram's disjoint paths."""
+
+
+def _merge(cubes: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """Shorter DNF: merge cubes differing in one literal's sign, drop subsumed cubes."""
+    current = set(cubes)
+    while True:
+        merged, used = set(), set()
+        for pos, neg in current:
+            rest = pos
+            while rest:
+                bit = rest & -rest
+                rest ^= bit
+                partner = (pos ^ bit, neg | bit)
+                if partner in current:
+                    merged.add((pos ^ bit, neg))
+                    used.update(((pos, neg), partner))
+        if not merged:
+            break
+        current = (current - used) | merged
+    kept = [c for c in current if not any(_subsumes(o, c) for o in current if o != c)]
+    return sorted(kept, key=lambda c: (bin(c[0] | c[1]).count("1"), c))
+
+
+def _subsumes(a: tuple[int, int], b: tuple[int, int]) -> bool:
+    return a[0] & b[0] == a[0] and a[1] & b[1] == a[1]

@@ -1,0 +1,41 @@
+"""LazyDfa: progression on demand, same language as the minimal DFA."""
+
+from __future__ import annotations
+
+from _ltl_strategies import formula_and_words
+from hypothesis import HealthCheck, given, settings
+
+from ltlmanip.automaton import LazyDfa, build_dfa
+from ltlmanip.ltl import parse
+
+
+def test_discovers_states_on_demand():
+    lazy = LazyDfa(parse("F a@x & F b@x"))
+    assert lazy.num_states == 1 and lazy.state_label(lazy.initial) == "F a@x & F b@x"
+    s = lazy.step(lazy.initial, ["a@x"])
+    assert lazy.num_states == 2 and lazy.state_label(s) == "F b@x"
+    assert lazy.step_mask(lazy.initial, 0b01) == s  # memo
+    t = lazy.step_mask(s, 0b10)
+    assert lazy.is_accepting(t) and not lazy.is_rejecting(t)
+    assert lazy.propositions == ("a@x", "b@x")
+
+
+def test_rejecting():
+    lazy = LazyDfa(parse("X a@x"))
+    s = lazy.step_mask(lazy.step_mask(lazy.initial, 0), 0)
+    assert lazy.is_rejecting(s) and not lazy.is_accepting(s)
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(formula_and_words())
+def test_runs_track_the_minimal_dfa(case):
+    """Along every run, the lazy state accepts/rejects exactly when the DFA state does."""
+    _, formula, words = case
+    dfa, lazy = build_dfa(formula), LazyDfa(formula)
+    for word in words:
+        q, r = dfa.initial, lazy.initial
+        for letter in word:
+            q, r = dfa.step(q, letter), lazy.step(r, letter)
+            assert dfa.is_accepting(q) == lazy.is_accepting(r)
+            assert dfa.is_rejecting(q) == lazy.is_rejecting(r)
+    assert lazy.num_states >= 1

@@ -1,0 +1,104 @@
+"""``ltlmanip dfa`` through click's CliRunner and as a real subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from ltlmanip.cli.main import cli
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(*args: str):
+    return CliRunner().invoke(cli, ["dfa", *args])
+
+
+def test_text_format():
+    result = run("--formula", "F (a@x & F b@y) & F c@z")
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("states: 6 (|Aφ|")
+    assert "propositions: a@x b@y c@z" in result.output
+    assert "  0 -> 5  a@x & b@y & c@z" in result.output
+
+
+def test_json_format():
+    result = run("--formula", "a@x U b@y", "--format", "json")
+    assert result.exit_code == 0
+    doc = json.loads(result.output)
+    assert doc["states"] == 2 and doc["propositions"] == ["a@x", "b@y"]
+    assert {"from", "to", "guard"} == set(doc["transitions"][0])
+
+
+def test_dot_format():
+    result = run("--formula", "X a@x", "--format", "dot")
+    assert result.exit_code == 0 and result.output.startswith("digraph dfa {")
+
+
+def test_spec_file_with_comments(tmp_path):
+    spec = tmp_path / "two.ltl"
+    spec.write_text("# both\nF a@x &\n  F b@x  # and b\n")
+    result = run(str(spec))
+    assert result.exit_code == 0 and "states: 4" in result.output
+
+
+def test_not_cosafe_exits_2_with_explanation():
+    result = run("--formula", "G a@x")
+    assert result.exit_code == 2
+    assert "'G a@x' is not co-safe" in result.output
+    assert "a finite plan cannot witness it" in result.output
+
+
+def test_syntax_error_exits_2_with_caret():
+    result = run("--formula", "F (a@x &")
+    assert result.exit_code == 2
+    lines = result.output.splitlines()
+    assert lines[0].startswith("error: --formula:1:9: expected a formula after '&'")
+    assert lines[1] == "  F (a@x &" and lines[2] == "  " + " " * 8 + "^"
+
+
+@pytest.mark.parametrize("args", [[], ["x.ltl", "--formula", "F a@x"]])
+def test_exactly_one_source(args):
+    result = run(*args)
+    assert result.exit_code == 2 and "exactly one of SPEC" in result.output
+
+
+def test_missing_spec_file(tmp_path):
+    result = run(str(tmp_path / "none.ltl"))
+    assert result.exit_code == 2 and "spec file not found" in result.output
+
+
+def test_scene_names_are_checked():
+    scene = str(ROOT / "scenes" / "serving.toml")
+    ok = run("--formula", "F can@trash", "--scene", scene)
+    assert ok.exit_code == 0, ok.output
+    bad = run("--formula", "F can@trsh", "--scene", scene)
+    assert bad.exit_code == 2
+    assert "unknown label 'trsh' (did you mean 'trash'?); valid labels: cus1, cus2, trash" in (
+        bad.output
+    )
+
+
+def test_subprocess_exit_codes():
+    def proc(*args):
+        return subprocess.run(
+            [sys.executable, "-m", "ltlmanip", "dfa", *args],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+
+    ok = proc("--formula", "F a@x", "--format", "json")
+    assert ok.returncode == 0 and json.loads(ok.stdout)["states"] == 2
+    bad = proc("--formula", "F (a@x &")
+    assert bad.returncode == 2
+    assert bad.stderr.splitlines()[2] == "  " + " " * 8 + "^"
+    assert "Traceback" not in bad.stderr
+    g = proc("--formula", "G a@x")
+    assert g.returncode == 2 and "not co-safe" in g.stderr
