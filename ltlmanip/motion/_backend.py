@@ -14,7 +14,7 @@ from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
 from ltlmanip.motion._preimage import compute_preimage
-from ltlmanip.robot import link_pose, load_robot
+from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import (
     Config,
@@ -86,6 +86,7 @@ class OmplBackend:
         self._preimages: dict[tuple[str, str], Preimage] = {}
         self._queries: dict[tuple, OmplQuery] = {}
         self._solved: dict[tuple, MotionResult] = {}
+        self._vias: tuple[Config, ...] | None = None
         _open.add(self)
 
     # -- grasp/place ----------------------------------------------------------------------
@@ -127,18 +128,10 @@ class OmplBackend:
                     f"{what} configuration invalid: {checker.explain(q)}",
                 )
         t0 = time.perf_counter()
-        if key not in self._queries and checker.edge_valid(query.start, query.goal):
-            # The straight joint-space edge is free (checked densely, in one batch):
-            # no sampling-based planner needed.
+        shortcut = None if key in self._queries else self._shortcut(checker, query)
+        if shortcut is not None:
             spent = time.perf_counter() - t0
-            result = MotionResult(
-                MotionStatus.SOLVED,
-                (tuple(query.start), tuple(query.goal)),
-                spent,
-                spent,
-                0,
-                "straight edge",
-            )
+            result = MotionResult(MotionStatus.SOLVED, shortcut, spent, spent, 0, "shortcut")
             self._solved[key] = result
             return result
         oq = self._queries.get(key)
@@ -172,6 +165,36 @@ class OmplBackend:
         self._solved[key] = result
         self._queries.pop(key).close()
         return result
+
+    def _shortcut(self, checker, query: MotionQuery) -> tuple[Config, ...] | None:
+        """A path of straight joint-space edges, if one is free: direct, or via an area.
+
+        Areas of the location graph with positions (the thesis' intermediate
+        area) get one IK configuration each, gripper oriented as at the start;
+        each edge is checked densely in one batch. None if no such path is free.
+        """
+        start, goal = tuple(query.start), tuple(query.goal)
+        if checker.edge_valid(start, goal):
+            return (start, goal)
+        for via in self._via_configs():
+            if checker.edge_valid(start, via) and checker.edge_valid(via, goal):
+                return (start, via, goal)
+        return None
+
+    def _via_configs(self) -> tuple[Config, ...]:
+        if self._vias is None:
+            R = link_pose(self.model, self.start_config)[:3, :3]
+            vias = []
+            for name, xyz in sorted(self.scene.graph.area_positions.items()):
+                T = np.eye(4)
+                T[:3, :3], T[:3, 3] = R, xyz
+                ik = solve_ik(self.model, T, reference=self.start_config, seeds=4, enough=1)
+                if ik.config is not None:
+                    vias.append(tuple(ik.config))
+                else:
+                    log.info("area %s has no IK configuration: %s", name, ik.reason)
+            self._vias = tuple(vias)
+        return self._vias
 
     def _query(self, checker, start, goal, planner: str, resolution: float | None = None):
         m = self.model
