@@ -1,10 +1,11 @@
 """A scene where one of two 'goal' locations is walled off: reachable by IK, hard by motion.
 
-Location A sits in a pocket of tall walls (70 cm) open only on the far
-side, so its grasp/place controller is collision-free but getting the arm
-there means going over or around the walls: with the scene's short query
-budget (0.05 s) those queries time out, every time, while every motion to
-the other 'goal' location, B, is a free straight joint-space edge.
+Location A (labels goal, pocket) sits behind a 30 cm wall with another
+beside it, so its grasp/place controller is collision-free but carrying an
+object there means going over the walls: KPIECE1 needs seconds for it, so
+with the scene's short query budget (0.05 s) those queries time out, while
+every motion to the other 'goal' location, B, is a free straight
+joint-space edge.
 """
 
 from __future__ import annotations
@@ -35,10 +36,10 @@ def cage_obstacles() -> str:
     )
 
 
-def _location(name: str, xy) -> str:
+def _location(name: str, xy, labels: str) -> str:
     return (
         f'[[locations]]\nname = "{name}"\n'
-        f'pose = {{ xyz = [{xy[0]:.3f}, {xy[1]:.3f}, 0.06] }}\nlabels = ["goal"]\n\n'
+        f"pose = {{ xyz = [{xy[0]:.3f}, {xy[1]:.3f}, 0.06] }}\nlabels = [{labels}]\n\n"
     )
 
 
@@ -47,7 +48,8 @@ JOINTS = ", ".join(f'"panda_joint{i}"' for i in range(1, 8))
 
 def write_caged_scene(directory: Path, *, caged_first: bool = True) -> Path:
     """Write ``caged.toml`` (robot, table, walls) and ``goal.ltl`` into ``directory``."""
-    caged, free = _location("A", CAGE_XY), _location("B", (0.42, 0.0))
+    caged = _location("A", CAGE_XY, '"goal", "pocket"')
+    free = _location("B", (0.42, 0.0), '"goal"')
     goals = caged + free if caged_first else free + caged
     text = f"""name = "caged"
 description = "Two goal locations; A is walled off (motion queries time out), B is free"

@@ -58,10 +58,8 @@ def test_unsatisfiable_spec_exits_3_quickly(tmp_path):
     print(f"unsatisfiable reported in {elapsed:.2f} s (process start included)")
 
 
-def test_without_task_only_and_with_bad_names():
+def test_bad_names_are_refused_with_the_valid_names():
     runner = CliRunner()
-    result = runner.invoke(cli, ["plan", SERVING, PHI4])
-    assert result.exit_code == EXIT_BAD_INPUT and "--task-only" in result.output
     spec = ROOT / "specs" / "bar_phi1.ltl"  # drink1 is not in the serving scene
     result = runner.invoke(cli, ["plan", SERVING, str(spec), "--task-only"])
     assert result.exit_code == EXIT_BAD_INPUT and "drink1" in result.output

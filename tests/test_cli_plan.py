@@ -1,0 +1,101 @@
+"""``ltlmanip plan`` as a user runs it: real planning, plan files, validation, refusals."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from ltlmanip.cli.main import cli
+from ltlmanip.errors import EXIT_BAD_INPUT, EXIT_INVALID_PLAN, EXIT_OK, EXIT_TIMEOUT
+
+ROOT = Path(__file__).resolve().parent.parent
+SERVING = str(ROOT / "scenes" / "serving.toml")
+
+
+@pytest.fixture
+def spec(tmp_path):
+    path = tmp_path / "trash.ltl"
+    path.write_text("# trash the can\nF can@trash\n")
+    return str(path)
+
+
+@pytest.mark.slow
+def test_plan_writes_a_valid_plan_and_refuses_to_overwrite_it(tmp_path, spec):
+    out = tmp_path / "plan.json"
+    runner = CliRunner()
+    result = runner.invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
+    assert result.exit_code == EXIT_OK, result.output
+    assert "validated" in result.output
+    doc = json.loads(out.read_text())
+    assert doc["format"] == "ltlmanip-plan" and doc["status"] == "complete"
+    assert [a["kind"] for a in doc["actions"]] == ["move", "grasp", "hold", "place"]
+    assert doc["totals"]["dfa_size"] == 2 and doc["inputs"]["spec_sha256"]
+    before = out.read_bytes()
+    again = runner.invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
+    assert again.exit_code == EXIT_BAD_INPUT and "--force" in again.output
+    assert out.read_bytes() == before
+    # the validate command agrees, as a real subprocess
+    proc = subprocess.run(
+        [sys.executable, "-m", "ltlmanip", "validate", SERVING, spec, str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == EXIT_OK, proc.stderr
+    assert "valid" in proc.stdout
+
+
+@pytest.mark.slow
+def test_validate_catches_a_tampered_plan(tmp_path, spec):
+    out = tmp_path / "plan.json"
+    assert CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out), "-q"]).exit_code == 0
+    doc = json.loads(out.read_text())
+    hold = next(a for a in doc["actions"] if a["kind"] == "hold")
+    hold["trajectory"]["positions"][-1][0] += 0.3  # break continuity with the place after it
+    doc["word"][-1] = []  # and claim a different word
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(bad)])
+    assert result.exit_code == EXIT_INVALID_PLAN
+    assert "starts" in result.output and "word" in result.output
+
+
+def test_bad_options_are_refused_before_planning(tmp_path, spec):
+    runner = CliRunner()
+    result = runner.invoke(
+        cli, ["plan", SERVING, spec, "-o", str(tmp_path / "p.json"), "--planner", "RRTConect"]
+    )
+    assert result.exit_code == EXIT_BAD_INPUT and "RRTConnect" in result.output
+    result = runner.invoke(cli, ["plan", SERVING, spec, "--time-limit", "-1"])
+    assert result.exit_code == 2
+    missing = runner.invoke(cli, ["plan", str(tmp_path / "nope.toml"), spec])
+    assert missing.exit_code == EXIT_BAD_INPUT and "nope.toml" in missing.output
+    assert "Traceback" not in missing.output
+
+
+def test_validate_rejects_a_file_that_is_not_a_plan(tmp_path, spec):
+    junk = tmp_path / "junk.json"
+    junk.write_text('{"hello": 1}')
+    result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(junk)])
+    assert result.exit_code == EXIT_BAD_INPUT and "not an ltlmanip plan" in result.output
+
+
+@pytest.mark.slow
+def test_time_limit_writes_the_partial_plan_and_exits_4(tmp_path):
+    from _caged_scene import write_caged_scene
+
+    scene = write_caged_scene(tmp_path)
+    (tmp_path / "a.ltl").write_text("F can@pocket\n")  # only the walled-off location will do
+    out = tmp_path / "plan.json"
+    result = CliRunner().invoke(
+        cli, ["plan", str(scene), str(tmp_path / "a.ltl"), "-o", str(out), "--time-limit", "1"]
+    )
+    assert result.exit_code == EXIT_TIMEOUT, result.output
+    doc = json.loads(out.read_text())
+    assert doc["status"] == "partial" and doc["iterations"]
+    assert any("time limit" in d for d in doc["diagnostics"])
