@@ -7,10 +7,10 @@ import io
 import json
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from ltlmanip.cli.main import cli
-from ltlmanip.errors import EXIT_BAD_INPUT
 
 ROOT = Path(__file__).resolve().parent.parent
 ARGS = [str(ROOT / "scenes" / "serving.toml"), str(ROOT / "specs" / "serving_phi4.ltl")]
@@ -44,7 +44,10 @@ def test_json_and_csv():
     assert table[0]["actions"].startswith("move to T4; grasp can at T4")
 
 
-def test_task_only_is_required_for_now():
-    result = CliRunner().invoke(cli, ["compare", *ARGS])
-    assert result.exit_code == EXIT_BAD_INPUT
-    assert "--task-only" in result.output
+@pytest.mark.slow
+def test_full_compare_plans_with_both_abstractions():
+    result = CliRunner().invoke(cli, ["compare", *ARGS, "--runs", "1", "--format", "json"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.output)
+    assert [r["abstraction"] for r in rows] == ["manip", "naive"]
+    assert all(r["motion_time_s"] > 0 and r["actions"] == rows[0]["actions"] for r in rows)

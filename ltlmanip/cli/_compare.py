@@ -1,4 +1,4 @@
-"""``ltlmanip compare SCENE SPEC --task-only``: manipulation vs naive abstraction (Table 5.2)."""
+"""``ltlmanip compare SCENE SPEC``: manipulation vs naive abstraction (thesis Tables 5.1, 5.2)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,6 @@ import statistics
 from typing import Literal
 
 import click
-
-from ltlmanip.errors import InputError
 
 COLUMNS = (
     "abstraction",
@@ -30,7 +28,11 @@ COLUMNS = (
 @click.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
 @click.argument("spec", type=click.Path(dir_okay=False))
-@click.option("--task-only", is_flag=True, help="Compare task planning only (required for now).")
+@click.option(
+    "--task-only",
+    is_flag=True,
+    help="Compare the first guide's search only (Table 5.2); default: full plans (Table 5.1).",
+)
 @click.option(
     "--runs",
     type=click.IntRange(min=1),
@@ -48,18 +50,20 @@ COLUMNS = (
 def compare(
     scene: str, spec: str, task_only: bool, runs: int, fmt: Literal["table", "csv", "json"]
 ) -> None:
-    """Search SPEC in SCENE with each abstraction; print |P|, time, cost and actions.
+    """Plan SPEC in SCENE with each abstraction and print them side by side.
 
-    The speed-up column is the thesis' Table 5.2 one: how much longer the
-    naive abstraction's search takes, in percent of this abstraction's time.
+    With --task-only: the first guide's |P|, search time, cost and actions
+    (Dijkstra, as in the thesis); the speed-up column is the thesis' Table
+    5.2 one: how much longer the naive abstraction's search takes, in percent
+    of this abstraction's time. Without it: full synergy runs (default
+    search and planner), with |P|, Ttask and Tmotion as in Table 5.1.
     """
-    if not task_only:
-        raise InputError(
-            "compare: comparing full (motion) plans is not available yet; "
-            "pass --task-only to compare the task planners"
-        )
-    rows = compare_rows(scene, spec, runs=runs)
-    click.echo(render(rows, fmt), nl=fmt != "csv")
+    if task_only:
+        rows = compare_rows(scene, spec, runs=runs)
+        click.echo(render(rows, fmt), nl=fmt != "csv")
+    else:
+        rows = full_rows(scene, spec, runs=runs)
+        click.echo(render_full(rows, fmt), nl=fmt != "csv")
 
 
 def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") -> list[dict]:
@@ -126,4 +130,64 @@ def render(rows: list[dict], fmt: str) -> str:
         )
     for r in rows:
         lines.append(f"{r['abstraction']} guide: " + ", ".join(r["actions"]))
+    return "\n".join(lines)
+
+
+FULL_COLUMNS = (
+    "abstraction",
+    "runs",
+    "generated",
+    "iterations",
+    "task_time_s",
+    "motion_time_s",
+    "wall_time_s",
+    "actions",
+)
+
+
+def full_rows(scene: str, spec: str, *, runs: int) -> list[dict]:
+    """One row per abstraction: means over ``runs`` full synergy runs (seeds 0..runs-1)."""
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import PlanOptions, load_problem, plan_problem
+
+    problem = load_problem(scene, spec)
+    rows = []
+    for name in ABSTRACTIONS:
+        plans = [plan_problem(problem, PlanOptions(abstraction=name, seed=s)) for s in range(runs)]
+        totals = [p.totals for p in plans]
+        rows.append(
+            {
+                "abstraction": name,
+                "runs": runs,
+                "generated": statistics.fmean(t.generated for t in totals),
+                "iterations": statistics.fmean(t.iterations for t in totals),
+                "task_time_s": statistics.fmean(t.task_time for t in totals),
+                "motion_time_s": statistics.fmean(t.motion_time for t in totals),
+                "wall_time_s": statistics.fmean(t.wall_time for t in totals),
+                "actions": len(plans[0].actions),
+            }
+        )
+    return rows
+
+
+def render_full(rows: list[dict], fmt: str) -> str:
+    if fmt == "json":
+        return json.dumps(rows, indent=2)
+    if fmt == "csv":
+        out = io.StringIO()
+        writer = csv.DictWriter(out, fieldnames=FULL_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        return out.getvalue()
+    head = (
+        f"{'abstraction':<12}{'runs':>5}{'|P|':>10}{'iters':>7}{'Ttask (s)':>11}"
+        f"{'Tmotion (s)':>13}{'wall (s)':>10}{'actions':>9}"
+    )
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r['abstraction']:<12}{r['runs']:>5}{r['generated']:>10,.0f}{r['iterations']:>7.1f}"
+            f"{r['task_time_s']:>11.3f}{r['motion_time_s']:>13.2f}{r['wall_time_s']:>10.2f}"
+            f"{r['actions']:>9}"
+        )
     return "\n".join(lines)
