@@ -18,6 +18,7 @@ from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
 
 COMMANDS: dict[str, str] = {
     "dfa": "ltlmanip.cli._dfa:dfa",
+    "export-pddl": "ltlmanip.cli._export_pddl:export_pddl_command",
     "validate": "ltlmanip.cli._validate:validate",
     "view": "ltlmanip.cli._view:view",
     "batch": "ltlmanip.cli._batch:batch",

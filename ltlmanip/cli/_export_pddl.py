@@ -1,0 +1,42 @@
+"""``ltlmanip export-pddl SCENE SPEC -o DIR``: the task-planning problem as PDDL."""
+
+from __future__ import annotations
+
+import click
+
+
+@click.command("export-pddl")
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.option(
+    "--abstraction",
+    type=click.Choice(["manip", "naive"]),
+    default="manip",
+    show_default=True,
+    help="Which abstraction's transitions become the PDDL actions.",
+)
+@click.option(
+    "-o",
+    "--output",
+    "out_dir",
+    required=True,
+    type=click.Path(file_okay=False),
+    help="Directory for domain.pddl and problem.pddl (created if missing).",
+)
+@click.option("--force", is_flag=True, help="Overwrite existing domain.pddl / problem.pddl.")
+def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, force: bool) -> None:
+    """Write SCENE x SPEC as a PDDL domain and problem with action costs.
+
+    Moves and holds cost 1, grasps and places 0 (the initial weights), so an
+    optimal plan of any classical planner costs what ltlmanip's first guide
+    costs. The spec's DFA is compiled into the domain; see docs/search.md.
+    Example: fast-downward.py DIR/domain.pddl DIR/problem.pddl --search "astar(lmcut())".
+    """
+    from ltlmanip.api import load_problem
+    from ltlmanip.pddl import export_pddl, write_pddl
+
+    problem = load_problem(scene, spec)
+    task = export_pddl(problem.scene, problem.dfa, abstraction=abstraction)
+    domain, prob = write_pddl(task, out_dir, force=force)
+    reads = "after grasps and places" if task.stutter_invariant else "after every action"
+    click.echo(f"wrote {domain} and {prob} ({abstraction} abstraction; the DFA is read {reads})")

@@ -1,0 +1,236 @@
+"""Write a (scene, spec) task-planning problem as a PDDL domain and problem with action costs.
+
+One PDDL action per abstraction transition, costing its initial weight (1
+per move or hold step, 0 for grasps and places), so an optimal PDDL plan
+costs what an optimal guide costs. The DFA is compiled into the domain:
+0-ary predicates ``(aut-sN)`` hold the automaton state, and zero-cost
+``read-sN-K`` actions step it on the current letter. World actions need
+``(ready)``; those that may change the DFA state delete it and add
+``(sync)``, after which only a read action (testing the letter through
+``(lab ?obj ?label)`` facts kept by grasps and places) applies. When the DFA
+is stutter-invariant on the scene's letters (reading a letter twice equals
+reading it once: true of every spec without ``X``) only grasps and places
+change the letter and need a read; otherwise every action does. Reads into
+states that can never accept are left out, and ``accept-sN`` actions reach
+the goal ``(done)``. See ``docs/search.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ltlmanip.pddl._automaton import DfaTable, dfa_table
+from ltlmanip.pddl._names import Names
+from ltlmanip.scene import Scene
+
+
+@dataclass(frozen=True)
+class PddlTask:
+    """The two PDDL files of one export."""
+
+    domain: str
+    """Text of ``domain.pddl``."""
+    problem: str
+    """Text of ``problem.pddl``."""
+    stutter_invariant: bool
+    """Whether the DFA is read only after letter changes (grasps and places)."""
+
+
+def export_pddl(scene: Scene, dfa, *, abstraction: str = "manip") -> PddlTask:
+    """The task-planning problem of ``scene`` and ``dfa`` under ``abstraction`` (manip, naive)."""
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.errors import UnknownNameError
+
+    if abstraction not in ABSTRACTIONS:
+        raise UnknownNameError("abstraction", abstraction, ABSTRACTIONS)
+    graph = ABSTRACTIONS[abstraction](scene, tuple(dfa.propositions))
+    table = dfa_table(graph, dfa)
+    return _Writer(scene, dfa, table, abstraction).task()
+
+
+class _Writer:
+    def __init__(self, scene: Scene, dfa, table: DfaTable, abstraction: str):
+        self.scene, self.table, self.manip = scene, table, abstraction == "manip"
+        self.props = [p.partition("@")[::2] for p in dfa.propositions]
+        self.names = n = Names()
+        self.objs = [n.get("obj", o.name) for o in scene.objects]
+        self.locs = [n.get("node", loc.name) for loc in scene.locations]
+        names = [loc.name for loc in scene.locations]
+        if self.manip:
+            areas = list(scene.graph.areas)
+        else:
+            areas = [] if scene.start_area in names else [scene.start_area]
+        self.areas = [n.get("node", a) for a in areas]
+        self.labels = [n.get("label", lab) for lab in sorted(scene.labels)]
+        self.sync_moves = not table.stutter_invariant
+        self.name = n.get("task", scene.name)
+
+    def task(self) -> PddlTask:
+        return PddlTask(self.domain(), self.problem(), not self.sync_moves)
+
+    # -- domain -------------------------------------------------------------
+
+    def domain(self) -> str:
+        n = self.names
+        consts = [
+            f"    {' '.join(self.objs)} - obj",
+            f"    {' '.join(self.locs + self.areas)} - node",
+        ]
+        if self.labels:
+            consts.append(f"    {' '.join(self.labels)} - label")
+        states = " ".join(f"(aut-s{s})" for s in range(len(self.table.states)))
+        modes = (
+            "(mode-move) (mode-grasp) (mode-hold) (mode-place)" if self.manip else "(hand-empty)"
+        )
+        where = "(ee ?n - node)" if self.manip else "(robot ?n - node)"
+        parts = [
+            f";; ltlmanip export: {'manipulation' if self.manip else 'naive'} abstraction",
+            *[f";; {line}" for line in n.legend()],
+            f"(define (domain {self.name})",
+            "  (:requirements :strips :typing :negative-preconditions :action-costs)",
+            "  (:types obj node label)",
+            "  (:constants",
+            *consts,
+            "  )",
+            "  (:predicates (at ?o - obj ?l - node) (free ?l - node) (holding ?o - obj)",
+            f"    {where} (is-loc ?n - node) (adj ?a ?b - node) (lab ?o - obj ?b - label)",
+            f"    {modes} (ready) (sync) (done)",
+            f"    {states})",
+            "  (:functions (total-cost) - number)",
+        ]
+        parts += self._world_actions()
+        parts += self._read_actions()
+        parts.append(")")
+        return "\n".join(parts) + "\n"
+
+    def _action(self, name, params, pre, eff, cost, sync) -> str:
+        pre = ["(ready)", *pre]
+        eff = list(eff) + (["(not (ready))", "(sync)"] if sync else [])
+        if cost:
+            eff.append(f"(increase (total-cost) {cost})")
+        return (
+            f"  (:action {name}\n    :parameters ({params})\n"
+            f"    :precondition (and {' '.join(pre)})\n    :effect (and {' '.join(eff)}))"
+        )
+
+    def _world_actions(self) -> list[str]:
+        out, sync = [], self.sync_moves
+        if self.manip:
+            for mode, kind in (("move", "move"), ("hold", "hold")):
+                out.append(
+                    self._action(
+                        kind,
+                        "?a ?b - node",
+                        [f"(mode-{mode})", "(ee ?a)", "(adj ?a ?b)"],
+                        ["(not (ee ?a))", "(ee ?b)"],
+                        1,
+                        sync,
+                    )
+                )
+            for name, frm, to in (
+                ("begin-grasp", "move", "grasp"),
+                ("begin-place", "hold", "place"),
+            ):
+                pre = [f"(mode-{frm})", "(ee ?l)", "(is-loc ?l)"]
+                eff = [f"(not (mode-{frm}))", f"(mode-{to})"]
+                out.append(self._action(name, "?l - node", pre, eff, 0, sync))
+        else:
+            pre = ["(robot ?a)", "(adj ?a ?b)"]
+            out.append(
+                self._action(
+                    "move", "?a ?b - node", pre, ["(not (robot ?a))", "(robot ?b)"], 1, sync
+                )
+            )
+        for loc, pddl in zip(self.scene.locations, self.locs, strict=True):
+            labs = [self.names.get("label", lab) for lab in sorted(loc.labels)]
+            gone = [f"(not (lab ?o {b}))" for b in labs]
+            came = [f"(lab ?o {b})" for b in labs]
+            if self.manip:
+                g_pre, g_eff = (
+                    ["(mode-grasp)", f"(ee {pddl})"],
+                    ["(not (mode-grasp))", "(mode-hold)"],
+                )
+                p_pre, p_eff = (
+                    ["(mode-place)", f"(ee {pddl})"],
+                    ["(not (mode-place))", "(mode-move)"],
+                )
+            else:
+                g_pre, g_eff = ["(hand-empty)", f"(robot {pddl})"], ["(not (hand-empty))"]
+                p_pre, p_eff = [f"(robot {pddl})"], ["(hand-empty)"]
+            g_pre.append(f"(at ?o {pddl})")
+            g_eff += [f"(not (at ?o {pddl}))", f"(free {pddl})", "(holding ?o)", *gone]
+            p_pre += ["(holding ?o)", f"(free {pddl})"]
+            p_eff += [f"(at ?o {pddl})", f"(not (free {pddl}))", "(not (holding ?o))", *came]
+            out.append(self._action(f"grasp-at-{pddl}", "?o - obj", g_pre, g_eff, 0, True))
+            out.append(self._action(f"place-at-{pddl}", "?o - obj", p_pre, p_eff, 0, True))
+        return out
+
+    def _read_actions(self) -> list[str]:
+        t, out = self.table, []
+        lits = [(self.names.get("obj", o), self.names.get("label", lab)) for o, lab in self.props]
+        for s in range(len(t.states)):
+            if t.dead[s]:
+                continue
+            if t.accepting[s]:
+                out.append(
+                    f"  (:action accept-s{s}\n    :parameters ()\n"
+                    f"    :precondition (and (ready) (aut-s{s}))\n    :effect (done))"
+                )
+            for i, letter in enumerate(t.letters):
+                nxt = t.step[s][i]
+                if t.dead[nxt]:
+                    continue
+                test = [
+                    f"(lab {o} {b})" if letter >> k & 1 else f"(not (lab {o} {b}))"
+                    for k, (o, b) in enumerate(lits)
+                ]
+                eff = ["(not (sync))", "(ready)"]
+                if nxt != s:
+                    eff += [f"(not (aut-s{s}))", f"(aut-s{nxt})"]
+                out.append(
+                    f"  (:action read-s{s}-{i}\n    :parameters ()\n"
+                    f"    :precondition (and (sync) (aut-s{s}) {' '.join(test)})\n"
+                    f"    :effect (and {' '.join(eff)}))"
+                )
+        return out
+
+    # -- problem ------------------------------------------------------------
+
+    def problem(self) -> str:
+        scene, n = self.scene, self.names
+        init = ["(sync)", "(aut-s0)", "(= (total-cost) 0)"]
+        init.append("(mode-move)" if self.manip else "(hand-empty)")
+        start = n.get("node", scene.start_area)
+        init.append(f"({'ee' if self.manip else 'robot'} {start})")
+        init += [f"(is-loc {x})" for x in self.locs]
+        taken = {o.initial for o in scene.objects}
+        init += [
+            f"(free {p})"
+            for loc, p in zip(scene.locations, self.locs, strict=True)
+            if loc.name not in taken
+        ]
+        for obj, pddl in zip(scene.objects, self.objs, strict=True):
+            init.append(f"(at {pddl} {n.get('node', obj.initial)})")
+            init += [
+                f"(lab {pddl} {n.get('label', b)})"
+                for b in sorted(scene.location(obj.initial).labels)
+            ]
+        init += [f"(adj {a} {b})" for a, b in self._adjacency()]
+        body = "\n    ".join(init)
+        return (
+            f"(define (problem {self.name}-problem) (:domain {self.name})\n"
+            f"  (:init\n    {body})\n  (:goal (done))\n  (:metric minimize (total-cost)))\n"
+        )
+
+    def _adjacency(self) -> list[tuple[str, str]]:
+        n = self.names
+        if self.manip:
+            pairs = set()
+            for a, b in self.scene.graph.edges:
+                pairs |= {
+                    (n.get("node", a), n.get("node", b)),
+                    (n.get("node", b), n.get("node", a)),
+                }
+            return sorted(pairs)
+        sources = self.locs + self.areas
+        return [(a, b) for a in sources for b in self.locs if a != b]

@@ -1,0 +1,51 @@
+"""Fast Downward's optimal cost on the PDDL export equals ours (needs the ``bench`` extra)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from _random_problems import random_problem
+
+from ltlmanip.abstraction import ABSTRACTIONS
+from ltlmanip.automaton import build_dfa
+from ltlmanip.ltl import parse_file
+from ltlmanip.pddl import export_pddl
+from ltlmanip.pddl._downward import BLIND, LMCUT, find_fast_downward, run_fast_downward
+from ltlmanip.planning import astar
+from ltlmanip.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = [
+    pytest.mark.slow,
+    pytest.mark.skipif(find_fast_downward() is None, reason="up-fast-downward not installed"),
+]
+PAIRS = [
+    ("bar_k3_occupied", "bar_phi1"),
+    ("bar_k3", "bar_phi3_k3"),
+    ("serving", "serving_phi4"),
+    ("serving", "serving_unsat"),
+]
+
+
+def _ours(scene, dfa, abstraction):
+    return astar(ABSTRACTIONS[abstraction](scene, dfa.propositions), dfa).stats.cost
+
+
+@pytest.mark.parametrize("abstraction", ["manip", "naive"])
+@pytest.mark.parametrize(("scene_name", "spec"), PAIRS)
+def test_bundled(scene_name, spec, abstraction):
+    scene = load_scene(ROOT / "scenes" / f"{scene_name}.toml")
+    dfa = build_dfa(parse_file(ROOT / "specs" / f"{spec}.ltl"))
+    run = run_fast_downward(export_pddl(scene, dfa, abstraction=abstraction), search=LMCUT)
+    ours = _ours(scene, dfa, abstraction)
+    assert (run.cost if run.cost is not None else float("inf")) == ours
+
+
+@pytest.mark.parametrize("seed", [3, 6, 7, 11, 26, 32])  # 6, 26, 32 use X
+def test_random_problems_with_any_operator(seed):
+    scene, dfa = random_problem(seed)
+    for abstraction in ("manip", "naive"):
+        run = run_fast_downward(export_pddl(scene, dfa, abstraction=abstraction), search=BLIND)
+        ours = _ours(scene, dfa, abstraction)
+        assert (run.cost if run.cost is not None else float("inf")) == ours, abstraction
