@@ -1,6 +1,6 @@
 """A scene where one of two 'goal' locations is walled off: reachable by IK, hard by motion.
 
-Location A (labels goal, pocket) sits behind a 30 cm wall with another
+Location A (labels goal, pocket) sits behind a 50 cm wall with another
 beside it, so its grasp/place controller is collision-free but carrying an
 object there means going over the walls: KPIECE1 needs seconds for it, so
 with the scene's short query budget (0.05 s) those queries time out, while
@@ -16,7 +16,7 @@ ROBOT = Path(__file__).resolve().parent.parent / "scenes" / "robots" / "panda.ur
 
 CAGE_XY = (0.5, 0.36)
 """Where the walled-off location A is."""
-WALL_HEIGHT = 0.3
+WALL_HEIGHT = 0.5
 
 
 def _box(name: str, centre, size) -> str:
