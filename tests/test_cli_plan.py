@@ -93,7 +93,7 @@ def test_time_limit_writes_the_partial_plan_and_exits_4(tmp_path):
     (tmp_path / "a.ltl").write_text("F can@pocket\n")  # only the walled-off location will do
     out = tmp_path / "plan.json"
     result = CliRunner().invoke(
-        cli, ["plan", str(scene), str(tmp_path / "a.ltl"), "-o", str(out), "--time-limit", "1"]
+        cli, ["plan", str(scene), str(tmp_path / "a.ltl"), "-o", str(out), "--time-limit", "0.4"]
     )
     assert result.exit_code == EXIT_TIMEOUT, result.output
     doc = json.loads(out.read_text())
