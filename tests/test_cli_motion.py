@@ -5,10 +5,10 @@ import subprocess
 import sys
 
 import pytest
+from _motion_scene import ROOT
 from click.testing import CliRunner
 
 from ltlmanip.cli.main import cli
-from tests._motion_scene import ROOT
 
 SERVING = str(ROOT / "scenes" / "serving.toml")
 

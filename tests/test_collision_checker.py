@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
+from _motion_scene import START, serving_scene
 
 from ltlmanip.collision import Allowance, CollisionWorld, checked_pairs, interpolate
 from ltlmanip.geometry import Pose
 from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.scene import Box, Obstacle
 from ltlmanip.synergy import WorldState
-from tests._motion_scene import START, serving_scene
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # gripper z pointing down
 

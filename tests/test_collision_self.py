@@ -2,10 +2,11 @@
 
 import json
 
+from _motion_scene import JOINTS, PANDA
+
 from ltlmanip.collision import checked_pairs
 from ltlmanip.collision._self import adjacent_pairs
 from ltlmanip.robot import load_robot
-from tests._motion_scene import JOINTS, PANDA
 
 
 def test_filtering_and_cache(tmp_path, monkeypatch):

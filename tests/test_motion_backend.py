@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from _motion_scene import START, robot_spec, serving_scene
 
 from ltlmanip.collision import CollisionWorld, checked_pairs
 from ltlmanip.errors import RobotError, UnknownNameError
@@ -11,7 +12,6 @@ from ltlmanip.geometry import Pose
 from ltlmanip.motion import PLANNERS, build_backend
 from ltlmanip.scene import Box, Obstacle
 from ltlmanip.synergy import MotionQuery, MotionStatus, PreimageStatus, WorldState
-from tests._motion_scene import START, robot_spec, serving_scene
 
 CLUTTER = (
     Obstacle("post1", Box((0.04, 0.04, 0.45)), Pose((0.52, -0.15, 0.225))),

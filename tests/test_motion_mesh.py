@@ -2,11 +2,12 @@
 
 import math
 
+from test_robot_urdf import write_mesh_robot
+
 from ltlmanip.geometry import Pose
 from ltlmanip.motion import build_backend
 from ltlmanip.scene import Box, Location, LocationGraph, Obstacle, RobotSpec, Scene
 from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
-from tests.test_robot_urdf import write_mesh_robot
 
 
 def test_mesh_robot_plans(tmp_path, monkeypatch):

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 import yourdfpy
+from _motion_scene import JOINTS, PANDA, ROOT
 
 from ltlmanip.robot import all_link_poses, frames, frames_batch, link_poses_batch, load_robot
-from tests._motion_scene import JOINTS, PANDA, ROOT
 
 RAIL = ROOT / "scenes" / "robots" / "panda_rail.urdf"
 

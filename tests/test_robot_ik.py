@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
+from _motion_scene import JOINTS, PANDA, ROOT, START
 
 from ltlmanip.motion import build_backend
 from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.robot._ik import IkStatus, rotation_error
 from ltlmanip.scene import load_scene
-from tests._motion_scene import JOINTS, PANDA, ROOT, START
 
 BUNDLED = sorted(p for p in (ROOT / "scenes").glob("*.toml"))
 _SEEN: set = set()

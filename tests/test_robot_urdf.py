@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 import trimesh
+from _motion_scene import JOINTS, PANDA
 
 from ltlmanip.errors import RobotError
 from ltlmanip.robot import link_pose, load_robot
-from tests._motion_scene import JOINTS, PANDA
 
 MESH_URDF = """<?xml version="1.0"?>
 <robot name="meshbot">
