@@ -11,7 +11,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
+from ltlmanip.ltl import Formula
 from ltlmanip.plan._model import (
     IterationStats,
     Plan,
@@ -21,6 +23,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.plan._validate import letter_of
+from ltlmanip.scene import Scene
 from ltlmanip.synergy._loop import (
     LoopConfig,
     LoopResult,
@@ -56,12 +59,11 @@ class PlanOptions:
 class Problem:
     """A loaded (scene, spec) pair with its DFA."""
 
-    scene: object
-    """The :class:`ltlmanip.scene.Scene`."""
-    formula: object
+    scene: Scene
+    formula: Formula
     """The parsed, co-safe formula (negation normal form)."""
-    dfa: object
-    """The minimal :class:`ltlmanip.automaton.Dfa`."""
+    dfa: Dfa
+    """The minimal DFA of the formula."""
     inputs: dict
     """Paths and SHA-256 of the scene and spec files, and the formula text."""
 

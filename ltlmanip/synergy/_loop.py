@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.plan._model import IterationStats
+from ltlmanip.planning._result import SearchResult
 from ltlmanip.synergy._protocols import (
     Config,
     MotionBackend,
@@ -99,7 +100,7 @@ class _Iteration:
     changes: list[dict] = field(default_factory=list)
 
 
-SearchFn = Callable[..., object]
+SearchFn = Callable[..., SearchResult]
 
 
 class SynergyLoop:
@@ -211,8 +212,8 @@ class SynergyLoop:
                 pre = self._preimage(item, it)
                 if pre is None:
                     return out, False
-                path = tuple(pre.approach) + tuple(reversed(pre.approach[:-1]))
-                out.append(SolvedAction(item, path or (pre.config,)))
+                controller = tuple(pre.approach) + tuple(reversed(pre.approach[:-1]))
+                out.append(SolvedAction(item, controller))
                 continue
             path = self._segment(item, it)
             if path is None:
@@ -266,6 +267,8 @@ class SynergyLoop:
             it.motion_time += time.perf_counter() - t0
             self._preimage(seg.after, it)
             return None
+        if start is None:  # the action before is infeasible: learned when it was met
+            return None
         if max((abs(a - b) for a, b in zip(start, goal, strict=True)), default=0.0) < 1e-9:
             it.solved += 1
             it.motion_time += time.perf_counter() - t0
@@ -301,7 +304,7 @@ class SynergyLoop:
             return result.path
         if result.status is MotionStatus.INVALID:
             it.infeasible += 1
-            weight = "inf"
+            weight: float | str = "inf"
             for u, v in seg.transitions:
                 self.weights.set(u, v, math.inf)
             self.diagnostics.append(f"{label}: {result.message}")
