@@ -29,7 +29,12 @@ def test_rejecting():
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(formula_and_words())
 def test_runs_track_the_minimal_dfa(case):
-    """Along every run, the lazy state accepts/rejects exactly when the DFA state does."""
+    """Along every run, the lazy state accepts exactly when the DFA state does.
+
+    Rejection is only one way round: progression alone cannot always see that
+    a residual is unsatisfiable (``X X p & X X !p`` is dead but not ``false``),
+    which minimisation does see; a lazily rejected state is always dead.
+    """
     _, formula, words = case
     dfa, lazy = build_dfa(formula), LazyDfa(formula)
     for word in words:
@@ -37,5 +42,6 @@ def test_runs_track_the_minimal_dfa(case):
         for letter in word:
             q, r = dfa.step(q, letter), lazy.step(r, letter)
             assert dfa.is_accepting(q) == lazy.is_accepting(r)
-            assert dfa.is_rejecting(q) == lazy.is_rejecting(r)
+            if lazy.is_rejecting(r):
+                assert dfa.is_rejecting(q)
     assert lazy.num_states >= 1

@@ -92,10 +92,23 @@ def test_time_limit_writes_the_partial_plan_and_exits_4(tmp_path):
     scene = write_caged_scene(tmp_path)
     (tmp_path / "a.ltl").write_text("F can@pocket\n")  # only the walled-off location will do
     out = tmp_path / "plan.json"
-    result = CliRunner().invoke(
-        cli, ["plan", str(scene), str(tmp_path / "a.ltl"), "-o", str(out), "--time-limit", "0.4"]
-    )
-    assert result.exit_code == EXIT_TIMEOUT, result.output
+    cmd = [
+        sys.executable,
+        "-m",
+        "ltlmanip",
+        "plan",
+        str(scene),
+        str(tmp_path / "a.ltl"),
+        "-o",
+        str(out),
+        "--time-limit",
+        "0.4",
+        "--seed",
+        "0",
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)  # fresh OMPL seed
+    assert proc.returncode == EXIT_TIMEOUT, proc.stderr
+    assert "partial plan" in proc.stderr and "Traceback" not in proc.stderr
     doc = json.loads(out.read_text())
     assert doc["status"] == "partial" and doc["iterations"]
     assert any("time limit" in d for d in doc["diagnostics"])

@@ -15,7 +15,7 @@ from _caged_scene import write_caged_scene
 
 from ltlmanip.api import PlanOptions, load_problem, plan_problem
 from ltlmanip.motion import build_backend
-from ltlmanip.plan import PlanStatus
+from ltlmanip.plan import PlanStatus, load_plan
 from ltlmanip.plan._validate import validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -64,8 +64,26 @@ def test_phi1_with_customer_locations_occupied_moves_a_blocker_first():
 
 
 def test_feedback_learns_to_avoid_the_walled_off_location(tmp_path):
+    # In a fresh process, so OMPL's generator starts from the seed (it is seeded once
+    # per process) rather than from wherever earlier tests left it.
     scene = write_caged_scene(tmp_path)
-    plan = plan_and_validate(scene, tmp_path / "goal.ltl")
+    out = tmp_path / "plan.json"
+    cmd = [
+        sys.executable,
+        "-m",
+        "ltlmanip",
+        "plan",
+        str(scene),
+        str(tmp_path / "goal.ltl"),
+        "-o",
+        str(out),
+        "--seed",
+        "0",
+        "-q",
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr  # includes the plan's own validation
+    plan = load_plan(out)
     first, last = plan.iterations[0], plan.iterations[-1]
     # the first guide goes to A (tie-break), its hold segment times out and gets heavier
     assert first.timed_out >= 1
@@ -73,6 +91,9 @@ def test_feedback_learns_to_avoid_the_walled_off_location(tmp_path):
     assert timed and timed[0]["segment"].endswith("-> A") and timed[0]["weight"] > 0
     assert last.guide_cost > first.guide_cost
     assert places(plan) == [("can", "B")]
+    problem = load_problem(scene, tmp_path / "goal.ltl")
+    with build_backend(problem.scene) as checker:
+        assert validate_plan(problem.scene, problem.dfa, plan, checker).ok
 
 
 def test_first_guide_prefers_the_walled_off_location(tmp_path):
