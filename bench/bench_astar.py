@@ -78,7 +78,19 @@ def first_guide(make_scene, formula, abstraction: str, search):
     return seconds, result, scene, dfa
 
 
-def bench_bar(ks, abstractions, dijkstra_max_k: int) -> None:
+def _fd(task, limit: float):
+    """FD A*+LM-cut; a run past ``limit`` seconds is reported as (None, limit)."""
+    import subprocess
+
+    from ltlmanip.pddl._downward import DownwardRun
+
+    try:
+        return run_fast_downward(task, search=LMCUT, timeout=limit)
+    except subprocess.TimeoutExpired:
+        return DownwardRun(None, math.inf, ())
+
+
+def bench_bar(ks, abstractions, dijkstra_max_k: int, fd_limit: float) -> None:
     have_fd = find_fast_downward() is not None
     print("\n## Bar, phi3: first guide (seconds from files; FD includes translator start-up)\n")
     print(
@@ -223,7 +235,7 @@ def bench_synergy(runs: int) -> None:
                     tot_d += time.perf_counter() - t0
                     assert math.isclose(ra.stats.cost, rd.stats.cost), (scene_name, ab)
                     iters += 1
-                    if ra.guide is None or not _simulate(
+                    if ra.guide is None or _simulate(
                         ra.guide, graph, weights, rng, cut_guide, Segment
                     ):
                         break
@@ -259,10 +271,12 @@ def _g(x) -> str:
 
 
 def _s(x) -> str:
-    return "-" if x is None else f"{x:.3f}"
+    return "-" if x is None else "timeout" if x == math.inf else f"{x:.3f}"
 
 
 def _ratio(a, b) -> str:
+    if a == math.inf:
+        return "inf"
     return "-" if a is None or not b else f"{a / b:.0f}x" if a / b >= 10 else f"{a / b:.1f}x"
 
 
@@ -274,11 +288,12 @@ def main() -> None:
     ap.add_argument("--k", type=int, nargs="+", default=[4, 5, 6, 7, 8])
     ap.add_argument("--abstraction", nargs="+", default=["naive", "manip"])
     ap.add_argument("--dijkstra-max-k", type=int, default=6)
+    ap.add_argument("--fd-limit", type=float, default=600.0, help="seconds per FD run")
     ap.add_argument("--runs", type=int, default=3, help="simulated synergy runs per scenario")
     ap.add_argument("--plot", type=Path, default=None, help="PNG for the sweep (needs matplotlib)")
     args = ap.parse_args()
     if args.what in ("bar", "all"):
-        bench_bar(args.k, args.abstraction, args.dijkstra_max_k)
+        bench_bar(args.k, args.abstraction, args.dijkstra_max_k, args.fd_limit)
     if args.what in ("sweep", "all"):
         rows = [(3, n) for n in (6, 8, 10, 12, 16, 20)] + [(m, 6) for m in (4, 5)]
         rows += [(m, n) for m in (6, 7, 8) for n in (10, 14, 20)]

@@ -6,6 +6,8 @@ Only benchmarks and tests use this; the planner itself never needs it.
 from __future__ import annotations
 
 import importlib.util
+import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -56,20 +58,26 @@ def run_fast_downward(
     with tempfile.TemporaryDirectory() as tmp:
         domain, problem = write_pddl(task, tmp)
         t0 = time.perf_counter()
-        proc = subprocess.run(
+        proc = subprocess.Popen(
             [sys.executable, str(driver), str(domain), str(problem), "--search", search],
             cwd=tmp,
-            capture_output=True,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
             text=True,
-            timeout=timeout,
-            check=False,
+            start_new_session=True,  # the driver starts the search binary: kill both
         )
+        try:
+            stdout, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            raise
         seconds = time.perf_counter() - t0
         plan_file = Path(tmp) / "sas_plan"
         if not plan_file.exists():
             if proc.returncode in _UNSOLVED:
                 return DownwardRun(None, seconds, ())
-            raise RuntimeError(f"Fast Downward failed ({proc.returncode}):\n{proc.stdout[-2000:]}")
+            raise RuntimeError(f"Fast Downward failed ({proc.returncode}):\n{stdout[-2000:]}")
         lines = plan_file.read_text(encoding="utf-8").splitlines()
         plan = tuple(x.strip("() ") for x in lines if x.startswith("("))
         return DownwardRun(parse_plan_cost(plan_file), seconds, plan)
