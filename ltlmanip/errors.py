@@ -33,6 +33,10 @@ def list_names(choices: Iterable[str]) -> str:
     return ", ".join(names) if names else "(none)"
 
 
+def _plural(word: str) -> str:
+    return word + ("es" if word.endswith(("s", "sh", "ch", "x")) else "s")
+
+
 class LtlManipError(Exception):
     """Base of every error ltlmanip raises on purpose."""
 
@@ -71,7 +75,7 @@ class UnknownNameError(InputError):
         prefix = f"{where}: " if where else ""
         super().__init__(
             f"{prefix}unknown {what} {name!r}{did_you_mean(name, choices)}; "
-            f"valid {what}s: {list_names(choices)}"
+            f"valid {_plural(what)}: {list_names(choices)}"
         )
 
 

@@ -41,6 +41,11 @@ COLUMNS = (
     help="Searches per abstraction for the timing mean and spread.",
 )
 @click.option(
+    "--search",
+    default=None,
+    help="Product search [default: dijkstra with --task-only, as in the thesis; else astar].",
+)
+@click.option(
     "--format",
     "fmt",
     type=click.Choice(["table", "csv", "json"]),
@@ -48,7 +53,12 @@ COLUMNS = (
     show_default=True,
 )
 def compare(
-    scene: str, spec: str, task_only: bool, runs: int, fmt: Literal["table", "csv", "json"]
+    scene: str,
+    spec: str,
+    task_only: bool,
+    runs: int,
+    search: str | None,
+    fmt: Literal["table", "csv", "json"],
 ) -> None:
     """Plan SPEC in SCENE with each abstraction and print them side by side.
 
@@ -58,11 +68,16 @@ def compare(
     of this abstraction's time. Without it: full synergy runs (default
     search and planner), with |P|, Ttask and Tmotion as in Table 5.1.
     """
+    from ltlmanip.errors import UnknownNameError
+    from ltlmanip.planning import SEARCHES
+
+    if search is not None and search not in SEARCHES:
+        raise UnknownNameError("search", search, SEARCHES, where="--search")
     if task_only:
-        rows = compare_rows(scene, spec, runs=runs)
+        rows = compare_rows(scene, spec, runs=runs, search=search or "dijkstra")
         click.echo(render(rows, fmt), nl=fmt != "csv")
     else:
-        rows = full_rows(scene, spec, runs=runs)
+        rows = full_rows(scene, spec, runs=runs, search=search or "astar")
         click.echo(render_full(rows, fmt), nl=fmt != "csv")
 
 
@@ -145,7 +160,7 @@ FULL_COLUMNS = (
 )
 
 
-def full_rows(scene: str, spec: str, *, runs: int) -> list[dict]:
+def full_rows(scene: str, spec: str, *, runs: int, search: str = "astar") -> list[dict]:
     """One row per abstraction: means over ``runs`` full synergy runs (seeds 0..runs-1)."""
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.api import PlanOptions, load_problem, plan_problem
@@ -153,7 +168,10 @@ def full_rows(scene: str, spec: str, *, runs: int) -> list[dict]:
     problem = load_problem(scene, spec)
     rows = []
     for name in ABSTRACTIONS:
-        plans = [plan_problem(problem, PlanOptions(abstraction=name, seed=s)) for s in range(runs)]
+        plans = [
+            plan_problem(problem, PlanOptions(abstraction=name, search=search, seed=s))
+            for s in range(runs)
+        ]
         totals = [p.totals for p in plans]
         rows.append(
             {

@@ -48,7 +48,7 @@ DEFAULT_SEARCH = "astar"
     type=click.Choice(sorted(SEARCHES)),
     default=DEFAULT_SEARCH,
     show_default=True,
-    help="Product search (dijkstra is the reference).",
+    help="Product search: astar (exact), dijkstra (the thesis' reference), wastar (<= 2x).",
 )
 @click.option(
     "--planner", default=None, help="OMPL geometric planner [default: the scene's, else KPIECE1]."
