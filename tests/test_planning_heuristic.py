@@ -127,3 +127,29 @@ def test_a_letter_no_location_gives_is_proved_unreachable_by_the_relaxation():
         assert h(v0, both.step_mask(both.initial, graph.letter(v0))) == math.inf, name
         easy = ProductHeuristic(cls(scene, dfa.propositions), dfa)
         assert easy(v0, dfa.step_mask(dfa.initial, 0)) < math.inf
+
+
+def test_zero_one_bfs_labels_equal_the_dijkstra_labels():
+    """The initial build (0-1 BFS) gives exactly the labels of the heap Dijkstra."""
+    import math as _math
+    from pathlib import Path as _Path
+
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import load_problem
+    from ltlmanip.planning._heuristic import ProductHeuristic
+
+    root = _Path(__file__).resolve().parent.parent
+    for scene, spec in [("bar_k3_occupied", "bar_phi2"), ("serving", "serving_phi4")]:
+        problem = load_problem(root / f"scenes/{scene}.toml", root / f"specs/{spec}.ltl")
+        for cls in ABSTRACTIONS.values():
+            h = ProductHeuristic(cls(problem.scene, problem.dfa.propositions), problem.dfa)
+            bfs = list(h.values)
+            h.values = [_math.inf] * len(bfs)
+            seeds = []
+            for qi, acc in enumerate(h._accepting):
+                if acc:
+                    for a in range(h.num_nodes):
+                        h.values[qi * h.num_nodes + a] = 0.0
+                        seeds.append((0.0, qi * h.num_nodes + a))
+            h._propagate(seeds)
+            assert h.values == bfs

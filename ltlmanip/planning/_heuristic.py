@@ -29,6 +29,7 @@ them can reach acceptance either, so the search prunes them.
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Hashable, Mapping
 from heapq import heappop, heappush
 
@@ -68,7 +69,10 @@ class ProductHeuristic:
                 for a in range(self.num_nodes):
                     self.values[qi * self.num_nodes + a] = 0.0
                     seeds.append((0.0, qi * self.num_nodes + a))
-        self._propagate(seeds)
+        if all(c in (0, 1) for c in self.cost):
+            self._propagate_01([idx for _, idx in seeds])
+        else:
+            self._propagate(seeds)
 
     # -- lookups ------------------------------------------------------------
 
@@ -144,6 +148,41 @@ class ProductHeuristic:
                     if nd < values[k]:
                         values[k] = nd
                         heappush(heap, (nd, k))
+
+    def _propagate_01(self, sources: list[int]) -> None:
+        """:meth:`_propagate` for edge costs in {0, 1}: a 0-1 BFS, no heap.
+
+        Same labels as the Dijkstra (a node's label only ever decreases and a
+        0-edge successor is served before any 1-edge one), at a fraction of
+        the cost: the initial weights are all 0 or 1.
+        """
+        n, values, cost = self.num_nodes, self.values, self.cost
+        preds, inverse, node_letter = self._preds, self._inverse, self._node_letter
+        queue = deque(sources)
+        pop, front, back = queue.popleft, queue.appendleft, queue.append
+        while queue:
+            idx = pop()
+            d = values[idx]
+            qj, b = divmod(idx, n)
+            sources_q = inverse[node_letter[b]][qj]
+            if not sources_q:
+                continue
+            for qi in sources_q:  # stutter: free
+                k = qi * n + b
+                if d < values[k]:
+                    values[k] = d
+                    front(k)
+            for a, e in preds[b]:
+                c = cost[e]
+                nd = d + c
+                for qi in sources_q:
+                    k = qi * n + a
+                    if nd < values[k]:
+                        values[k] = nd
+                        if c:
+                            back(k)
+                        else:
+                            front(k)
 
 
 def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[Hashable], list[list[int]]]:
