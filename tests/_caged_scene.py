@@ -46,11 +46,23 @@ def _location(name: str, xy, labels: str) -> str:
 JOINTS = ", ".join(f'"panda_joint{i}"' for i in range(1, 8))
 
 
-def write_caged_scene(directory: Path, *, caged_first: bool = True) -> Path:
-    """Write ``caged.toml`` (robot, table, walls) and ``goal.ltl`` into ``directory``."""
-    caged = _location("A", CAGE_XY, '"goal", "pocket"')
+FAR_XY = (1.0, 0.3)
+"""Beyond the arm's reach: no IK solution for a pre-image there."""
+
+
+def write_caged_scene(
+    directory: Path, *, caged_first: bool = True, unreachable: bool = False
+) -> Path:
+    """Write ``caged.toml`` (robot, table, walls) and ``goal.ltl`` into ``directory``.
+
+    ``unreachable``: A is instead out of the arm's reach (no walls), so its
+    grasp/place is infeasible by IK.
+    """
+    caged = _location("A", FAR_XY if unreachable else CAGE_XY, '"goal", "pocket"')
     free = _location("B", (0.42, 0.0), '"goal"')
     goals = caged + free if caged_first else free + caged
+    table = _box("table", (0.6, 0.0, -0.02), (0.9, 1.6, 0.04))
+    walls = "" if unreachable else cage_obstacles()
     text = f"""name = "caged"
 description = "Two goal locations; A is walled off (motion queries time out), B is free"
 
@@ -66,7 +78,7 @@ fixed_joints = {{ panda_finger_joint1 = 0.04 }}
 query_time = 0.05
 time_limit = 60.0
 
-{_box("table", (0.6, 0.0, -0.02), (0.9, 1.6, 0.04))}{cage_obstacles()}{goals}[[locations]]
+{table}{walls}{goals}[[locations]]
 name = "S"
 pose = {{ xyz = [0.45, -0.35, 0.06] }}
 labels = []

@@ -128,3 +128,22 @@ def test_same_seed_gives_the_same_plan(tmp_path):
     a, b = _plan_subprocess(tmp_path, "a", 7), _plan_subprocess(tmp_path, "b", 7)
     assert a["actions"] == b["actions"]
     assert a["word"] == b["word"] and a["options"]["seed"] == 7
+
+
+def test_an_unreachable_place_gets_infinite_weight_and_a_diagnostic(tmp_path):
+    scene = write_caged_scene(tmp_path, unreachable=True)
+    plan = plan_and_validate(scene, tmp_path / "goal.ltl")
+    first = plan.iterations[0]
+    assert first.infeasible == 1
+    assert any(c["status"] == "infeasible" and c["weight"] == "inf" for c in first.weight_changes)
+    assert any("can at A" in d and "IK" in d for d in plan.diagnostics)
+    assert places(plan) == [("can", "B")]
+
+
+def test_a_spec_that_needs_the_unreachable_place_has_no_plan(tmp_path):
+    from ltlmanip.errors import UnsatisfiableError
+
+    scene = write_caged_scene(tmp_path, unreachable=True)
+    (tmp_path / "pocket.ltl").write_text("F can@pocket\n")
+    with pytest.raises(UnsatisfiableError, match="can at A"):
+        plan_problem(load_problem(scene, tmp_path / "pocket.ltl"), PlanOptions())
