@@ -15,6 +15,7 @@ from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
 from ltlmanip.plan._model import (
+    ActionKind,
     IterationStats,
     Plan,
     PlanAction,
@@ -122,13 +123,16 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
     abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
     search = SEARCHES[options.search]
     settings = scene.planner
-    resolved = {
+    planner = options.planner or settings.planner
+    query_time = options.query_time or settings.query_time
+    time_limit = options.time_limit or settings.time_limit
+    resolved: dict[str, object] = {
         "abstraction": options.abstraction,
         "search": options.search,
-        "planner": options.planner or settings.planner,
+        "planner": planner,
         "seed": options.seed,
-        "query_time": options.query_time or settings.query_time,
-        "time_limit": options.time_limit or settings.time_limit,
+        "query_time": query_time,
+        "time_limit": time_limit,
         "task_only": options.task_only,
     }
     t0 = time.perf_counter()
@@ -137,10 +141,10 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
     if scene.robot is None:
         from ltlmanip.errors import SceneError
 
-        raise SceneError(scene.path, "robot", "this scene has no [robot]; use --task-only")
+        raise SceneError(scene.path or scene.name, "robot", "no [robot]; use --task-only")
     from ltlmanip.motion import build_backend
 
-    backend = build_backend(scene, planner=resolved["planner"], seed=options.seed)
+    backend = build_backend(scene, planner=planner, seed=options.seed)
     try:
         loop = SynergyLoop(
             abstraction,
@@ -148,7 +152,7 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
             search,
             Weights(abstraction),
             backend,
-            LoopConfig(query_time=resolved["query_time"], time_limit=resolved["time_limit"]),
+            LoopConfig(query_time=query_time, time_limit=time_limit),
             progress=progress,
         )
         result = loop.run()
@@ -206,7 +210,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
     for item in result.items:
         if isinstance(item, SolvedSegment):
             seg = item.segment
-            kind = "hold" if seg.held else "move"
+            kind: ActionKind = "hold" if seg.held else "move"
             source = None if seg.before is None else seg.before.location
             act = PlanAction(
                 kind,
@@ -221,8 +225,14 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
             resting = tuple(
                 sorted((o, at) for o, at in placements.items() if o not in (held, a.obj))
             )
+            manipulation: ActionKind = "grasp" if a.kind == "grasp" else "place"
             act = PlanAction(
-                a.kind, a.obj, a.location, None, _trajectory(names, item.path, backend), resting
+                manipulation,
+                a.obj,
+                a.location,
+                None,
+                _trajectory(names, item.path, backend),
+                resting,
             )
             if a.kind == "grasp":
                 held = a.obj

@@ -20,7 +20,8 @@ class Pose:
     @staticmethod
     def from_rpy(xyz, rpy) -> Pose:
         """Pose from translation and roll/pitch/yaw in radians (URDF convention)."""
-        return Pose(tuple(float(v) for v in xyz), quat_from_rpy(*rpy))
+        x, y, z = (float(v) for v in xyz)
+        return Pose((x, y, z), quat_from_rpy(*rpy))
 
     def matrix(self) -> np.ndarray:
         """The 4x4 homogeneous matrix. Shape: (4, 4)."""
@@ -74,6 +75,8 @@ def pose_from_matrix(m: np.ndarray) -> Pose:
     else:
         s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
         q = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
-    if q[0] < 0:
-        q = tuple(-v for v in q)
-    return Pose(tuple(float(v) for v in m[:3, 3]), tuple(float(v) for v in q))
+    w, x, y, z = (float(v) for v in q)
+    if w < 0:
+        w, x, y, z = -w, -x, -y, -z
+    px, py, pz = (float(v) for v in m[:3, 3])
+    return Pose((px, py, pz), (w, x, y, z))

@@ -112,8 +112,8 @@ class _Replay:
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location
-        if obj not in self.placements:
-            self.fail(where, f"unknown object {obj!r}")
+        if obj not in self.placements or loc is None:
+            self.fail(where, f"unknown object {obj!r} or no location")
             return
         if action.kind == "grasp":
             if self.held is not None:
@@ -137,7 +137,7 @@ class _Replay:
 
     def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
         traj = action.trajectory
-        if self.checker is None:
+        if self.checker is None or self.q is None:
             return
         if traj is None or not traj.positions:
             self.fail(where, "has no trajectory")
@@ -171,6 +171,7 @@ class _Replay:
         self.q = tuple(traj.positions[-1])
 
     def controller(self, where, kind, positions, obj, loc, world_in, world_out) -> None:
+        assert self.checker is not None
         """A grasp/place: reach the grasp pose, then leave with/without the object.
 
         Up to contact the gripper may touch the object at rest (grasp) or the
@@ -197,6 +198,7 @@ class _Replay:
 
     def contact(self, positions, obj: str, loc: str) -> tuple[int, float, float]:
         """Waypoint closest to the grasp pose of ``obj`` at ``loc``: (index, metres, radians)."""
+        assert self.checker is not None
         target = self.scene.location(loc).pose.matrix() @ self.scene.object(obj).grasp.matrix()
         best = (math.inf, math.inf, 0)
         for i, q in enumerate(positions):
