@@ -119,7 +119,7 @@ class RobotSpec:
     package_dirs: tuple[Path, ...] = ()
     """Directories searched for ``package://NAME/...`` mesh URIs."""
     fixed_joints: dict[str, float] = field(default_factory=dict, hash=False)
-    """Values for movable non-planning joints (e.g. gripper fingers); default 0 or the lower limit."""
+    """Values of movable non-planning joints (e.g. fingers); default 0 or the lower limit."""
 
 
 @dataclass(frozen=True)
