@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
+from ltlmanip._output import write_output
 from ltlmanip.errors import OutputExistsError, PlanFileError
 from ltlmanip.plan._model import (
     PLAN_FORMAT,
@@ -122,10 +121,6 @@ def load_plan(path: str | Path) -> Plan:
 def write_plan(plan: Plan, path: str | Path, *, force: bool = False) -> None:
     """Write ``plan.json`` atomically; refuses to overwrite unless ``force``."""
     path = Path(path)
-    if path.exists() and not force:
+    if path.exists() and not force:  # refuse before serialising
         raise OutputExistsError(path)
-    text = json.dumps(plan_to_dict(plan), indent=1)
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text + "\n")
-    os.replace(tmp, path)
+    write_output(path, json.dumps(plan_to_dict(plan), indent=1) + "\n", force=force)

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import logging
-import os
-import tempfile
 from pathlib import Path
 
 import viser
 
+from ltlmanip._output import write_output
 from ltlmanip.errors import OutputExistsError
 from ltlmanip.plan import Plan
 from ltlmanip.scene import Scene
@@ -57,11 +56,7 @@ def write_html(scene: Scene, plan: Plan | None, path: str | Path, *, force: bool
     if path.exists() and not force:
         raise OutputExistsError(path)
     text = record_html(scene, plan)
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    write_output(path, text, force=force)
     log.info("wrote %s (%d bytes)", path, len(text))
     return path
 
