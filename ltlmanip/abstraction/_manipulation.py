@@ -9,6 +9,7 @@ index or ``gripper``), and the node's letter. Edges follow the action graph
 from __future__ import annotations
 
 from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._packed import PackedNodes
 from ltlmanip.abstraction._protocol import GRIPPER, AbstractState, Action
 from ltlmanip.scene import Scene
 
@@ -17,7 +18,7 @@ _ACTIONS = (Action.MOVE, Action.GRASP, Action.HOLD, Action.PLACE)
 _CODES = {a: i for i, a in enumerate(_ACTIONS)}
 
 
-class ManipulationAbstraction:
+class ManipulationAbstraction(PackedNodes):
     """Nodes (object locations, ee, grasped, action); moves along the location graph."""
 
     name = "manip"
@@ -25,19 +26,11 @@ class ManipulationAbstraction:
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
         self.scene = scene
         self.propositions = tuple(propositions)
-        lay = self.layout = build_layout(scene, self.propositions)
+        lay = build_layout(scene, self.propositions)
+        self._init_packing(lay, 2 + bits_for(len(lay.node_names)))
         self.object_names = lay.object_names
-        n, m = len(lay.location_names), len(lay.object_names)
-        self._n, self._m = n, m
         self._ee_shift = 2
         self._ee_mask = (1 << bits_for(len(lay.node_names))) - 1
-        self._g_shift = 2 + bits_for(len(lay.node_names))
-        self._g_mask = (1 << bits_for(m + 1)) - 1
-        self._o_shift = self._g_shift + bits_for(m + 1)
-        self._o_bits = lay.obj_bits
-        self._o_mask = (1 << self._o_bits) - 1
-        self.letter_shift = self._o_shift + m * self._o_bits
-        """Bits below the letter; ``letter(node) == node >> letter_shift``."""
         self._moves = tuple(
             tuple((nb - ee) << self._ee_shift for nb in lay.neighbours[ee])
             for ee in range(len(lay.node_names))
@@ -48,9 +41,6 @@ class ManipulationAbstraction:
     def start(self) -> int:
         lay = self.layout
         return self._pack(lay.initial, lay.start_node, None, MOVE)
-
-    def letter(self, node: int) -> int:
-        return node >> self.letter_shift
 
     def successors(self, node: int) -> list[tuple[int, float]]:
         action = node & 3
@@ -104,34 +94,4 @@ class ManipulationAbstraction:
     # -- packing ------------------------------------------------------------
 
     def _pack(self, locs, ee: int, grasped: str | None, action: int) -> int:
-        lay = self.layout
-        g = self._m if grasped is None else lay.object_names.index(grasped)
-        node = action | (ee << self._ee_shift) | (g << self._g_shift)
-        letter = 0
-        for i, v in enumerate(locs):
-            node |= v << (self._o_shift + i * self._o_bits)
-            if v != self._n:
-                letter |= lay.masks[i][v]
-        return node | (letter << self.letter_shift)
-
-    def _object_at(self, node: int, loc: int) -> int:
-        """Index of the object resting at ``loc``, or -1."""
-        shift, bits, mask = self._o_shift, self._o_bits, self._o_mask
-        for i in range(self._m):
-            if (node >> (shift + i * bits)) & mask == loc:
-                return i
-        return -1
-
-    def _pick(self, node: int, i: int, loc: int) -> int:
-        """Object i from ``loc`` into the gripper: grasped = i, letter loses its mask."""
-        shift = self._o_shift + i * self._o_bits
-        node += (self._n - loc) << shift
-        node += (i - self._m) << self._g_shift
-        return node - (self.layout.masks[i][loc] << self.letter_shift)
-
-    def _drop(self, node: int, i: int, loc: int) -> int:
-        """Object i from the gripper to ``loc``: grasped = none, letter gains its mask."""
-        shift = self._o_shift + i * self._o_bits
-        node -= (self._n - loc) << shift
-        node += (self._m - i) << self._g_shift
-        return node + (self.layout.masks[i][loc] << self.letter_shift)
+        return self._pack_common(locs, grasped) | action | (ee << self._ee_shift)

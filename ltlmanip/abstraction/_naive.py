@@ -11,11 +11,12 @@ grasped, and places the grasped object at its location when that is free
 from __future__ import annotations
 
 from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._packed import PackedNodes
 from ltlmanip.abstraction._protocol import GRIPPER, AbstractState
 from ltlmanip.scene import Scene
 
 
-class NaiveAbstraction:
+class NaiveAbstraction(PackedNodes):
     """Nodes (object locations, robot location, grasped); moves between any two locations."""
 
     name = "naive"
@@ -23,28 +24,18 @@ class NaiveAbstraction:
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
         self.scene = scene
         self.propositions = tuple(propositions)
-        lay = self.layout = build_layout(scene, self.propositions)
+        lay = build_layout(scene, self.propositions)
+        n = len(lay.location_names)
+        self._init_packing(lay, bits_for(n + 1))
         self.object_names = lay.object_names
-        n, m = len(lay.location_names), len(lay.object_names)
-        self._n, self._m = n, m
         self._start_area = lay.node_names[lay.start_node]
         self._r_mask = (1 << bits_for(n + 1)) - 1
-        self._g_shift = bits_for(n + 1)
-        self._g_mask = (1 << bits_for(m + 1)) - 1
-        self._o_shift = self._g_shift + bits_for(m + 1)
-        self._o_bits = lay.obj_bits
-        self._o_mask = (1 << self._o_bits) - 1
-        self.letter_shift = self._o_shift + m * self._o_bits
-        """Bits below the letter; ``letter(node) == node >> letter_shift``."""
         self._moves = tuple(tuple(t - r for t in range(n) if t != r) for r in range(n + 1))
 
     def start(self) -> int:
         lay = self.layout
         r = lay.start_node if lay.start_node < self._n else self._n
         return self._pack(lay.initial, r, None)
-
-    def letter(self, node: int) -> int:
-        return node >> self.letter_shift
 
     def successors(self, node: int) -> list[tuple[int, float]]:
         r = node & self._r_mask
@@ -98,31 +89,4 @@ class NaiveAbstraction:
         return len(scene.locations) * arrangements(scene) + (0 if start_is_location else 1)
 
     def _pack(self, locs, r: int, grasped: str | None) -> int:
-        lay = self.layout
-        g = self._m if grasped is None else lay.object_names.index(grasped)
-        node = r | (g << self._g_shift)
-        letter = 0
-        for i, v in enumerate(locs):
-            node |= v << (self._o_shift + i * self._o_bits)
-            if v != self._n:
-                letter |= lay.masks[i][v]
-        return node | (letter << self.letter_shift)
-
-    def _object_at(self, node: int, loc: int) -> int:
-        shift, bits, mask = self._o_shift, self._o_bits, self._o_mask
-        for i in range(self._m):
-            if (node >> (shift + i * bits)) & mask == loc:
-                return i
-        return -1
-
-    def _pick(self, node: int, i: int, loc: int) -> int:
-        shift = self._o_shift + i * self._o_bits
-        node += (self._n - loc) << shift
-        node += (i - self._m) << self._g_shift
-        return node - (self.layout.masks[i][loc] << self.letter_shift)
-
-    def _drop(self, node: int, i: int, loc: int) -> int:
-        shift = self._o_shift + i * self._o_bits
-        node -= (self._n - loc) << shift
-        node += (self._m - i) << self._g_shift
-        return node + (self.layout.masks[i][loc] << self.letter_shift)
+        return self._pack_common(locs, grasped) | r

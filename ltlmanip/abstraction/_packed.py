@@ -1,0 +1,67 @@
+"""Bit fields shared by both abstractions: grasped object, object locations, letter.
+
+A node is an int; below ``_g_shift`` each abstraction keeps its own fields
+(robot position, action). Then come the grasped object (``m`` = nothing),
+each object's location index (``n`` = in the gripper) and, in the top bits,
+the node's letter, kept up to date by every pick and drop so that
+``letter(node)`` is a single shift.
+"""
+
+from __future__ import annotations
+
+from ltlmanip.abstraction._layout import Layout, bits_for
+
+
+class PackedNodes:
+    """Packing of the fields common to both abstractions (subclasses set ``low_bits``)."""
+
+    layout: Layout
+
+    def _init_packing(self, layout: Layout, low_bits: int) -> None:
+        self.layout = layout
+        n, m = len(layout.location_names), len(layout.object_names)
+        self._n, self._m = n, m
+        self._g_shift = low_bits
+        self._g_mask = (1 << bits_for(m + 1)) - 1
+        self._o_shift = low_bits + bits_for(m + 1)
+        self._o_bits = layout.obj_bits
+        self._o_mask = (1 << self._o_bits) - 1
+        self.letter_shift = self._o_shift + m * self._o_bits
+        """Bits below the letter; ``letter(node) == node >> letter_shift``."""
+
+    def letter(self, node: int) -> int:
+        return node >> self.letter_shift
+
+    def _pack_common(self, locs, grasped: str | None) -> int:
+        """Grasped, object and letter fields of a node (low fields left 0)."""
+        lay = self.layout
+        g = self._m if grasped is None else lay.object_names.index(grasped)
+        node = g << self._g_shift
+        letter = 0
+        for i, v in enumerate(locs):
+            node |= v << (self._o_shift + i * self._o_bits)
+            if v != self._n:
+                letter |= lay.masks[i][v]
+        return node | (letter << self.letter_shift)
+
+    def _object_at(self, node: int, loc: int) -> int:
+        """Index of the object resting at ``loc``, or -1."""
+        shift, bits, mask = self._o_shift, self._o_bits, self._o_mask
+        for i in range(self._m):
+            if (node >> (shift + i * bits)) & mask == loc:
+                return i
+        return -1
+
+    def _pick(self, node: int, i: int, loc: int) -> int:
+        """Object i from ``loc`` into the gripper: grasped = i, letter loses its mask."""
+        shift = self._o_shift + i * self._o_bits
+        node += (self._n - loc) << shift
+        node += (i - self._m) << self._g_shift
+        return node - (self.layout.masks[i][loc] << self.letter_shift)
+
+    def _drop(self, node: int, i: int, loc: int) -> int:
+        """Object i from the gripper to ``loc``: grasped = none, letter gains its mask."""
+        shift = self._o_shift + i * self._o_bits
+        node -= (self._n - loc) << shift
+        node += (self._m - i) << self._g_shift
+        return node + (self.layout.masks[i][loc] << self.letter_shift)
