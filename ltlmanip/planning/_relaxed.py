@@ -1,17 +1,21 @@
 """A small relaxed abstraction that every concrete abstraction node maps onto.
 
-The map ``alpha`` keeps what decides the letter and what costs: the action
-field, the *class* of the end effector's graph node, what is held (a
-relevant object, some irrelevant one, nothing) and the class of each
-relevant object's location. An object is relevant when some proposition
-mentions it; two locations are in one class when every relevant object
-gets the same letter bits at either. Intermediate areas keep a class each
-(manipulation abstraction); the naive abstraction's start area too.
+The map ``alpha`` keeps what decides the letter and what costs: the *class*
+of the end effector's graph node, what is held (a relevant object, some
+irrelevant one, nothing) and the class of each relevant object's location.
+An object is relevant when some proposition mentions it; two locations are
+in one class when every relevant object gets the same letter bits at
+either. Intermediate areas keep a class each (manipulation abstraction);
+the naive abstraction's start area too. The manipulation abstraction's
+action field is dropped: its grasp and place nodes map onto the move and
+hold nodes next to them, and the 0-weight move -> grasp and hold -> place
+transitions stay inside one relaxed node.
 
 The relaxed rules keep every concrete edge: each concrete transition u -> v
 is either a relaxed edge alpha(u) -> alpha(v) or stays inside one relaxed
-node (a move between two locations of one class). They drop what only
-restricts: a grasp needs the object's class equal to the robot's, a place
+node (a move between two locations of one class, a move -> grasp or
+hold -> place step). They drop what only restricts: the robot may move from
+any node, a grasp needs the object's class equal to the robot's, a place
 never checks that the location is free, irrelevant objects are grasped and
 placed anywhere. So a shortest relaxed path is never longer than a concrete
 one (see ``docs/search.md``).
@@ -21,18 +25,15 @@ from __future__ import annotations
 
 from collections import deque
 
-from ltlmanip.abstraction import GRIPPER, AbstractState, Action
+from ltlmanip.abstraction import GRIPPER, AbstractState
 
-MOVE, GRASP, HOLD, PLACE = 0, 1, 2, 3
-_ACTION_CODE = {None: MOVE, Action.MOVE: MOVE, Action.GRASP: GRASP, Action.HOLD: HOLD}
-_ACTION_CODE[Action.PLACE] = PLACE
 NONE, OTHER = -1, -2
 """``held`` values besides a relevant object's index: nothing, an irrelevant object."""
 GRIP = -1
 """Class of a relevant object that is in the gripper."""
 
-RelaxedNode = tuple[int, int, int, tuple[int, ...]]
-"""(action code, robot class, held, class of each relevant object)."""
+RelaxedNode = tuple[int, int, tuple[int, ...]]
+"""(robot class, held, class of each relevant object)."""
 
 
 class RelaxedGraph:
@@ -44,7 +45,7 @@ class RelaxedGraph:
     def __init__(self, abstraction):
         lay = abstraction.layout
         self.manip = abstraction.name == "manip"
-        """Whether nodes carry the manipulation abstraction's action field."""
+        """Whether moves follow the location graph (else: any location to any other)."""
         n_loc = len(lay.location_names)
         masks = lay.masks
         self.relevant = tuple(i for i in range(len(masks)) if any(masks[i]))
@@ -113,7 +114,7 @@ class RelaxedGraph:
             for i in self.relevant
         )
         held = NONE if state.grasped is None else self._rel_index.get(state.grasped, OTHER)
-        return (_ACTION_CODE[state.action], self._node_class[state.ee], held, classes)
+        return (self._node_class[state.ee], held, classes)
 
     # -- building -----------------------------------------------------------
 
@@ -129,7 +130,7 @@ class RelaxedGraph:
         if found is None:
             found = self.index[node] = len(self.nodes)
             self.nodes.append(node)
-            self.letters.append(self._letter(node[3]))
+            self.letters.append(self._letter(node[2]))
             queue.append(found)
         return found
 
@@ -144,26 +145,19 @@ class RelaxedGraph:
 
     def successors(self, node: RelaxedNode) -> list[tuple[RelaxedNode, float]]:
         """Relaxed successors with their initial cost."""
-        act, r, held, cls = node
-        on_location = r < self.n_loc_classes
-        out: list[tuple[RelaxedNode, float]] = []
-        if not self.manip or act in (MOVE, HOLD):
-            out += [((act, r2, held, cls), 1.0) for r2 in self.robot_adj[r]]
-        if not on_location:
+        r, held, cls = node
+        out: list[tuple[RelaxedNode, float]] = [((r2, held, cls), 1.0) for r2 in self.robot_adj[r]]
+        if r >= self.n_loc_classes:  # an area: no grasp or place
             return out
-        if self.manip and act in (MOVE, HOLD):
-            out.append(((GRASP if act == MOVE else PLACE, r, held, cls), 0.0))
-            return out
-        if act in (GRASP, MOVE) and held == NONE:  # naive has no action: act is MOVE
-            after = HOLD if self.manip else MOVE
+        if held == NONE:
             for j, c in enumerate(cls):
                 if c == r:
-                    out.append(((after, r, j, _with(cls, j, GRIP)), 0.0))
+                    out.append(((r, j, _with(cls, j, GRIP)), 0.0))
             if self._has_other:
-                out.append(((after, r, OTHER, cls), 0.0))
-        if act in (PLACE, MOVE) and held != NONE:
+                out.append(((r, OTHER, cls), 0.0))
+        else:
             placed = cls if held == OTHER else _with(cls, held, r)
-            out.append(((MOVE, r, NONE, placed), 0.0))
+            out.append(((r, NONE, placed), 0.0))
         return out
 
 
