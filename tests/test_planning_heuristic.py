@@ -90,6 +90,7 @@ def test_repair_after_lowered_costs_equals_recomputing(seed):
     weights = Weights(graph)
     rng = random.Random(seed)
     transitions = reachable_edges(graph)
+    assert h.values == reference_values(h)  # the initial build, too
     for _ in range(3):
         for u, v, _ in rng.sample(transitions, min(8, len(transitions))):
             weights.set(u, v, rng.choice((0.0, 0.25)))
@@ -129,8 +130,8 @@ def test_a_letter_no_location_gives_is_proved_unreachable_by_the_relaxation():
         assert easy(v0, dfa.step_mask(dfa.initial, 0)) < math.inf
 
 
-def test_zero_one_bfs_labels_equal_the_dijkstra_labels():
-    """The initial build (0-1 BFS) gives exactly the labels of the heap Dijkstra."""
+def test_initial_labels_equal_the_heap_dijkstra_labels():
+    """The initial build (scipy's Dijkstra on a sparse matrix) equals the heap Dijkstra's labels."""
     import math as _math
     from pathlib import Path as _Path
 

@@ -29,9 +29,12 @@ them can reach acceptance either, so the search prunes them.
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Hashable, Mapping
 from heapq import heappop, heappush
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
 from ltlmanip.planning._product import SteppableDfa
 from ltlmanip.planning._relaxed import RelaxedGraph
@@ -61,18 +64,8 @@ class ProductHeuristic:
             self._preds[b].append((a, e))
         self._alpha: dict[int, int] = {}
         self._seen: dict[tuple[int, int], float] = {}
-        self.values = [math.inf] * (len(self.states) * self.num_nodes)
+        self.values: list[float] = self._initial_values()
         """h of relaxed product node (a, qi) at ``qi * num_nodes + a``."""
-        seeds = []
-        for qi, acc in enumerate(self._accepting):
-            if acc:
-                for a in range(self.num_nodes):
-                    self.values[qi * self.num_nodes + a] = 0.0
-                    seeds.append((0.0, qi * self.num_nodes + a))
-        if all(c in (0, 1) for c in self.cost):
-            self._propagate_01([idx for _, idx in seeds])
-        else:
-            self._propagate(seeds)
 
     # -- lookups ------------------------------------------------------------
 
@@ -149,40 +142,45 @@ class ProductHeuristic:
                         values[k] = nd
                         heappush(heap, (nd, k))
 
-    def _propagate_01(self, sources: list[int]) -> None:
-        """:meth:`_propagate` for edge costs in {0, 1}: a 0-1 BFS, no heap.
+    def _initial_values(self) -> list[float]:
+        """The backward Dijkstra from every accepting (a, qi), run by ``scipy.sparse.csgraph``.
 
-        Same labels as the Dijkstra (a node's label only ever decreases and a
-        0-edge successor is served before any 1-edge one), at a fraction of
-        the cost: the initial weights are all 0 or 1.
+        The relaxed product is built as a sparse matrix with numpy (row = the
+        target of a product edge, column = its source, so a search from the
+        accepting rows walks the edges backwards) and searched in C: the
+        same labels as :meth:`_propagate` from the accepting seeds (the tests
+        compare them), several times faster. Explicit zero entries are edges
+        to ``csgraph``; no (target, source) pair occurs twice (relaxed edges
+        are distinct and never loops, stutters are loops of the relaxed
+        graph), so no entries get summed.
         """
-        n, values, cost = self.num_nodes, self.values, self.cost
-        preds, inverse, node_letter = self._preds, self._inverse, self._node_letter
-        queue = deque(sources)
-        pop, front, back = queue.popleft, queue.appendleft, queue.append
-        while queue:
-            idx = pop()
-            d = values[idx]
-            qj, b = divmod(idx, n)
-            sources_q = inverse[node_letter[b]][qj]
-            if not sources_q:
-                continue
-            for qi in sources_q:  # stutter: free
-                k = qi * n + b
-                if d < values[k]:
-                    values[k] = d
-                    front(k)
-            for a, e in preds[b]:
-                c = cost[e]
-                nd = d + c
-                for qi in sources_q:
-                    k = qi * n + a
-                    if nd < values[k]:
-                        values[k] = nd
-                        if c:
-                            back(k)
-                        else:
-                            front(k)
+        n, n_states = self.num_nodes, len(self.states)
+        accepting = np.repeat(np.asarray(self._accepting, dtype=bool), n)
+        if not accepting.any():
+            return [math.inf] * (n_states * n)
+        table = np.asarray(self._table, dtype=np.int64)
+        node_letter = np.asarray(self._node_letter, dtype=np.int64)
+        ends = np.asarray([(a, b) for a, b, _ in self.graph.edges], dtype=np.int64).reshape(-1, 2)
+        src_node, dst_node = ends[:, 0], ends[:, 1]
+        rows_q = np.arange(n_states, dtype=np.int64)[:, None]
+        nodes = np.arange(n, dtype=np.int64)
+        # relaxed edge (a, qi) -> (b, delta(qi, L(b))) and stutter (a, qi) -> (a, delta(qi, L(a)))
+        source = np.concatenate([(rows_q * n + src_node).ravel(), (rows_q * n + nodes).ravel()])
+        target = np.concatenate(
+            [
+                (table[:, node_letter[dst_node]] * n + dst_node).ravel(),
+                (table[:, node_letter] * n + nodes).ravel(),
+            ]
+        )
+        edge_cost = np.asarray(self.cost, dtype=np.float64)
+        cost = np.concatenate([np.tile(edge_cost, n_states), np.zeros(n_states * n)])
+        keep = (source != target) & ~accepting[source]  # accepting labels are 0 already
+        size = n_states * n
+        matrix = csr_matrix((cost[keep], (target[keep], source[keep])), shape=(size, size))
+        dist = csgraph_dijkstra(
+            matrix, directed=True, indices=np.flatnonzero(accepting), min_only=True
+        )
+        return dist.tolist()
 
 
 def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[Hashable], list[list[int]]]:
