@@ -55,13 +55,15 @@ class ProductHeuristic:
         """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
         self.state_index: dict[Hashable, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
-        self._inverse = _inverse(self._table, len(letters))
+        self._n_letters = len(letters)
         self.cost = [c for _, _, c in graph.edges]
         """Current cost of each relaxed edge (lower bound of the concrete weights)."""
-        self._edge = {(a, b): e for e, (a, b, _) in enumerate(graph.edges)}
-        self._preds: list[list[tuple[int, int]]] = [[] for _ in graph.nodes]
-        for e, (a, b, _) in enumerate(graph.edges):
-            self._preds[b].append((a, e))
+        n = self.num_nodes
+        self._edge = {a * n + b: e for e, (a, b, _) in enumerate(graph.edges)}
+        """``a * num_nodes + b`` -> index of relaxed edge a -> b (int keys: nothing for the GC)."""
+        self._preds: list[list[tuple[int, int]]] | None = None
+        self._inverse: list[list[list[int]]] | None = None
+        """Predecessor lists and inverse DFA table, built on the first repair only."""
         self._alpha: dict[int, int] = {}
         self._seen: dict[tuple[int, int], float] = {}
         self.values: list[float] = self._initial_values()
@@ -95,7 +97,7 @@ class ProductHeuristic:
             a, b = self.alpha(key[0]), self.alpha(key[1])
             if a == b:
                 continue
-            e = self._edge[(a, b)]  # a missing edge would break the relaxation
+            e = self._edge[a * self.num_nodes + b]  # a missing edge would break the relaxation
             if w < self.cost[e]:
                 self.cost[e] = w
                 lowered.append(e)
@@ -119,6 +121,11 @@ class ProductHeuristic:
     def _propagate(self, heap: list[tuple[float, int]]) -> None:
         """Backward Dijkstra from ``heap`` (labels already written to :attr:`values`)."""
         n, values, cost = self.num_nodes, self.values, self.cost
+        if self._preds is None or self._inverse is None:
+            self._preds = [[] for _ in range(n)]
+            for e, (a, b, _) in enumerate(self.graph.edges):
+                self._preds[b].append((a, e))
+            self._inverse = _inverse(self._table, self._n_letters)
         preds, inverse, node_letter = self._preds, self._inverse, self._node_letter
         heap.sort()
         while heap:
@@ -160,8 +167,8 @@ class ProductHeuristic:
             return [math.inf] * (n_states * n)
         table = np.asarray(self._table, dtype=np.int64)
         node_letter = np.asarray(self._node_letter, dtype=np.int64)
-        ends = np.asarray([(a, b) for a, b, _ in self.graph.edges], dtype=np.int64).reshape(-1, 2)
-        src_node, dst_node = ends[:, 0], ends[:, 1]
+        ends = np.asarray(self.graph.edges, dtype=np.float64).reshape(-1, 3)
+        src_node, dst_node = ends[:, 0].astype(np.int64), ends[:, 1].astype(np.int64)
         rows_q = np.arange(n_states, dtype=np.int64)[:, None]
         nodes = np.arange(n, dtype=np.int64)
         # relaxed edge (a, qi) -> (b, delta(qi, L(b))) and stutter (a, qi) -> (a, delta(qi, L(a)))
