@@ -1,4 +1,4 @@
-"""Fast Downward's optimal cost on the PDDL export equals ours (needs the ``bench`` extra)."""
+"""Fast Downward's optimal cost on the PDDL export equals ours (the ``test`` extra has FD)."""
 
 from __future__ import annotations
 
@@ -16,16 +16,20 @@ from ltlmanip.planning import astar
 from ltlmanip.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
-pytestmark = [
-    pytest.mark.slow,
-    pytest.mark.skipif(find_fast_downward() is None, reason="up-fast-downward not installed"),
-]
+pytestmark = pytest.mark.slow
 PAIRS = [
     ("bar_k3_occupied", "bar_phi1"),
     ("bar_k3", "bar_phi3_k3"),
     ("serving", "serving_phi4"),
     ("serving", "serving_unsat"),
 ]
+
+
+@pytest.fixture(autouse=True)
+def _fast_downward_installed():
+    """Fail, not skip: a skip would hide the missing ``test`` dependency."""
+    if find_fast_downward() is None:
+        pytest.fail("up-fast-downward is not installed: pip install -e '.[test]'", pytrace=False)
 
 
 def _ours(scene, dfa, abstraction):

@@ -1,4 +1,4 @@
-"""Run Fast Downward (from the ``up-fast-downward`` wheel, the ``bench`` extra) on an export.
+"""Run Fast Downward (from the ``up-fast-downward`` wheel, in the ``bench`` and ``test`` extras).
 
 Only benchmarks and tests use this; the planner itself never needs it.
 """
