@@ -52,8 +52,50 @@ class Transition:
     """The letters of this transition, in DNF."""
 
 
+class MemoStepping:
+    """Letter masks and memoised stepping, shared by :class:`Dfa` and ``LazyDfa``.
+
+    A subclass provides ``initial``, ``_index`` (proposition -> bit), ``_rows``
+    (per state, letter mask -> successor), ``_fill(state, mask)`` (compute,
+    memoise and return a missing successor) and ``is_accepting``.
+    """
+
+    initial: int
+    _index: dict[str, int]
+    _rows: list[dict[int, int]]
+
+    def _fill(self, state: int, mask: int) -> int:
+        raise NotImplementedError
+
+    def is_accepting(self, state: int) -> bool:
+        raise NotImplementedError
+
+    def mask(self, letter: Iterable[str]) -> int:
+        """The bit mask of a letter; propositions not in ``propositions`` are ignored."""
+        index = self._index
+        return sum(1 << index[p] for p in set(letter) if p in index)
+
+    def step(self, state: int, letter: Iterable[str]) -> int:
+        """The successor of ``state`` on the letter (the set of propositions that hold)."""
+        return self.step_mask(state, self.mask(letter))
+
+    def step_mask(self, state: int, mask: int) -> int:
+        """The successor of ``state`` on the letter ``mask`` (< 2**len(propositions)); memoised."""
+        try:
+            return self._rows[state][mask]
+        except KeyError:
+            return self._fill(state, mask)
+
+    def accepts(self, word: Iterable[Iterable[str]]) -> bool:
+        """Whether the run on ``word`` (a sequence of letters) ends accepting."""
+        state = self.initial
+        for letter in word:
+            state = self.step(state, letter)
+        return self.is_accepting(state)
+
+
 @dataclass(frozen=True)
-class Dfa:
+class Dfa(MemoStepping):
     """A complete deterministic automaton over letters = sets of propositions.
 
     Accepting states are sinks (a word is accepted once some prefix is), so
@@ -118,25 +160,9 @@ class Dfa:
         """|Aφ|: the number of states without the rejecting sink."""
         return self.num_states - (self.rejecting is not None)
 
-    def mask(self, letter: Iterable[str]) -> int:
-        """The bit mask of a letter; propositions not in :attr:`propositions` are ignored."""
-        index = self._index
-        return sum(1 << index[p] for p in set(letter) if p in index)
-
     @cached_property
     def _index(self) -> dict[str, int]:
         return {p: i for i, p in enumerate(self.propositions)}
-
-    def step(self, state: int, letter: Iterable[str]) -> int:
-        """The successor of ``state`` on the letter (the set of propositions that hold)."""
-        return self.step_mask(state, self.mask(letter))
-
-    def step_mask(self, state: int, mask: int) -> int:
-        """The successor of ``state`` on the letter ``mask`` (< 2**len(propositions)); memoised."""
-        try:
-            return self._rows[state][mask]
-        except KeyError:
-            return self._fill(state, mask)
 
     def _fill(self, state: int, mask: int) -> int:
         for pos, neg, dst in self._cubes[state]:
@@ -154,13 +180,6 @@ class Dfa:
     def is_rejecting(self, state: int) -> bool:
         """Whether ``state`` is the rejecting sink (no continuation is ever accepted)."""
         return state == self.rejecting
-
-    def accepts(self, word: Iterable[Iterable[str]]) -> bool:
-        """Whether the run on ``word`` (a sequence of letters) ends accepting."""
-        state = self.initial
-        for letter in word:
-            state = self.step(state, letter)
-        return self.is_accepting(state)
 
     @cached_property
     def letters_to_accept(self) -> tuple[int, ...]:

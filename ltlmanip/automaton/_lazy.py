@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
 from ltlmanip import ltl
+from ltlmanip.automaton._dfa import MemoStepping
 from ltlmanip.automaton._progress import progress
 from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
 
 
-class LazyDfa:
+class LazyDfa(MemoStepping):
     """The (unminimised) progression automaton of a co-safe formula, built on demand.
 
     States are numbered as they are discovered; state 0 is the formula itself.
@@ -45,28 +44,13 @@ class LazyDfa:
         """The residual formula of ``state``."""
         return str(self._terms.to_formula(self._states[state]))
 
-    def mask(self, letter: Iterable[str]) -> int:
-        return sum(1 << self._index[p] for p in set(letter) if p in self._index)
-
-    def step(self, state: int, letter: Iterable[str]) -> int:
-        return self.step_mask(state, self.mask(letter))
-
-    def step_mask(self, state: int, mask: int) -> int:
-        try:
-            return self._rows[state][mask]
-        except KeyError:
-            dst = self._state(progress(self._terms, self._states[state], mask))
-            self._rows[state][mask] = dst
-            return dst
+    def _fill(self, state: int, mask: int) -> int:
+        dst = self._state(progress(self._terms, self._states[state], mask))
+        self._rows[state][mask] = dst
+        return dst
 
     def is_accepting(self, state: int) -> bool:
         return self._states[state].kind == TRUE
 
     def is_rejecting(self, state: int) -> bool:
         return self._states[state].kind == FALSE
-
-    def accepts(self, word: Iterable[Iterable[str]]) -> bool:
-        state = self.initial
-        for letter in word:
-            state = self.step(state, letter)
-        return self.is_accepting(state)
