@@ -57,8 +57,10 @@ class SceneDrawing:
         """Pose the robot and the objects as they are at ``moment``."""
         T_world_ee = None
         if self.robot is not None and self.urdf is not None:
+            # ViserUrdf updates self.robot.urdf (the same yourdfpy model): one FK per moment
             self.urdf.update_cfg(self.robot.full_config(moment.config))
-            T_world_ee = self.robot.T_world_ee(moment.config)
+            if moment.held is not None:
+                T_world_ee = self.robot.T_world_ee_current()
         resting = dict(moment.resting)
         for name, frame in self.objects.items():
             if name == moment.held and T_world_ee is not None:

@@ -28,8 +28,7 @@ def record_html(scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_F
     server = start_server("127.0.0.1", None)
     try:
         drawing = SceneDrawing(server, scene)
-        first = timeline.at(0.0)
-        drawing.show(first)
+        drawing.show(timeline.at(0.0))  # the state the serializer's snapshot starts from
         serializer = server.get_scene_serializer()
         run_js = server._websock_server.queue_message  # the only route for recorded JS
         last_panel = None

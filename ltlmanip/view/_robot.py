@@ -43,6 +43,10 @@ class ViewRobot:
     def T_world_ee(self, config) -> np.ndarray:
         """World pose of the end-effector link at ``config``. Shape: (4, 4)."""
         self.urdf.update_cfg(self.full_config(config))
+        return self.T_world_ee_current()
+
+    def T_world_ee_current(self) -> np.ndarray:
+        """:meth:`T_world_ee` at the configuration the URDF was last updated to (no FK)."""
         T_base_ee = self.urdf.get_transform(self.spec.ee_link, self.urdf.base_link)
         return self.spec.base.matrix() @ T_base_ee
 
