@@ -24,6 +24,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.plan._validate import letter_of
+from ltlmanip.planning._result import SearchResult
 from ltlmanip.scene import Scene
 from ltlmanip.synergy._loop import (
     LoopConfig,
@@ -32,6 +33,7 @@ from ltlmanip.synergy._loop import (
     SolvedSegment,
     SynergyLoop,
 )
+from ltlmanip.synergy._protocols import MotionBackend
 from ltlmanip.synergy._segments import world_of
 from ltlmanip.synergy._timing import time_path
 
@@ -95,6 +97,34 @@ def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
     return Problem(scene, formula, dfa, inputs)
 
 
+def first_guide(problem: Problem, *, abstraction: str, search: str) -> SearchResult:
+    """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
+    from ltlmanip.planning import plan_task
+
+    result = plan_task(
+        problem.scene, problem.formula, abstraction=abstraction, search=search, dfa=problem.dfa
+    )
+    if result.guide is None:
+        raise UnsatisfiableError(
+            f"{problem.inputs['spec']}: unsatisfiable in this scene {problem.inputs['scene']}: "
+            f"the whole reachable product ({result.stats.generated} nodes, {abstraction} "
+            "abstraction) has no accepting node"
+        )
+    return result
+
+
+def open_backend(problem: Problem, options: PlanOptions = PlanOptions()) -> MotionBackend:
+    """The scene's motion backend with the options' planner and seed (close it after use)."""
+    scene = problem.scene
+    if scene.robot is None:
+        from ltlmanip.errors import SceneError
+
+        raise SceneError(scene.path or scene.name, "robot", "no [robot]; use --task-only")
+    from ltlmanip.motion import build_backend
+
+    return build_backend(scene, planner=options.planner or scene.planner.planner, seed=options.seed)
+
+
 def plan_files(
     scene_path: str | Path,
     spec_path: str | Path,
@@ -109,8 +139,18 @@ def plan_files(
     return plan_problem(load_problem(scene_path, spec_path), options, progress=progress)
 
 
-def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Plan:
-    """Plan a loaded problem (see :func:`plan_files`)."""
+def plan_problem(
+    problem: Problem,
+    options: PlanOptions,
+    *,
+    progress: Callable | None = None,
+    backend: MotionBackend | None = None,
+) -> Plan:
+    """Plan a loaded problem (see :func:`plan_files`).
+
+    ``backend`` is the scene's motion backend if the caller already has one (it
+    is left open); by default one is built for this run and closed after it.
+    """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.errors import UnknownNameError
     from ltlmanip.planning import SEARCHES, Weights
@@ -120,8 +160,6 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
     if options.search not in SEARCHES:
         raise UnknownNameError("search", options.search, SEARCHES)
     scene, dfa = problem.scene, problem.dfa
-    abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
-    search = SEARCHES[options.search]
     settings = scene.planner
     planner = options.planner or settings.planner
     query_time = options.query_time or settings.query_time
@@ -137,14 +175,12 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
     }
     t0 = time.perf_counter()
     if options.task_only:
-        return _task_only_plan(problem, abstraction, search, Weights(abstraction), resolved, t0)
-    if scene.robot is None:
-        from ltlmanip.errors import SceneError
-
-        raise SceneError(scene.path or scene.name, "robot", "no [robot]; use --task-only")
-    from ltlmanip.motion import build_backend
-
-    backend = build_backend(scene, planner=planner, seed=options.seed)
+        return _task_only_plan(problem, options, resolved, t0)
+    abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
+    search = SEARCHES[options.search]
+    owned = backend is None
+    if backend is None:
+        backend = open_backend(problem, options)
     try:
         loop = SynergyLoop(
             abstraction,
@@ -158,22 +194,18 @@ def plan_problem(problem: Problem, options: PlanOptions, *, progress=None) -> Pl
         result = loop.run()
         return assemble_plan(problem, abstraction, backend, result, resolved, t0)
     finally:
-        backend.close()
+        if owned:
+            backend.close()
 
 
-def _task_only_plan(problem, abstraction, search, weights, resolved, t0) -> Plan:
-    result = search(abstraction, problem.dfa, weights)
-    stats = result.stats
-    if result.guide is None:
-        raise UnsatisfiableError(
-            f"{problem.inputs['spec']}: unsatisfiable in this scene: no reachable world state "
-            f"satisfies the spec ({stats.generated} product nodes generated, the whole "
-            "reachable product)"
-        )
-    guide = result.guide
+def _task_only_plan(problem: Problem, options: PlanOptions, resolved: dict, t0: float) -> Plan:
+    result = first_guide(problem, abstraction=options.abstraction, search=options.search)
+    guide, stats = result.guide, result.stats
+    assert guide is not None
     it = IterationStats(
         1, guide.cost, stats.generated, stats.expanded, stats.time, 0.0, 0, 0, 0, 0, 0, 0
     )
+    names = tuple(o.name for o in problem.scene.objects)
     actions = tuple(
         PlanAction(
             a.kind,
@@ -181,7 +213,7 @@ def _task_only_plan(problem, abstraction, search, weights, resolved, t0) -> Plan
             a.location,
             a.source,
             None,
-            tuple(sorted(world_of(abstraction.object_names, guide.states[a.start]).placements)),
+            world_of(names, guide.states[a.start]).placements,
         )
         for a in guide.actions
     )

@@ -12,7 +12,6 @@ from ltlmanip.errors import (
     OutputExistsError,
     PlanInvalidError,
     PlanningTimeoutError,
-    UnsatisfiableError,
 )
 from ltlmanip.planning import SEARCHES, SearchResult
 
@@ -114,21 +113,14 @@ def plan(
         for line in task_only_lines(scene, spec, abstraction=abstraction, search=search):
             click.echo(line)
         return
-    from ltlmanip.api import PlanOptions, load_problem, plan_problem
-    from ltlmanip.plan import PlanStatus, write_plan
+    from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
+    from ltlmanip.plan import write_plan
 
     out = Path(output)
     if out.exists() and not force:
         raise OutputExistsError(out)
     if html is not None and Path(html).exists() and not force:
         raise OutputExistsError(html)
-    if planner is not None:
-        from ltlmanip.motion import PLANNERS
-
-        if planner not in PLANNERS:
-            from ltlmanip.errors import UnknownNameError
-
-            raise UnknownNameError("planner", planner, PLANNERS, where="--planner")
     problem = load_problem(scene, spec)
     options = PlanOptions(
         abstraction=abstraction,
@@ -138,27 +130,21 @@ def plan(
         time_limit=time_limit,
         seed=seed,
     )
-    reporter = _Reporter(quiet=quiet, verbose=verbose)
+    # One backend (robot, collision world, pre-image cache) serves planning and the
+    # validation after it; the validator rebuilds every world from its own replay.
+    backend = open_backend(problem, options)
     try:
-        result = plan_problem(problem, options, progress=reporter)
+        reporter = _Reporter(quiet=quiet, verbose=verbose)
+        try:
+            result = plan_problem(problem, options, progress=reporter, backend=backend)
+        finally:
+            reporter.close()
+        write_plan(result, out, force=force)
+        _report(result, out, quiet=quiet)
+        if not no_validate:
+            _validate(problem, result, backend, out, quiet=quiet)
     finally:
-        reporter.close()
-    write_plan(result, out, force=force)
-    t = result.totals
-    if not quiet:
-        click.echo(
-            f"wrote {out}: {len(result.actions)} actions, {t.iterations} iterations, "
-            f"|A| = {t.dfa_size}, |P| = {t.generated}, task {t.task_time:.2f} s, "
-            f"motion {t.motion_time:.2f} s, total {t.wall_time:.2f} s"
-        )
-        for note in result.diagnostics:
-            click.echo(f"note: {note}", err=True)
-    if result.status is PlanStatus.PARTIAL:
-        raise PlanningTimeoutError(
-            f"time limit reached before every motion was solved; partial plan in {out}"
-        )
-    if not no_validate:
-        _validate(problem, result, out, quiet=quiet)
+        backend.close()
     if view or html:
         from ltlmanip.view import show_plan
 
@@ -172,15 +158,29 @@ def plan(
         )
 
 
-def _validate(problem, result, out, *, quiet: bool) -> None:
-    from ltlmanip.motion import build_backend
+def _report(result, out: Path, *, quiet: bool) -> None:
+    """Summary line and diagnostics; a partial plan (time limit) is an error after writing."""
+    from ltlmanip.plan import PlanStatus
+
+    t = result.totals
+    if not quiet:
+        click.echo(
+            f"wrote {out}: {len(result.actions)} actions, {t.iterations} iterations, "
+            f"|A| = {t.dfa_size}, |P| = {t.generated}, task {t.task_time:.2f} s, "
+            f"motion {t.motion_time:.2f} s, total {t.wall_time:.2f} s"
+        )
+        for note in result.diagnostics:
+            click.echo(f"note: {note}", err=True)
+    if result.status is PlanStatus.PARTIAL:
+        raise PlanningTimeoutError(
+            f"time limit reached before every motion was solved; partial plan in {out}"
+        )
+
+
+def _validate(problem, result, backend, out, *, quiet: bool) -> None:
     from ltlmanip.plan._validate import validate_plan
 
-    checker = build_backend(problem.scene)
-    try:
-        report = validate_plan(problem.scene, problem.dfa, result, checker)
-    finally:
-        checker.close()
+    report = validate_plan(problem.scene, problem.dfa, result, backend)
     if not report.ok:
         lines = "\n".join(f"  {f}" for f in report.findings)
         raise PlanInvalidError(f"{out} failed its independent validation:\n{lines}")
@@ -190,19 +190,9 @@ def _validate(problem, result, out, *, quiet: bool) -> None:
 
 def task_only_plan(scene: str, spec: str, *, abstraction: str, search: str) -> SearchResult:
     """Load the problem and find the first guide (checked); raise if none exists."""
-    from ltlmanip.api import load_problem
-    from ltlmanip.planning import plan_task
+    from ltlmanip.api import first_guide, load_problem
 
-    problem = load_problem(scene, spec)
-    result = plan_task(
-        problem.scene, problem.formula, abstraction=abstraction, search=search, dfa=problem.dfa
-    )
-    if not result.found:
-        raise UnsatisfiableError(
-            f"{spec}: unsatisfiable in this scene {scene}: the whole reachable product "
-            f"({result.stats.generated} nodes, {abstraction} abstraction) has no accepting node"
-        )
-    return result
+    return first_guide(load_problem(scene, spec), abstraction=abstraction, search=search)
 
 
 def task_only_lines(scene: str, spec: str, *, abstraction: str, search: str) -> list[str]:

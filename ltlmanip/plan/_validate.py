@@ -9,7 +9,7 @@ produces must be accepted by the DFA.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,9 +39,9 @@ class ValidationReport:
     """The replayed word is accepted by the DFA."""
 
 
-def letter_of(scene: Scene, propositions: Sequence[str], placements: dict[str, str]) -> tuple:
+def letter_of(scene: Scene, propositions: Sequence[str], placements: Mapping[str, str]) -> tuple:
     """Sorted propositions (of ``propositions``) that hold with objects at ``placements``."""
-    true = {f"{obj}@{lab}" for obj, loc in placements.items() for lab in scene.location(loc).labels}
+    true = scene.true_propositions(placements)
     return tuple(p for p in sorted(propositions) if p in true)
 
 

@@ -6,6 +6,7 @@ Nothing here knows TOML, URDF parsing, FCL or OMPL. Paths are absolute
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -170,3 +171,14 @@ class Scene:
             if obj.name == name:
                 return obj
         raise KeyError(name)
+
+    def true_propositions(self, placements: Mapping[str, str]) -> frozenset[str]:
+        """Propositions ``obj@label`` that hold with objects resting at ``placements``.
+
+        ``placements`` maps object -> location name; held objects are left out of it.
+        """
+        return frozenset(
+            f"{obj}@{label}"
+            for obj, loc in placements.items()
+            for label in self.location(loc).labels
+        )
