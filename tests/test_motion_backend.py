@@ -55,9 +55,10 @@ def test_timeout_then_resume(backend):
     a, b = backend.preimage("cup1", "l3"), backend.preimage("cup1", "l2")
     world = WorldState((("cup0", "l0"), ("cup2", "l5")), "cup1")
     query = MotionQuery(a.config, b.config, world)
-    first = backend.plan(query, 0.001)
-    if first.status is MotionStatus.SOLVED:
-        pytest.skip("solved within 1 ms; nothing to resume")
+    # no straight-line shortcut (post1 is in the way), and a zero budget ends OMPL's
+    # solve before its first iteration: the first call always times out
+    assert "post1" in backend.check_path((a.config, b.config), world)
+    first = backend.plan(query, 0.0)
     assert first.status is MotionStatus.TIMEOUT and first.total_time > 0
     second = backend.plan(query, 20.0)
     assert second.total_time > first.total_time
