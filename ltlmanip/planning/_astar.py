@@ -26,14 +26,12 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.errors import PlanningTimeoutError
-from ltlmanip.planning._dijkstra import build_guide
+from ltlmanip.planning._dijkstra import _CHECK_EVERY, search_result
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
-from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus
+from ltlmanip.planning._result import SearchResult
 from ltlmanip.planning._weights import Weights
 
-_CHECK_EVERY = 4096
-"""Expansions between two looks at the clock when a deadline is set."""
 WASTAR_WEIGHT = 2.0
 """Heuristic weight of the ``wastar`` registry entry: guides cost at most 2x the minimum."""
 
@@ -101,14 +99,8 @@ def astar(
     ctx.heuristic.sync(over)
     goal, best, parent, expanded = _run(ctx, over, weight, deadline)
     ctx.searches += 1
-    elapsed = perf_counter() - t0
     name = "astar" if weight == 1.0 else "wastar"
-    if goal < 0:
-        stats = SearchStats(len(best), expanded, elapsed, math.inf)
-        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction.name)
-    guide = build_guide(ctx.product, parent, goal, best[goal])
-    stats = SearchStats(len(best), expanded, elapsed, best[goal])
-    return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction.name)
+    return search_result(name, ctx.product, goal, best, parent, expanded, perf_counter() - t0)
 
 
 def wastar(

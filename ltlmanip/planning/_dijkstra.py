@@ -70,13 +70,10 @@ def dijkstra(
                 if w == inf:
                     continue
             letter = v >> shift if shift is not None else letter_of(v)
-            key = (letter << Q_BITS) | q
-            q2 = steps.get(key)
+            q2 = steps.get((letter << Q_BITS) | q)
             if q2 is None:
                 q2 = step(q, letter)
-                if dead[q2]:
-                    continue
-            elif dead[q2]:
+            if dead[q2]:
                 continue
             pv = (v << Q_BITS) | q2
             nc = cost + w
@@ -86,13 +83,26 @@ def dijkstra(
                 parent[pv] = pn
                 heappush(heap, (nc, counter, pv))
                 counter += 1
-    elapsed = perf_counter() - t0
+    return search_result("dijkstra", prod, goal, best, parent, expanded, perf_counter() - t0)
+
+
+def search_result(
+    name: str,
+    prod: Product,
+    goal: int,
+    best: dict[int, float],
+    parent: dict[int, int],
+    expanded: int,
+    elapsed: float,
+) -> SearchResult:
+    """The result of a product search that stopped at ``goal`` (-1: none found)."""
+    abstraction = prod.abstraction.name
     if goal < 0:
-        stats = SearchStats(len(best), expanded, elapsed, inf)
-        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, "dijkstra", abstraction.name)
+        stats = SearchStats(len(best), expanded, elapsed, math.inf)
+        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction)
     guide = build_guide(prod, parent, goal, best[goal])
     stats = SearchStats(len(best), expanded, elapsed, best[goal])
-    return SearchResult(SearchStatus.FOUND, guide, stats, "dijkstra", abstraction.name)
+    return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction)
 
 
 def build_guide(prod: Product, parent: dict[int, int], goal: int, cost: float) -> Guide:
