@@ -128,8 +128,9 @@ class Terms:
         if t.kind == AND:
             clauses = [frozenset()]
             for child in t.args:
+                child_clauses = self._clauses(child)
                 clauses = _minimal(
-                    [a | b for a in clauses for b in self._clauses(child) if not self._clash(a | b)]
+                    [a | b for a in clauses for b in child_clauses if not self._clash(a | b)]
                 )
             return clauses
         return [frozenset((t,))]
