@@ -40,8 +40,6 @@ INPUT_FIELDS = (
     "time_limit",
     "query_time",
 )
-TOTAL_FIELDS = ("dfa_size", "generated", "task_time", "motion_time", "iterations", "plan_time")
-"""Plan totals copied into a row (``plan_time`` is the plan's own ``totals.wall_time``)."""
 ITERATION_SUMS = ("expanded", "segments", "tried", "solved", "timed_out", "cached", "infeasible")
 """Per-iteration counters that a row also carries summed over iterations."""
 
@@ -56,7 +54,7 @@ def base_row(spec: RunSpec) -> dict:
 
 def run_one(spec_doc: dict) -> dict:
     """Plan one run in this process and return its row (without wall time / memory)."""
-    from ltlmanip.api import PlanOptions, plan_files
+    from ltlmanip.api import PlanOptions, load_problem, plan_problem
 
     spec = RunSpec.from_dict(spec_doc)
     options = PlanOptions(
@@ -70,8 +68,10 @@ def run_one(spec_doc: dict) -> dict:
     )
     row = base_row(spec)
     start = time.perf_counter()
+    problem = None
     try:
-        plan = plan_files(spec.scene_path, spec.spec_path, options)
+        problem = load_problem(spec.scene_path, spec.spec_path)
+        plan = plan_problem(problem, options)
     except UnsatisfiableError as err:
         row.update(status="unsatisfiable", error=str(err))
     except PlanningTimeoutError as err:
@@ -81,16 +81,17 @@ def run_one(spec_doc: dict) -> dict:
     else:
         row.update(plan_row(plan))
     row["run_time"] = time.perf_counter() - start
-    row.update(scene_size(spec.scene_path))
+    if problem is not None:
+        row.update(n_objects=len(problem.scene.objects), n_locations=len(problem.scene.locations))
+    else:  # the problem did not load; the scene alone may still (e.g. a bad spec)
+        row.update(scene_size(spec.scene_path))
     return row
 
 
 def plan_row(plan) -> dict:
     """Status and statistics of a :class:`~ltlmanip.plan.Plan` as flat row fields."""
-    totals = vars(plan.totals)
-    row = {"status": plan.status.value, "error": None}
-    for k in TOTAL_FIELDS:
-        row[k] = totals["wall_time" if k == "plan_time" else k]
+    row = {"status": plan.status.value, "error": None, **vars(plan.totals)}
+    row["plan_time"] = row.pop("wall_time")  # the row's wall_time is the whole worker's
     row["actions"] = len(plan.actions)
     row["scene_sha256"] = plan.inputs.get("scene_sha256")
     row["spec_sha256"] = plan.inputs.get("spec_sha256")
