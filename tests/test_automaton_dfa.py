@@ -81,7 +81,9 @@ def test_dot():
     dot = build_dfa(parse("X a@x")).to_dot()
     assert dot.startswith("digraph dfa {") and dot.rstrip().endswith("}")
     assert "doublecircle" in dot and "style=dashed" in dot
-    assert '-> 1 [label="true"]' in dot or "0 -> 1" in dot
+    assert '  0 [shape=circle, label="0\\nX a@x"];' in dot.splitlines()
+    assert '  0 -> 1 [label="true"];' in dot.splitlines()
+    assert '  1 -> 3 [label="a@x"];' in dot.splitlines()
 
 
 def test_guard_text():

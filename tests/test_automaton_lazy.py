@@ -37,6 +37,7 @@ def test_runs_track_the_minimal_dfa(case):
     """
     _, formula, words = case
     dfa, lazy = build_dfa(formula), LazyDfa(formula)
+    image = {lazy.initial: dfa.initial}
     for word in words:
         q, r = dfa.initial, lazy.initial
         for letter in word:
@@ -44,4 +45,5 @@ def test_runs_track_the_minimal_dfa(case):
             assert dfa.is_accepting(q) == lazy.is_accepting(r)
             if lazy.is_rejecting(r):
                 assert dfa.is_rejecting(q)
-    assert lazy.num_states >= 1
+            # a residual has one language, so one minimal-DFA state
+            assert image.setdefault(r, q) == q
