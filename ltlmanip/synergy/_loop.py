@@ -21,6 +21,7 @@ from ltlmanip.synergy._protocols import (
     MotionBackend,
     MotionQuery,
     MotionStatus,
+    Preimage,
     PreimageStatus,
 )
 from ltlmanip.synergy._segments import GuideAction, Segment, cut_guide
@@ -232,101 +233,87 @@ class SynergyLoop:
             )
         return out, True
 
-    def _preimage(self, action: GuideAction, it: _Iteration):
+    def _preimage(self, action: GuideAction, it: _Iteration) -> Preimage | None:
+        """The action's controller, or None (learned as infeasible) if it has none."""
         t0 = time.perf_counter()
         pre = self.backend.preimage(action.obj, action.location)
         it.motion_time += time.perf_counter() - t0
         if pre.status is PreimageStatus.OK:
             return pre
-        it.infeasible += 1
-        self.weights.set(*action.transition, math.inf)
-        it.changes.append(
-            {
-                "segment": f"{action.kind} {action.obj} at {action.location}",
-                "status": "infeasible",
-                "time": 0.0,
-                "transitions": 1,
-                "weight": "inf",
-            }
-        )
-        note = f"{action.kind} {action.obj} at {action.location} is infeasible: {pre.reason}"
-        if note not in self.diagnostics:
-            self.diagnostics.append(note)
+        self._infeasible(action, pre.reason, it)
         return None
 
-    def _endpoint(self, action: GuideAction | None) -> Config | None:
-        if action is None:
-            return tuple(self.backend.start_config)
-        pre = self.backend.preimage(action.obj, action.location)
-        return pre.config if pre.status is PreimageStatus.OK else None
+    def _infeasible(self, action: GuideAction, reason: str, it: _Iteration) -> None:
+        it.infeasible += 1
+        self.weights.set(*action.transition, math.inf)
+        what = f"{action.kind} {action.obj} at {action.location}"
+        _change(it, what, "infeasible", 0.0, 1, "inf")
+        note = f"{what} is infeasible: {reason}"
+        if note not in self.diagnostics:
+            self.diagnostics.append(note)
 
     def _segment(self, seg: Segment, it: _Iteration) -> tuple[Config, ...] | None:
+        """A validated path for the segment, or None after learning why there is none."""
         t0 = time.perf_counter()
-        start, goal = self._endpoint(seg.before), self._endpoint(seg.after)
-        if goal is None:  # the action after is infeasible
+        try:
+            return self._plan_segment(seg, it)
+        finally:
             it.motion_time += time.perf_counter() - t0
-            self._preimage(seg.after, it)
+
+    def _plan_segment(self, seg: Segment, it: _Iteration) -> tuple[Config, ...] | None:
+        if seg.before is None:
+            start: Config = tuple(self.backend.start_config)
+        else:
+            before = self.backend.preimage(seg.before.obj, seg.before.location)
+            if before.config is None:  # infeasible: learned when the action was met
+                return None
+            start = before.config
+        after = self.backend.preimage(seg.after.obj, seg.after.location)
+        if after.config is None:
+            self._infeasible(seg.after, after.reason, it)
             return None
-        if start is None:  # the action before is infeasible: learned when it was met
-            return None
+        goal = after.config
         if max((abs(a - b) for a, b in zip(start, goal, strict=True)), default=0.0) < 1e-9:
             it.solved += 1
-            it.motion_time += time.perf_counter() - t0
             return (start,)
         query = MotionQuery(start, goal, seg.world)
         if query.key in self.cache:
             it.cached += 1
             it.solved += 1
-            it.motion_time += time.perf_counter() - t0
             return self.cache[query.key]
         budget = min(self.config.query_time, max(0.0, self.config.time_limit - self._elapsed()))
         if budget <= 0:
-            it.motion_time += time.perf_counter() - t0
             return None
         it.tried += 1
         result = self.backend.plan(query, budget)
-        it.motion_time += time.perf_counter() - t0
         label = _describe(seg)
+        n = len(seg.transitions)
         if result.status is MotionStatus.SOLVED:
             it.solved += 1
             self.cache[query.key] = result.path
-            for u, v in seg.transitions:
-                self.weights.set(u, v, 0.0)
-            it.changes.append(
-                {
-                    "segment": label,
-                    "status": "solved",
-                    "time": result.time,
-                    "transitions": len(seg.transitions),
-                    "weight": 0.0,
-                }
-            )
+            self.weights.set_many(seg.transitions, 0.0)
+            _change(it, label, "solved", result.time, n, 0.0)
             return result.path
         if result.status is MotionStatus.INVALID:
             it.infeasible += 1
-            weight: float | str = "inf"
-            for u, v in seg.transitions:
-                self.weights.set(u, v, math.inf)
+            self.weights.set_many(seg.transitions, math.inf)
             self.diagnostics.append(f"{label}: {result.message}")
-        else:
-            it.timed_out += 1
-            extra = self.config.penalty * result.time / self.config.query_time
-            for u, v in (*seg.transitions, seg.after.transition):
-                self.weights.set(u, v, self.weights.weight(u, v) + extra)
-            weight = extra
-            log.info(
-                "%s timed out after %.2f s (%.2f s in all)", label, result.time, result.total_time
-            )
-        it.changes.append(
-            {
-                "segment": label,
-                "status": result.status.value,
-                "time": result.time,
-                "transitions": len(seg.transitions),
-                "weight": weight,
-            }
-        )
+            _change(it, label, result.status.value, result.time, n, "inf")
+            return None
+        it.timed_out += 1
+        extra = self.config.penalty * result.time / self.config.query_time
+        for u, v in (*seg.transitions, seg.after.transition):
+            self.weights.add(u, v, extra)
+        log.info("%s timed out after %.2f s (%.2f s in all)", label, result.time, result.total_time)
+        _change(it, label, result.status.value, result.time, n, extra)
         return None
+
+
+def _change(it: _Iteration, segment: str, status: str, spent: float, n: int, weight) -> None:
+    """Record what the loop learned about one segment or action (plan.json weight_changes)."""
+    it.changes.append(
+        {"segment": segment, "status": status, "time": spent, "transitions": n, "weight": weight}
+    )
 
 
 def _describe(seg: Segment) -> str:
