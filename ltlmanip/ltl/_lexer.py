@@ -106,9 +106,9 @@ class _Scanner:
 
     def bad_char(self, line: int, col: int) -> SpecSyntaxError:
         ch = self.text[self.pos]
-        hints = {"-": " (did you mean '->'?)", "<": " (did you mean '<->'?)", "@": ""}
         if ch == "@":
             return self.error("expected an object name before '@'", line, col)
+        hints = {"-": " (did you mean '->'?)", "<": " (did you mean '<->'?)"}
         return self.error(
             f"unexpected character {ch!r}{hints.get(ch, '')}; allowed: {ALLOWED}", line, col
         )
