@@ -28,7 +28,7 @@ a, b, c, d = (Atom(o, "x") for o in "abcd")
 @pytest.mark.parametrize(
     ("text", "tree"),
     [
-        ("a@x & b@y".replace("b@y", "b@x"), And(a, b)),
+        ("a@x & b@x", And(a, b)),
         ("a@x | b@x & c@x", Or(a, And(b, c))),
         ("a@x & b@x | c@x", Or(And(a, b), c)),
         ("a@x -> b@x | c@x", Implies(a, Or(b, c))),

@@ -32,7 +32,7 @@ def test_minimal_parentheses():
         "F (a@x & F b@y) & F c@z",
         "!(a@x | b@y) -> X F c@z",
         "(a@x -> b@y) -> c@z",
-        "a@x U (b@y U c@z)".replace("(", "").replace(")", ""),
+        "a@x U b@y U c@z",
         "(a@x U b@y) U c@z",
         "a@x & (b@y | c@z)",
         "!!a@x",
