@@ -212,19 +212,22 @@ class OmplBackend:
 
     def _repair(self, checker, path):
         """Re-plan path segments that fail the dense check, finer each time."""
-        spent = 0.0
-        path = list(path)
-        span = extent(self.model.lower, self.model.upper)
+        spent, path, bad = 0.0, list(path), 0
+        fine = DENSE_RESOLUTION / extent(self.model.lower, self.model.upper)
         for attempt in range(REPAIRS + 1):
+            # segments before the last repaired one already passed
             bad = next(
-                (k for k in range(len(path) - 1) if not checker.edge_valid(path[k], path[k + 1])),
+                (
+                    k
+                    for k in range(bad, len(path) - 1)
+                    if not checker.edge_valid(path[k], path[k + 1])
+                ),
                 None,
             )
             if bad is None:
                 return tuple(path), spent, ""
             if attempt == REPAIRS:
                 break
-            fine = DENSE_RESOLUTION / span
             out = plan_once(
                 self.model.lower,
                 self.model.upper,
@@ -239,12 +242,7 @@ class OmplBackend:
             if not out.solved:
                 break
             path[bad : bad + 2] = out.path
-        k = next(k for k in range(len(path) - 1) if not checker.edge_valid(path[k], path[k + 1]))
-        return (
-            None,
-            spent,
-            f"segment {k}: {checker.explain(_first_bad(checker, path[k], path[k + 1]))}",
-        )
+        return None, spent, checker.check_path(path)
 
     def check_path(
         self,
@@ -271,11 +269,3 @@ class OmplBackend:
 
     def __exit__(self, *exc) -> None:
         self.close()
-
-
-def _first_bad(checker, a, b):
-    from ltlmanip.collision import interpolate
-
-    Q = interpolate(a, b)
-    i = checker.first_invalid(Q)
-    return np.asarray(Q[i if i is not None else -1])
