@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 import sys
 
 import click
@@ -89,7 +90,7 @@ def main() -> None:
             "this is a bug in ltlmanip; rerun with LTLMANIP_DEBUG=1 for a traceback",
             err=True,
         )
-        if __import__("os").environ.get("LTLMANIP_DEBUG"):
+        if os.environ.get("LTLMANIP_DEBUG"):
             raise
         sys.exit(EXIT_INTERNAL)
 
