@@ -8,9 +8,9 @@ index or ``gripper``), and the node's letter. Edges follow the action graph
 
 from __future__ import annotations
 
-from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._layout import arrangements, bits_for
 from ltlmanip.abstraction._packed import PackedNodes
-from ltlmanip.abstraction._protocol import GRIPPER, AbstractState, Action
+from ltlmanip.abstraction._protocol import AbstractState, Action
 from ltlmanip.scene import Scene
 
 MOVE, GRASP, HOLD, PLACE = 0, 1, 2, 3
@@ -24,11 +24,9 @@ class ManipulationAbstraction(PackedNodes):
     name = "manip"
 
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
-        self.scene = scene
-        self.propositions = tuple(propositions)
-        lay = build_layout(scene, self.propositions)
-        self._init_packing(lay, 2 + bits_for(len(lay.node_names)))
-        self.object_names = lay.object_names
+        super().__init__(scene, propositions)
+        lay = self.layout
+        self._init_packing(2 + bits_for(len(lay.node_names)))
         self._ee_shift = 2
         self._ee_mask = (1 << bits_for(len(lay.node_names))) - 1
         self._moves = tuple(
@@ -61,22 +59,17 @@ class ManipulationAbstraction(PackedNodes):
         return [(self._drop(node, g, ee) - 3, 0.0)]  # place -> move
 
     def decode(self, node: int) -> AbstractState:
-        lay = self.layout
-        locs = []
-        for i in range(self._m):
-            v = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
-            locs.append(GRIPPER if v == self._n else lay.location_names[v])
-        g = (node >> self._g_shift) & self._g_mask
+        objects, grasped = self._decode_objects(node)
         return AbstractState(
-            objects=tuple(locs),
-            ee=lay.node_names[(node >> self._ee_shift) & self._ee_mask],
-            grasped=None if g == self._m else lay.object_names[g],
+            objects=objects,
+            ee=self.layout.node_names[(node >> self._ee_shift) & self._ee_mask],
+            grasped=grasped,
             action=_ACTIONS[node & 3],
         )
 
     def encode(self, state: AbstractState) -> int:
         lay = self.layout
-        locs = [self._n if s == GRIPPER else lay.location_names.index(s) for s in state.objects]
+        locs = self._location_values(state.objects)
         assert state.action is not None, "manipulation nodes carry an action"
         return self._pack(locs, lay.node_names.index(state.ee), state.grasped, _CODES[state.action])
 

@@ -10,9 +10,9 @@ grasped, and places the grasped object at its location when that is free
 
 from __future__ import annotations
 
-from ltlmanip.abstraction._layout import arrangements, bits_for, build_layout
+from ltlmanip.abstraction._layout import arrangements, bits_for
 from ltlmanip.abstraction._packed import PackedNodes
-from ltlmanip.abstraction._protocol import GRIPPER, AbstractState
+from ltlmanip.abstraction._protocol import AbstractState
 from ltlmanip.scene import Scene
 
 
@@ -22,12 +22,10 @@ class NaiveAbstraction(PackedNodes):
     name = "naive"
 
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
-        self.scene = scene
-        self.propositions = tuple(propositions)
-        lay = build_layout(scene, self.propositions)
+        super().__init__(scene, propositions)
+        lay = self.layout
         n = len(lay.location_names)
-        self._init_packing(lay, bits_for(n + 1))
-        self.object_names = lay.object_names
+        self._init_packing(bits_for(n + 1))
         self._start_area = lay.node_names[lay.start_node]
         self._r_mask = (1 << bits_for(n + 1)) - 1
         self._moves = tuple(tuple(t - r for t in range(n) if t != r) for r in range(n + 1))
@@ -52,23 +50,18 @@ class NaiveAbstraction(PackedNodes):
         return out
 
     def decode(self, node: int) -> AbstractState:
-        lay = self.layout
-        locs = []
-        for i in range(self._m):
-            v = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
-            locs.append(GRIPPER if v == self._n else lay.location_names[v])
+        objects, grasped = self._decode_objects(node)
         r = node & self._r_mask
-        g = (node >> self._g_shift) & self._g_mask
         return AbstractState(
-            objects=tuple(locs),
-            ee=self._start_area if r == self._n else lay.location_names[r],
-            grasped=None if g == self._m else lay.object_names[g],
+            objects=objects,
+            ee=self._start_area if r == self._n else self.layout.location_names[r],
+            grasped=grasped,
             action=None,
         )
 
     def encode(self, state: AbstractState) -> int:
         lay = self.layout
-        locs = [self._n if s == GRIPPER else lay.location_names.index(s) for s in state.objects]
+        locs = self._location_values(state.objects)
         if state.ee in lay.location_names:
             r = lay.location_names.index(state.ee)
         elif state.ee == self._start_area:

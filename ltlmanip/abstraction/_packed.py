@@ -9,7 +9,9 @@ the node's letter, kept up to date by every pick and drop so that
 
 from __future__ import annotations
 
-from ltlmanip.abstraction._layout import Layout, bits_for
+from ltlmanip.abstraction._layout import Layout, bits_for, build_layout
+from ltlmanip.abstraction._protocol import GRIPPER
+from ltlmanip.scene import Scene
 
 
 class PackedNodes:
@@ -17,8 +19,14 @@ class PackedNodes:
 
     layout: Layout
 
-    def _init_packing(self, layout: Layout, low_bits: int) -> None:
-        self.layout = layout
+    def __init__(self, scene: Scene, propositions: tuple[str, ...]):
+        self.scene = scene
+        self.propositions = tuple(propositions)
+        self.layout = build_layout(scene, self.propositions)
+        self.object_names = self.layout.object_names
+
+    def _init_packing(self, low_bits: int) -> None:
+        layout = self.layout
         n, m = len(layout.location_names), len(layout.object_names)
         self._n, self._m = n, m
         self._g_shift = low_bits
@@ -31,6 +39,21 @@ class PackedNodes:
 
     def letter(self, node: int) -> int:
         return node >> self.letter_shift
+
+    def _decode_objects(self, node: int) -> tuple[tuple[str, ...], str | None]:
+        """Each object's location name (or ``GRIPPER``), and the grasped object's name."""
+        lay = self.layout
+        locs = []
+        for i in range(self._m):
+            v = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
+            locs.append(GRIPPER if v == self._n else lay.location_names[v])
+        g = (node >> self._g_shift) & self._g_mask
+        return tuple(locs), None if g == self._m else lay.object_names[g]
+
+    def _location_values(self, objects: tuple[str, ...]) -> list[int]:
+        """Location field values of object locations given by name (or ``GRIPPER``)."""
+        names = self.layout.location_names
+        return [self._n if s == GRIPPER else names.index(s) for s in objects]
 
     def _pack_common(self, locs, grasped: str | None) -> int:
         """Grasped, object and letter fields of a node (low fields left 0)."""
