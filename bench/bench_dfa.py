@@ -40,17 +40,20 @@ def best_build(text: str, repeat: int):
     return dfa, best
 
 
-def step_costs(text: str, dfa, samples: int = 20000) -> tuple[float, float]:
-    """(µs per memoised step_mask, µs per first-time step_mask) on random (state, letter)."""
+def step_costs(dfa, samples: int = 20000) -> tuple[float, float]:
+    """(µs per memoised step_mask, µs per first-time step_mask) on random (state, letter).
+
+    ``dfa`` must not have stepped yet (a freshly built one has an empty memo).
+    """
     rnd = random.Random(0)
     n = len(dfa.propositions)
     pairs = [(rnd.randrange(dfa.num_states), rnd.getrandbits(n)) for _ in range(samples)]
-    fresh = build_dfa(parse(text))  # empty memo
+    first = list(dict.fromkeys(pairs))  # each pair once, so every step here is a miss
+    step = dfa.step_mask
     start = time.perf_counter()
-    for s, m in pairs:
-        fresh.step_mask(s, m)
-    miss = (time.perf_counter() - start) / samples * 1e6
-    step = fresh.step_mask
+    for s, m in first:
+        step(s, m)
+    miss = (time.perf_counter() - start) / len(first) * 1e6
     start = time.perf_counter()
     for _ in range(5):
         for s, m in pairs:
@@ -73,7 +76,7 @@ def main() -> None:
     print("-" * len(header))
     for name, text in rows:
         dfa, seconds = best_build(text, args.repeat)
-        hit, miss = step_costs(text, dfa)
+        hit, miss = step_costs(dfa)
         print(
             f"{name:<28} {len(dfa.propositions):>5} {dfa.size:>6} {len(dfa.transitions):>7} "
             f"{seconds * 1e3:>10.2f} {hit:>7.3f} {miss:>8.2f}"
