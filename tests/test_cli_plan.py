@@ -112,3 +112,33 @@ def test_time_limit_writes_the_partial_plan_and_exits_4(tmp_path):
     doc = json.loads(out.read_text())
     assert doc["status"] == "partial" and doc["iterations"]
     assert any("time limit" in d for d in doc["diagnostics"])
+
+
+def test_validate_rejects_an_unknown_action_kind_clearly(tmp_path, spec):
+    doc = {
+        "format": "ltlmanip-plan",
+        "version": 1,
+        "status": "task_only",
+        "inputs": {},
+        "options": {},
+        "word": [[]],
+        "dfa_run": [0],
+        "iterations": [],
+        "diagnostics": [],
+        "totals": {
+            "dfa_size": 2,
+            "generated": 0,
+            "task_time": 0,
+            "motion_time": 0,
+            "iterations": 0,
+            "wall_time": 0,
+        },
+        "actions": [
+            {"kind": "fly", "object": None, "location": "T1", "source": None, "trajectory": None}
+        ],
+    }
+    bad = tmp_path / "fly.json"
+    bad.write_text(json.dumps(doc))
+    result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(bad)])
+    assert result.exit_code == EXIT_BAD_INPUT and "'fly'" in result.output
+    assert "Traceback" not in result.output

@@ -8,6 +8,7 @@ from pathlib import Path
 from ltlmanip._output import write_output
 from ltlmanip.errors import OutputExistsError, PlanFileError
 from ltlmanip.plan._model import (
+    ACTION_KINDS,
     PLAN_FORMAT,
     PLAN_VERSION,
     IterationStats,
@@ -89,6 +90,8 @@ def plan_from_dict(doc: dict, *, source: str = "<plan>") -> Plan:
 
 
 def _action_from_dict(doc: dict) -> PlanAction:
+    if doc["kind"] not in ACTION_KINDS:
+        raise ValueError(f"action kind {doc['kind']!r} is not one of {', '.join(ACTION_KINDS)}")
     traj = doc["trajectory"]
     return PlanAction(
         kind=doc["kind"],

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, get_args
 
 Config = tuple[float, ...]
 
@@ -16,6 +16,7 @@ PLAN_FORMAT = "ltlmanip-plan"
 PLAN_VERSION = 1
 
 ActionKind = Literal["move", "hold", "grasp", "place"]
+ACTION_KINDS: tuple[str, ...] = get_args(ActionKind)
 
 
 class PlanStatus(enum.Enum):

@@ -112,8 +112,11 @@ class _Replay:
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location
-        if obj not in self.placements or loc is None:
-            self.fail(where, f"unknown object {obj!r} or no location")
+        if obj not in self.placements:
+            self.fail(where, f"unknown object {obj!r}; objects: {', '.join(self.placements)}")
+            return
+        if loc not in {location.name for location in self.scene.locations}:
+            self.fail(where, f"unknown location {loc!r}")
             return
         if action.kind == "grasp":
             if self.held is not None:
