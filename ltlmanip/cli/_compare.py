@@ -127,12 +127,7 @@ def render(rows: list[dict], fmt: str) -> str:
     if fmt == "json":
         return json.dumps(rows, indent=2)
     if fmt == "csv":
-        out = io.StringIO()
-        writer = csv.DictWriter(out, fieldnames=COLUMNS, lineterminator="\n")
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({**row, "actions": "; ".join(row["actions"])})
-        return out.getvalue()
+        return _csv([{**row, "actions": "; ".join(row["actions"])} for row in rows], COLUMNS)
     head = f"{'abstraction':<12}{'|P|':>10}{'expanded':>10}{'time (s)':>18}{'% speed-up':>12}"
     head += f"{'cost':>7}{'grasps':>8}{'places':>8}{'moves':>7}"
     lines = [head, "-" * len(head)]
@@ -192,11 +187,7 @@ def render_full(rows: list[dict], fmt: str) -> str:
     if fmt == "json":
         return json.dumps(rows, indent=2)
     if fmt == "csv":
-        out = io.StringIO()
-        writer = csv.DictWriter(out, fieldnames=FULL_COLUMNS, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-        return out.getvalue()
+        return _csv(rows, FULL_COLUMNS)
     head = (
         f"{'abstraction':<12}{'runs':>5}{'|P|':>10}{'iters':>7}{'Ttask (s)':>11}"
         f"{'Tmotion (s)':>13}{'wall (s)':>10}{'actions':>9}"
@@ -209,3 +200,11 @@ def render_full(rows: list[dict], fmt: str) -> str:
             f"{r['actions']:>9}"
         )
     return "\n".join(lines)
+
+
+def _csv(rows: list[dict], columns: tuple[str, ...]) -> str:
+    out = io.StringIO()
+    writer = csv.DictWriter(out, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return out.getvalue()
