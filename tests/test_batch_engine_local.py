@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -57,20 +58,23 @@ def _wait_for_rows(path: Path, n: int, proc: subprocess.Popen, limit: float = 60
     raise AssertionError(f"no {n} rows within {limit} s")
 
 
-def _worker_pids(tag: str) -> list[int]:
-    """Live worker processes whose command line mentions ``tag`` (a run id)."""
-    pids = []
+def _workers(folder: Path) -> dict[int, Path]:
+    """Live worker processes of the batch in ``folder``: pid -> the row file it will write."""
+    found = {}
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit():
             continue
         try:
-            cmd = (entry / "cmdline").read_bytes().decode(errors="replace")
+            argv = (entry / "cmdline").read_bytes().decode(errors="replace").split("\0")
             state = (entry / "stat").read_text().split(") ")[-1][:1]
+            if "ltlmanip.batch._child" not in argv or state == "Z":
+                continue
+            spec_file, row_file = argv[argv.index("ltlmanip.batch._child") + 1 :][:2]
+            if str(folder) in Path(spec_file).read_text():
+                found[int(entry.name)] = Path(row_file)
         except OSError:
             continue
-        if "ltlmanip.batch._child" in cmd and tag in cmd and state != "Z":
-            pids.append(int(entry.name))
-    return pids
+    return found
 
 
 def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
@@ -97,20 +101,24 @@ def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
     manifest = _manifest(tmp_path, runs=4)
     out = tmp_path / "res.jsonl"
     proc = _start_batch(manifest)
-    runs = load_manifest(manifest).runs
     _wait_for_rows(out, 2, proc)
     end = time.monotonic() + 10
-    while not any(_worker_pids(r.run_id) for r in runs) and time.monotonic() < end:
-        time.sleep(0.01)
-    assert any(_worker_pids(r.run_id) for r in runs), "no worker running to orphan"
+    # a worker still starting up (no row file yet), so it cannot finish by itself at once
+    while not (running := {p: f for p, f in _workers(tmp_path).items() if not f.exists()}):
+        assert time.monotonic() < end, "no worker running to orphan"
+        time.sleep(0.005)
     proc.kill()
     proc.communicate(timeout=30)
     before = read_rows(out)
     assert 2 <= len(before) < 8
     end = time.monotonic() + 10
-    while any(_worker_pids(r.run_id) for r in runs) and time.monotonic() < end:
+    while _workers(tmp_path) and time.monotonic() < end:
         time.sleep(0.05)
-    assert not any(_worker_pids(r.run_id) for r in runs), "orphaned worker outlived the batch"
+    assert not _workers(tmp_path), "orphaned worker outlived the batch"
+    # had the worker survived its parent, it would have finished its run and written its row
+    assert not any(f.exists() for f in running.values()), "a worker ran on after the batch died"
+    for row_file in running.values():
+        shutil.rmtree(row_file.parent)  # the killed batch could not clean up its temp folders
     _rerun_and_check(manifest, before)
 
 
