@@ -6,7 +6,7 @@ from collections import defaultdict
 
 from ltlmanip import ltl
 from ltlmanip.automaton._dfa import Cube, Dfa, Transition
-from ltlmanip.automaton._diagram import Diagrams
+from ltlmanip.automaton._diagram import Diagrams, leaf
 from ltlmanip.automaton._minimise import coarsest_partition
 from ltlmanip.automaton._symbolic import SymbolicStep
 from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
@@ -30,18 +30,18 @@ def build_dfa(formula: ltl.Formula, *, source: str = "<formula>") -> Dfa:
 def _explore(terms: Terms, diagrams: Diagrams, initial: Term) -> tuple[list[Term], list[int]]:
     """Reachable residuals (breadth-first) and their diagrams over state numbers."""
     symbolic = SymbolicStep(terms, diagrams)
-    states, number, by_uid = [initial], {initial.uid: 0}, []
+    states, number, on_uids = [initial], {initial.uid: 0}, []
     i = 0
     while i < len(states):
         function = symbolic.transitions(states[i])
-        by_uid.append(function)
+        on_uids.append(function)
         for uid in diagrams.leaves(function):
             if uid not in number:
                 number[uid] = len(states)
                 states.append(symbolic.residuals[uid])
         i += 1
     memo: dict[int, int] = {}
-    return states, [diagrams.relabel(f, number.__getitem__, memo) for f in by_uid]
+    return states, [diagrams.relabel(f, number.__getitem__, memo) for f in on_uids]
 
 
 def _quotient(
@@ -68,7 +68,7 @@ def _quotient(
         kinds = {states[m].kind for m in members[b]}
         if TRUE in kinds:
             accepting.add(s)
-        if final[s] == -1 - s and TRUE not in kinds:
+        if final[s] == leaf(s) and TRUE not in kinds:  # a non-accepting self-loop on all letters
             rejecting = s
         label = "true" if TRUE in kinds else "false" if FALSE in kinds else None
         labels.append(label or str(terms.to_formula(states[members[b][0]])))
