@@ -171,33 +171,25 @@ def test_bad_scene_gets_a_clear_error(tmp_path, case):
         assert word in str(info.value)
 
 
-def test_two_objects_sharing_a_location(tmp_path):
+@pytest.mark.parametrize(
+    ("name", "initial", "message"),
+    [
+        ("snack", "T1", r"objects\[1\].initial: 'snack' starts at 'T1', where 'can'"),
+        ("can", "T2", r"objects\[1\].name: duplicate name 'can'"),
+    ],
+    ids=["two objects sharing a location", "duplicate object names"],
+)
+def test_bad_second_object(tmp_path, name, initial, message):
     text = (
         GOOD
-        + """
+        + f"""
 [[objects]]
-name = "snack"
-geometry = { type = "sphere", radius = 0.03 }
-initial = "T1"
+name = "{name}"
+geometry = {{ type = "sphere", radius = 0.03 }}
+initial = "{initial}"
 """
     )
-    with pytest.raises(
-        SceneError, match=r"objects\[1\].initial: 'snack' starts at 'T1', where 'can'"
-    ):
-        load_scene(write(tmp_path, text))
-
-
-def test_duplicate_object_names(tmp_path):
-    text = (
-        GOOD
-        + """
-[[objects]]
-name = "can"
-geometry = { type = "sphere", radius = 0.03 }
-initial = "T2"
-"""
-    )
-    with pytest.raises(SceneError, match=r"objects\[1\].name: duplicate name 'can'"):
+    with pytest.raises(SceneError, match=message):
         load_scene(write(tmp_path, text))
 
 
