@@ -7,9 +7,9 @@ trajectories: move to the can, grasp it, hold it over to the trash, place it.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
+from _motion_scene import JOINTS, ROOT, START, robot_spec  # noqa: F401 (ROOT for the tests)
 
 from ltlmanip.geometry import Pose
 from ltlmanip.plan import Plan, PlanAction, PlanStatus, Totals, Trajectory
@@ -25,10 +25,6 @@ from ltlmanip.scene import (
     Sphere,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
-PANDA = ROOT / "scenes" / "robots" / "panda.urdf"
-JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
-START = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
 LEFT = (-0.9, 0.3, 0.0, -1.9, 0.0, 2.2, 0.785)
 RIGHT = (0.9, 0.3, 0.0, -1.9, 0.0, 2.2, 0.785)
 GRASP = Pose.from_rpy((0.0, 0.0, 0.0), (math.pi, 0.0, 0.0))
@@ -37,14 +33,7 @@ GRASP = Pose.from_rpy((0.0, 0.0, 0.0), (math.pi, 0.0, 0.0))
 
 def view_scene(robot: RobotSpec | None = None) -> Scene:
     """Table, a can on the left, a trash bin on the right, one positioned area."""
-    robot = robot or RobotSpec(
-        urdf=PANDA,
-        base=Pose(),
-        ee_link="panda_tcp",
-        joints=JOINTS,
-        start=START,
-        fixed_joints={"panda_finger_joint1": 0.04},
-    )
+    robot = robot or robot_spec()
     table = Obstacle("table", Box((0.8, 1.4, 0.05)), Pose((0.5, 0.0, -0.025)), (0.55, 0.4, 0.25))
     bin_ = Obstacle("trash_bin", Cylinder(0.08, 0.1), Pose((0.45, 0.45, 0.05)), (0.3, 0.3, 0.3))
     lamp = Obstacle("lamp", Sphere(0.05), Pose((0.8, 0.0, 0.3)), (0.9, 0.9, 0.3))
