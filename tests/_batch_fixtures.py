@@ -47,3 +47,25 @@ def small_problem(folder: Path) -> tuple[Path, Path]:
     scene = write_scene(folder, "small", 2, 4)
     spec = write_spec(folder, "serve", "F (o0@cus1 & F o1@trash)")
     return scene, spec
+
+
+SMALL_MANIFEST = """
+[batch]
+output = "res.jsonl"
+task_only = true
+time_limit = 60
+
+[[sweep]]
+name = "small"
+scenes = "small.toml"
+specs = {specs}
+abstractions = ["manip", "naive"]
+searches = "astar"
+runs = {runs}
+"""
+
+
+def small_manifest(folder: Path, runs: int = 2, specs: str = '"serve.ltl"') -> Path:
+    """The small problem and a manifest of it: both abstractions x ``runs`` seeds, res.jsonl."""
+    small_problem(folder)
+    return write_manifest(folder, SMALL_MANIFEST.format(runs=runs, specs=specs))

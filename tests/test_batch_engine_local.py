@@ -11,29 +11,11 @@ import time
 from pathlib import Path
 
 import pytest
-from _batch_fixtures import small_problem, write_manifest
+from _batch_fixtures import small_manifest
 
 from ltlmanip.batch import LocalEngine, load_manifest, read_rows, row_content, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]
-MANIFEST = """
-[batch]
-output = "res.jsonl"
-task_only = true
-time_limit = 60
-
-[[sweep]]
-name = "small"
-scenes = "small.toml"
-specs = "serve.ltl"
-abstractions = ["manip", "naive"]
-runs = {runs}
-"""
-
-
-def _manifest(tmp_path, runs):
-    small_problem(tmp_path)
-    return write_manifest(tmp_path, MANIFEST.format(runs=runs))
 
 
 def _start_batch(manifest: Path) -> subprocess.Popen:
@@ -98,7 +80,7 @@ def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
 
 @pytest.mark.slow
 def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
-    manifest = _manifest(tmp_path, runs=4)
+    manifest = small_manifest(tmp_path, runs=4)
     out = tmp_path / "res.jsonl"
     proc = _start_batch(manifest)
     _wait_for_rows(out, 2, proc)
@@ -124,7 +106,7 @@ def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
 
 @pytest.mark.slow
 def test_sigint_half_way_exits_130_and_rerun_finishes_the_rest(tmp_path):
-    manifest = _manifest(tmp_path, runs=4)
+    manifest = small_manifest(tmp_path, runs=4)
     out = tmp_path / "res.jsonl"
     proc = _start_batch(manifest)
     _wait_for_rows(out, 2, proc)
@@ -139,7 +121,7 @@ def test_sigint_half_way_exits_130_and_rerun_finishes_the_rest(tmp_path):
 
 @pytest.mark.slow
 def test_jobs_do_not_change_results(tmp_path):
-    manifest = load_manifest(_manifest(tmp_path, runs=2))
+    manifest = load_manifest(small_manifest(tmp_path, runs=2))
     one = run_batch(manifest, LocalEngine(jobs=1), output=tmp_path / "a.jsonl", progress=False)
     two = run_batch(manifest, LocalEngine(jobs=2), output=tmp_path / "b.jsonl", progress=False)
     assert one.ran == two.ran == 4 and one.skipped == 0

@@ -7,32 +7,16 @@ import importlib.util
 import json
 
 import pytest
-from _batch_fixtures import small_problem, write_manifest, write_spec
+from _batch_fixtures import small_manifest, write_spec
 from click.testing import CliRunner
 
 from ltlmanip.batch import load_manifest, read_rows
 from ltlmanip.cli.main import cli
 
-MANIFEST = """
-[batch]
-output = "res.jsonl"
-task_only = true
-time_limit = 60
-
-[[sweep]]
-name = "small"
-scenes = "small.toml"
-specs = "serve.ltl"
-abstractions = ["manip", "naive"]
-searches = "astar"
-runs = 2
-"""
-
 
 @pytest.fixture
 def manifest(tmp_path):
-    small_problem(tmp_path)
-    return write_manifest(tmp_path, MANIFEST)
+    return small_manifest(tmp_path)
 
 
 def _invoke(*args):
@@ -73,8 +57,7 @@ def test_run_summarise_resume_and_write_every_format(tmp_path, manifest):
 
 
 def test_plain_progress_lines_have_counts_elapsed_and_eta(tmp_path):
-    small_problem(tmp_path)
-    result = _invoke(write_manifest(tmp_path, MANIFEST.replace("runs = 2", "runs = 1")))
+    result = _invoke(small_manifest(tmp_path, runs=1))
     lines = [line for line in result.output.splitlines() if line.startswith("[")]
     assert [line.split("]")[0] for line in lines] == ["[1/2", "[2/2"]
     assert all("elapsed" in line and "eta" in line for line in lines)
@@ -90,10 +73,8 @@ def test_dry_run_lists_runs_without_running(tmp_path, manifest):
 
 @pytest.mark.slow
 def test_fail_on_error_exits_6_and_names_the_run(tmp_path):
-    small_problem(tmp_path)
     write_spec(tmp_path, "bad", "F ghost@cus1")
-    body = MANIFEST.replace('specs = "serve.ltl"', 'specs = ["serve.ltl", "bad.ltl"]')
-    path = write_manifest(tmp_path, body.replace("runs = 2", "runs = 1"))
+    path = small_manifest(tmp_path, runs=1, specs='["serve.ltl", "bad.ltl"]')
     ok = _invoke(path, "--no-progress")
     assert ok.exit_code == 0 and "error=1" in ok.output
     failed = _invoke("--summary", tmp_path / "res.jsonl", "--fail-on", "error")
