@@ -127,29 +127,32 @@ class OmplBackend:
                     0,
                     f"{what} configuration invalid: {checker.explain(q)}",
                 )
-        t0 = time.perf_counter()
-        shortcut = None if key in self._queries else self._shortcut(checker, query)
-        if shortcut is not None:
-            spent = time.perf_counter() - t0
-            result = MotionResult(MotionStatus.SOLVED, shortcut, spent, spent, 0, "shortcut")
-            self._solved[key] = result
-            return result
         oq = self._queries.get(key)
+        extra = 0.0  # seconds of this call outside OMPL's solve()
         if oq is None:
+            t0 = time.perf_counter()
+            shortcut = self._shortcut(checker, query)
+            extra = time.perf_counter() - t0
+            if shortcut is not None:
+                result = MotionResult(MotionStatus.SOLVED, shortcut, extra, extra, 0, "shortcut")
+                self._solved[key] = result
+                return result
             oq = self._query(checker, query.start, query.goal, self.planner_name)
+            oq.total_time = extra  # the failed shortcut is part of this query's time
             self._queries[key] = oq
         out = oq.solve(budget)
         if not out.solved:
             return MotionResult(
                 MotionStatus.TIMEOUT,
                 (),
-                out.time,
+                out.time + extra,
                 oq.total_time,
                 out.tree_size,
                 f"no path within {budget:g} s",
             )
-        path, extra, why = self._repair(checker, out.path)
-        oq.total_time += extra
+        path, repair_time, why = self._repair(checker, out.path)
+        extra += repair_time
+        oq.total_time += repair_time
         if path is None:
             return MotionResult(
                 MotionStatus.TIMEOUT,
