@@ -69,3 +69,20 @@ def small_manifest(folder: Path, runs: int = 2, specs: str = '"serve.ltl"') -> P
     """The small problem and a manifest of it: both abstractions x ``runs`` seeds, res.jsonl."""
     small_problem(folder)
     return write_manifest(folder, SMALL_MANIFEST.format(runs=runs, specs=specs))
+
+
+def result_row(run_id: str, seed: int, **fields) -> dict:
+    """A finished run's row in one group of a sweep (``fields`` add to or override it)."""
+    return {
+        "run_id": run_id,
+        "sweep": "s",
+        "scene": "a.toml",
+        "spec": "b.ltl",
+        "abstraction": "manip",
+        "search": "dijkstra",
+        "planner": None,
+        "task_only": True,
+        "seed": seed,
+        "status": "task_only",
+        **fields,
+    }

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from _batch_fixtures import result_row
 
 from ltlmanip.batch import check, load_baseline, summarise
 from ltlmanip.batch._summary import render_json
@@ -12,21 +13,16 @@ from ltlmanip.errors import PlanFileError
 
 
 def _row(i, status="task_only", generated=100, task_time=1.0, abstraction="manip"):
-    return {
-        "run_id": f"r{i}",
-        "sweep": "s",
-        "scene": "a.toml",
-        "spec": "b.ltl",
-        "abstraction": abstraction,
-        "search": "dijkstra",
-        "planner": None,
-        "task_only": True,
-        "seed": i,
-        "status": status,
-        "error": None if status == "task_only" else "boom",
-        "generated": generated,
-        "task_time": task_time,
-    }
+    error = None if status == "task_only" else "boom"
+    return result_row(
+        f"r{i}",
+        i,
+        abstraction=abstraction,
+        status=status,
+        error=error,
+        generated=generated,
+        task_time=task_time,
+    )
 
 
 def test_error_and_timeout_conditions_pick_their_statuses():

@@ -7,6 +7,8 @@ import io
 import json
 import statistics
 
+from _batch_fixtures import result_row
+
 from ltlmanip.batch import summarise
 from ltlmanip.batch._summary import (
     render_csv,
@@ -18,21 +20,15 @@ from ltlmanip.batch._summary import (
 
 
 def _row(seed, abstraction, generated, task_time, status="task_only"):
-    return {
-        "run_id": f"{abstraction}{seed}",
-        "sweep": "s",
-        "scene": "a.toml",
-        "spec": "b.ltl",
-        "abstraction": abstraction,
-        "search": "dijkstra",
-        "planner": None,
-        "task_only": True,
-        "seed": seed,
-        "status": status,
-        "generated": generated,
-        "task_time": task_time,
-        "dfa_size": 4,
-    }
+    return result_row(
+        f"{abstraction}{seed}",
+        seed,
+        abstraction=abstraction,
+        status=status,
+        generated=generated,
+        task_time=task_time,
+        dfa_size=4,
+    )
 
 
 ROWS = [
