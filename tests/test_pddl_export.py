@@ -6,9 +6,11 @@ import pytest
 from _tiny_scene import tiny_scene
 
 from ltlmanip import ltl
+from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.automaton import build_dfa
 from ltlmanip.errors import OutputExistsError, UnknownNameError
 from ltlmanip.pddl import export_pddl, parse_plan_cost, write_pddl
+from ltlmanip.pddl._automaton import dfa_table
 
 SCENE = tiny_scene([["cus1"], ["cus2"], []], [("Snack", 2), ("can", 0)])
 
@@ -43,9 +45,18 @@ def test_next_makes_every_action_read_the_dfa():
 
 def test_reads_into_dead_states_are_left_out():
     # once the can leaves cus1 before the snack arrives there, the spec is lost
-    task = export_pddl(SCENE, _dfa("can@cus1 U Snack@cus1"), abstraction="manip")
+    dfa = _dfa("can@cus1 U Snack@cus1")
+    task = export_pddl(SCENE, dfa, abstraction="manip")
     assert task.domain.count("(:action read-") < 3 * 4  # fewer than all (state, letter) pairs
     assert "(:action accept-s" in task.domain
+    table = dfa_table(ABSTRACTIONS["manip"](SCENE, tuple(dfa.propositions)), dfa)
+    dead = [s for s, is_dead in enumerate(table.dead) if is_dead]
+    reads = task.domain.split("(:action read-")[1:]
+    assert dead and reads
+    for s in dead:  # no read from a dead state, none into one
+        assert not any(r.startswith(f"s{s}-") for r in reads)
+        effects = [r.split(":effect")[1].replace(f"(not (aut-s{s}))", "") for r in reads]
+        assert not any(f"(aut-s{s})" in e for e in effects)
 
 
 def test_unknown_abstraction():
