@@ -62,10 +62,3 @@ def all_link_poses(model: RobotModel, q) -> dict[str, np.ndarray]:
     """``T_world_link`` of every link for one configuration."""
     F = frames(model, np.asarray(q, dtype=float))
     return {name: F[f] @ T for name, (f, T) in model.link_frame.items()}
-
-
-def shape_poses(
-    model: RobotModel, F: np.ndarray, idx: np.ndarray, consts: np.ndarray
-) -> np.ndarray:
-    """World poses of shapes from frames ``F`` (single (n,4,4) or batch (b,n,4,4))."""
-    return F[..., idx, :, :] @ consts

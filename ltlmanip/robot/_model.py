@@ -108,10 +108,6 @@ class RobotModel:
     def n_joints(self) -> int:
         return len(self.joint_names)
 
-    @property
-    def link_names(self) -> tuple[str, ...]:
-        return tuple(self.link_frame)
-
     def within_limits(self, q, tol: float = 1e-9) -> bool:
         lims = self.__dict__.get("_lims")
         if lims is None:
