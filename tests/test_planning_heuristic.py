@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import random
 from collections import deque
+from pathlib import Path
 
 import pytest
 from _random_problems import perturb, random_problem, reachable_edges
@@ -13,9 +14,12 @@ from _tiny_scene import tiny_scene
 
 from ltlmanip import ltl
 from ltlmanip.abstraction import ABSTRACTIONS
+from ltlmanip.api import load_problem
 from ltlmanip.automaton import build_dfa
 from ltlmanip.planning import Weights, dijkstra
 from ltlmanip.planning._heuristic import ProductHeuristic
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def product_edges(graph, dfa, weights, limit=6000):
@@ -132,20 +136,12 @@ def test_a_letter_no_location_gives_is_proved_unreachable_by_the_relaxation():
 
 def test_initial_labels_equal_the_heap_dijkstra_labels():
     """The initial build (scipy's Dijkstra on a sparse matrix) equals the heap Dijkstra's labels."""
-    import math as _math
-    from pathlib import Path as _Path
-
-    from ltlmanip.abstraction import ABSTRACTIONS
-    from ltlmanip.api import load_problem
-    from ltlmanip.planning._heuristic import ProductHeuristic
-
-    root = _Path(__file__).resolve().parent.parent
     for scene, spec in [("bar_k3_occupied", "bar_phi2"), ("serving", "serving_phi4")]:
-        problem = load_problem(root / f"scenes/{scene}.toml", root / f"specs/{spec}.ltl")
+        problem = load_problem(ROOT / f"scenes/{scene}.toml", ROOT / f"specs/{spec}.ltl")
         for cls in ABSTRACTIONS.values():
             h = ProductHeuristic(cls(problem.scene, problem.dfa.propositions), problem.dfa)
             bfs = list(h.values)
-            h.values = [_math.inf] * len(bfs)
+            h.values = [math.inf] * len(bfs)
             seeds = []
             for qi, acc in enumerate(h._accepting):
                 if acc:
