@@ -155,12 +155,13 @@ class StateChecker:
         for j, name in enumerate(m.joint_names):
             if not m.lower[j] - 1e-9 <= q[j] <= m.upper[j] + 1e-9:
                 return f"joint {name} = {q[j]:.4f} outside [{m.lower[j]:.4f}, {m.upper[j]:.4f}]"
-        P = frames(m, q)[self.idx] @ self.consts
+        F = frames(m, q)
+        P = F[self.idx] @ self.consts
         for o, T in zip(self.objs, P, strict=True):
             o.setRotation(T[:3, :3])
             o.setTranslation(T[:3, 3])
         if self.held is not None:
-            T = frames(m, q)[self.held_frame] @ self.T_frame_held
+            T = F[self.held_frame] @ self.T_frame_held
             self.held.setRotation(T[:3, :3])
             self.held.setTranslation(T[:3, 3])
         shapes = m.shapes
