@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -21,8 +22,6 @@ def test_bundled_files_are_what_the_generator_writes():
     ("locations", "objects"), [(6, 3), (8, 3), (10, 3), (12, 3), (6, 4), (6, 5)]
 )
 def test_serving_variants_have_the_table_5_2_sizes(locations, objects):
-    import tomllib
-
     data = tomllib.loads(serving_scene(locations, objects))
     scene = parse_scene(data, file=ROOT / "scenes" / "x.toml")
     assert (len(scene.locations), len(scene.objects)) == (locations, objects)
@@ -34,8 +33,6 @@ def test_serving_variants_have_the_table_5_2_sizes(locations, objects):
 
 @pytest.mark.parametrize("k", range(2, 7))
 def test_bar_has_two_locations_per_customer_and_two_prep(k):
-    import tomllib
-
     scene = parse_scene(tomllib.loads(bar_scene(k)), file=ROOT / "scenes" / "x.toml")
     assert len(scene.locations) == 2 * k + 2
     for label in ["prep", *(f"cus{i}" for i in range(1, k + 1))]:
