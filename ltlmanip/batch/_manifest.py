@@ -129,17 +129,18 @@ def _build(path: Path, doc: dict, registries: tuple[tuple[str, ...], tuple[str, 
     output = defaults.get("output", f"{path.stem}.jsonl")
     if not isinstance(output, str) or not output:
         raise ManifestError(path, "batch.output", "must be a non-empty path string")
+    if "seeds" in defaults and "runs" in defaults:
+        raise ManifestError(path, "batch", "give either 'seeds' or 'runs', not both")
+    shared = {k: v for k, v in defaults.items() if k not in ("output", "name")}
     runs: dict[str, RunSpec] = {}
     for i, sweep in enumerate(sweeps):
         key = f"sweep[{i}]"
         if not isinstance(sweep, dict):
             raise ManifestError(path, key, "must be a table ([[sweep]])")
         _check_keys(path, key, sweep, SWEEP_KEYS)
-        inherited = {k: v for k, v in defaults.items() if k not in ("output", "name")}
+        inherited = shared
         if "seeds" in sweep or "runs" in sweep:  # a sweep's own seeds replace the default ones
-            inherited = {k: v for k, v in inherited.items() if k not in ("seeds", "runs")}
-        if "seeds" in defaults and "runs" in defaults:
-            raise ManifestError(path, "batch", "give either 'seeds' or 'runs', not both")
+            inherited = {k: v for k, v in shared.items() if k not in ("seeds", "runs")}
         merged = {**inherited, **sweep}
         for run in _expand(path, key, base, merged, registries, default_name=f"sweep{i}"):
             runs.setdefault(run.run_id, run)
