@@ -42,13 +42,16 @@ class Progress:
     def elapsed(self) -> float:
         return time.monotonic() - self.started
 
+    def counts(self) -> str:
+        return " ".join(f"{k}={v}" for k, v in sorted(self.statuses.items()))
+
     def line(self, row: dict | None = None) -> str:
-        counts = " ".join(f"{k}={v}" for k, v in sorted(self.statuses.items()))
         head = f"[{self.done}/{self.total}]"
         if row is not None:
             head += f" {row['run_id']} {row['sweep']} seed={row['seed']} {row['status']}"
             head += f" {row.get('wall_time', 0.0):.2f}s"
-        return f"{head} | {counts} | elapsed {_clock(self.elapsed())} eta {_clock(self.eta())}"
+        clocks = f"elapsed {_clock(self.elapsed())} eta {_clock(self.eta())}"
+        return f"{head} | {self.counts()} | {clocks}"
 
     def __enter__(self) -> Progress:
         if self.enabled and getattr(self.stream, "isatty", lambda: False)():
@@ -84,8 +87,7 @@ class Progress:
         if not self.enabled:
             return
         if self._rich is not None:
-            counts = " ".join(f"{k}={v}" for k, v in sorted(self.statuses.items()))
-            self._rich.update(self._task, completed=self.done, counts=counts)
+            self._rich.update(self._task, completed=self.done, counts=self.counts())
         else:
             print(self.line(row), file=self.stream, flush=True)
 
