@@ -7,6 +7,7 @@ import json
 import click
 
 from ltlmanip.errors import InputError, PlanInvalidError, PlanningTimeoutError, UnknownNameError
+from ltlmanip.motion._planner import PLANNERS  # this module is imported only for `motion`
 
 
 def _endpoint(scene, text: str, option: str) -> tuple[str, str] | None:
@@ -37,7 +38,7 @@ def _endpoint(scene, text: str, option: str) -> tuple[str, str] | None:
     "--planner",
     default="KPIECE1",
     show_default=True,
-    type=click.Choice(sorted(__import__("ltlmanip.motion._planner", fromlist=["x"]).PLANNERS)),
+    type=click.Choice(sorted(PLANNERS)),
 )
 @click.option(
     "--time", "budget", default=5.0, show_default=True, type=float, help="Seconds for the query."
