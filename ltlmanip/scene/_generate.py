@@ -36,12 +36,13 @@ def _fmt(values) -> str:
 
 
 def _robot(urdf: str, joints: list[str], start: list[float]) -> str:
+    names = ", ".join(f'"{j}"' for j in joints)
     return (
         "[robot]\n"
         f'urdf = "{urdf}"\n'
         'ee_link = "panda_tcp"\n'
         "base = { xyz = [0.0, 0.0, 0.0], rpy = [0.0, 0.0, 0.0] }\n"
-        f"joints = [{', '.join(repr(j).replace(chr(39), chr(34)) for j in joints)}]\n"
+        f"joints = [{names}]\n"
         f"start = {_fmt(start)}\n"
         "approach = 0.08\n"
         "fixed_joints = { panda_finger_joint1 = 0.04 }\n\n"
