@@ -9,8 +9,8 @@ Times are wall seconds measured here, in this run. "A* (files)" counts
 everything from the scene and spec files to the first guide (loading, DFA,
 heuristic, search); FD counts its whole driver run (translator + search,
 Python start-up included) on ``ltlmanip export-pddl``'s output. Dijkstra is
-skipped where it does not finish within ``--dijkstra-limit`` seconds of
-expected work (k > 6). Needs ``pip install 'ltlmanip[bench]'`` for FD.
+skipped for k above ``--dijkstra-max-k`` (6); an FD run past ``--fd-limit``
+seconds shows as a timeout. Needs ``pip install 'ltlmanip[bench]'`` for FD.
 """
 
 from __future__ import annotations
@@ -105,12 +105,8 @@ def bench_bar(ks, abstractions, dijkstra_max_k: int, fd_limit: float) -> None:
             if k <= dijkstra_max_k:
                 td, rd, _, _ = first_guide(lambda k=k: bar(k), phi3(k), ab, dijkstra)
                 assert rd.stats.cost == ra.stats.cost, (k, ab)
-            fd = (
-                run_fast_downward(export_pddl(scene, dfa, abstraction=ab), search=LMCUT)
-                if have_fd
-                else None
-            )
-            if fd is not None:
+            fd = _fd(export_pddl(scene, dfa, abstraction=ab), fd_limit) if have_fd else None
+            if fd is not None and fd.seconds < math.inf:  # not timed out
                 assert fd.cost == ra.stats.cost, (k, ab, fd.cost, ra.stats.cost)
             print(
                 f"| {k} | {ab} | {ra.stats.cost:g} | {_g(fd and fd.cost)} "
