@@ -41,7 +41,6 @@ def naive_rate(backend, checker, Q) -> float:
 
     urdf = yourdfpy.URDF.load(str(backend.scene.robot.urdf))
     m = backend.model
-    names = list(m.link_frame)
     extra = np.zeros(len(urdf.actuated_joint_names) - m.n_joints)
     frame_of = {f: n for n, (f, T) in m.link_frame.items() if np.allclose(T, np.eye(4))}
 
@@ -55,7 +54,6 @@ def naive_rate(backend, checker, Q) -> float:
         )
         return checker._valid_frames(F)
 
-    assert names
     return rate(check, list(Q))
 
 
