@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import distributed  # in the 'test' extra: a missing install fails, not skips
 import pytest
 from _batch_fixtures import small_problem, write_manifest, write_scene
 from click.testing import CliRunner
@@ -9,8 +10,6 @@ from click.testing import CliRunner
 from ltlmanip.batch import DaskEngine, LocalEngine, load_manifest, read_rows, row_content, run_batch
 from ltlmanip.cli.main import cli
 from ltlmanip.errors import InputError
-
-distributed = pytest.importorskip("distributed")
 
 MANIFEST = """
 [batch]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 import json
 
 import pytest
@@ -47,11 +46,10 @@ def test_run_summarise_resume_and_write_every_format(tmp_path, manifest):
     summary = _invoke("--summary", tmp_path / "res.jsonl", "--format", "csv")
     assert summary.exit_code == 0
     assert summary.output.splitlines()[0].startswith("sweep,scene,spec,abstraction")
-    if importlib.util.find_spec("matplotlib") is not None:
-        png = tmp_path / "scaling.png"
-        plotted = _invoke("--summary", tmp_path / "res.jsonl", "--plot", png)
-        assert plotted.exit_code == 0, plotted.output
-        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    png = tmp_path / "scaling.png"  # matplotlib is in the 'test' extra
+    plotted = _invoke("--summary", tmp_path / "res.jsonl", "--plot", png)
+    assert plotted.exit_code == 0, plotted.output
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     restart = _invoke(manifest, "--restart", "--no-progress", "-o", tmp_path / "res.jsonl")
     assert "ran 4, skipped 0" in restart.output and len(read_rows(tmp_path / "res.jsonl")) == 4
 
