@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 from _browser import assert_scene_drawn, changed_fraction, page, pixels  # noqa: F401
 from _view_scene import view_plan, view_scene
@@ -38,6 +39,23 @@ def test_seek_and_playback_move_the_clock():
         server.play()
         time.sleep(0.5)
         assert server.time > 0.0
+
+
+def test_held_object_rides_with_the_gripper():
+    scene = view_scene()
+    with serve(scene, view_plan(move_time=1.0)) as server:
+        server.pause()
+        can = server.drawing.objects["can"]
+        server.seek(0.5)  # moving to the counter: the can rests there
+        assert can.visible and np.allclose(can.position, scene.location("counter").pose.xyz)
+        t = server.timeline.action_start(2) + 0.5  # halfway through "hold can -> trash"
+        server.seek(t)
+        moment = server.timeline.at(t)
+        assert moment.held == "can"
+        T_world_ee = server.drawing.robot.T_world_ee(moment.config)
+        T_world_can = T_world_ee @ np.linalg.inv(scene.object("can").grasp.matrix())
+        assert can.visible and np.allclose(can.position, T_world_can[:3, 3], atol=1e-6)
+        assert not np.allclose(can.position, scene.location("counter").pose.xyz, atol=0.05)
 
 
 @pytest.mark.slow
