@@ -12,7 +12,8 @@ class SearchStatus(enum.Enum):
     FOUND = "found"
     """A guide reaching an accepting DFA state was found."""
     UNSATISFIABLE = "unsatisfiable"
-    """The whole reachable product was generated and has no accepting node."""
+    """No accepting node is reachable: every reachable node was generated (Dijkstra) or
+    generated or pruned by a heuristic that proves it cannot reach one (A*: h = inf)."""
 
 
 @dataclass(frozen=True)
