@@ -4,8 +4,9 @@
 
 Rows: state validity checks per second (FK + FCL, single configurations),
 edge validation states per second (batch FK + FCL), naive yourdfpy FK + FCL
-for comparison, and the median OMPL solve time of the scene's grasp/place
-queries (start -> pre-image, pre-image -> pre-image with the object held).
+for comparison, and the median motion-query time of the scene's grasp/place
+queries (start -> pre-image, pre-image -> pre-image with the object held),
+all queries and those that needed OMPL (not solved by a straight-path shortcut).
 """
 
 from __future__ import annotations
@@ -111,10 +112,12 @@ def main() -> None:
             if goal.config is not None:
                 queries.append(MotionQuery(pre.config, goal.config, WorldState(others, o.name)))
     queries = queries[: args.queries]
-    times, solved = [], 0
+    times, sampled, solved = [], [], 0
     for q in queries:
         r = backend.plan(q, args.budget)
         times.append(r.total_time)
+        if r.message != "shortcut":  # straight joint-space path found: no OMPL call
+            sampled.append(r.total_time)
         solved += r.status is MotionStatus.SOLVED
     backend.close()
 
@@ -131,9 +134,14 @@ def main() -> None:
         ),
         ("naive yourdfpy FK + same FCL", f"{naive:,.0f} checks/s", "for comparison"),
         (
-            f"OMPL {backend.planner_name} solve, median",
+            "motion query (shortcut or OMPL), median",
             f"{statistics.median(times):.3f} s",
             f"{solved}/{len(queries)} solved within {args.budget:g} s; max {max(times):.3f} s",
+        ),
+        (
+            f"  of which OMPL {backend.planner_name}, median",
+            f"{statistics.median(sampled):.3f} s" if sampled else "-",
+            f"{len(sampled)} of {len(queries)} queries needed sampling",
         ),
     ]
     w = max(len(r[0]) for r in rows)
