@@ -155,6 +155,9 @@ class Terms:
             return self.eventually(self.from_nnf(f.operand))
         if isinstance(f, ltl.Until):
             return self.until(self.from_nnf(f.left), self.from_nnf(f.right))
+        if isinstance(f, ltl.StrongRelease):  # φ M ψ = ψ U (φ & ψ); ψ is one shared term
+            left, right = self.from_nnf(f.left), self.from_nnf(f.right)
+            return self.until(right, self.conj((left, right)))
         raise TypeError(f"not a co-safe NNF formula: {f}")
 
     def to_formula(self, t: Term) -> ltl.Formula:

@@ -123,8 +123,33 @@ class Iff(_Binary):
 
 
 @dataclass(frozen=True)
+class Xor(_Binary):
+    """``φ xor ψ`` (also ``^``): exactly one of φ and ψ holds."""
+
+
+@dataclass(frozen=True)
 class Until(_Binary):
     """``φ U ψ``: ψ holds at some point and φ holds at every point before."""
+
+
+@dataclass(frozen=True)
+class StrongRelease(_Binary):
+    """``φ M ψ``: φ holds at some point and ψ at every point up to and including it.
+
+    Co-safe: it is ``ψ U (φ & ψ)``.
+    """
+
+
+@dataclass(frozen=True)
+class Release(_Binary):
+    """``φ R ψ`` (also ``V``): ψ holds up to and including the first point where φ
+    holds, or forever if φ never does (``!(!φ U !ψ)``; co-safe only when negated)."""
+
+
+@dataclass(frozen=True)
+class WeakUntil(_Binary):
+    """``φ W ψ``: φ holds until ψ does, or forever (``(φ U ψ) | G φ``; co-safe only
+    when negated)."""
 
 
 def atoms(formula: Formula) -> frozenset[str]:

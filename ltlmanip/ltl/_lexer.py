@@ -1,19 +1,102 @@
 """Split spec text into tokens, each with its 1-based line and column.
 
-``#`` starts a comment that runs to the end of the line. Words are runs of
+Both our spellings and Spot's are read; a token's ``kind`` is the canonical
+operator (``&&`` and ``/\\`` are both kind ``&``) and its ``text`` is what was
+written, for error messages. ``#`` starts a comment that runs to the end of
+the line; ``/* … */`` (nestable) is Spot's comment. Words are runs of ASCII
 letters, digits and ``_``; a word directly followed by ``@`` and another word
-is an atom ``obj@label``. Every other word must be a keyword.
+is an atom ``obj@label``, and ``"obj@label"`` is the same atom quoted.
+
+Words are split as Spot's lexer splits them. Where a formula is expected, a
+word that starts with ``F``, ``G`` or ``X`` not followed by a digit starts with
+that operator (``GFa@x`` is ``G F a@x``, ``Fcan@T1`` is ``F can@T1``; an object
+named ``Glass`` must be quoted: ``"Glass@T1"``). Right after an atom or ``)``,
+a word that starts with ``U``, ``R``, ``V``, ``W`` or ``M`` starts with that
+binary operator (``a@x Ub@y`` is ``a@x U b@y``). Every other word must be a
+keyword.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from ltlmanip.errors import SpecSyntaxError
 
-KEYWORDS = ("X", "F", "G", "U", "true", "false")
-SYMBOLS = ("<->", "->", "!", "&", "|", "(", ")")
-ALLOWED = "atoms obj@label, true, false, !, &, |, ->, <->, X, F, G, U, parentheses, # comments"
+KEYWORDS = {
+    "X": "X",
+    "F": "F",
+    "G": "G",
+    "U": "U",
+    "R": "R",
+    "V": "R",
+    "W": "W",
+    "M": "M",
+    "xor": "xor",
+    "1": "true",
+    "0": "false",
+}
+"""Words that are operators or constants -> token kind (``true``/``false`` in any case too)."""
+
+SYMBOLS = {
+    "<->": "<->",
+    "<-->": "<->",
+    "<=>": "<->",
+    "↔": "<->",
+    "⇔": "<->",
+    "->": "->",
+    "-->": "->",
+    "=>": "->",
+    "→": "->",
+    "⟶": "->",
+    "⇒": "->",
+    "⟹": "->",
+    "&": "&",
+    "&&": "&",
+    "/\\": "&",
+    "∧": "&",
+    "∩": "&",
+    "|": "|",
+    "||": "|",
+    "\\/": "|",
+    "+": "|",
+    "∨": "|",
+    "∪": "|",
+    "^": "xor",
+    "⊕": "xor",
+    "!": "!",
+    "~": "!",
+    "¬": "!",
+    "[]": "G",
+    "□": "G",
+    "⬜": "G",
+    "◻": "G",
+    "<>": "F",
+    "◇": "F",
+    "⋄": "F",
+    "♢": "F",
+    "()": "X",
+    "○": "X",
+    "◯": "X",
+    "Ⓧ": "X",
+    "(": "(",
+    ")": ")",
+}
+"""Symbol spellings (ours and Spot's) -> token kind; the longest match wins."""
+
+_BY_LENGTH = sorted(SYMBOLS, key=len, reverse=True)
+_STRONG_X = re.compile(r"\s*\[\s*!\]")
+_BRACKET = re.compile(r"\s*\[")
+_QUOTED = re.compile(r'"([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
+_OPERAND_END = ("atom", ")")
+"""Token kinds after which Spot reads U/R/V/W/M at the start of a word as operators."""
+_BINARY_LETTERS = "URVWM"
+_UNARY_LETTERS = "FGX"
+
+ALLOWED = (
+    'atoms obj@label or "obj@label", true/1, false/0, !/~, &/&&, |/||, xor/^, ->/=>, '
+    "<->/<=>, X/X[!], F/<>, G/[], U, R/V, W, M, parentheses, # comments"
+)
 
 
 @dataclass(frozen=True)
@@ -21,7 +104,8 @@ class Token:
     """One token of a spec."""
 
     kind: str
-    """'atom', 'end', a keyword ('F', 'true', ...) or a symbol ('&', '(', ...)."""
+    """'atom', 'end', a keyword ('F', 'true', ...) or a symbol ('&', '(', ...): the
+    canonical spelling, whatever spelling was written."""
     text: str
     """The token as written (empty for 'end')."""
     line: int
@@ -32,10 +116,16 @@ def _is_word_char(ch: str) -> bool:
     return ch.isascii() and (ch.isalnum() or ch == "_")
 
 
+def _starts_unary(word: str) -> bool:
+    """Spot reads the first letter of ``word`` as F, G or X (not ``F1``, an atom name)."""
+    return word[0] in _UNARY_LETTERS and not (len(word) > 1 and word[1].isdigit())
+
+
 class _Scanner:
     def __init__(self, text: str, source: str):
         self.text, self.source = text, source
         self.pos, self.line, self.col = 0, 1, 1
+        self.out: list[Token] = []
 
     def error(self, message: str, line: int, column: int) -> SpecSyntaxError:
         return SpecSyntaxError(
@@ -47,6 +137,10 @@ class _Scanner:
             self.line, self.col = (self.line + 1, 1) if ch == "\n" else (self.line, self.col + 1)
         self.pos += n
 
+    def peek(self, offset: int = 0) -> str:
+        i = self.pos + offset
+        return self.text[i] if i < len(self.text) else ""
+
     def word(self) -> str:
         end = self.pos
         while end < len(self.text) and _is_word_char(self.text[end]):
@@ -54,13 +148,12 @@ class _Scanner:
         return self.text[self.pos : end]
 
     def tokens(self) -> list[Token]:
-        out: list[Token] = []
         while True:
             self.skip_blank()
             if self.pos >= len(self.text):
-                out.append(Token("end", "", self.line, self.col))
-                return out
-            out.append(self.token())
+                self.out.append(Token("end", "", self.line, self.col))
+                return self.out
+            self.token()
 
     def skip_blank(self) -> None:
         while self.pos < len(self.text):
@@ -68,33 +161,114 @@ class _Scanner:
             if ch == "#":
                 while self.pos < len(self.text) and self.text[self.pos] != "\n":
                     self.advance(1)
+            elif self.text.startswith("/*", self.pos):
+                self.skip_comment()
             elif ch.isspace():
                 self.advance(1)
             else:
                 return
 
-    def token(self) -> Token:
+    def skip_comment(self) -> None:
+        line, col, depth = self.line, self.col, 0
+        while self.pos < len(self.text):
+            if self.text.startswith("/*", self.pos):
+                depth += 1
+                self.advance(2)
+            elif self.text.startswith("*/", self.pos):
+                depth -= 1
+                self.advance(2)
+                if depth == 0:
+                    return
+            else:
+                self.advance(1)
+        raise self.error("unclosed comment: '/*' without a matching '*/'", line, col)
+
+    def emit(self, kind: str, text: str, line: int, col: int) -> None:
+        self.out.append(Token(kind, text, line, col))
+
+    def token(self) -> None:
         line, col = self.line, self.col
-        for sym in SYMBOLS:
+        if self.peek() == '"':
+            return self.quoted(line, col)
+        for sym in _BY_LENGTH:
             if self.text.startswith(sym, self.pos):
                 self.advance(len(sym))
-                return Token(sym, sym, line, col)
+                return self.emit(SYMBOLS[sym], sym, line, col)
         word = self.word()
         if not word:
             raise self.bad_char(line, col)
         self.advance(len(word))
-        if self.pos < len(self.text) and self.text[self.pos] == "@":
-            return self.atom(word, line, col)
-        if word in KEYWORDS:
-            return Token(word, word, line, col)
+        after_operand = bool(self.out) and self.out[-1].kind in _OPERAND_END
+        peeled = ""
+        if after_operand and word[0] in _BINARY_LETTERS and word not in KEYWORDS:
+            self.emit(KEYWORDS[word[0]], word[0], line, col)
+            peeled, word, col = word[0], word[1:], col + 1
+        self.operand_word(word, line, col, peeled)
+
+    def operand_word(self, word: str, line: int, col: int, peeled: str = "") -> None:
+        """Tokens of ``word`` (already consumed), read where a formula is expected;
+        ``peeled``: the operator letters already split off its front."""
+        while word:
+            if word.lower() in ("true", "false") and self.peek() != "@":
+                return self.emit(word.lower(), word, line, col)
+            if _starts_unary(word):
+                self.emit(word[0], word[0], line, col)
+                peeled += word[0]
+                word, col = word[1:], col + 1
+                continue
+            if self.peek() == "@":
+                return self.atom(word, line, col)
+            if word in KEYWORDS:
+                return self.emit(KEYWORDS[word], word, line, col)
+            raise self.not_a_word(word, line, col, peeled)
+        if self.peek() == "@":
+            self.advance(1)
+            name = f"{peeled[-1]}@{self.word()}"
+            raise self.error(
+                f"'{peeled[-1]}' directly before '@' is read as an operator, as Spot reads "
+                "F, G and X at the start of a word; quote an object name that starts "
+                f'with F, G or X: "{name}"',
+                line,
+                col - 1,
+            )
+        self.bracket_after(peeled[-1])
+
+    def bracket_after(self, op: str) -> None:
+        """Spot's ``X[!]`` (strong next, our X); refuse its bounded ``X[n]``, ``F[n..m]``."""
+        rest = self.text[self.pos :]
+        if rest.lstrip().startswith("[]") or not _BRACKET.match(rest):
+            return
+        strong = _STRONG_X.match(rest)
+        if op == "X" and strong:
+            last = self.out[-1]
+            self.out[-1] = Token("X", last.text + strong.group(0), last.line, last.column)
+            self.advance(strong.end())
+            return
+        self.advance(len(rest) - len(rest.lstrip()))
         raise self.error(
-            f"'{word}' is neither an atom nor an operator: atoms are written obj@label, "
-            "and X, F, G, U must be separated from what follows by a space or '('",
+            f"'{op}[' starts one of Spot's bounded operators X[n], F[n..m], G[n..m], which "
+            "are not supported; write the X's out (X[3] a@x is X X X a@x); X[!] is strong "
+            "next (our X) and F[] / G[] are F G / G G",
+            self.line,
+            self.col,
+        )
+
+    def not_a_word(self, word: str, line: int, col: int, peeled: str) -> SpecSyntaxError:
+        read = (
+            f" (Spot's lexer reads '{peeled}{word}' as '{' '.join(peeled)} {word}': "
+            "F, G, X at the start of a word where a formula is expected, and U, R, V, W, M "
+            "right after an atom or ')', are operators)"
+            if peeled
+            else ""
+        )
+        return self.error(
+            f"'{word}' is neither an atom nor an operator{read}: atoms are written "
+            'obj@label (or "obj@label"); allowed: ' + ALLOWED,
             line,
             col,
         )
 
-    def atom(self, obj: str, line: int, col: int) -> Token:
+    def atom(self, obj: str, line: int, col: int) -> None:
         self.advance(1)
         label = self.word()
         if not label:
@@ -102,13 +276,35 @@ class _Scanner:
                 f"expected a label after '{obj}@' (letters, digits, _)", self.line, self.col
             )
         self.advance(len(label))
-        return Token("atom", f"{obj}@{label}", line, col)
+        self.emit("atom", f"{obj}@{label}", line, col)
+
+    def quoted(self, line: int, col: int) -> None:
+        match = _QUOTED.match(self.text, self.pos)
+        if match is not None:
+            self.advance(match.end() - self.pos)
+            return self.emit("atom", f"{match.group(1)}@{match.group(2)}", line, col)
+        end = self.text.find('"', self.pos + 1)
+        if end < 0 or "\n" in self.text[self.pos : end]:
+            raise self.error('unclosed \'"\': a quoted atom is "obj@label"', line, col)
+        raise self.error(
+            f"a quoted atom is \"obj@label\" (letters, digits and _ on each side of '@'), "
+            f"found {self.text[self.pos : end + 1]}",
+            line,
+            col,
+        )
 
     def bad_char(self, line: int, col: int) -> SpecSyntaxError:
         ch = self.text[self.pos]
         if ch == "@":
             return self.error("expected an object name before '@'", line, col)
-        hints = {"-": " (did you mean '->'?)", "<": " (did you mean '<->'?)"}
+        hints = {
+            "-": " (did you mean '->'?)",
+            "<": " (did you mean '<->' or '<>'?)",
+            "=": " (did you mean '=>' or '<=>'?)",
+            "[": " (did you mean '[]', always, or X[!], strong next?)",
+            "/": " (did you mean '/\\' or '/* comment */'?)",
+            "\\": " (did you mean '\\/'?)",
+        }
         return self.error(
             f"unexpected character {ch!r}{hints.get(ch, '')}; allowed: {ALLOWED}", line, col
         )

@@ -23,6 +23,22 @@ def check_names(
         where = f"{source}:{node.span[0]}:{node.span[1]}" if node.span else source
         where = f"{where}: in atom '{node.name}'"
         if node.obj not in objects:
-            raise UnknownNameError("object", node.obj, objects, where=where)
+            err = UnknownNameError("object", node.obj, objects, where=where)
+            err.args = (err.args[0] + _fused_hint(node, objects),)
+            raise err
         if node.label not in labels:
             raise UnknownNameError("label", node.label, labels, where=where)
+
+
+def _fused_hint(atom: Atom, objects: list[str]) -> str:
+    """A hint when a scene object starting with F/G/X was read as operators + ``atom``."""
+    for name in objects:
+        head = name[: len(name) - len(atom.obj)]
+        if name.endswith(atom.obj) and head and set(head) <= set("FGX"):
+            fused = f"{name}@{atom.label}"
+            spaced = f"{' '.join(head)} {atom.name}"
+            return (
+                f". The object {name!r} exists: Spot's syntax reads {fused} as {spaced} "
+                f'(F, G, X at the start of a word are operators); quote the atom: "{fused}"'
+            )
+    return ""

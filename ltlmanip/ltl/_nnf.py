@@ -2,9 +2,11 @@
 
 The NNF pushes ``!`` down to atoms with the usual dualities (``!(a & b)`` =
 ``!a | !b``, ``!G a`` = ``F !a``, ``!X a`` = ``X !a``: next is self-dual on
-the infinite words a plan's world goes on producing). A formula is co-safe
-when its NNF contains only atoms, negated atoms, ``true``, ``false``, ``&``,
-``|``, ``X``, ``F`` and ``U``: no ``G`` and no release (``!(a U b)``).
+the infinite words a plan's world goes on producing; ``!(a R b)`` = ``!a U
+!b``, ``!(a W b)`` = ``!a M !b``). ``->``, ``<->`` and ``xor`` are expanded.
+A formula is co-safe when its NNF contains only atoms, negated atoms,
+``true``, ``false``, ``&``, ``|``, ``X``, ``F``, ``U`` and ``M``: no ``G``,
+no release (``R``, ``!(a U b)``) and no weak until (``W``, ``!(a M b)``).
 """
 
 from __future__ import annotations
@@ -22,8 +24,12 @@ from ltlmanip.ltl._ast import (
     Next,
     Not,
     Or,
+    Release,
+    StrongRelease,
     TrueF,
     Until,
+    WeakUntil,
+    Xor,
 )
 
 _WHY = (
@@ -43,7 +49,7 @@ def _reject(node: Formula, neg: bool, meaning: str, source: str) -> NotCoSafeErr
     return NotCoSafeError(
         f"{_where(node, source)}: {shown} is not co-safe ({meaning}); {_WHY}. "
         "Only formulas whose negation normal form uses atoms, negated atoms, true, false, "
-        "&, |, X, F and U are accepted"
+        "&, |, X, F, U and M are accepted"
     )
 
 
@@ -66,10 +72,10 @@ def _nnf(f: Formula, neg: bool, source: str) -> Formula:
         if neg:
             return And(_nnf(f.left, False, source), _nnf(f.right, True, source))
         return Or(_nnf(f.left, True, source), _nnf(f.right, False, source))
-    if isinstance(f, Iff):
+    if isinstance(f, Iff | Xor):
         pos_l, pos_r = _nnf(f.left, False, source), _nnf(f.right, False, source)
         neg_l, neg_r = _nnf(f.left, True, source), _nnf(f.right, True, source)
-        if neg:
+        if neg == isinstance(f, Iff):
             return Or(And(pos_l, neg_r), And(neg_l, pos_r))
         return Or(And(pos_l, pos_r), And(neg_l, neg_r))
     if isinstance(f, Next):
@@ -88,4 +94,34 @@ def _nnf(f: Formula, neg: bool, source: str) -> Formula:
                 f, neg, "'!(φ U ψ)' is a release: ψ may never hold or φ must fail first", source
             )
         return Until(_nnf(f.left, False, source), _nnf(f.right, False, source))
+    return _release_family(f, neg, source)
+
+
+def _release_family(f: Formula, neg: bool, source: str) -> Formula:
+    """R, W and M: co-safe exactly where they become ``U`` or ``M`` in the NNF."""
+    if isinstance(f, StrongRelease):
+        if neg:
+            meaning = "'!(φ M ψ)' is '!φ W !ψ', a weak until: it holds too if φ never holds"
+            raise _reject(f, neg, meaning, source)
+        return StrongRelease(_nnf(f.left, False, source), _nnf(f.right, False, source))
+    if isinstance(f, Release):
+        if not neg:
+            raise _reject(f, neg, _release_meaning(f), source)
+        return Until(_nnf(f.left, True, source), _nnf(f.right, True, source))
+    if isinstance(f, WeakUntil):
+        if not neg:
+            raise _reject(f, neg, _weak_until_meaning(f), source)
+        return StrongRelease(_nnf(f.left, True, source), _nnf(f.right, True, source))
     raise TypeError(f"not a formula node: {f!r}")
+
+
+def _release_meaning(f: Release) -> str:
+    if isinstance(f.left, FalseF):
+        return "'false R ψ' is 'G ψ': ψ must hold forever"
+    return "'φ R ψ' is a release: ψ may have to hold forever, as φ may never hold"
+
+
+def _weak_until_meaning(f: WeakUntil) -> str:
+    if isinstance(f.right, FalseF):
+        return "'φ W false' is 'G φ': φ must hold forever"
+    return "'φ W ψ' is '(φ U ψ) | G φ', a weak until: φ may hold forever and ψ never"

@@ -1,8 +1,11 @@
 """Recursive-descent parser of the spec language.
 
-Precedence, loosest first: ``<->`` (left-assoc), ``->`` (right-assoc),
-``|`` (left), ``&`` (left), ``U`` (right), then the unary ``!``, ``X``, ``F``,
-``G``, which bind tightest.
+Precedence and associativity are Spot's, loosest first: ``->`` and ``<->``
+(one level, right-assoc), ``|`` (left), ``xor`` (left), ``&`` (left), ``U``
+``R`` ``W`` ``M`` (one level, right-assoc), then the unary ``!``, ``X``,
+``F``, ``G``, which bind tightest. A ``<->`` after a ``->`` of the same chain
+(``a -> b <-> c``) is refused: Spot reads ``a -> (b <-> c)``, earlier
+versions of this parser ``(a -> b) <-> c``, so it needs parentheses.
 """
 
 from __future__ import annotations
@@ -22,16 +25,36 @@ from ltlmanip.ltl._ast import (
     Next,
     Not,
     Or,
+    Release,
+    StrongRelease,
     TrueF,
     Until,
+    WeakUntil,
+    Xor,
+    _Binary,
 )
 from ltlmanip.ltl._lexer import Token, tokenize
 
 _UNARY = {"!": Not, "X": Next, "F": Finally, "G": Globally}
-_LEFT_ASSOC = {"<->": Iff, "|": Or, "&": And}
-_RIGHT_ASSOC = {"->": Implies, "U": Until}
-_LEVELS = ("<->", "->", "|", "&", "U")
-"""Binary operators, loosest first; index = precedence level."""
+_BINARY: dict[str, type[_Binary]] = {
+    "->": Implies,
+    "<->": Iff,
+    "|": Or,
+    "xor": Xor,
+    "&": And,
+    "U": Until,
+    "R": Release,
+    "W": WeakUntil,
+    "M": StrongRelease,
+}
+_LEVELS: tuple[tuple[frozenset[str], bool], ...] = (
+    (frozenset({"->", "<->"}), True),
+    (frozenset({"|"}), False),
+    (frozenset({"xor"}), False),
+    (frozenset({"&"}), False),
+    (frozenset({"U", "R", "W", "M"}), True),
+)
+"""Binary operator kinds and right-associativity, loosest first; index = level."""
 
 
 class _Parser:
@@ -66,19 +89,37 @@ class _Parser:
     def binary(self, level: int) -> Formula:
         if level == len(_LEVELS):
             return self.unary()
-        op = _LEVELS[level]
+        ops, right_assoc = _LEVELS[level]
         left = self.binary(level + 1)
-        if op in _RIGHT_ASSOC:
-            if self.tok.kind != op:
-                return left
-            tok = self.take()
-            right = self.binary(level)
-            return _RIGHT_ASSOC[op](left, right, span=(tok.line, tok.column))
-        while self.tok.kind == op:
+        if right_assoc:
+            return self.right_chain(left, level)
+        while self.tok.kind in ops:
             tok = self.take()
             right = self.binary(level + 1)
-            left = _LEFT_ASSOC[op](left, right, span=(tok.line, tok.column))
+            left = _BINARY[tok.kind](left, right, span=(tok.line, tok.column))
         return left
+
+    def right_chain(self, first: Formula, level: int) -> Formula:
+        """``x0 op x1 op … xn`` grouped to the right, as Spot groups it."""
+        operands, operators = [first], []
+        while self.tok.kind in _LEVELS[level][0]:
+            tok = self.take()
+            if tok.kind == "<->" and any(op.kind == "->" for op in operators):
+                raise self.ambiguous_iff(operators[-1], tok)
+            operators.append(tok)
+            operands.append(self.binary(level + 1))
+        out = operands[-1]
+        for tok, left in zip(reversed(operators), reversed(operands[:-1]), strict=True):
+            out = _BINARY[tok.kind](left, out, span=(tok.line, tok.column))
+        return out
+
+    def ambiguous_iff(self, implies: Token, iff: Token) -> SpecSyntaxError:
+        return self.error(
+            f"'{iff.text}' after '{implies.text}' needs parentheses: Spot groups '->' and "
+            "'<->' to the right ('a -> b <-> c' is 'a -> (b <-> c)'), earlier versions of "
+            "ltlmanip read '(a -> b) <-> c'; write the one you mean",
+            iff,
+        )
 
     def unary(self) -> Formula:
         tok = self.tok
@@ -115,7 +156,8 @@ class _Parser:
         after = f" after '{prev.text}'" if prev is not None else ""
         return (
             f"expected a formula{after}, found {self.describe(tok)}; a formula starts with "
-            "an atom obj@label, true, false, '(', '!', 'X', 'F' or 'G'"
+            "an atom obj@label, true, false, '(', '!', 'X', 'F' or 'G' (Spot's 1, 0, ~, "
+            "X[!], <>, [] too)"
         )
 
     @staticmethod

@@ -1,7 +1,10 @@
 """Print formulas in the spec language with as few parentheses as parsing needs.
 
 ``parse(to_text(f)) == f`` for every formula ``f``: precedence and
-associativity here mirror :mod:`ltlmanip.ltl._parser`.
+associativity here mirror :mod:`ltlmanip.ltl._parser` (Spot's). Our own
+spellings are printed (``&``, ``G``, ``X``); an atom whose object starts with
+F, G or X (not followed by a digit) is quoted, ``"Glass@T1"``, since Spot's
+reading of ``Glass@T1`` is ``G lass@T1``.
 """
 
 from __future__ import annotations
@@ -18,40 +21,59 @@ from ltlmanip.ltl._ast import (
     Next,
     Not,
     Or,
+    Release,
+    StrongRelease,
     TrueF,
     Until,
+    WeakUntil,
+    Xor,
+    _Binary,
+    _Unary,
 )
 
 # Binding strength, loosest first; unary operators and atoms bind tightest.
-LEVEL_IFF, LEVEL_IMPLIES, LEVEL_OR, LEVEL_AND, LEVEL_UNTIL, LEVEL_UNARY = range(1, 7)
+LEVEL_IMPLIES, LEVEL_OR, LEVEL_XOR, LEVEL_AND, LEVEL_UNTIL, LEVEL_UNARY = range(1, 7)
 
 BINARY: dict[type, tuple[str, int, bool]] = {
-    Iff: ("<->", LEVEL_IFF, False),
+    Iff: ("<->", LEVEL_IMPLIES, True),
     Implies: ("->", LEVEL_IMPLIES, True),
     Or: ("|", LEVEL_OR, False),
+    Xor: ("xor", LEVEL_XOR, False),
     And: ("&", LEVEL_AND, False),
     Until: ("U", LEVEL_UNTIL, True),
+    Release: ("R", LEVEL_UNTIL, True),
+    WeakUntil: ("W", LEVEL_UNTIL, True),
+    StrongRelease: ("M", LEVEL_UNTIL, True),
 }
 """Node type -> (operator, level, right-associative)."""
 
 UNARY: dict[type, str] = {Not: "!", Next: "X ", Finally: "F ", Globally: "G "}
 
 
+def atom_text(atom: Atom) -> str:
+    """``obj@label``, quoted where Spot's lexer would read the object's first letter as F/G/X."""
+    obj = atom.obj
+    quote = obj[0] in "FGX" and not (len(obj) > 1 and obj[1].isdigit())
+    return f'"{atom.name}"' if quote else atom.name
+
+
 def to_text(formula: Formula, level: int = 0) -> str:
     """The formula as spec-language text; parenthesised if it binds looser than ``level``."""
     if isinstance(formula, Atom):
-        return formula.name
+        return atom_text(formula)
     if isinstance(formula, TrueF):
         return "true"
     if isinstance(formula, FalseF):
         return "false"
     kind = type(formula)
-    if kind in UNARY:
+    if isinstance(formula, _Unary) and kind in UNARY:
         return UNARY[kind] + to_text(formula.operand, LEVEL_UNARY)
-    if kind in BINARY:
+    if isinstance(formula, _Binary) and kind in BINARY:
         op, own, right_assoc = BINARY[kind]
         left = to_text(formula.left, own + 1 if right_assoc else own)
-        right = to_text(formula.right, own if right_assoc else own + 1)
+        # 'a -> b <-> c' does not parse (ambiguous): an iff right of an implies is bracketed.
+        iff_under_implies = kind is Implies and isinstance(formula.right, Iff)
+        right = to_text(formula.right, own + 1 if not right_assoc or iff_under_implies else own)
         text = f"{left} {op} {right}"
         return f"({text})" if own < level else text
     raise TypeError(f"not a formula node: {formula!r}")

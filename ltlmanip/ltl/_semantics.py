@@ -8,7 +8,10 @@ For a finite word ``w = w_0 … w_{n-1}`` the positions are ``0 … n``, where
 - ``&``, ``|`` as usual;
 - ``X φ`` holds at ``i < n`` when φ holds at ``i + 1`` (strong next);
 - ``φ U ψ`` holds at ``i`` when ψ holds at some ``j`` in ``[i, n]`` and φ at
-  every position of ``[i, j)``; ``F φ`` is ``true U φ``.
+  every position of ``[i, j)``; ``F φ`` is ``true U φ``;
+- ``φ M ψ`` holds at ``i`` when φ holds at some ``j`` in ``[i, n]`` and ψ at
+  every position of ``[i, j]`` (evaluated directly here; the DFA builds it as
+  ``ψ U (φ & ψ)``).
 
 A word *satisfies* a formula when some prefix ``w_0 … w_{k-1}`` (``0 <= k <=
 n``) satisfies it at position 0: that prefix is an informative good prefix,
@@ -20,7 +23,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ltlmanip.ltl._ast import And, Atom, FalseF, Finally, Formula, Next, Not, Or, TrueF, Until
+from ltlmanip.ltl._ast import (
+    And,
+    Atom,
+    FalseF,
+    Finally,
+    Formula,
+    Next,
+    Not,
+    Or,
+    StrongRelease,
+    TrueF,
+    Until,
+)
 from ltlmanip.ltl._nnf import check_cosafe
 
 
@@ -69,5 +84,12 @@ class _Prefix:
                     return True
                 if not self.holds(f.left, j):
                     return False
+            return False
+        if isinstance(f, StrongRelease):
+            for j in range(i, n + 1):
+                if not self.holds(f.right, j):
+                    return False
+                if self.holds(f.left, j):
+                    return True
             return False
         raise TypeError(f"not an NNF co-safe node: {f!r}")
