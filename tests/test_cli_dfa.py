@@ -102,3 +102,41 @@ def test_subprocess_exit_codes():
     assert "Traceback" not in bad.stderr
     g = proc("--formula", "G a@x")
     assert g.returncode == 2 and "not co-safe" in g.stderr
+
+
+@pytest.mark.parametrize(
+    ("spot", "canonical"),
+    [
+        ("F a@x && X b@x", "F a@x & X b@x"),
+        ("[]!c@x => <>(a@x /\\ X[!] b@x) || 0", "G !c@x -> F (a@x & X b@x) | false"),
+        ("FXa@x", "F X a@x"),
+    ],
+)
+def test_spot_spellings_give_the_canonical_dfa(spot, canonical):
+    result, expected = run("--formula", spot), run("--formula", canonical)
+    assert result.exit_code == 0, result.output
+    assert result.output == expected.output
+
+
+def test_strong_release_is_co_safe():
+    result = run("--formula", "a@x M b@y", "--format", "json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.output)
+    expected = json.loads(run("--formula", "b@y U (a@x & b@y)", "--format", "json").output)
+    assert doc["transitions"] == expected["transitions"] and doc["states"] == 2
+    assert doc["formula"] == "b@y U (a@x & b@y)"
+
+
+def test_release_with_false_is_refused_like_globally():
+    result = run("--formula", "F a@x & false R b@y")
+    assert result.exit_code == 2
+    assert "--formula:1:15: 'false R b@y' is not co-safe ('false R ψ' is 'G ψ'" in result.output
+    assert "a finite plan cannot witness it" in result.output
+
+
+def test_spot_syntax_error_exits_2_with_caret():
+    result = run("--formula", "F (a@x &&")
+    assert result.exit_code == 2
+    lines = result.output.splitlines()
+    assert lines[0].startswith("error: --formula:1:10: expected a formula after '&&'")
+    assert lines[1] == "  F (a@x &&" and lines[2] == "  " + " " * 9 + "^"

@@ -5,9 +5,22 @@ from __future__ import annotations
 import pytest
 
 from ltlmanip.errors import NotCoSafeError
-from ltlmanip.ltl import And, Atom, Finally, Next, Not, Or, Until, check_cosafe, parse
+from ltlmanip.ltl import (
+    And,
+    Atom,
+    FalseF,
+    Finally,
+    Next,
+    Not,
+    Or,
+    StrongRelease,
+    TrueF,
+    Until,
+    check_cosafe,
+    parse,
+)
 
-a, b = Atom("a", "x"), Atom("b", "x")
+a, b, c = Atom("a", "x"), Atom("b", "x"), Atom("c", "x")
 
 
 @pytest.mark.parametrize(
@@ -23,6 +36,15 @@ a, b = Atom("a", "x"), Atom("b", "x")
         ("a@x <-> b@x", Or(And(a, b), And(Not(a), Not(b)))),
         ("!(a@x <-> b@x)", Or(And(a, Not(b)), And(Not(a), b))),
         ("a@x U !b@x", Until(a, Not(b))),
+        ("a@x xor b@x", Or(And(a, Not(b)), And(Not(a), b))),
+        ("!(a@x xor b@x)", Or(And(a, b), And(Not(a), Not(b)))),
+        ("a@x M !b@x", StrongRelease(a, Not(b))),
+        ("!(a@x R b@x)", Until(Not(a), Not(b))),
+        ("!(a@x W b@x)", StrongRelease(Not(a), Not(b))),
+        ("!(false R !a@x)", Until(TrueF(), a)),
+        ("!(a@x W false)", StrongRelease(Not(a), TrueF())),
+        ("!(a@x -> b@x R c@x)", And(a, Until(Not(b), Not(c)))),
+        ("F (a@x M X false)", Finally(StrongRelease(a, Next(FalseF())))),
     ],
 )
 def test_nnf(text, nnf):
@@ -38,6 +60,11 @@ def test_nnf(text, nnf):
         ("F a@x -> b@x", "'!F a@x' (a negated subformula)", "means 'G !φ'"),
         ("X (a@x & G b@x)", "'G b@x'", "hold forever"),
         ("a@x <-> F b@x", "'!F b@x'", "means 'G !φ'"),
+        ("a@x R b@x", "'a@x R b@x'", "a release"),
+        ("false R a@x", "'false R a@x'", "'false R ψ' is 'G ψ'"),
+        ("a@x W b@x", "'a@x W b@x'", "a weak until"),
+        ("!(a@x M b@x)", "'!(a@x M b@x)' (a negated subformula)", "weak until"),
+        ("F a@x xor F b@x", "'!F a@x'", "means 'G !φ'"),
     ],
 )
 def test_rejected_formulas_name_the_culprit(text, culprit, why):
