@@ -76,6 +76,40 @@ def test_rejected_formulas_name_the_culprit(text, culprit, why):
     assert "a finite plan cannot witness it" in message
 
 
+@pytest.mark.parametrize(
+    ("text", "nnf"),
+    [
+        ("G true", TrueF()),
+        ("G !false", TrueF()),
+        ("G false", FalseF()),
+        ("!F true", FalseF()),
+        ("true R a@x", a),
+        ("a@x R true", TrueF()),
+        ("a@x R false", FalseF()),
+        ("a@x R a@x", a),
+        ("a@x W true", TrueF()),
+        ("true W a@x", TrueF()),
+        ("false W a@x", a),
+        ("!(a@x U true)", FalseF()),
+        ("!(false U a@x)", Not(a)),
+        ("!(a@x U a@x)", Not(a)),
+        ("!(true M a@x)", Not(a)),
+        ("!(a@x M false)", TrueF()),
+        ("!(false M a@x)", TrueF()),
+        ("F a@x & (b@x R true)", And(Finally(a), TrueF())),
+    ],
+)
+def test_spot_trivial_identities_rescue_refused_operators(text, nnf):
+    # Spot applies these whenever it builds a formula, so it never sees e.g. 'true R a'
+    assert check_cosafe(parse(text)) == nnf
+
+
+@pytest.mark.parametrize("text", ["a@x W false", "false R a@x", "!(a@x M true)", "G !a@x"])
+def test_identities_that_leave_a_globally_are_still_refused(text):
+    with pytest.raises(NotCoSafeError):
+        check_cosafe(parse(text))
+
+
 def test_culprit_position():
     with pytest.raises(NotCoSafeError, match=r"^s\.ltl:2:5: 'G b@x'"):
         check_cosafe(parse("F a@x &\n  X G b@x", source="s.ltl"), source="s.ltl")

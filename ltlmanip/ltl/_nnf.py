@@ -49,7 +49,8 @@ def _reject(node: Formula, neg: bool, meaning: str, source: str) -> NotCoSafeErr
     return NotCoSafeError(
         f"{_where(node, source)}: {shown} is not co-safe ({meaning}); {_WHY}. "
         "Only formulas whose negation normal form uses atoms, negated atoms, true, false, "
-        "&, |, X, F, U and M are accepted"
+        "&, |, X, F, U and M are accepted (after Spot's trivial identities such as "
+        "'G true' = true, 'true R ψ' = ψ)"
     )
 
 
@@ -82,17 +83,16 @@ def _nnf(f: Formula, neg: bool, source: str) -> Formula:
         return Next(_nnf(f.operand, neg, source))
     if isinstance(f, Finally):
         if neg:
-            raise _reject(f, neg, "'!F φ' means 'G !φ': φ must never hold", source)
+            return _refuse(f, neg, "'!F φ' means 'G !φ': φ must never hold", source)
         return Finally(_nnf(f.operand, False, source))
     if isinstance(f, Globally):
         if not neg:
-            raise _reject(f, neg, "'G φ' requires φ to hold forever", source)
+            return _refuse(f, neg, "'G φ' requires φ to hold forever", source)
         return Finally(_nnf(f.operand, True, source))
     if isinstance(f, Until):
         if neg:
-            raise _reject(
-                f, neg, "'!(φ U ψ)' is a release: ψ may never hold or φ must fail first", source
-            )
+            meaning = "'!(φ U ψ)' is a release: ψ may never hold or φ must fail first"
+            return _refuse(f, neg, meaning, source)
         return Until(_nnf(f.left, False, source), _nnf(f.right, False, source))
     return _release_family(f, neg, source)
 
@@ -102,17 +102,66 @@ def _release_family(f: Formula, neg: bool, source: str) -> Formula:
     if isinstance(f, StrongRelease):
         if neg:
             meaning = "'!(φ M ψ)' is '!φ W !ψ', a weak until: it holds too if φ never holds"
-            raise _reject(f, neg, meaning, source)
+            return _refuse(f, neg, meaning, source)
         return StrongRelease(_nnf(f.left, False, source), _nnf(f.right, False, source))
     if isinstance(f, Release):
         if not neg:
-            raise _reject(f, neg, _release_meaning(f), source)
+            return _refuse(f, neg, _release_meaning(f), source)
         return Until(_nnf(f.left, True, source), _nnf(f.right, True, source))
     if isinstance(f, WeakUntil):
         if not neg:
-            raise _reject(f, neg, _weak_until_meaning(f), source)
+            return _refuse(f, neg, _weak_until_meaning(f), source)
         return StrongRelease(_nnf(f.left, True, source), _nnf(f.right, True, source))
     raise TypeError(f"not a formula node: {f!r}")
+
+
+def _refuse(f: Formula, neg: bool, meaning: str, source: str) -> Formula:
+    """The NNF of ``f`` if one of Spot's trivial identities makes it co-safe, else raise."""
+    hit = _trivial(f, neg, source)
+    if hit is None:
+        raise _reject(f, neg, meaning, source)
+    return hit
+
+
+def _const(f: Formula) -> bool | None:
+    """The value of a constant, possibly negated (``!true``), else None."""
+    flip = False
+    while isinstance(f, Not):
+        f, flip = f.operand, not flip
+    return (isinstance(f, TrueF) != flip) if isinstance(f, TrueF | FalseF) else None
+
+
+def _constant(value: bool) -> Formula:
+    return TrueF() if value else FalseF()
+
+
+def _trivial(f: Formula, neg: bool, source: str) -> Formula | None:
+    """Spot's trivial identities (applied whenever Spot builds a formula) for an operator
+    in a position the check refuses: ``G true`` = true, ``true R ψ`` = ψ, ``φ W true`` =
+    true, ...; the NNF of ``f`` (negated if ``neg``), or None if none applies."""
+    if isinstance(f, Globally | Finally):  # G c = c, F c = c
+        c = _const(f.operand)
+        return None if c is None else _constant(c != neg)
+    if not isinstance(f, Until | Release | WeakUntil | StrongRelease):
+        return None
+    left, right, same = _const(f.left), _const(f.right), f.left == f.right
+    if isinstance(f, Until | Release):  # φ U c = φ R c = c; φ U φ = φ R φ = φ
+        if right is not None:
+            return _constant(right != neg)
+        unit = isinstance(f, Release)  # false U ψ = ψ, true R ψ = ψ
+        if left is unit or same:
+            return _nnf(f.right, neg, source)
+    elif isinstance(f, WeakUntil):  # φ W true = true W ψ = true; false W ψ = ψ
+        if right is True or left is True:
+            return _constant(not neg)
+        if left is False or same:
+            return _nnf(f.right, neg, source)
+    else:  # φ M false = false M ψ = false; true M ψ = ψ
+        if right is False or left is False:
+            return _constant(neg)
+        if left is True or same:
+            return _nnf(f.right, neg, source)
+    return None
 
 
 def _release_meaning(f: Release) -> str:
