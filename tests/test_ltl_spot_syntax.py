@@ -90,13 +90,29 @@ EXPANSIONS = [
 ]
 """New operators: the same DFA as their definition in canonical syntax."""
 
+BOUNDED = [
+    ("X[3] a@x", "X X X a@x"),
+    ("X[2!] a@x", "X X a@x"),
+    ("X[0] a@x", "a@x"),
+    ("F[2..4] a@x", "X X (a@x | X (a@x | X a@x))"),
+    ("F[1:3!] a@x", "X (a@x | X (a@x | X a@x))"),
+    ("G[0,2] a@x", "a@x & X (a@x & X a@x)"),
+    ("G [1 to 2] a@x", "X (a@x & X a@x)"),
+    ("F[2..] a@x", "X X F a@x"),
+    ("F[1..$] a@x", "X F a@x"),
+    ("F[1:inf] a@x", "X F a@x"),
+    ("FX[2]a@x", "F X X a@x"),
+    ("F[0..2] a@x U X[1] b@y", "(a@x | X (a@x | X a@x)) U X b@y"),
+]
+"""Spot's bounded operators, rewritten when parsed as Spot rewrites them."""
 
-@pytest.mark.parametrize(("spot", "canonical"), ALIASES + EXPANSIONS)
+
+@pytest.mark.parametrize(("spot", "canonical"), ALIASES + EXPANSIONS + BOUNDED)
 def test_each_spelling_gives_the_canonical_dfa(spot, canonical):
     assert table(build_dfa(parse(spot))) == table(build_dfa(parse(canonical)))
 
 
-@pytest.mark.parametrize(("spot", "canonical"), ALIASES)
+@pytest.mark.parametrize(("spot", "canonical"), ALIASES + BOUNDED)
 def test_aliases_parse_to_the_canonical_tree(spot, canonical):
     assert parse(spot) == parse(canonical)
 
@@ -159,8 +175,12 @@ def _syntax_error(text: str) -> SpecSyntaxError:
         ("a@x M", 1, 6, "expected a formula after 'M'"),
         ("a@x -> b@x <-> c@x", 1, 12, "'<->' after '->' needs parentheses"),
         ("a@x => b@x <=> c@x", 1, 12, "Spot groups '->' and '<->' to the right"),
-        ("X[3] a@x", 1, 2, "Spot's bounded operators X[n], F[n..m], G[n..m]"),
-        ("F [2..4] a@x", 1, 3, "not supported; write the X's out"),
+        ("F[3] a@x", 1, 2, "'F[3]': F takes a range, F[n..m] or F[n..]"),
+        ("X [1..2] a@x", 1, 3, "'X[1..2]': X takes one count"),
+        ("G[5..2] a@x", 1, 2, "the range is empty (5 > 2)"),
+        ("X[101] a@x", 1, 2, "above 100 are not supported"),
+        ("X[ ] a@x", 1, 2, "X[n] needs a count"),
+        ("F[1..x] a@x", 1, 2, "'[' starts one of Spot's X[!], X[n], F[n..m], G[n..m]"),
         ("a@x Until b@x", 1, 6, "Spot's lexer reads 'Until' as 'U ntil'"),
         ("FGb", 1, 3, "reads 'FGb' as 'F G b'"),
         ("G@T1", 1, 1, 'quote an object name that starts with F, G or X: "G@T1"'),
@@ -203,6 +223,7 @@ def test_ambiguous_iff_parses_with_parentheses():
         ("[] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
         ("F GFa@x", "'G F a@x'", "'G φ' requires φ to hold forever"),
         ("a@x ^ F b@x", "'!F b@x' (a negated subformula)", "means 'G !φ'"),
+        ("G[2..] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
     ],
 )
 def test_non_cosafe_spot_forms_are_refused_with_the_culprit(text, culprit, why):
@@ -316,7 +337,13 @@ def spot_text(f: ltl.Formula, draw, level: int = 0) -> str:
             return f.name if bare and draw(st.booleans()) else f'"{f.name}"'
         return draw(st.sampled_from(["true", "1", "TRUE"] if f == TrueF() else ["false", "0"]))
     kind = type(f)
-    if kind in _UNARY:
+    if kind is Next and isinstance(f.children()[0], Next) and draw(st.booleans()):
+        count, inner_f = 0, f
+        while isinstance(inner_f, Next):
+            count, inner_f = count + 1, inner_f.children()[0]
+        spelled = draw(st.sampled_from([f"X[{count}]", f"X[{count}!]", f"X [ {count} ]"]))
+        text = f"{spelled} {spot_text(inner_f, draw, 6)}"
+    elif kind in _UNARY:
         spelled = draw(st.sampled_from(_ALIASES[_UNARY[kind]]))
         inner = spot_text(f.children()[0], draw, 6)
         fuse = spelled in "FGX" and inner[0].isalpha() and draw(st.booleans())

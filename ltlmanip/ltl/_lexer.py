@@ -13,7 +13,8 @@ that operator (``GFa@x`` is ``G F a@x``, ``Fcan@T1`` is ``F can@T1``; an object
 named ``Glass`` must be quoted: ``"Glass@T1"``). Right after an atom or ``)``,
 a word that starts with ``U``, ``R``, ``V``, ``W`` or ``M`` starts with that
 binary operator (``a@x Ub@y`` is ``a@x U b@y``). Every other word must be a
-keyword.
+keyword. ``X[!]`` is Spot's strong next (our ``X``); ``X[n]``, ``F[n..m]``,
+``G[n..m]`` carry their bounds on the token (:mod:`._bounded`).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import re
 from dataclasses import dataclass
 
 from ltlmanip.errors import SpecSyntaxError
+from ltlmanip.ltl._bounded import BRACKET, Bounds, read_bounds
 
 KEYWORDS = {
     "X": "X",
@@ -85,7 +87,6 @@ SYMBOLS = {
 """Symbol spellings (ours and Spot's) -> token kind; the longest match wins."""
 
 _BY_LENGTH = sorted(SYMBOLS, key=len, reverse=True)
-_STRONG_X = re.compile(r"\s*\[\s*!\]")
 _BRACKET = re.compile(r"\s*\[")
 _QUOTED = re.compile(r'"([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
 _OPERAND_END = ("atom", ")")
@@ -110,6 +111,8 @@ class Token:
     """The token as written (empty for 'end')."""
     line: int
     column: int
+    bounds: Bounds | None = None
+    """For Spot's bounded ``X[n]``, ``F[n..m]``, ``G[n..m]``: (n, m), m None = unbounded."""
 
 
 def _is_word_char(ch: str) -> bool:
@@ -234,24 +237,30 @@ class _Scanner:
         self.bracket_after(peeled[-1])
 
     def bracket_after(self, op: str) -> None:
-        """Spot's ``X[!]`` (strong next, our X); refuse its bounded ``X[n]``, ``F[n..m]``."""
+        """Spot's ``X[!]`` (strong next, our X) and bounded ``X[n]``, ``F[n..m]``, ``G[n..m]``."""
         rest = self.text[self.pos :]
         if rest.lstrip().startswith("[]") or not _BRACKET.match(rest):
             return
-        strong = _STRONG_X.match(rest)
-        if op == "X" and strong:
-            last = self.out[-1]
-            self.out[-1] = Token("X", last.text + strong.group(0), last.line, last.column)
-            self.advance(strong.end())
-            return
+        match = BRACKET.match(rest)
         self.advance(len(rest) - len(rest.lstrip()))
-        raise self.error(
-            f"'{op}[' starts one of Spot's bounded operators X[n], F[n..m], G[n..m], which "
-            "are not supported; write the X's out (X[3] a@x is X X X a@x); X[!] is strong "
-            "next (our X) and F[] / G[] are F G / G G",
-            self.line,
-            self.col,
-        )
+        if match is None:
+            raise self.error(
+                f"after '{op}', '[' starts one of Spot's X[!], X[n], F[n..m], G[n..m] "
+                "(n, m: numbers; F[n..] unbounded)",
+                self.line,
+                self.col,
+            )
+        bounds: Bounds | str | None = None
+        if not (op == "X" and match.group("lo") is None and match.group("sep") is None):
+            bounds = read_bounds(op, match)
+        elif not match.group("bang"):
+            bounds = f"'X{match.group(0).strip()}': X[n] needs a count (X[] is X G, X[!] is X)"
+        if isinstance(bounds, str):
+            raise self.error(bounds, self.line, self.col)
+        last = self.out[-1]
+        text = last.text + match.group(0).strip()
+        self.out[-1] = Token(last.kind, text, last.line, last.column, bounds)
+        self.advance(match.end() - (len(rest) - len(rest.lstrip())))
 
     def not_a_word(self, word: str, line: int, col: int, peeled: str) -> SpecSyntaxError:
         read = (

@@ -33,6 +33,7 @@ from ltlmanip.ltl._ast import (
     Xor,
     _Binary,
 )
+from ltlmanip.ltl._bounded import expand as expand_bounded
 from ltlmanip.ltl._lexer import Token, tokenize
 
 _UNARY = {"!": Not, "X": Next, "F": Finally, "G": Globally}
@@ -125,7 +126,10 @@ class _Parser:
         tok = self.tok
         if tok.kind in _UNARY:
             self.take()
-            return _UNARY[tok.kind](self.unary(), span=(tok.line, tok.column))
+            span = (tok.line, tok.column)
+            if tok.bounds is not None:
+                return expand_bounded(tok.kind, tok.bounds, self.unary(), span)
+            return _UNARY[tok.kind](self.unary(), span=span)
         return self.primary()
 
     def primary(self) -> Formula:
