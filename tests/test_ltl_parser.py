@@ -83,7 +83,7 @@ def _error(text: str) -> SpecSyntaxError:
         ("a@x - b@x", 1, 5, "did you mean '->'"),
         ("a@x < b@x", 1, 5, "did you mean '<->'"),
         ("Fa@x & Gb", 1, 9, "'b' is neither an atom nor an operator (Spot's lexer reads"),
-        ("F@x", 1, 1, "quote an object name that starts with F, G or X: \"F@x\""),
+        ("F@x", 1, 1, 'quote an object name that starts with F, G or X: "F@x"'),
         ("a", 1, 1, "atoms are written obj@label"),
         ("a@", 1, 3, "expected a label after 'a@'"),
         ("@x", 1, 1, "expected an object name before '@'"),

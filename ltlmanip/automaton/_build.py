@@ -112,7 +112,8 @@ def _merge(cubes: list[tuple[int, int]]) -> list[tuple[int, int]]:
     """Shorter DNF: merge cubes differing in one literal's sign, drop subsumed cubes."""
     current = set(cubes)
     while True:
-        merged, used = set(), set()
+        merged: set[tuple[int, int]] = set()
+        used: set[tuple[int, int]] = set()
         for pos, neg in current:
             rest = pos
             while rest:

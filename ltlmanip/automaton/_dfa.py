@@ -117,6 +117,7 @@ class Dfa(MemoStepping):
     """Every transition with a non-empty guard, sorted by (src, dst)."""
     state_labels: tuple[str, ...]
     """The residual formula of each state, as spec-language text."""
+    _index: dict[str, int] = field(init=False, repr=False, compare=False, hash=False)
     _rows: list[dict[int, int]] = field(init=False, repr=False, compare=False, hash=False)
     _cubes: list[list[tuple[int, int, int]]] = field(
         init=False, repr=False, compare=False, hash=False
@@ -143,10 +144,12 @@ class Dfa(MemoStepping):
                 row.append((mask(c.pos), mask(c.neg), t.dst))
         object.__setattr__(self, "_cubes", cubes)
         object.__setattr__(self, "_rows", [{} for _ in range(self.num_states)])
+        object.__setattr__(self, "_index", {p: i for i, p in enumerate(self.propositions)})
 
     def _validate(self) -> None:
         n = self.num_states
-        states = {self.initial, *self.accepting} | ({self.rejecting} - {None})
+        sinks = () if self.rejecting is None else (self.rejecting,)
+        states = {self.initial, *self.accepting, *sinks}
         if len(self.state_labels) != n or any(not 0 <= s < n for s in states):
             raise ValueError(f"DFA states must be 0..{n - 1} with one label each")
         if list(self.propositions) != sorted(set(self.propositions)):
@@ -159,10 +162,6 @@ class Dfa(MemoStepping):
     def size(self) -> int:
         """|Aφ|: the number of states without the rejecting sink."""
         return self.num_states - (self.rejecting is not None)
-
-    @cached_property
-    def _index(self) -> dict[str, int]:
-        return {p: i for i, p in enumerate(self.propositions)}
 
     def _fill(self, state: int, mask: int) -> int:
         for pos, neg, dst in self._cubes[state]:

@@ -126,7 +126,7 @@ class Terms:
         if t.kind == OR:
             return _minimal([c for child in t.args for c in self._clauses(child)])
         if t.kind == AND:
-            clauses = [frozenset()]
+            clauses: list[frozenset[Term]] = [frozenset()]
             for child in t.args:
                 child_clauses = self._clauses(child)
                 clauses = _minimal(
@@ -171,8 +171,8 @@ class Terms:
             atom = ltl.Atom(obj, label)
             return atom if t.args[1] else ltl.Not(atom)
         if t.kind in (NEXT, EVENTUALLY):
-            op = ltl.Next if t.kind == NEXT else ltl.Finally
-            return op(self.to_formula(t.args[0]))
+            unary = ltl.Next if t.kind == NEXT else ltl.Finally
+            return unary(self.to_formula(t.args[0]))
         if t.kind == UNTIL:
             return ltl.Until(self.to_formula(t.args[0]), self.to_formula(t.args[1]))
         op = ltl.And if t.kind == AND else ltl.Or
