@@ -253,6 +253,8 @@ def test_unknown_fused_object_gets_a_quoting_hint():
     assert "unknown object 'lass'" in message
     assert 'quote the atom: "Glass@T1"' in message
     ltl.check_names(parse('F "Glass@T1"'), ["Glass"], ["T1"], source="s.ltl")
+    with pytest.raises(UnknownNameError, match=r'R obot@T1 .*quote the atom: "Robot@T1"'):
+        ltl.check_names(parse("(F can@T1) Robot@T1"), ["Robot", "can"], ["T1"], source="s")
 
 
 # --- random formulas: Spot's operators against their canonical expansions ----------------

@@ -31,14 +31,16 @@ def check_names(
 
 
 def _fused_hint(atom: Atom, objects: list[str]) -> str:
-    """A hint when a scene object starting with F/G/X was read as operators + ``atom``."""
+    """A hint when a scene object was read as operator letters + ``atom`` (``Glass@T1`` as
+    ``G lass@T1``; ``Robot@T1`` right after an atom as ``R obot@T1``)."""
     for name in objects:
         head = name[: len(name) - len(atom.obj)]
-        if name.endswith(atom.obj) and head and set(head) <= set("FGX"):
+        if name.endswith(atom.obj) and head and set(head) <= set("FGXURVWM"):
             fused = f"{name}@{atom.label}"
             spaced = f"{' '.join(head)} {atom.name}"
             return (
                 f". The object {name!r} exists: Spot's syntax reads {fused} as {spaced} "
-                f'(F, G, X at the start of a word are operators); quote the atom: "{fused}"'
+                "(F, G, X at the start of a word, and U, R, V, W, M right after an atom or "
+                f"')', are operators); quote the atom: \"{fused}\""
             )
     return ""
