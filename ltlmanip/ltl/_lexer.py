@@ -86,7 +86,9 @@ SYMBOLS = {
 }
 """Symbol spellings (ours and Spot's) -> token kind; the longest match wins."""
 
-_BY_LENGTH = sorted(SYMBOLS, key=len, reverse=True)
+_BY_FIRST: dict[str, list[str]] = {}
+for _sym in sorted(SYMBOLS, key=len, reverse=True):
+    _BY_FIRST.setdefault(_sym[0], []).append(_sym)
 _BRACKET = re.compile(r"\s*\[")
 _QUOTED = re.compile(r'"([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
 _OPERAND_END = ("atom", ")")
@@ -193,7 +195,7 @@ class _Scanner:
         line, col = self.line, self.col
         if self.peek() == '"':
             return self.quoted(line, col)
-        for sym in _BY_LENGTH:
+        for sym in _BY_FIRST.get(self.peek(), ()):
             if self.text.startswith(sym, self.pos):
                 self.advance(len(sym))
                 return self.emit(SYMBOLS[sym], sym, line, col)
