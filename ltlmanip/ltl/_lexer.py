@@ -142,9 +142,8 @@ class _Scanner:
             self.line, self.col = (self.line + 1, 1) if ch == "\n" else (self.line, self.col + 1)
         self.pos += n
 
-    def peek(self, offset: int = 0) -> str:
-        i = self.pos + offset
-        return self.text[i] if i < len(self.text) else ""
+    def peek(self) -> str:
+        return self.text[self.pos] if self.pos < len(self.text) else ""
 
     def word(self) -> str:
         end = self.pos

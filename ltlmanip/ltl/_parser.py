@@ -102,7 +102,8 @@ class _Parser:
 
     def right_chain(self, first: Formula, level: int) -> Formula:
         """``x0 op x1 op … xn`` grouped to the right, as Spot groups it."""
-        operands, operators = [first], list[Token]()
+        operands: list[Formula] = [first]
+        operators: list[Token] = []
         while self.tok.kind in _LEVELS[level][0]:
             tok = self.take()
             if tok.kind == "<->" and any(op.kind == "->" for op in operators):
