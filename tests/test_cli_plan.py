@@ -56,7 +56,7 @@ def test_validate_catches_a_tampered_plan(tmp_path, spec):
     assert CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out), "-q"]).exit_code == 0
     doc = json.loads(out.read_text())
     hold = next(a for a in doc["actions"] if a["kind"] == "hold")
-    hold["trajectory"]["positions"][-1][0] += 0.3  # break continuity with the place after it
+    hold["trajectory"]["points"][-1]["positions"][0] += 0.3  # break continuity with the place
     doc["word"][-1] = []  # and claim a different word
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(doc))

@@ -4,6 +4,7 @@ from ltlmanip.plan._json import load_plan, plan_from_dict, plan_to_dict, write_p
 from ltlmanip.plan._model import (
     PLAN_FORMAT,
     PLAN_VERSION,
+    READABLE_VERSIONS,
     IterationStats,
     Plan,
     PlanAction,
@@ -15,6 +16,7 @@ from ltlmanip.plan._model import (
 __all__ = [
     "PLAN_FORMAT",
     "PLAN_VERSION",
+    "READABLE_VERSIONS",
     "IterationStats",
     "Plan",
     "PlanAction",

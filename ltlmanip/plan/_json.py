@@ -11,6 +11,7 @@ from ltlmanip.plan._model import (
     ACTION_KINDS,
     PLAN_FORMAT,
     PLAN_VERSION,
+    READABLE_VERSIONS,
     IterationStats,
     Plan,
     PlanAction,
@@ -45,13 +46,25 @@ def _action_to_dict(action: PlanAction) -> dict:
         "location": action.location,
         "source": action.source,
         "placements": {obj: loc for obj, loc in action.placements},
-        "trajectory": None
-        if traj is None
-        else {
+        "trajectory": None if traj is None else _trajectory_to_dict(traj),
+    }
+
+
+def _trajectory_to_dict(traj: Trajectory) -> dict:
+    if not traj.timed:  # a version-1 trajectory read back: keep what it has
+        return {
             "joint_names": list(traj.joint_names),
             "positions": [list(q) for q in traj.positions],
             "times": list(traj.times),
-        },
+        }
+    return {
+        "joint_names": list(traj.joint_names),
+        "points": [
+            {"time": t, "positions": list(q), "velocities": list(v), "accelerations": list(a)}
+            for t, q, v, a in zip(
+                traj.times, traj.positions, traj.velocities, traj.accelerations, strict=True
+            )
+        ],
     }
 
 
@@ -65,10 +78,12 @@ def plan_from_dict(doc: dict, *, source: str = "<plan>") -> Plan:
     """Parse a plan document; raises PlanFileError naming what is wrong."""
     if not isinstance(doc, dict) or doc.get("format") != PLAN_FORMAT:
         raise PlanFileError(f"{source}: not an ltlmanip plan (missing 'format': {PLAN_FORMAT!r})")
-    if doc.get("version") != PLAN_VERSION:
+    version = doc.get("version")
+    if version not in READABLE_VERSIONS:
         raise PlanFileError(
-            f"{source}: plan format version {doc.get('version')!r} is not supported "
-            f"(this ltlmanip reads version {PLAN_VERSION})"
+            f"{source}: plan format version {version!r} is not supported "
+            f"(this ltlmanip reads versions {', '.join(map(str, READABLE_VERSIONS))}; "
+            f"it writes version {PLAN_VERSION})"
         )
     try:
         return Plan(
@@ -99,14 +114,32 @@ def _action_from_dict(doc: dict) -> PlanAction:
         location=doc["location"],
         source=doc["source"],
         placements=tuple(sorted(doc.get("placements", {}).items())),
-        trajectory=None
-        if traj is None
-        else Trajectory(
-            joint_names=tuple(traj["joint_names"]),
-            positions=tuple(tuple(float(v) for v in q) for q in traj["positions"]),
-            times=tuple(float(t) for t in traj["times"]),
-        ),
+        trajectory=None if traj is None else _trajectory_from_dict(traj),
     )
+
+
+def _trajectory_from_dict(doc: dict) -> Trajectory:
+    names = tuple(doc["joint_names"])
+    if "points" not in doc:  # version 1: waypoints and times only
+        return Trajectory(
+            joint_names=names,
+            positions=tuple(_config(q, names) for q in doc["positions"]),
+            times=tuple(float(t) for t in doc["times"]),
+        )
+    points = doc["points"]
+    return Trajectory(
+        joint_names=names,
+        positions=tuple(_config(p["positions"], names) for p in points),
+        times=tuple(float(p["time"]) for p in points),
+        velocities=tuple(_config(p["velocities"], names) for p in points),
+        accelerations=tuple(_config(p["accelerations"], names) for p in points),
+    )
+
+
+def _config(values, names: tuple[str, ...]) -> tuple[float, ...]:
+    if len(values) != len(names):
+        raise ValueError(f"a trajectory point has {len(values)} values for {len(names)} joints")
+    return tuple(float(v) for v in values)
 
 
 def load_plan(path: str | Path) -> Plan:

@@ -13,7 +13,10 @@ from typing import Literal, get_args
 Config = tuple[float, ...]
 
 PLAN_FORMAT = "ltlmanip-plan"
-PLAN_VERSION = 1
+PLAN_VERSION = 2
+"""Version 2: trajectory points carry velocities and accelerations (version 1 is still read)."""
+READABLE_VERSIONS = (1, 2)
+"""Plan format versions :func:`~ltlmanip.plan.load_plan` reads."""
 
 ActionKind = Literal["move", "hold", "grasp", "place"]
 ACTION_KINDS: tuple[str, ...] = get_args(ActionKind)
@@ -30,17 +33,35 @@ class PlanStatus(enum.Enum):
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A time-parameterised joint-space path."""
+    """A timed joint-space trajectory: points of (time, positions, velocities, accelerations).
+
+    Between two consecutive points the motion is the quintic polynomial that
+    matches both points' positions, velocities and accelerations (what ROS's
+    ``joint_trajectory_controller`` executes); ``ltlmanip plan`` writes points
+    for which this polynomial is exactly the planned trajectory. Plans read
+    from format version 1 have no velocities or accelerations (empty tuples):
+    they are piecewise linear at constant speed per waypoint pair.
+    """
 
     joint_names: tuple[str, ...]
     positions: tuple[Config, ...]
-    """Waypoints. Shape: (n_waypoints, n_joints)."""
+    """Positions (rad or m). Shape: (n_points, n_joints)."""
     times: tuple[float, ...]
-    """Seconds from the start of this trajectory, one per waypoint, non-decreasing."""
+    """Seconds from the start of this trajectory, one per point, increasing. Shape: (n_points,)."""
+    velocities: tuple[Config, ...] = ()
+    """Joint velocities (rad/s or m/s). Shape: (n_points, n_joints); () for version-1 plans."""
+    accelerations: tuple[Config, ...] = ()
+    """Joint accelerations (rad/s² or m/s²). Shape: (n_points, n_joints); () for version-1 plans."""
 
     @property
     def duration(self) -> float:
         return self.times[-1] if self.times else 0.0
+
+    @property
+    def timed(self) -> bool:
+        """True if every point carries velocities and accelerations (format version 2)."""
+        n = len(self.positions)
+        return n > 0 and len(self.velocities) == n and len(self.accelerations) == n
 
 
 @dataclass(frozen=True)
