@@ -33,9 +33,8 @@ from ltlmanip.synergy._loop import (
     SolvedSegment,
     SynergyLoop,
 )
-from ltlmanip.synergy._protocols import MotionBackend
+from ltlmanip.synergy._protocols import MotionBackend, WorldState
 from ltlmanip.synergy._segments import world_of
-from ltlmanip.synergy._timing import time_path
 
 
 @dataclass(frozen=True)
@@ -236,6 +235,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
         reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
         raise UnsatisfiableError(f"{problem.inputs['spec']}: no plan exists: {reasons}")
     names = tuple(backend.joint_names)
+    timer = _Timer(problem.scene, backend)
     placements = {o.name: o.initial for o in problem.scene.objects}
     held = None
     actions = []
@@ -249,7 +249,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 seg.held,
                 seg.after.location,
                 source,
-                _trajectory(names, item.path, backend),
+                timer.segment(names, item.path, seg.world),
                 seg.world.placements,
             )
         else:
@@ -258,20 +258,22 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 sorted((o, at) for o, at in placements.items() if o not in (held, a.obj))
             )
             manipulation: ActionKind = "grasp" if a.kind == "grasp" else "place"
-            act = PlanAction(
-                manipulation,
-                a.obj,
-                a.location,
-                None,
-                _trajectory(names, item.path, backend),
-                resting,
-            )
+            before = WorldState(tuple(sorted(placements.items())), held)
             if a.kind == "grasp":
                 held = a.obj
                 placements.pop(a.obj, None)
             else:
                 held = None
                 placements[a.obj] = a.location
+            after = WorldState(tuple(sorted(placements.items())), held)
+            act = PlanAction(
+                manipulation,
+                a.obj,
+                a.location,
+                None,
+                timer.controller(names, item.path, a, before, after),
+                resting,
+            )
         actions.append(act)
     word, run = _replay_word(problem, actions)
     status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
@@ -282,7 +284,14 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
         motion_time=result.motion_time,
         iterations=len(result.iterations),
         wall_time=time.perf_counter() - t0,
+        timing_time=timer.seconds,
     )
+    diagnostics = result.diagnostics
+    if timer.corners:
+        diagnostics += (
+            f"smoothing would have left the free space near {timer.corners} waypoint(s): "
+            "the robot stops there and follows the validated polyline",
+        )
     return Plan(
         status,
         problem.inputs,
@@ -292,16 +301,75 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
         run,
         result.iterations,
         totals,
-        result.diagnostics,
+        diagnostics,
     )
 
 
-def _trajectory(names, path, backend) -> Trajectory:
-    return Trajectory(
-        names,
-        tuple(tuple(float(v) for v in q) for q in path),
-        time_path(path, backend.velocity_limits),
-    )
+class _Timer:
+    """Times each motion of a plan under the scene's limits, checked by the backend."""
+
+    def __init__(self, scene: Scene, backend: MotionBackend):
+        from ltlmanip.trajectory import Limits
+
+        robot = scene.robot
+        assert robot is not None
+        self.backend = backend
+        self.limits = Limits.scaled(
+            backend.velocity_limits,
+            backend.acceleration_limits,
+            backend.joint_limits,
+            velocity_scale=robot.velocity_scale,
+            acceleration_scale=robot.acceleration_scale,
+        )
+        self.seconds = 0.0
+        """Wall time spent timing and re-checking (s)."""
+        self.corners = 0
+        """Waypoints where smoothing fell back to a stop."""
+
+    def segment(self, names, path, world: WorldState) -> Trajectory:
+        from ltlmanip.trajectory import Part
+
+        # the loop checked every edge of this path densely in this world
+        return self._time(names, [Part(tuple(path), self._check(world), validated=True)])
+
+    def controller(self, names, path, action, before: WorldState, after: WorldState):
+        """Grasp/place: stop at the contact (the middle waypoint); touches as validated.
+
+        The approach was checked with the manipulated object alone, so all of it is re-checked.
+        """
+        from ltlmanip.trajectory import Part
+
+        c = len(path) // 2
+        grasp = action.kind == "grasp"
+        first = self._check(before, **_allowance(grasp, action))
+        second = self._check(after, **_allowance(not grasp, action))
+        return self._time(names, [Part(tuple(path[: c + 1]), first), Part(tuple(path[c:]), second)])
+
+    def _check(self, world: WorldState, **allowance):
+        return lambda Q: self.backend.first_invalid(Q, world, **allowance)
+
+    def _time(self, names, parts) -> Trajectory:
+        from ltlmanip.trajectory import time_motion
+
+        t0 = time.perf_counter()
+        timed = time_motion(parts, self.limits)
+        self.seconds += time.perf_counter() - t0
+        self.corners += timed.corners
+        p = timed.points
+        return Trajectory(
+            names,
+            tuple(map(tuple, p.q.tolist())),
+            tuple(p.t.tolist()),
+            tuple(map(tuple, p.v.tolist())),
+            tuple(map(tuple, p.a.tolist())),
+        )
+
+
+def _allowance(resting: bool, action) -> dict:
+    """What a grasp/place may touch: the object at rest, or the held object its support."""
+    if resting:
+        return {"touches": action.obj}
+    return {"support": action.location}
 
 
 def _replay_word(problem, actions):

@@ -140,3 +140,8 @@ class PlanInvalidError(LtlManipError):
     """Independent validation of a plan failed."""
 
     exit_code = EXIT_INVALID_PLAN
+
+
+class TimingError(LtlManipError):
+    """A validated path could not be turned into a limit-respecting, collision-free
+    timed trajectory (a bug or a numerical corner case: report it)."""

@@ -63,6 +63,14 @@ class OmplBackend:
         self.joint_limits = tuple(
             (float(lo), float(hi)) for lo, hi in zip(m.lower, m.upper, strict=True)
         )
+        try:
+            self.acceleration_limits = tuple(float(a) for a in spec.joint_accelerations())
+        except KeyError as err:
+            raise RobotError(
+                f"{where}: robot.acceleration_limits: not given, and there is no default for "
+                f"joint(s) {err.args[0]} (defaults exist for the bundled robots' joints); "
+                "give one value per robot.joints entry, in rad/s² or m/s²"
+            ) from None
         self.start_config: Config = tuple(float(v) for v in spec.start)
         if len(spec.start) != m.n_joints:
             raise RobotError(
@@ -257,6 +265,18 @@ class OmplBackend:
     ) -> str | None:
         allowance = Allowance(gripper_touches=touches, held_support=support)
         return self.world.checker(world, allowance).check_path(path)
+
+    def first_invalid(
+        self,
+        configs,
+        world: WorldState,
+        *,
+        touches: str | None = None,
+        support: str | None = None,
+    ) -> int | None:
+        """Index of the first invalid row of ``configs`` (shape (m, n_joints)), or None."""
+        allowance = Allowance(gripper_touches=touches, held_support=support)
+        return self.world.checker(world, allowance).first_invalid(configs)
 
     def ee_pose(self, config: Config) -> Pose:
         return pose_from_matrix(link_pose(self.model, config))

@@ -116,6 +116,8 @@ class Totals:
     motion_time: float
     iterations: int
     wall_time: float
+    timing_time: float = 0.0
+    """Seconds spent time-parameterising and re-checking the trajectories (in ``wall_time``)."""
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ import numpy as np
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
 from ltlmanip.synergy._protocols import Config, MotionBackend, WorldState
+from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, dense
 
 START_TOLERANCE = 1e-6
 """Max joint gap (rad / m) between one trajectory's end and the next one's start."""
@@ -24,6 +25,8 @@ POSITION_TOLERANCE = 0.005
 """Max distance (m) between the gripper and a grasp/place pose at contact."""
 ANGLE_TOLERANCE = 0.05
 """Max rotation (rad) between the gripper and a grasp/place pose at contact."""
+REST_TOLERANCE = 1e-6
+"""Max |joint velocity| (rad/s or m/s) where the robot must be at rest."""
 
 
 @dataclass(frozen=True)
@@ -160,44 +163,108 @@ class _Replay:
         gap = max(abs(a - b) for a, b in zip(traj.positions[0], self.q, strict=True))
         if gap > START_TOLERANCE:
             self.fail(where, f"starts {gap:.3g} away from where the previous action ended")
-        for k, q in enumerate(traj.positions):
-            for name, v, (lo, hi) in zip(traj.joint_names, q, checker.joint_limits, strict=True):
-                if not lo - 1e-9 <= v <= hi + 1e-9:
-                    self.fail(where, f"waypoint {k}: joint {name} = {v:.4f} outside [{lo}, {hi}]")
+        samples = self.executed(where, traj)
+        self.within_joint_limits(where, samples)
         if contact is None:
-            problem = checker.check_path(tuple(traj.positions), world)
-            if problem:
-                self.fail(where, f"collision check failed: {problem}")
+            self.collision_free(where, samples.q, world, dense=traj.timed)
         else:
-            self.controller(where, action.kind, tuple(traj.positions), *contact)
+            self.controller(where, action.kind, traj, samples, *contact)
         self.waypoints += len(traj.positions)
         self.q = tuple(traj.positions[-1])
 
-    def controller(self, where, kind, positions, obj, loc, world_in, world_out) -> None:
+    def executed(self, where: str, traj) -> Points:
+        """What the robot executes, densely sampled; its velocity/acceleration checked."""
+        if not traj.timed:
+            self.fail(
+                where,
+                "has no velocities or accelerations (plan format version 1: piecewise linear, "
+                "unbounded acceleration at every corner); re-plan it with this ltlmanip",
+            )
+            q = np.asarray(traj.positions, dtype=float)  # waypoints: checked edge by edge
+            return Points(np.asarray(traj.times, dtype=float), q, q * 0, q * 0)
+        points = Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
+        if np.any(np.diff(points.t) <= 0):
+            self.fail(where, "trajectory times do not increase strictly")
+            return Points(points.t[:1], points.q[:1], points.v[:1], points.a[:1])
+        for end, k in (("starts", 0), ("ends", -1)):
+            if np.max(np.abs(points.v[k])) > REST_TOLERANCE:
+                self.fail(where, f"{end} moving (|v| = {np.max(np.abs(points.v[k])):.3g})")
+        self.within_rates(where, dense(points, per_interval=RATE_SUBSAMPLES))
+        return dense(points)
+
+    def within_rates(self, where: str, samples: Points) -> None:
+        """Velocity and acceleration bounds (the scene's scaled limits) on the fine grid."""
+        assert self.checker is not None and self.scene.robot is not None
+        robot = self.scene.robot
+        bounds = (
+            ("velocity", samples.v, self.checker.velocity_limits, robot.velocity_scale),
+            ("acceleration", samples.a, self.checker.acceleration_limits, robot.acceleration_scale),
+        )
+        for what, values, limits, scale in bounds:
+            limit = np.asarray(limits) * scale
+            ratio = np.abs(values) / limit
+            i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+            if ratio[i, j] > 1 + LIMIT_TOLERANCE:
+                self.fail(
+                    where,
+                    f"t = {samples.t[i]:.3f} s: joint {self.checker.joint_names[j]} {what} "
+                    f"{values[i, j]:.4g} exceeds its limit {limit[j]:.4g} "
+                    f"({scale:g} x {limits[j]:g})",
+                )
+
+    def within_joint_limits(self, where: str, samples: Points) -> None:
         assert self.checker is not None
-        """A grasp/place: reach the grasp pose, then leave with/without the object.
+        lo, hi = np.asarray(self.checker.joint_limits, dtype=float).T
+        out = (samples.q < lo - 1e-9) | (samples.q > hi + 1e-9)
+        if out.any():
+            i, j = np.argwhere(out)[0]
+            self.fail(
+                where,
+                f"t = {samples.t[i]:.3f} s: joint {self.checker.joint_names[j]} = "
+                f"{samples.q[i, j]:.4f} outside [{lo[j]}, {hi[j]}]",
+            )
+
+    def collision_free(self, where: str, Q: np.ndarray, world, *, dense: bool, **allowance):
+        """Dense samples checked one by one, or (``dense`` False) a polyline edge by edge."""
+        assert self.checker is not None
+        if not dense:
+            problem = self.checker.check_path(tuple(map(tuple, Q)), world, **allowance)
+            if problem:
+                self.fail(where, f"collision check failed: {problem}")
+            return
+        bad = self.checker.first_invalid(Q, world, **allowance)
+        if bad is not None:
+            why = self.checker.check_path((tuple(Q[bad]),), world, **allowance)
+            self.fail(where, f"collision check failed: sample {bad} of {len(Q)}: {why}")
+
+    def controller(self, where, kind, traj, samples, obj, loc, world_in, world_out) -> None:
+        """A grasp/place: reach the grasp pose, stop, then leave with/without the object.
 
         Up to contact the gripper may touch the object at rest (grasp) or the
         held object its support (place); after contact the other way round.
         """
-        k, dist, angle = self.contact(positions, obj, loc)
+        k, dist, angle = self.contact(traj.positions, obj, loc)
         if dist > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE:
             self.fail(
                 where,
                 f"never reaches the grasp pose of {obj!r} at {loc!r} "
                 f"(closest: {dist * 1000:.1f} mm, {angle:.3f} rad)",
             )
+        if traj.timed:
+            speed = max(abs(v) for v in traj.velocities[k])
+            if speed > REST_TOLERANCE:
+                self.fail(where, f"does not stop at the contact (|v| = {speed:.3g})")
+            at = np.searchsorted(samples.t, traj.times[k])
+            before, after = samples.q[: at + 1], samples.q[at:]
+        else:
+            before, after = samples.q[: k + 1], samples.q[k:]
         resting_first = kind == "grasp"
-        parts = (
-            (positions[: k + 1], world_in, resting_first),
-            (positions[k:], world_out, not resting_first),
-        )
-        for part, world, resting in parts:
-            problem = self.checker.check_path(
-                part, world, touches=obj if resting else None, support=None if resting else loc
-            )
-            if problem:
-                self.fail(where, f"collision check failed: {problem}")
+        for part, world, resting in (
+            (before, world_in, resting_first),
+            (after, world_out, not resting_first),
+        ):
+            allowance = {"touches": obj} if resting else {"support": loc}
+            self.collision_free(where, part, world, dense=traj.timed, **allowance)
 
     def contact(self, positions, obj: str, loc: str) -> tuple[int, float, float]:
         """Waypoint closest to the grasp pose of ``obj`` at ``loc``: (index, metres, radians)."""

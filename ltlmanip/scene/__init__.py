@@ -2,6 +2,7 @@
 
 from ltlmanip.scene._load import load_scene, parse_scene
 from ltlmanip.scene._model import (
+    DEFAULT_ACCELERATION,
     Box,
     Cylinder,
     Geometry,
@@ -17,6 +18,7 @@ from ltlmanip.scene._model import (
 )
 
 __all__ = [
+    "DEFAULT_ACCELERATION",
     "Box",
     "Cylinder",
     "Geometry",

@@ -119,9 +119,30 @@ def _robot(t: Table, check_files: bool) -> RobotSpec:
         approach=t.number("approach", 0.08, positive=True),
         package_dirs=dirs,
         fixed_joints=fixed_values,
+        **_limits(t, joints),
     )
     t.done()
     return spec
+
+
+def _limits(t: Table, joints: tuple[str, ...]) -> dict:
+    """``acceleration_limits``, ``velocity_scale``, ``acceleration_scale`` of ``[robot]``.
+
+    Joints without a value or a default are refused when a backend is built
+    (task-only commands need no limits).
+    """
+    out: dict = {}
+    if t.has("acceleration_limits"):
+        limits = t.vector("acceleration_limits", len(joints))
+        if not all(v > 0 for v in limits):
+            raise t.error("acceleration_limits", f"must all be > 0, got {list(limits)}")
+        out["acceleration_limits"] = limits
+    for name in ("velocity_scale", "acceleration_scale"):
+        value = t.number(name, 0.5, positive=True)
+        if value > 1:
+            raise t.error(name, f"must be in (0, 1], got {value}")
+        out[name] = value
+    return out
 
 
 def _planner(t: Table) -> PlannerSettings:

@@ -101,6 +101,27 @@ class LocationGraph:
     """Optional world positions of areas, for the viewer."""
 
 
+DEFAULT_ACCELERATION: dict[str, float] = {
+    "panda_joint1": 15.0,
+    "panda_joint2": 7.5,
+    "panda_joint3": 10.0,
+    "panda_joint4": 12.5,
+    "panda_joint5": 15.0,
+    "panda_joint6": 20.0,
+    "panda_joint7": 20.0,
+    "rail_joint": 1.0,
+    "panda_finger_joint1": 1.0,
+    "panda_finger_joint2": 1.0,
+}
+"""Acceleration limits (rad/s², m/s²) of the bundled robots' joints, by joint name.
+
+The Panda's are Franka's published joint limits; the rail (a linear axis that
+is not a Franka part, 0.5 m/s in its URDF) and the fingers (never planning
+joints in the bundled scenes: they hold ``fixed_joints`` during motion) get
+1 m/s², reaching full speed in 0.5 s.
+"""
+
+
 @dataclass(frozen=True)
 class RobotSpec:
     """The robot as the scene file names it; the URDF is loaded by an adapter."""
@@ -121,6 +142,24 @@ class RobotSpec:
     """Directories searched for ``package://NAME/...`` mesh URIs."""
     fixed_joints: dict[str, float] = field(default_factory=dict, hash=False)
     """Values of movable non-planning joints (e.g. fingers); default 0 or the lower limit."""
+    acceleration_limits: tuple[float, ...] | None = None
+    """Per planning joint (rad/s² or m/s²); None: :data:`DEFAULT_ACCELERATION` by joint name."""
+    velocity_scale: float = 0.5
+    """Fraction (0, 1] of the URDF velocity limits that timed trajectories use."""
+    acceleration_scale: float = 0.5
+    """Fraction (0, 1] of ``acceleration_limits`` that timed trajectories use."""
+
+    def joint_accelerations(self) -> tuple[float, ...]:
+        """Unscaled acceleration limit of each planning joint (rad/s² or m/s²).
+
+        Raises KeyError naming the joints that have neither a scene value nor a default.
+        """
+        if self.acceleration_limits is not None:
+            return self.acceleration_limits
+        missing = [j for j in self.joints if j not in DEFAULT_ACCELERATION]
+        if missing:
+            raise KeyError(", ".join(missing))
+        return tuple(DEFAULT_ACCELERATION[j] for j in self.joints)
 
 
 @dataclass(frozen=True)

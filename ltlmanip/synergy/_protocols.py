@@ -98,6 +98,8 @@ class MotionBackend(Protocol):
     """Per planning joint, from the URDF (rad/s or m/s)."""
     joint_limits: tuple[tuple[float, float], ...]
     """(lower, upper) per planning joint, from the URDF."""
+    acceleration_limits: tuple[float, ...]
+    """Per planning joint, from the scene or its defaults (rad/s² or m/s²), unscaled."""
 
     def ee_pose(self, config: Config) -> Pose:
         """``T_world_ee`` of the end-effector link at ``config`` (forward kinematics)."""
@@ -125,6 +127,18 @@ class MotionBackend(Protocol):
         it grasps/releases, and the held object touch the ``support`` of the
         location it is lifted from / set down at.
         """
+        ...
+
+    def first_invalid(
+        self,
+        configs,
+        world: WorldState,
+        *,
+        touches: str | None = None,
+        support: str | None = None,
+    ) -> int | None:
+        """Index of the first invalid of densely sampled ``configs`` (shape (m, n_joints)),
+        or None; ``touches`` and ``support`` as for :meth:`check_path`."""
         ...
 
     def close(self) -> None:

@@ -1,0 +1,67 @@
+"""Cost of time-parameterising a plan against its motion planning; prints a table.
+
+    python bench/bench_timing.py [--scene scenes/serving.toml] [--spec specs/serving_phi4.ltl]
+                                 [--runs 3]
+
+Each row is one ``plan`` run (seed 0; OMPL honours one seed per process): Tmotion (the loop's motion-planning
+time), Ttiming (smoothing + TOPP-RA + dense re-check of every timed
+trajectory, measured in the same run) and their ratio, with the plan's
+trajectory points and executed duration. toppra is imported before the
+runs; the last line measures that import in a fresh interpreter (a cold
+``ltlmanip plan`` pays it once, inside Ttiming).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ltlmanip.api import PlanOptions, plan_files  # noqa: E402
+
+
+def import_seconds() -> float:
+    code = (
+        "import time, numpy; t = time.perf_counter(); import toppra; print(time.perf_counter() - t)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(out.stdout)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scene", default=str(ROOT / "scenes" / "serving.toml"))
+    ap.add_argument("--spec", default=str(ROOT / "specs" / "serving_phi4.ltl"))
+    ap.add_argument("--runs", type=int, default=3)
+    args = ap.parse_args()
+    import toppra  # noqa: F401  (measured separately below)
+
+    print(f"{Path(args.scene).name} + {Path(args.spec).name}")
+    print(
+        f"{'run':>4} {'Tmotion s':>10} {'Ttiming s':>10} {'ratio':>6} {'points':>7} {'exec s':>7}"
+    )
+    ratios = []
+    for seed in range(args.runs):
+        t0 = time.perf_counter()
+        plan = plan_files(args.scene, args.spec, PlanOptions())
+        wall = time.perf_counter() - t0
+        trajs = [a.trajectory for a in plan.actions if a.trajectory is not None]
+        t = plan.totals
+        ratios.append(t.timing_time / t.motion_time)
+        print(
+            f"{seed:>4} {t.motion_time:>10.2f} {t.timing_time:>10.2f} {ratios[-1]:>6.2f} "
+            f"{sum(len(x.times) for x in trajs):>7} {sum(x.duration for x in trajs):>7.1f}"
+            f"   (wall {wall:.1f} s)"
+        )
+    print(f"median Ttiming / Tmotion: {statistics.median(ratios):.2f}")
+    print(f"import toppra in a fresh interpreter: {import_seconds():.2f} s")
+
+
+if __name__ == "__main__":
+    main()

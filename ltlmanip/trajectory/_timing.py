@@ -1,0 +1,234 @@
+"""Timing a motion: smooth, time-optimal, validated; polyline where smoothing is unsafe.
+
+A motion is a sequence of rest-to-rest :class:`Part` s (a grasp stops at its
+contact). Each part starts as one smooth piece through all its waypoints.
+The timed piece is sampled densely (:func:`~ltlmanip.trajectory._quintic.dense`)
+and checked by the part's ``first_invalid``; where a sample fails, the piece
+is split at the two waypoints around it, so that edge becomes a straight
+rest-to-rest piece on the validated polyline, and the rest is retried.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ltlmanip.errors import TimingError
+from ltlmanip.trajectory._blend import BlendedPath
+from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits
+from ltlmanip.trajectory._quintic import RATE_SUBSAMPLES, Points, dense
+
+log = logging.getLogger(__name__)
+
+FirstInvalid = Callable[[np.ndarray], "int | None"]
+"""Index of the first invalid configuration of an array of shape (m, n_joints), or None."""
+
+
+@dataclass(frozen=True)
+class Part:
+    """Waypoints the robot traverses from rest to rest, and how to check them."""
+
+    waypoints: tuple[tuple[float, ...], ...]
+    """Validated polyline. Shape: (m, n_joints)."""
+    first_invalid: FirstInvalid
+    """Collision check of dense samples (joint limits are checked here)."""
+    validated: bool = False
+    """The polyline's edges were checked densely in this same world: samples on them are
+    not re-checked."""
+
+
+@dataclass(frozen=True)
+class TimedMotion:
+    """The timed trajectory of a motion, with how it was obtained."""
+
+    points: Points
+    """Trajectory points (quintic between consecutive ones)."""
+    pieces: int
+    """Rest-to-rest pieces (at least one per part)."""
+    corners: int
+    """Waypoints where smoothing fell back to a stop (the smooth path left the free space)."""
+    stretch: float
+    """Largest time stretch applied to a piece to respect the limits between points (>= 1)."""
+
+
+TopP = Callable[[BlendedPath, Limits], tuple[Points, np.ndarray]]
+
+
+def time_motion(parts: Sequence[Part], limits: Limits, *, topp: TopP | None = None) -> TimedMotion:
+    """Time ``parts`` one after the other; the robot is at rest between parts.
+
+    ``topp`` times one piece (default: TOPP-RA, :func:`ltlmanip.trajectory._toppra.topp_piece`).
+    Raises :class:`TimingError` if a straight piece cannot be timed validly.
+    """
+    if topp is None:
+        from ltlmanip.trajectory._toppra import topp_piece
+
+        topp = topp_piece
+    chunks: list[Points] = []
+    pieces = corners = 0
+    stretch = 1.0
+    memo = _Reversible(topp)
+    for part in parts:
+        for timed, split, k in _time_part(part, limits, memo):
+            chunks.append(timed)
+            pieces += 1
+            corners += split
+            stretch = max(stretch, k)
+    if not chunks:  # no part moves: one point at rest
+        q = np.asarray(parts[0].waypoints[:1], dtype=float)
+        chunks = [Points(np.zeros(1), q, np.zeros_like(q), np.zeros_like(q))]
+    return TimedMotion(_concatenate(chunks), pieces, corners, stretch)
+
+
+ON_LINE = 1e-9
+"""Max joint distance (rad or m) of a point from a line for it to count as on the line."""
+
+
+def _corners(waypoints) -> np.ndarray:
+    """The waypoints without repeats and without those on the line between their neighbours
+    (an approach interpolated along a joint-space line is one straight edge)."""
+    W = np.asarray(waypoints, dtype=float)
+    keep = [W[0]]
+    for k in range(1, len(W)):
+        if np.max(np.abs(W[k] - keep[-1])) <= ON_LINE:
+            continue
+        if len(keep) >= 2 and _on_segments(keep[-1][None], keep[-2][None], W[k][None])[0]:
+            keep[-1] = W[k]
+        else:
+            keep.append(W[k])
+    return np.array(keep)
+
+
+def _time_part(part: Part, limits: Limits, topp: TopP):
+    """Yield (points, fallback stops, stretch) for each piece of ``part`` in order."""
+    W = _corners(part.waypoints)
+    todo = _split(W, BlendedPath.build(W).stops()) if len(W) >= 2 else []
+    split = 0
+    while todo:
+        W = todo.pop(0)
+        path = BlendedPath.build(W)
+        timed, s = topp(path, limits)
+        timed, samples, k = _within_limits(timed, limits)
+        bad = _first_out_of_bounds(samples.q, limits)
+        if bad is None:
+            bad = _first_invalid(part, path, samples, np.interp(samples.t, timed.t, s))
+        if bad is None:
+            yield timed, split, k
+            split = 0
+            continue
+        corner = _corner_near(path, float(np.interp(samples.t[bad], timed.t, s)))
+        if corner is None:
+            raise TimingError(
+                f"the timed straight edge from {_fmt(W[0])} to {_fmt(W[1])} fails its dense "
+                f"check at t = {samples.t[bad]:.3f} s"
+            )
+        log.info(
+            "the blend at corner %d of %d leaves the free space: stopping there", corner, len(W)
+        )
+        todo[:0] = _split(W, [corner])
+        split += 1
+
+
+class _Reversible:
+    """``topp`` remembering its pieces: a piece traversed backwards (a grasp's retreat
+    along its approach) is the time-reversed trajectory of the piece forwards."""
+
+    def __init__(self, topp: TopP):
+        self.topp = topp
+        self.done: dict[bytes, tuple[Points, np.ndarray, float]] = {}
+
+    def __call__(self, path: BlendedPath, limits: Limits) -> tuple[Points, np.ndarray]:
+        W = path.waypoints
+        back = self.done.get(W[::-1].tobytes())
+        if back is not None:
+            p, s, length = back
+            T = p.t[-1]
+            return Points(T - p.t[::-1], p.q[::-1], -p.v[::-1], p.a[::-1]), length - s[::-1]
+        p, s = self.topp(path, limits)
+        self.done[np.ascontiguousarray(W).tobytes()] = (p, s, path.length)
+        return p, s
+
+
+def _split(W: np.ndarray, corners) -> list[np.ndarray]:
+    cuts = [0, *sorted(corners), len(W) - 1]
+    return [W[a : b + 1] for a, b in itertools.pairwise(cuts)]
+
+
+def _first_invalid(part: Part, path: BlendedPath, samples: Points, s: np.ndarray) -> int | None:
+    """First sample the part's check rejects; samples on a validated edge are not re-checked."""
+    check = np.ones(len(samples), dtype=bool)
+    if part.validated:
+        edge = np.array([e.edge for e in path.elements])[path.element_at(s)]
+        on_line = edge >= 0
+        j = np.where(on_line, edge, 0)
+        a, b = path.waypoints[j], path.waypoints[j + 1]
+        check = ~(on_line & _on_segments(samples.q, a, b))
+    index = np.flatnonzero(check)
+    if len(index) == 0:
+        return None
+    bad = part.first_invalid(samples.q[index])
+    return None if bad is None else int(index[bad])
+
+
+def _on_segments(Q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise: Q[i] lies on the segment from a[i] to b[i] (within :data:`ON_LINE`)."""
+    d = b - a
+    u = np.einsum("ij,ij->i", Q - a, d) / np.einsum("ij,ij->i", d, d)
+    off = np.max(np.abs(Q - (a + u[:, None] * d)), axis=1)
+    return (off <= ON_LINE) & (u >= 0.0) & (u <= 1.0)
+
+
+def _corner_near(path: BlendedPath, s: float) -> int | None:
+    """The interior corner whose blend (or nearest blend) contains path parameter ``s``."""
+    e = path.elements[int(path.element_at(np.array([s]))[0])]
+    if e.edge < 0:
+        return -1 - e.edge
+    m = len(path.waypoints)
+    ends = [c for c in (e.edge, e.edge + 1) if 0 < c < m - 1]
+    if not ends:
+        return None
+    mid = e.start + e.length / 2
+    return ends[0] if len(ends) == 1 or s < mid else ends[1]
+
+
+def _within_limits(timed: Points, limits: Limits) -> tuple[Points, Points, float]:
+    """Stretch time uniformly if the quintic between points exceeds a limit somewhere.
+
+    Returns the points, their dense samples for collision checks and the stretch.
+    """
+    rates = dense(timed, per_interval=RATE_SUBSAMPLES)
+    rv, ra = limits.ratios(rates.v, rates.a)
+    k = max(1.0, rv, float(np.sqrt(ra)))
+    if k <= 1.0 + LIMIT_TOLERANCE / 2:
+        return timed, dense(timed), 1.0
+    k *= 1.0 + LIMIT_TOLERANCE / 4
+    timed = timed.scaled_in_time(k)
+    return timed, dense(timed), k
+
+
+def _first_out_of_bounds(Q: np.ndarray, limits: Limits) -> int | None:
+    inside = np.all(
+        (np.asarray(limits.lower) - 1e-9 <= Q) & (np.asarray(limits.upper) + 1e-9 >= Q), axis=1
+    )
+    bad = np.flatnonzero(~inside)
+    return int(bad[0]) if len(bad) else None
+
+
+def _concatenate(chunks: list[Points]) -> Points:
+    t, q, v, a = [chunks[0].t], [chunks[0].q], [chunks[0].v], [chunks[0].a]
+    end = chunks[0].t[-1]
+    for c in chunks[1:]:  # each starts at rest where the previous one stopped: drop the repeat
+        t.append(c.t[1:] + end)
+        q.append(c.q[1:])
+        v.append(c.v[1:])
+        a.append(c.a[1:])
+        end += c.t[-1]
+    return Points(np.concatenate(t), np.vstack(q), np.vstack(v), np.vstack(a))
+
+
+def _fmt(q) -> str:
+    return "[" + ", ".join(f"{x:.3f}" for x in q) + "]"

@@ -1,0 +1,98 @@
+"""toppra adapter: the only module that imports toppra (and scipy's splines).
+
+:func:`topp_piece` times one rest-to-rest piece: TOPP-RA's time-optimal
+parameterisation of its blended path under the joint velocity and
+acceleration limits, then a quintic spline in time through the TOPP-RA
+samples, at rest (zero velocity and acceleration) at both ends.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+import toppra.interpolator
+from scipy.interpolate import make_interp_spline
+
+from ltlmanip.errors import TimingError
+from ltlmanip.trajectory._blend import BlendedPath
+from ltlmanip.trajectory._limits import Limits
+from ltlmanip.trajectory._quintic import Points
+
+logging.getLogger("toppra").setLevel(logging.WARNING)
+
+GRID_STEP = 0.01
+"""Path parameter (joint-space length, rad) between TOPP-RA grid points."""
+GRID_POINTS = (40, 400)
+"""Least and most TOPP-RA grid points per piece."""
+
+
+class _Path(toppra.interpolator.AbstractGeometricPath):
+    """A :class:`BlendedPath` as toppra's geometric path."""
+
+    def __init__(self, path: BlendedPath):
+        self.path = path
+
+    def __call__(self, path_positions, order: int = 0) -> np.ndarray:
+        out = self.path(path_positions, order)
+        return out[0] if np.ndim(path_positions) == 0 else out
+
+    @property
+    def dof(self) -> int:
+        return int(self.path.waypoints.shape[1])
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return np.array([0.0, self.path.length])
+
+    @property
+    def waypoints(self):
+        return None
+
+
+def topp_piece(path: BlendedPath, limits: Limits) -> tuple[Points, np.ndarray]:
+    """Time one rest-to-rest piece along ``path``.
+
+    Returns the points and the path parameter at each point. The path is at
+    rest at both ends (zero path speed), so the joint acceleration is zero
+    where the piece starts and stops, and so is the quintic's.
+    """
+    length = path.length
+    n = min(max(math.ceil(length / GRID_STEP), GRID_POINTS[0]), GRID_POINTS[1])
+    breaks = [e.start for e in path.elements] + [length]
+    grid = np.unique(np.concatenate([np.linspace(0.0, length, n + 1), breaks]))
+    vel = np.asarray(limits.velocity)
+    acc = np.asarray(limits.acceleration)
+    constraints = [
+        toppra.constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
+        toppra.constraint.JointAccelerationConstraint(
+            np.stack([-acc, acc], axis=1),
+            discretization_scheme=toppra.constraint.DiscretizationType.Interpolation,
+        ),
+    ]
+    algo = toppra.algorithm.TOPPRA(
+        constraints,
+        _Path(path),
+        gridpoints=grid,
+        solver_wrapper="seidel",
+        parametrizer="ParametrizeConstAccel",
+    )
+    traj = algo.compute_trajectory(0.0, 0.0)
+    if traj is None:
+        raise TimingError(
+            f"TOPP-RA found no parameterisation of a {len(path.waypoints)}-waypoint path "
+            f"({length:.3f} rad long) under the velocity and acceleration limits"
+        )
+    t, s = np.asarray(traj._ts, dtype=float), np.asarray(traj._ss, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    t, s = t[keep], s[keep]
+    q = path(s)
+    q[0], q[-1] = path.waypoints[0], path.waypoints[-1]
+    zero = np.zeros(q.shape[1])
+    ends = [(1, zero), (2, zero)]
+    spline = make_interp_spline(t, q, k=5, bc_type=(ends, ends))
+    return Points(t, q, spline(t, 1), spline(t, 2)), s
