@@ -292,6 +292,18 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
             f"smoothing would have left the free space near {timer.corners} waypoint(s): "
             "the robot stops there and follows the validated polyline",
         )
+    limits = timer.limits
+    resolved = {
+        **resolved,
+        "limits": {  # what every trajectory respects: URDF/scene limits times the scales
+            "lower": list(limits.lower),
+            "upper": list(limits.upper),
+            "velocity": list(limits.velocity),
+            "acceleration": list(limits.acceleration),
+            "velocity_scale": problem.scene.robot.velocity_scale,
+            "acceleration_scale": problem.scene.robot.acceleration_scale,
+        },
+    }
     return Plan(
         status,
         problem.inputs,
@@ -329,6 +341,8 @@ class _Timer:
     def segment(self, names, path, world: WorldState) -> Trajectory:
         from ltlmanip.trajectory import Part
 
+        if not path:  # an unsolved segment of a partial plan
+            return Trajectory(names, (), ())
         # the loop checked every edge of this path densely in this world
         return self._time(names, [Part(tuple(path), self._check(world), validated=True)])
 

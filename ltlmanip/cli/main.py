@@ -27,6 +27,8 @@ COMMANDS: dict[str, str] = {
     "compare": "ltlmanip.cli._compare:compare",
     "plan": "ltlmanip.cli._plan:plan",
     "motion": "ltlmanip.cli._motion:motion",
+    "export": "ltlmanip.cli._export:export",
+    "plot": "ltlmanip.cli._plot:plot",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

@@ -84,6 +84,9 @@ def time_motion(parts: Sequence[Part], limits: Limits, *, topp: TopP | None = No
     return TimedMotion(_concatenate(chunks), pieces, corners, stretch)
 
 
+SIMPLIFY = 0.001
+"""Max joint deviation (rad or m) when thinning waypoints of a part that is re-checked in full
+(a grasp's approach: IK waypoints along a Cartesian line, with joint-space jitter)."""
 ON_LINE = 1e-9
 """Max joint distance (rad or m) of a point from a line for it to count as on the line."""
 
@@ -106,6 +109,8 @@ def _corners(waypoints) -> np.ndarray:
 def _time_part(part: Part, limits: Limits, topp: TopP):
     """Yield (points, fallback stops, stretch) for each piece of ``part`` in order."""
     W = _corners(part.waypoints)
+    if not part.validated and len(W) > 2:  # all re-checked anyway: drop IK jitter
+        W = _simplify(W, SIMPLIFY)
     todo = _split(W, BlendedPath.build(W).stops()) if len(W) >= 2 else []
     split = 0
     while todo:
@@ -151,6 +156,18 @@ class _Reversible:
         p, s = self.topp(path, limits)
         self.done[np.ascontiguousarray(W).tobytes()] = (p, s, path.length)
         return p, s
+
+
+def _simplify(W: np.ndarray, tolerance: float) -> np.ndarray:
+    """Ramer-Douglas-Peucker: the fewest waypoints within ``tolerance`` (max-norm) of ``W``."""
+    a, b = W[0], W[-1]
+    d = b - a
+    u = np.clip((W - a) @ d / float(d @ d), 0.0, 1.0)
+    off = np.max(np.abs(W - (a + u[:, None] * d)), axis=1)
+    k = int(np.argmax(off))
+    if off[k] <= tolerance:
+        return W[[0, -1]]
+    return np.vstack([_simplify(W[: k + 1], tolerance)[:-1], _simplify(W[k:], tolerance)])
 
 
 def _split(W: np.ndarray, corners) -> list[np.ndarray]:
