@@ -142,3 +142,38 @@ def test_validate_rejects_an_unknown_action_kind_clearly(tmp_path, spec):
     result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(bad)])
     assert result.exit_code == EXIT_BAD_INPUT and "'fly'" in result.output
     assert "Traceback" not in result.output
+
+
+@pytest.mark.slow
+def test_validate_checks_the_timed_trajectory_and_reads_version_1_plans(tmp_path, spec):
+    out = tmp_path / "plan.json"
+    assert CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out), "-q"]).exit_code == 0
+    doc = json.loads(out.read_text())
+    assert doc["version"] == 2 and doc["options"]["limits"]["velocity"][0] == 2.175 * 0.5
+    move = doc["actions"][0]["trajectory"]["points"]
+    fast = json.loads(json.dumps(doc))
+    for p in fast["actions"][0]["trajectory"]["points"]:
+        p["time"] /= 2  # twice as fast: velocities and accelerations no longer match the limits
+        p["velocities"] = [2 * v for v in p["velocities"]]
+        p["accelerations"] = [4 * a for a in p["accelerations"]]
+    bad = tmp_path / "fast.json"
+    bad.write_text(json.dumps(fast))
+    result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(bad)])
+    assert result.exit_code == EXIT_INVALID_PLAN
+    assert "velocity" in result.output and "exceeds its limit" in result.output
+    # a version-1 file (waypoints and times only) is read, and refused for its missing rates
+    old = json.loads(json.dumps(doc))
+    old["version"] = 1
+    for action in old["actions"]:
+        points = action["trajectory"].pop("points")
+        action["trajectory"].update(
+            positions=[p["positions"] for p in points], times=[p["time"] for p in points]
+        )
+    v1 = tmp_path / "v1.json"
+    v1.write_text(json.dumps(old))
+    result = CliRunner().invoke(cli, ["validate", SERVING, spec, str(v1)])
+    assert result.exit_code == EXIT_INVALID_PLAN and "plan format version 1" in result.output
+    assert "collision" not in result.output  # its paths are still checked, and pass
+    export = CliRunner().invoke(cli, ["export", str(v1), "-o", str(tmp_path / "x.json")])
+    assert export.exit_code == EXIT_BAD_INPUT and "version 1" in export.output
+    assert len(move) > 2

@@ -224,3 +224,36 @@ def test_missing_file_and_required_key(tmp_path):
         load_scene(tmp_path / "absent.toml")
     with pytest.raises(InputError, match=r"objects\[0\]: missing key 'initial'"):
         load_scene(write(tmp_path, GOOD.replace('initial = "T1"', "")))
+
+
+ROBOT = '\n[robot]\nurdf = "x.urdf"\nee_link = "tcp"\njoints = ["panda_joint1", "rail_joint"]\n'
+
+
+def test_acceleration_limits_default_by_joint_name_and_scales_to_one_half(tmp_path):
+    robot = load_scene(write(tmp_path, GOOD + ROBOT), check_files=False).robot
+    assert robot.joint_accelerations() == (15.0, 1.0)
+    assert robot.velocity_scale == robot.acceleration_scale == 0.5
+    text = GOOD + ROBOT + "acceleration_limits = [3, 2]\nvelocity_scale = 1\n"
+    robot = load_scene(write(tmp_path, text), check_files=False).robot
+    assert robot.joint_accelerations() == (3.0, 2.0) and robot.velocity_scale == 1.0
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        ("acceleration_limits = [3]", r"robot.acceleration_limits: must be a list of 2 numbers"),
+        ("acceleration_limits = [3, 0]", r"robot.acceleration_limits: must all be > 0"),
+        ("velocity_scale = 1.5", r"robot.velocity_scale: must be in \(0, 1\], got 1.5"),
+        ("acceleration_scale = 0", r"robot.acceleration_scale: must be > 0"),
+    ],
+)
+def test_bad_limits_name_the_key(tmp_path, extra, message):
+    with pytest.raises(SceneError, match=message):
+        load_scene(write(tmp_path, GOOD + ROBOT + extra + "\n"), check_files=False)
+
+
+def test_a_joint_without_a_default_needs_acceleration_limits(tmp_path):
+    text = GOOD + '\n[robot]\nurdf = "x.urdf"\nee_link = "tcp"\njoints = ["elbow"]\n'
+    robot = load_scene(write(tmp_path, text), check_files=False).robot  # task-only is fine
+    with pytest.raises(KeyError, match="elbow"):
+        robot.joint_accelerations()

@@ -10,8 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from _caged_scene import write_caged_scene
+from _timed import assert_within_limits
 
 from ltlmanip.api import PlanOptions, load_problem, plan_problem
 from ltlmanip.motion import build_backend
@@ -28,8 +30,13 @@ def plan_and_validate(scene, spec, **options):
     assert plan.status is PlanStatus.COMPLETE, plan.diagnostics
     with build_backend(problem.scene) as checker:
         report = validate_plan(problem.scene, problem.dfa, plan, checker)
+        robot = problem.scene.robot
+        velocity = np.asarray(checker.velocity_limits) * robot.velocity_scale
+        acceleration = np.asarray(checker.acceleration_limits) * robot.acceleration_scale
     assert report.ok, report.findings
     assert report.accepted
+    for action in plan.actions:  # every trajectory timed within the scene's limits
+        assert_within_limits(action.trajectory, velocity, acceleration)
     return plan
 
 
