@@ -3,12 +3,14 @@
     python bench/bench_timing.py [--scene scenes/serving.toml] [--spec specs/serving_phi4.ltl]
                                  [--runs 3]
 
-Each row is one ``plan`` run (seed 0; OMPL honours one seed per process): Tmotion (the loop's motion-planning
-time), Ttiming (smoothing + TOPP-RA + dense re-check of every timed
-trajectory, measured in the same run) and their ratio, with the plan's
-trajectory points and executed duration. toppra is imported before the
-runs; the last line measures that import in a fresh interpreter (a cold
-``ltlmanip plan`` pays it once, inside Ttiming).
+Each row is one ``plan`` run (seed 0; OMPL honours one seed per process):
+Tmotion (the loop's motion-planning time), Ttiming (blending + TOPP-RA +
+dense re-check of every timed trajectory, measured in the same run) and their
+ratio, with the plan's trajectory points and executed duration. The last
+columns split Ttiming into TOPP-RA, the dense collision re-check, and the
+rest (sampling, limit checks). toppra is imported before the runs; the last
+line measures that import in a fresh interpreter (a cold ``ltlmanip plan``
+pays it once, inside Ttiming).
 """
 
 from __future__ import annotations
@@ -23,7 +25,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import ltlmanip.trajectory._timing as timing  # noqa: E402
+import ltlmanip.trajectory._toppra as topp  # noqa: E402
 from ltlmanip.api import PlanOptions, plan_files  # noqa: E402
+
+SPENT: dict[str, float] = {}
+
+
+def instrument(module, name: str, key: str) -> None:
+    """Accumulate the wall time of ``module.name`` calls in ``SPENT[key]``."""
+    inner = getattr(module, name)
+
+    def timed(*args, **kwargs):
+        t = time.perf_counter()
+        try:
+            return inner(*args, **kwargs)
+        finally:
+            SPENT[key] = SPENT.get(key, 0.0) + time.perf_counter() - t
+
+    setattr(module, name, timed)
 
 
 def import_seconds() -> float:
@@ -42,12 +62,17 @@ def main() -> None:
     args = ap.parse_args()
     import toppra  # noqa: F401  (measured separately below)
 
+    instrument(topp, "topp_piece", "topp")  # looked up at call time by _timing
+    instrument(timing, "_first_invalid", "check")
+
     print(f"{Path(args.scene).name} + {Path(args.spec).name}")
     print(
         f"{'run':>4} {'Tmotion s':>10} {'Ttiming s':>10} {'ratio':>6} {'points':>7} {'exec s':>7}"
+        f" {'TOPP-RA s':>10} {'re-check s':>10} {'rest s':>7}"
     )
     ratios = []
     for seed in range(args.runs):
+        SPENT.clear()
         t0 = time.perf_counter()
         plan = plan_files(args.scene, args.spec, PlanOptions())
         wall = time.perf_counter() - t0
@@ -57,7 +82,8 @@ def main() -> None:
         print(
             f"{seed:>4} {t.motion_time:>10.2f} {t.timing_time:>10.2f} {ratios[-1]:>6.2f} "
             f"{sum(len(x.times) for x in trajs):>7} {sum(x.duration for x in trajs):>7.1f}"
-            f"   (wall {wall:.1f} s)"
+            f" {SPENT['topp']:>10.2f} {SPENT['check']:>10.2f}"
+            f" {t.timing_time - SPENT['topp'] - SPENT['check']:>7.2f}   (wall {wall:.1f} s)"
         )
     print(f"median Ttiming / Tmotion: {statistics.median(ratios):.2f}")
     print(f"import toppra in a fresh interpreter: {import_seconds():.2f} s")
