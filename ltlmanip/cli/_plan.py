@@ -185,7 +185,9 @@ def _validate(problem, result, backend, out, *, quiet: bool) -> None:
         lines = "\n".join(f"  {f}" for f in report.findings)
         raise PlanInvalidError(f"{out} failed its independent validation:\n{lines}")
     if not quiet:
-        click.echo(f"validated: {report.waypoints} waypoints re-checked, word accepted")
+        click.echo(
+            f"validated: {report.waypoints} trajectory points re-checked densely, word accepted"
+        )
 
 
 def task_only_plan(scene: str, spec: str, *, abstraction: str, search: str) -> SearchResult:

@@ -14,8 +14,10 @@ from ltlmanip.errors import PlanInvalidError
 def validate(scene: str, spec: str, plan_file: str) -> None:
     """Check PLAN against SCENE and SPEC, independently of the planner.
 
-    Replays the plan: every trajectory must start where the last ended, stay
-    within joint limits and be collision-free under dense re-validation;
+    Replays the plan: every trajectory must start where the last ended, at
+    rest, stay within joint limits and be collision-free as executed (the
+    quintics between its points, sampled densely), and keep its velocities
+    and accelerations within the scene's scaled limits;
     objects move only while grasped; the resulting word must be accepted by
     the spec's DFA. Exit 0 only when all of this holds, 5 otherwise.
     """
@@ -43,6 +45,6 @@ def validate(scene: str, spec: str, plan_file: str) -> None:
         lines = "\n".join(f"  {f}" for f in report.findings)
         raise PlanInvalidError(f"{plan_file} is not a valid plan:\n{lines}")
     click.echo(
-        f"{plan_file}: valid ({report.actions} actions, {report.waypoints} waypoints "
-        "re-validated, word accepted)"
+        f"{plan_file}: valid ({report.actions} actions, {report.waypoints} trajectory "
+        "points re-validated densely, word accepted)"
     )

@@ -37,7 +37,7 @@ class ValidationReport:
     actions: int
     """Actions replayed."""
     waypoints: int
-    """Waypoints checked."""
+    """Trajectory points whose motion was checked (densely, between the points too)."""
     accepted: bool
     """The replayed word is accepted by the DFA."""
 

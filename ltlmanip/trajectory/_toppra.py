@@ -27,8 +27,27 @@ logging.getLogger("toppra").setLevel(logging.WARNING)
 
 GRID_STEP = 0.01
 """Path parameter (joint-space length, rad) between TOPP-RA grid points."""
-GRID_POINTS = (40, 400)
-"""Least and most TOPP-RA grid points per piece."""
+STRAIGHT_STEP = 0.05
+"""Grid step on straight stretches away from the ends of a piece."""
+EASE_STEP = 0.02
+"""Grid step on the straight stretches where a piece starts and stops."""
+GRID_POINTS = (40,)
+"""Least TOPP-RA grid points per piece."""
+
+
+def _grid(path: BlendedPath) -> np.ndarray:
+    """TOPP-RA grid: :data:`GRID_STEP` on blends, coarser on straight stretches (the
+    optimal profile there is a constant-acceleration ramp or a cruise)."""
+    parts = []
+    for e in path.elements:
+        straight = len(e.control) == 2
+        step = GRID_STEP if not straight else EASE_STEP if e.ease else STRAIGHT_STEP
+        n = max(2, math.ceil(e.length / step))
+        parts.append(np.linspace(e.start, e.start + e.length, n + 1))
+    grid = np.unique(np.concatenate(parts))
+    if len(grid) < GRID_POINTS[0]:
+        grid = np.unique(np.concatenate([grid, np.linspace(0.0, path.length, GRID_POINTS[0])]))
+    return grid
 
 
 class _Path(toppra.interpolator.AbstractGeometricPath):
@@ -62,9 +81,7 @@ def topp_piece(path: BlendedPath, limits: Limits) -> tuple[Points, np.ndarray]:
     where the piece starts and stops, and so is the quintic's.
     """
     length = path.length
-    n = min(max(math.ceil(length / GRID_STEP), GRID_POINTS[0]), GRID_POINTS[1])
-    breaks = [e.start for e in path.elements] + [length]
-    grid = np.unique(np.concatenate([np.linspace(0.0, length, n + 1), breaks]))
+    grid = _grid(path)
     vel = np.asarray(limits.velocity)
     acc = np.asarray(limits.acceleration)
     constraints = [
