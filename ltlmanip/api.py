@@ -181,6 +181,7 @@ def plan_problem(
     if backend is None:
         backend = open_backend(problem, options)
     try:
+        backend.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
         loop = SynergyLoop(
             abstraction,
             dfa,

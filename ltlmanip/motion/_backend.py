@@ -63,14 +63,6 @@ class OmplBackend:
         self.joint_limits = tuple(
             (float(lo), float(hi)) for lo, hi in zip(m.lower, m.upper, strict=True)
         )
-        try:
-            self.acceleration_limits = tuple(float(a) for a in spec.joint_accelerations())
-        except KeyError as err:
-            raise RobotError(
-                f"{where}: robot.acceleration_limits: not given, and there is no default for "
-                f"joint(s) {err.args[0]} (defaults exist for the bundled robots' joints); "
-                "give one value per robot.joints entry, in rad/s² or m/s²"
-            ) from None
         self.start_config: Config = tuple(float(v) for v in spec.start)
         if len(spec.start) != m.n_joints:
             raise RobotError(
@@ -96,6 +88,20 @@ class OmplBackend:
         self._solved: dict[tuple, MotionResult] = {}
         self._vias: tuple[Config, ...] | None = None
         _open.add(self)
+
+    @property
+    def acceleration_limits(self) -> tuple[float, ...]:
+        """Unscaled acceleration limit per planning joint; RobotError if the scene has none
+        for a joint without a default (only timing trajectories needs them)."""
+        spec = self.scene.robot
+        try:
+            return tuple(float(a) for a in spec.joint_accelerations())
+        except KeyError as err:
+            raise RobotError(
+                f"{self.scene.path or self.scene.name}: robot.acceleration_limits: not given, and "
+                f"there is no default for joint(s) {err.args[0]} (defaults exist for the bundled "
+                "robots' joints); give one value per robot.joints entry, in rad/s² or m/s²"
+            ) from None
 
     # -- grasp/place ----------------------------------------------------------------------
     def preimage(self, obj: str, location: str) -> Preimage:
