@@ -106,6 +106,17 @@ class BlendedPath:
         blends = {-1 - e.edge for e in self.elements if e.edge < 0}
         return [c for c in range(1, len(self.waypoints) - 1) if c not in blends]
 
+    def corner_near(self, s: float) -> int | None:
+        """The interior corner whose blend (or nearest blend) holds path parameter ``s``."""
+        e = self.elements[int(self.element_at(np.array([s]))[0])]
+        if e.edge < 0:
+            return -1 - e.edge
+        m = len(self.waypoints)
+        ends = [c for c in (e.edge, e.edge + 1) if 0 < c < m - 1]
+        if not ends:
+            return None
+        return ends[0] if len(ends) == 1 or s < e.start + e.length / 2 else ends[1]
+
     def element_at(self, s: np.ndarray) -> np.ndarray:
         """Index of the element each path parameter falls in. Shape: (len(s),)."""
         starts = np.array([e.start for e in self.elements])

@@ -21,6 +21,7 @@ from ltlmanip.errors import TimingError
 from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits
 from ltlmanip.trajectory._quintic import RATE_SUBSAMPLES, Points, dense
+from ltlmanip.trajectory._spline import SplinePath
 
 log = logging.getLogger(__name__)
 
@@ -55,7 +56,7 @@ class TimedMotion:
     """Largest time stretch applied to a piece to respect the limits between points (>= 1)."""
 
 
-TopP = Callable[[BlendedPath, Limits], tuple[Points, np.ndarray]]
+TopP = Callable[["BlendedPath | SplinePath", Limits], tuple[Points, np.ndarray]]
 
 
 def time_motion(parts: Sequence[Part], limits: Limits, *, topp: TopP | None = None) -> TimedMotion:
@@ -115,7 +116,7 @@ def _time_part(part: Part, limits: Limits, topp: TopP):
     split = 0
     while todo:
         W = todo.pop(0)
-        path = BlendedPath.build(W)
+        path = BlendedPath.build(W) if part.validated or len(W) == 2 else SplinePath(W)
         timed, s = topp(path, limits)
         timed, samples, k = _within_limits(timed, limits)
         bad = _first_out_of_bounds(samples.q, limits)
@@ -125,7 +126,7 @@ def _time_part(part: Part, limits: Limits, topp: TopP):
             yield timed, split, k
             split = 0
             continue
-        corner = _corner_near(path, float(np.interp(samples.t[bad], timed.t, s)))
+        corner = path.corner_near(float(np.interp(samples.t[bad], timed.t, s)))
         if corner is None:
             raise TimingError(
                 f"the timed straight edge from {_fmt(W[0])} to {_fmt(W[1])} fails its dense "
@@ -146,7 +147,7 @@ class _Reversible:
         self.topp = topp
         self.done: dict[bytes, tuple[Points, np.ndarray, float]] = {}
 
-    def __call__(self, path: BlendedPath, limits: Limits) -> tuple[Points, np.ndarray]:
+    def __call__(self, path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
         W = path.waypoints
         back = self.done.get(W[::-1].tobytes())
         if back is not None:
@@ -175,7 +176,9 @@ def _split(W: np.ndarray, corners) -> list[np.ndarray]:
     return [W[a : b + 1] for a, b in itertools.pairwise(cuts)]
 
 
-def _first_invalid(part: Part, path: BlendedPath, samples: Points, s: np.ndarray) -> int | None:
+def _first_invalid(
+    part: Part, path: BlendedPath | SplinePath, samples: Points, s: np.ndarray
+) -> int | None:
     """First sample the part's check rejects; samples on a validated edge are not re-checked."""
     check = np.ones(len(samples), dtype=bool)
     if part.validated:
@@ -197,19 +200,6 @@ def _on_segments(Q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     u = np.einsum("ij,ij->i", Q - a, d) / np.einsum("ij,ij->i", d, d)
     off = np.max(np.abs(Q - (a + u[:, None] * d)), axis=1)
     return (off <= ON_LINE) & (u >= 0.0) & (u <= 1.0)
-
-
-def _corner_near(path: BlendedPath, s: float) -> int | None:
-    """The interior corner whose blend (or nearest blend) contains path parameter ``s``."""
-    e = path.elements[int(path.element_at(np.array([s]))[0])]
-    if e.edge < 0:
-        return -1 - e.edge
-    m = len(path.waypoints)
-    ends = [c for c in (e.edge, e.edge + 1) if 0 < c < m - 1]
-    if not ends:
-        return None
-    mid = e.start + e.length / 2
-    return ends[0] if len(ends) == 1 or s < mid else ends[1]
 
 
 def _within_limits(timed: Points, limits: Limits) -> tuple[Points, Points, float]:

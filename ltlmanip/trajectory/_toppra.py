@@ -22,6 +22,7 @@ from ltlmanip.errors import TimingError
 from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import Limits
 from ltlmanip.trajectory._quintic import Points
+from ltlmanip.trajectory._spline import SplinePath
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
@@ -35,9 +36,12 @@ GRID_POINTS = (40,)
 """Least TOPP-RA grid points per piece."""
 
 
-def _grid(path: BlendedPath) -> np.ndarray:
+def _grid(path: BlendedPath | SplinePath) -> np.ndarray:
     """TOPP-RA grid: :data:`GRID_STEP` on blends, coarser on straight stretches (the
     optimal profile there is a constant-acceleration ramp or a cruise)."""
+    if not path.elements:  # a spline: uniform
+        n = max(GRID_POINTS[0], math.ceil(path.length / GRID_STEP))
+        return np.linspace(0.0, path.length, n + 1)
     parts = []
     for e in path.elements:
         straight = len(e.control) == 2
@@ -53,7 +57,7 @@ def _grid(path: BlendedPath) -> np.ndarray:
 class _Path(toppra.interpolator.AbstractGeometricPath):
     """A :class:`BlendedPath` as toppra's geometric path."""
 
-    def __init__(self, path: BlendedPath):
+    def __init__(self, path: BlendedPath | SplinePath):
         self.path = path
 
     def __call__(self, path_positions, order: int = 0) -> np.ndarray:
@@ -73,7 +77,7 @@ class _Path(toppra.interpolator.AbstractGeometricPath):
         return None
 
 
-def topp_piece(path: BlendedPath, limits: Limits) -> tuple[Points, np.ndarray]:
+def topp_piece(path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
     """Time one rest-to-rest piece along ``path``.
 
     Returns the points and the path parameter at each point. The path is at
