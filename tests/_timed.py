@@ -46,6 +46,8 @@ def assert_within_limits(traj: Trajectory, velocity, acceleration) -> None:
     p = points(traj)
     assert np.all(np.diff(p.t) > 0)
     assert np.max(np.abs(p.v[[0, -1]])) < 1e-6
+    if len(p) < 2:  # a motion that does not move
+        return
     fine = dense(p, per_interval=RATE_SUBSAMPLES)
     assert np.all(np.abs(fine.v) <= np.asarray(velocity) * (1 + LIMIT_TOLERANCE))
     assert np.all(np.abs(fine.a) <= np.asarray(acceleration) * (1 + LIMIT_TOLERANCE))
