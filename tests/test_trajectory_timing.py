@@ -99,3 +99,19 @@ def test_a_motion_that_does_not_move_is_one_point_at_rest():
     q = (0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0)
     m = time_motion([Part((q, q), lambda Q: None)], LIMITS)
     assert len(m.points) == 1 and np.allclose(m.points.v, 0)
+
+
+def test_a_rechecked_part_follows_a_spline_and_stops_at_a_waypoint_where_it_fails():
+    W = _square(0.3)
+    seen = []
+
+    def first_invalid(Q):  # anything off the polyline's two edges is "in collision"
+        off = (np.abs(Q[:, 1]) > 1e-6) & (np.abs(Q[:, 0] - 0.3) > 1e-6)
+        seen.append(int(off.sum()))
+        bad = np.flatnonzero(off)
+        return int(bad[0]) if len(bad) else None
+
+    m = time_motion([Part(tuple(map(tuple, W)), first_invalid)], LIMITS)
+    assert seen[0] > 0 and m.corners == 1 and m.pieces == 2  # the spline left the edges
+    k = int(np.argmin(np.abs(m.points.q - W[1]).max(axis=1)))
+    assert np.allclose(m.points.v[k], 0)
