@@ -62,7 +62,7 @@ def main() -> None:
     args = ap.parse_args()
     import toppra  # noqa: F401  (measured separately below)
 
-    instrument(topp, "topp_piece", "topp")  # looked up at call time by _timing
+    instrument(topp, "_topp", "topp")  # looked up at call time by ToppRA
     instrument(timing, "_first_invalid", "check")
 
     print(f"{Path(args.scene).name} + {Path(args.spec).name}")

@@ -334,6 +334,7 @@ class _Timer:
             velocity_scale=robot.velocity_scale,
             acceleration_scale=robot.acceleration_scale,
         )
+        self.topp = None  # TOPP-RA for these limits, made when the first motion is timed
         self.seconds = 0.0
         """Wall time spent timing and re-checking (s)."""
         self.corners = 0
@@ -367,7 +368,11 @@ class _Timer:
         from ltlmanip.trajectory import time_motion
 
         t0 = time.perf_counter()
-        timed = time_motion(parts, self.limits)
+        if self.topp is None:
+            from ltlmanip.trajectory import piece_timer
+
+            self.topp = piece_timer(self.limits)
+        timed = time_motion(parts, self.limits, topp=self.topp)
         self.seconds += time.perf_counter() - t0
         self.corners += timed.corners
         p = timed.points

@@ -62,13 +62,11 @@ TopP = Callable[["BlendedPath | SplinePath", Limits], tuple[Points, np.ndarray]]
 def time_motion(parts: Sequence[Part], limits: Limits, *, topp: TopP | None = None) -> TimedMotion:
     """Time ``parts`` one after the other; the robot is at rest between parts.
 
-    ``topp`` times one piece (default: TOPP-RA, :func:`ltlmanip.trajectory._toppra.topp_piece`).
+    ``topp`` times one piece (default: :func:`piece_timer` of ``limits``).
     Raises :class:`TimingError` if a straight piece cannot be timed validly.
     """
     if topp is None:
-        from ltlmanip.trajectory._toppra import topp_piece
-
-        topp = topp_piece
+        topp = piece_timer(limits)
     chunks: list[Points] = []
     pieces = corners = 0
     stretch = 1.0
@@ -90,6 +88,13 @@ SIMPLIFY = 0.001
 (a grasp's approach: IK waypoints along a Cartesian line, with joint-space jitter)."""
 ON_LINE = 1e-9
 """Max joint distance (rad or m) of a point from a line for it to count as on the line."""
+
+
+def piece_timer(limits: Limits) -> TopP:
+    """TOPP-RA for ``limits`` (toppra imported here, on first use); reuse it across motions."""
+    from ltlmanip.trajectory._toppra import ToppRA
+
+    return ToppRA(limits)
 
 
 def _corners(waypoints) -> np.ndarray:

@@ -77,6 +77,26 @@ class _Path(toppra.interpolator.AbstractGeometricPath):
         return None
 
 
+class ToppRA:
+    """TOPP-RA under one set of limits (its constraint objects built once)."""
+
+    def __init__(self, limits: Limits):
+        self.limits = limits
+        vel = np.asarray(limits.velocity)
+        acc = np.asarray(limits.acceleration)
+        self.constraints = [
+            toppra.constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
+            toppra.constraint.JointAccelerationConstraint(
+                np.stack([-acc, acc], axis=1),
+                discretization_scheme=toppra.constraint.DiscretizationType.Interpolation,
+            ),
+        ]
+
+    def __call__(self, path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
+        assert limits == self.limits
+        return _topp(path, self.constraints)
+
+
 def topp_piece(path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
     """Time one rest-to-rest piece along ``path``.
 
@@ -84,17 +104,12 @@ def topp_piece(path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, 
     rest at both ends (zero path speed), so the joint acceleration is zero
     where the piece starts and stops, and so is the quintic's.
     """
+    return ToppRA(limits)(path, limits)
+
+
+def _topp(path: BlendedPath | SplinePath, constraints) -> tuple[Points, np.ndarray]:
     length = path.length
     grid = _grid(path)
-    vel = np.asarray(limits.velocity)
-    acc = np.asarray(limits.acceleration)
-    constraints = [
-        toppra.constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
-        toppra.constraint.JointAccelerationConstraint(
-            np.stack([-acc, acc], axis=1),
-            discretization_scheme=toppra.constraint.DiscretizationType.Interpolation,
-        ),
-    ]
     algo = toppra.algorithm.TOPPRA(
         constraints,
         _Path(path),
