@@ -1,11 +1,13 @@
-"""Timing a motion: smooth, time-optimal, validated; polyline where smoothing is unsafe.
+"""Timing a motion: smooth, time-optimal, checked; the polyline where smoothing is unsafe.
 
 A motion is a sequence of rest-to-rest :class:`Part` s (a grasp stops at its
-contact). Each part starts as one smooth piece through all its waypoints.
-The timed piece is sampled densely (:func:`~ltlmanip.trajectory._quintic.dense`)
-and checked by the part's ``first_invalid``; where a sample fails, the piece
-is split at the two waypoints around it, so that edge becomes a straight
-rest-to-rest piece on the validated polyline, and the rest is retried.
+contact). Each part starts as one piece: its polyline with blended corners
+(:class:`~ltlmanip.trajectory._blend.BlendedPath`), or, for a part re-checked
+in full, a spline through its thinned waypoints. The piece is timed by
+TOPP-RA, sampled densely (:func:`~ltlmanip.trajectory._quintic.dense`) and
+checked by the part's ``first_invalid``; where a sample fails, the piece is
+split at the corner whose blend it belongs to (the robot stops there, on the
+polyline) and both halves are retried. Straight pieces are the polyline.
 """
 
 from __future__ import annotations
