@@ -89,6 +89,20 @@ class OmplBackend:
         self._vias: tuple[Config, ...] | None = None
         _open.add(self)
 
+    @property
+    def acceleration_limits(self) -> tuple[float, ...]:
+        """Unscaled acceleration limit per planning joint; RobotError if the scene has none
+        for a joint without a default (only timing trajectories needs them)."""
+        spec = self.scene.robot
+        try:
+            return tuple(float(a) for a in spec.joint_accelerations())
+        except KeyError as err:
+            raise RobotError(
+                f"{self.scene.path or self.scene.name}: robot.acceleration_limits: not given, and "
+                f"there is no default for joint(s) {err.args[0]} (defaults exist for the bundled "
+                "robots' joints); give one value per robot.joints entry, in rad/s² or m/s²"
+            ) from None
+
     # -- grasp/place ----------------------------------------------------------------------
     def preimage(self, obj: str, location: str) -> Preimage:
         names = [o.name for o in self.scene.objects]
@@ -257,6 +271,18 @@ class OmplBackend:
     ) -> str | None:
         allowance = Allowance(gripper_touches=touches, held_support=support)
         return self.world.checker(world, allowance).check_path(path)
+
+    def first_invalid(
+        self,
+        configs,
+        world: WorldState,
+        *,
+        touches: str | None = None,
+        support: str | None = None,
+    ) -> int | None:
+        """Index of the first invalid row of ``configs`` (shape (m, n_joints)), or None."""
+        allowance = Allowance(gripper_touches=touches, held_support=support)
+        return self.world.checker(world, allowance).first_invalid(configs)
 
     def ee_pose(self, config: Config) -> Pose:
         return pose_from_matrix(link_pose(self.model, config))

@@ -1,0 +1,134 @@
+"""toppra adapter: the only module that imports toppra (and scipy's splines).
+
+:func:`topp_piece` times one rest-to-rest piece: TOPP-RA's time-optimal
+parameterisation of its blended path under the joint velocity and
+acceleration limits, then a quintic spline in time through the TOPP-RA
+samples, at rest (zero velocity and acceleration) at both ends.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+import toppra.interpolator
+from scipy.interpolate import make_interp_spline
+
+from ltlmanip.errors import TimingError
+from ltlmanip.trajectory._blend import BlendedPath
+from ltlmanip.trajectory._limits import Limits
+from ltlmanip.trajectory._quintic import Points
+from ltlmanip.trajectory._spline import SplinePath
+
+logging.getLogger("toppra").setLevel(logging.WARNING)
+
+GRID_STEP = 0.01
+"""Path parameter (joint-space length, rad) between TOPP-RA grid points."""
+STRAIGHT_STEP = 0.05
+"""Grid step on straight stretches away from the ends of a piece."""
+EASE_STEP = 0.02
+"""Grid step on the straight stretches where a piece starts and stops."""
+GRID_POINTS = (40,)
+"""Least TOPP-RA grid points per piece."""
+
+
+def _grid(path: BlendedPath | SplinePath) -> np.ndarray:
+    """TOPP-RA grid: :data:`GRID_STEP` on blends, coarser on straight stretches (the
+    optimal profile there is a constant-acceleration ramp or a cruise)."""
+    if not path.elements:  # a spline: uniform
+        n = max(GRID_POINTS[0], math.ceil(path.length / GRID_STEP))
+        return np.linspace(0.0, path.length, n + 1)
+    parts = []
+    for e in path.elements:
+        straight = len(e.control) == 2
+        step = GRID_STEP if not straight else EASE_STEP if e.ease else STRAIGHT_STEP
+        n = max(2, math.ceil(e.length / step))
+        parts.append(np.linspace(e.start, e.start + e.length, n + 1))
+    grid = np.unique(np.concatenate(parts))
+    if len(grid) < GRID_POINTS[0]:
+        grid = np.unique(np.concatenate([grid, np.linspace(0.0, path.length, GRID_POINTS[0])]))
+    return grid
+
+
+class _Path(toppra.interpolator.AbstractGeometricPath):
+    """A :class:`BlendedPath` as toppra's geometric path."""
+
+    def __init__(self, path: BlendedPath | SplinePath):
+        self.path = path
+
+    def __call__(self, path_positions, order: int = 0) -> np.ndarray:
+        out = self.path(path_positions, order)
+        return out[0] if np.ndim(path_positions) == 0 else out
+
+    @property
+    def dof(self) -> int:
+        return int(self.path.waypoints.shape[1])
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return np.array([0.0, self.path.length])
+
+    @property
+    def waypoints(self):
+        return None
+
+
+class ToppRA:
+    """TOPP-RA under one set of limits (its constraint objects built once)."""
+
+    def __init__(self, limits: Limits):
+        self.limits = limits
+        vel = np.asarray(limits.velocity)
+        acc = np.asarray(limits.acceleration)
+        self.constraints = [
+            toppra.constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
+            toppra.constraint.JointAccelerationConstraint(
+                np.stack([-acc, acc], axis=1),
+                discretization_scheme=toppra.constraint.DiscretizationType.Interpolation,
+            ),
+        ]
+
+    def __call__(self, path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
+        assert limits == self.limits
+        return _topp(path, self.constraints)
+
+
+def topp_piece(path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
+    """Time one rest-to-rest piece along ``path``.
+
+    Returns the points and the path parameter at each point. The path is at
+    rest at both ends (zero path speed), so the joint acceleration is zero
+    where the piece starts and stops, and so is the quintic's.
+    """
+    return ToppRA(limits)(path, limits)
+
+
+def _topp(path: BlendedPath | SplinePath, constraints) -> tuple[Points, np.ndarray]:
+    length = path.length
+    grid = _grid(path)
+    algo = toppra.algorithm.TOPPRA(
+        constraints,
+        _Path(path),
+        gridpoints=grid,
+        solver_wrapper="seidel",
+        parametrizer="ParametrizeConstAccel",
+    )
+    traj = algo.compute_trajectory(0.0, 0.0)
+    if traj is None:
+        raise TimingError(
+            f"TOPP-RA found no parameterisation of a {len(path.waypoints)}-waypoint path "
+            f"({length:.3f} rad long) under the velocity and acceleration limits"
+        )
+    t, s = np.asarray(traj._ts, dtype=float), np.asarray(traj._ss, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    t, s = t[keep], s[keep]
+    q = path(s)
+    q[0], q[-1] = path.waypoints[0], path.waypoints[-1]
+    zero = np.zeros(q.shape[1])
+    ends = [(1, zero), (2, zero)]
+    spline = make_interp_spline(t, q, k=5, bc_type=(ends, ends))
+    return Points(t, q, spline(t, 1), spline(t, 2)), s
