@@ -140,3 +140,13 @@ class PlanInvalidError(LtlManipError):
     """Independent validation of a plan failed."""
 
     exit_code = EXIT_INVALID_PLAN
+
+
+EXIT_CLUSTER_LOST = 7
+
+
+class ClusterError(LtlManipError):
+    """The Dask cluster failed a batch: its scheduler went away, or a task failed on a worker
+    outside its run. The rows already received are kept; rerunning finishes the rest."""
+
+    exit_code = EXIT_CLUSTER_LOST

@@ -86,3 +86,56 @@ def result_row(run_id: str, seed: int, **fields) -> dict:
         "status": "task_only",
         **fields,
     }
+
+
+MESH_SCENE = """name = "meshbot"
+
+[robot]
+urdf = "../robots/pkgs/meshbot/meshbot.urdf"
+package_dirs = ["../robots/pkgs"]
+ee_link = "tip"
+joints = ["j1", "j2"]
+start = [0.0, 0.0]
+
+[planner]
+planner = "RRTConnect"
+query_time = 0.5
+
+[[obstacles]]
+name = "post"
+geometry = { type = "mesh", path = "meshes/post.stl" }
+pose = { xyz = [0.2, 0.2, 0.2] }
+
+[[locations]]
+name = "a"
+pose = { xyz = [0.0, -0.3, 0.3] }
+
+[[locations]]
+name = "b"
+pose = { xyz = [0.0, 0.3, 0.3] }
+labels = ["goal"]
+
+[[objects]]
+name = "o0"
+initial = "a"
+geometry = { type = "box", size = [0.03, 0.03, 0.03] }
+"""
+
+
+def mesh_problem(folder: Path) -> tuple[Path, Path]:
+    """A scene with a mesh obstacle and a mesh URDF found through package://, in sibling folders.
+
+    ``scenes/meshbot.toml`` names ``../robots/pkgs/meshbot/meshbot.urdf``, whose
+    meshes are a ``package://`` URI and a path relative to the URDF.
+    """
+    import trimesh
+    from test_robot_urdf import write_mesh_robot
+
+    write_mesh_robot(folder / "robots")
+    scenes = folder / "scenes"
+    (scenes / "meshes").mkdir(parents=True)
+    trimesh.creation.box((0.02, 0.02, 0.4)).export(scenes / "meshes" / "post.stl")
+    scene = scenes / "meshbot.toml"
+    scene.write_text(MESH_SCENE)
+    spec = write_spec(folder, "carry", "F o0@goal")
+    return scene, spec

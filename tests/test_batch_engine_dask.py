@@ -1,20 +1,31 @@
-"""The Dask engine on a real local cluster (scheduler + worker processes on 127.0.0.1)."""
+"""The Dask engine on a real cluster: `dask scheduler` and `dask worker` processes on 127.0.0.1.
+
+The workers run in folders of their own and never see the client's files:
+the runs' inputs travel with the tasks. Workers, the client and the
+scheduler are SIGKILLed mid-batch at states they report.
+"""
 
 from __future__ import annotations
 
-import distributed  # in the 'test' extra: a missing install fails, not skips
+import json
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
-from _batch_fixtures import small_problem, write_manifest, write_scene
-from click.testing import CliRunner
+from _batch_fixtures import mesh_problem, small_problem, write_manifest, write_scene
+from _dask_cluster import LIMIT, Cluster, children_in, wait_for
 
 from ltlmanip.batch import DaskEngine, LocalEngine, load_manifest, read_rows, row_content, run_batch
-from ltlmanip.cli.main import cli
-from ltlmanip.errors import InputError
+from ltlmanip.errors import EXIT_CLUSTER_LOST, InputError
+
+ROOT = Path(__file__).resolve().parents[1]
 
 MANIFEST = """
 [batch]
 output = "local.jsonl"
-task_only = true
 time_limit = 60
 
 [[sweep]]
@@ -22,48 +33,172 @@ name = "small"
 scenes = ["small.toml", "wide.toml"]
 specs = "serve.ltl"
 abstractions = ["manip", "naive"]
-seeds = [0, 1]
+task_only = true
+runs = {runs}
+
+[[sweep]]
+name = "mesh"
+scenes = "scenes/meshbot.toml"
+specs = "carry.ltl"
 """
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-    ) as c:
-        yield c
+def _problems(folder: Path, runs: int = 1, mesh: bool = True) -> Path:
+    small_problem(folder)
+    write_scene(folder, "wide", 2, 5)
+    body = MANIFEST.format(runs=runs)
+    if mesh:
+        mesh_problem(folder)
+    else:
+        body = body[: body.index('[[sweep]]\nname = "mesh"')]
+    return write_manifest(folder, body)
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    made = []
+
+    def make(**kwargs) -> Cluster:
+        made.append(Cluster(tmp_path / "cluster", **kwargs))
+        return made[-1]
+
+    yield make
+    for c in made:
+        c.close()
+
+
+def _client(manifest: Path, address: str, out: Path, cwd: Path, *more: str) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "ltlmanip", "batch", str(manifest), "--engine", "dask"]
+    cmd += ["--address", address, "-o", str(out), "--no-progress", *more]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def _finish(proc: subprocess.Popen) -> tuple[int, str]:
+    _, err = proc.communicate(timeout=LIMIT)
+    return proc.returncode, err.decode()
+
+
+def _ids(manifest: Path) -> list[str]:
+    return sorted(r.run_id for r in load_manifest(manifest).runs)
+
+
+def _lines(path: Path) -> int:
+    return path.read_text().count("\n") if path.exists() else 0
 
 
 @pytest.mark.slow
-def test_dask_results_equal_local_results_in_content(tmp_path, cluster):
-    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
-    small_problem(tmp_path)
-    write_scene(tmp_path, "wide", 2, 5)
-    path = write_manifest(tmp_path, MANIFEST)
-    manifest = load_manifest(path)
-    local = run_batch(manifest, LocalEngine(jobs=2), progress=False)
+def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster):
+    client_dir = tmp_path / "client"
+    client_dir.mkdir()
+    manifest = _problems(client_dir)
+    local = run_batch(load_manifest(manifest), LocalEngine(jobs=2), progress=False)
+    assert {r["status"] for r in local.rows} == {"task_only", "unsatisfiable"}
+    assert "no IK solution" in local.rows[-1]["error"]  # the mesh robot was loaded
+    c = cluster()
     out = tmp_path / "dask.jsonl"
-    args = ["batch", str(path), "--engine", "dask", "--address", cluster.scheduler_address]
-    result = CliRunner().invoke(cli, [*args, "-o", str(out), "--no-progress"])
-    assert result.exit_code == 0, result.output
-    dask_rows = {r["run_id"]: r for r in read_rows(out)}
-    assert len(dask_rows) == len(manifest.runs) == 8
-    assert [row_content(dask_rows[r["run_id"]]) for r in local.rows] == [
+    proc = _client(manifest, c.address, out, client_dir)
+    n = len(local.rows)
+    wait_for(lambda: len(c.run_keys()) == n, "all runs submitted")  # no worker yet: none ran
+    client_dir.rename(tmp_path / "gone")  # the files exist nowhere under their names now
+    homes = [c.add_worker("a"), c.add_worker("b")]
+    code, err = _finish(proc)
+    assert code == 0, err
+    rows = {r["run_id"]: r for r in read_rows(out)}
+    assert len(rows) == n
+    assert [row_content(rows[r["run_id"]]) for r in local.rows] == [
         row_content(r) for r in local.rows
     ]
-    assert all(r["status"] == "task_only" for r in dask_rows.values())
-    again = CliRunner().invoke(cli, [*args, "-o", str(out), "--no-progress"])
-    assert again.exit_code == 0 and "ran 0, skipped 8" in again.output
-    assert len(read_rows(out)) == 8
+    assert all(r["attempts"] == 1 and r["worker_losses"] == [] for r in rows.values())
+    for home in homes:  # each run's private folder is gone with it
+        assert not [p for p in home.iterdir() if p.name.startswith("ltlmanip-run-")]
+
+
+def _catch_running(home: Path) -> tuple[int, str]:
+    """A run on the worker living in ``home``, stopped before it could finish: (pid, run id)."""
+
+    def stopped():
+        for pid, folder in children_in(home).items():
+            os.kill(pid, signal.SIGSTOP)
+            if not (folder / "row.json").exists():  # it cannot finish now
+                return pid, json.loads((folder / "spec.json").read_text())["run_id"]
+            os.kill(pid, signal.SIGCONT)
+        return None
+
+    return wait_for(stopped, "a run caught running", poll=0.002)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("allowed_failures", [3, 0])
+def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
+    manifest = _problems(tmp_path, runs=2, mesh=False)
+    c = cluster(allowed_failures=allowed_failures)
+    home_a = c.add_worker("a")
+    out = tmp_path / "dask.jsonl"
+    proc = _client(manifest, c.address, out, tmp_path)
+    _, victim = _catch_running(home_a)
+    lost = c.worker_names()["a"]
+    c.add_worker("b")
+    c.kill(c.workers["a"])
+    code, err = _finish(proc)
+    assert code == 0, err
+    rows = read_rows(out)
+    assert sorted(r["run_id"] for r in rows) == _ids(manifest)
+    row = next(r for r in rows if r["run_id"] == victim)
+    if allowed_failures:  # run again elsewhere, and not a failure of the run
+        assert row["status"] == "task_only" and row["attempts"] == 2
+        assert row["worker_losses"] == [lost] and row["host"]
+    else:  # the scheduler blames the run for its worker's death
+        assert row["status"] == "crash" and row["attempts"] == 1 and row["worker_losses"] == [lost]
+        assert "its Dask worker died each of the 1 times it ran this run" in row["error"]
+    others = [r for r in rows if r["run_id"] != victim]
+    assert all(r["status"] == "task_only" and r["attempts"] == 1 for r in others)
+    # the killed worker's run folder stays until the next run on that machine sweeps it
+    assert [p for p in home_a.iterdir() if p.name.startswith("ltlmanip-run-")]
+
+
+@pytest.mark.slow
+def test_client_killed_half_way_then_rerun_finishes_the_rest(tmp_path, cluster):
+    manifest = _problems(tmp_path, runs=3, mesh=False)
+    c = cluster()
+    c.add_worker("a")
+    out = tmp_path / "dask.jsonl"
+    proc = _client(manifest, c.address, out, tmp_path)
+    wait_for(lambda: _lines(out) >= 2 or proc.poll() is not None, "2 rows")
+    assert proc.poll() is None, "the batch ended before it could be killed"
+    proc.kill()
+    proc.wait(timeout=LIMIT)
+    before = read_rows(out)
+    assert 2 <= len(before) < 12
+    code, err = _finish(_client(manifest, c.address, out, tmp_path))
+    assert code == 0, err
+    assert f"skipped {len(before)} already done" in err
+    rows = read_rows(out)
+    assert sorted(r["run_id"] for r in rows) == _ids(manifest)
+    assert rows[: len(before)] == before
+
+
+@pytest.mark.slow
+def test_scheduler_killed_mid_batch_is_a_clear_error_and_rows_are_kept(tmp_path, cluster):
+    manifest = _problems(tmp_path, runs=3, mesh=False)
+    c = cluster()
+    c.add_worker("a")
+    out = tmp_path / "dask.jsonl"
+    proc = _client(manifest, c.address, out, tmp_path, "--connect-timeout", "1")
+    wait_for(lambda: _lines(out) >= 1 or proc.poll() is not None, "a row")
+    c.kill(c.scheduler)
+    code, err = _finish(proc)
+    assert code == EXIT_CLUSTER_LOST == 7, err
+    assert f"error: lost the Dask scheduler at {c.address} mid-batch" in err
+    assert "Traceback" not in err, err
+    rows = read_rows(out)
+    assert 1 <= len(rows) < 12 and len({r["run_id"] for r in rows}) == len(rows)
 
 
 def test_unreachable_scheduler_is_a_clear_input_error(tmp_path):
     small_problem(tmp_path)
-    path = write_manifest(tmp_path, MANIFEST.replace('"wide.toml"', '"small.toml"'))
+    body = MANIFEST.format(runs=1).replace('"wide.toml"', '"small.toml"')
+    path = write_manifest(tmp_path, body[: body.index('[[sweep]]\nname = "mesh"')])
     engine = DaskEngine("tcp://127.0.0.1:9", connect_timeout=0.5)
     with pytest.raises(InputError, match=r"cannot reach the Dask scheduler at tcp://127.0.0.1:9"):
         run_batch(load_manifest(path), engine, output=tmp_path / "x.jsonl", progress=False)

@@ -10,6 +10,7 @@ from typing import Protocol
 from ltlmanip.batch._manifest import Manifest, RunSpec
 from ltlmanip.batch._progress import Progress
 from ltlmanip.batch._results import ResultsFile, read_rows
+from ltlmanip.batch._scratch import sweep_run_folders
 
 log = logging.getLogger(__name__)
 
@@ -43,7 +44,11 @@ def run_batch(
     resume: bool = True,
     progress: bool = True,
 ) -> BatchOutcome:
-    """Run the manifest's unfinished runs on ``engine``; rows are appended as they finish."""
+    """Run the manifest's unfinished runs on ``engine``; rows are appended as they finish.
+
+    Run folders that killed batches left in the temp dir are swept first.
+    """
+    sweep_run_folders()
     output = Path(output) if output is not None else manifest.output
     with ResultsFile(output, resume=resume) as results:
         todo: list[RunSpec] = [r for r in manifest.runs if r.run_id not in results.done]

@@ -3,24 +3,29 @@
 :class:`WorkerProcess` is non-blocking (``poll``), so one thread can drive
 many; :func:`execute` is the blocking form a cluster worker calls. Wall time
 is measured by the parent; peak memory is the child's ``ru_maxrss`` as
-reported by ``wait4``.
+reported by ``wait4``. Each run has a private folder (:class:`RunFolder`);
+given shipped inputs, the run's files are written there and the run works
+in that folder, reading nothing else of the machine's files.
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import os
 import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
+from ltlmanip.batch._inputs import RunInputs, lay_out
 from ltlmanip.batch._manifest import RunSpec
 from ltlmanip.batch._run import base_row
+from ltlmanip.batch._scratch import RunFolder
 
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
 _STDERR_TAIL = 2000
@@ -29,10 +34,29 @@ _STDERR_TAIL = 2000
 class WorkerProcess:
     """A started run; call :meth:`poll` until it returns the finished row."""
 
-    def __init__(self, spec: RunSpec):
+    def __init__(
+        self,
+        spec: RunSpec,
+        *,
+        inputs: RunInputs | None = None,
+        blobs: Mapping[str, bytes] | None = None,
+    ):
+        """Start the run; with ``inputs``, its files come from ``blobs`` (SHA-256 -> bytes)."""
         self.spec = spec
-        self._dir = tempfile.mkdtemp(prefix=f"ltlmanip-run-{spec.run_id}-")
+        self._folder = RunFolder(spec.run_id)
+        self._dir = str(self._folder.path)
         self._row_file = os.path.join(self._dir, "row.json")
+        cwd = None
+        self._rename: dict[str, str] = {}
+        if inputs is not None:
+            cwd = self._folder.path / "inputs"
+            try:
+                scene, ltl = lay_out(inputs, blobs or {}, cwd)
+            except BaseException:
+                self._folder.remove()
+                raise
+            spec = dataclasses.replace(spec, scene_path=str(scene), spec_path=str(ltl))
+            self._rename = {str(cwd.resolve()): inputs.root, str(cwd): inputs.root}
         spec_file = os.path.join(self._dir, "spec.json")
         with open(spec_file, "w") as fh:
             json.dump(spec.to_dict(), fh)
@@ -53,6 +77,7 @@ class WorkerProcess:
             stdout=subprocess.DEVNULL,
             stderr=self._stderr,
             env=env,
+            cwd=cwd,
             start_new_session=True,
         )
         self._killed = False
@@ -107,9 +132,14 @@ class WorkerProcess:
                 )
             else:
                 row.update(status="crash", error=self._crash_message(status))
+        if isinstance(row.get("error"), str):  # name the client's files, not this scratch copy
+            for scratch, root in self._rename.items():
+                row["error"] = row["error"].replace(scratch, root)
         row["wall_time"] = wall
         row["peak_rss_mb"] = usage.ru_maxrss / 1024.0  # Linux reports KiB
         row["host"] = socket.gethostname()
+        row["attempts"] = 1
+        row["worker_losses"] = []
         self._cleanup()
         return row
 
@@ -124,14 +154,23 @@ class WorkerProcess:
 
     def _cleanup(self) -> None:
         self._stderr.close()
-        for name in os.listdir(self._dir):
-            os.unlink(os.path.join(self._dir, name))
-        os.rmdir(self._dir)
+        self._folder.remove()
 
 
-def execute(spec_doc: dict, poll_interval: float = 0.05) -> dict:
-    """Run one spec in a fresh process and wait for its row (used by cluster workers)."""
-    proc = WorkerProcess(RunSpec.from_dict(spec_doc))
+def execute(
+    spec_doc: dict,
+    poll_interval: float = 0.05,
+    *,
+    inputs_doc: dict | None = None,
+    blobs: Mapping[str, bytes] | None = None,
+) -> dict:
+    """Run one spec in a fresh process and wait for its row (used by cluster workers).
+
+    ``inputs_doc`` (:meth:`RunInputs.to_dict`) and ``blobs`` ship the run's
+    files with it, for a worker that cannot read the client's disk.
+    """
+    inputs = RunInputs.from_dict(inputs_doc) if inputs_doc is not None else None
+    proc = WorkerProcess(RunSpec.from_dict(spec_doc), inputs=inputs, blobs=blobs)
     try:
         while True:
             row = proc.poll()

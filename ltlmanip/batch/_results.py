@@ -16,9 +16,19 @@ from pathlib import Path
 from ltlmanip.errors import InputError, PlanFileError
 
 VOLATILE_FIELDS = frozenset(
-    {"wall_time", "run_time", "plan_time", "task_time", "motion_time", "peak_rss_mb", "host"}
+    {
+        "wall_time",
+        "run_time",
+        "plan_time",
+        "task_time",
+        "motion_time",
+        "peak_rss_mb",
+        "host",
+        "attempts",
+        "worker_losses",
+    }
 )
-"""Row fields that differ between two runs of the same inputs (timing, memory, machine)."""
+"""Row fields that differ between two runs of the same inputs (timing, memory, machine, retries)."""
 _VOLATILE_ITERATION_FIELDS = frozenset({"task_time", "motion_time"})
 
 

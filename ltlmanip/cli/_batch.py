@@ -2,7 +2,8 @@
 
 Exit codes (docs/batch.md): 0 the batch ran (individual runs may have failed;
 see ``--fail-on``), 2 bad manifest or option, 6 a ``--fail-on`` condition
-held, 130 interrupted (finished rows are kept; rerun to resume).
+held, 7 the Dask scheduler was lost mid-batch, 130 interrupted (finished rows
+are kept; rerun to resume).
 """
 
 from __future__ import annotations
@@ -56,6 +57,13 @@ _SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".md": "markdown", ".txt": "t
 @click.option("--engine", type=click.Choice(ENGINES), default="local", show_default=True)
 @click.option(
     "--address", help="Dask scheduler address (tcp://HOST:PORT); default: start a local cluster."
+)
+@click.option(
+    "--connect-timeout",
+    type=click.FloatRange(min=0.1),
+    default=10.0,
+    show_default=True,
+    help="Seconds to wait for the Dask scheduler, at start and when it goes away mid-batch.",
 )
 @click.option(
     "--summary",
@@ -122,6 +130,7 @@ def batch(
     resume,
     engine,
     address,
+    connect_timeout,
     summary_of,
     fmt,
     summary_out,
@@ -139,7 +148,7 @@ def batch(
     to the results file as runs finish, and rerunning skips finished runs.
 
     Exit codes: 0 ok, 2 bad manifest or option, 6 a --fail-on condition held,
-    130 interrupted (rerun to finish the rest).
+    7 the Dask scheduler was lost, 130 interrupted (rerun to finish the rest).
     """
     if (manifest is None) == (summary_of is None):
         raise InputError("give either a MANIFEST to run or --summary RESULTS, not both or neither")
@@ -155,7 +164,11 @@ def batch(
         if dry_run:
             _list(loaded, output)
             return
-        runner = LocalEngine(jobs=jobs) if engine == "local" else DaskEngine(address, jobs=jobs)
+        runner = (
+            LocalEngine(jobs=jobs)
+            if engine == "local"
+            else DaskEngine(address, jobs=jobs, connect_timeout=connect_timeout)
+        )
         outcome = run_batch(loaded, runner, output=output, resume=resume, progress=progress)
         click.echo(
             f"{outcome.output}: ran {outcome.ran}, skipped {outcome.skipped} already done",

@@ -1,9 +1,11 @@
 """Robot models: URDF loaded once into plain arrays, numpy FK, IK.
 
-yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf`, and
+yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf` (and
+:mod:`ltlmanip.robot._files`, which lists the files a URDF load opens), and
 only while loading.
 """
 
+from ltlmanip.robot._files import mesh_files, urdf_files
 from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._model import LinkShape, RobotModel
@@ -19,5 +21,7 @@ __all__ = [
     "link_pose",
     "link_poses_batch",
     "load_robot",
+    "mesh_files",
     "solve_ik",
+    "urdf_files",
 ]
