@@ -1,9 +1,9 @@
-"""The local engine, and a batch really killed half-way then resumed: no lost or duplicate rows."""
+"""The local engine, and a batch really killed half-way then resumed: no lost or duplicate rows,
+and the killed batch's run folders swept by the next one."""
 
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -99,9 +99,10 @@ def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
     assert not _workers(tmp_path), "orphaned worker outlived the batch"
     # had the worker survived its parent, it would have finished its run and written its row
     assert not any(f.exists() for f in running.values()), "a worker ran on after the batch died"
-    for row_file in running.values():
-        shutil.rmtree(row_file.parent)  # the killed batch could not clean up its temp folders
+    leftovers = [row_file.parent for row_file in running.values()]
+    assert all(folder.is_dir() for folder in leftovers)  # the killed batch could not clean up
     _rerun_and_check(manifest, before)
+    assert not any(folder.exists() for folder in leftovers)  # swept at the next batch's start
 
 
 @pytest.mark.slow
