@@ -66,17 +66,20 @@ class Cluster:
         cmd = [sys.executable, "-m", "dask", *head, *tail]
         return subprocess.Popen(cmd, cwd=cwd, env=env, stdout=log, stderr=log)
 
-    def add_worker(self, name: str) -> Path:
-        """Start worker ``name`` in a folder of its own; returns that folder (also its TMPDIR)."""
-        home = self.folder / f"worker-{name}"
-        (home / "dask").mkdir(parents=True)
-        env = _env({"TMPDIR": str(home), "LTLMANIP_CACHE_DIR": str(home / "cache")})
-        args = ["--nthreads", "1", "--no-nanny", "--no-dashboard", "--name", name]
-        args += ["--local-directory", str(home / "dask"), "--death-timeout", "60"]
-        head = ["worker", self.address]
-        self.workers[name] = self._start(f"worker-{name}", head, args, home, env)
-        wait_for(lambda: name in self.worker_names(), f"worker {name} registered")
-        return home
+    def add_workers(self, *names: str) -> list[Path]:
+        """Start workers, each in a folder of its own (also its TMPDIR); returns those folders."""
+        homes = []
+        for name in names:
+            home = self.folder / f"worker-{name}"
+            (home / "dask").mkdir(parents=True)
+            env = _env({"TMPDIR": str(home), "LTLMANIP_CACHE_DIR": str(home / "cache")})
+            args = ["--nthreads", "1", "--no-nanny", "--no-dashboard", "--name", name]
+            args += ["--local-directory", str(home / "dask"), "--death-timeout", "60"]
+            head = ["worker", self.address]
+            self.workers[name] = self._start(f"worker-{name}", head, args, home, env)
+            homes.append(home)
+        wait_for(lambda: set(names) <= set(self.worker_names()), f"workers {names} registered")
+        return homes
 
     def worker_names(self) -> dict[str, str]:
         """Registered workers: name -> address."""

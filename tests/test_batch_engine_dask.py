@@ -92,16 +92,16 @@ def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster)
     client_dir = tmp_path / "client"
     client_dir.mkdir()
     manifest = _problems(client_dir)
-    local = run_batch(load_manifest(manifest), LocalEngine(jobs=2), progress=False)
-    assert {r["status"] for r in local.rows} == {"task_only", "unsatisfiable"}
-    assert "no IK solution" in local.rows[-1]["error"]  # the mesh robot was loaded
     c = cluster()
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, client_dir)
+    local = run_batch(load_manifest(manifest), LocalEngine(jobs=2), progress=False)  # meanwhile
+    assert {r["status"] for r in local.rows} == {"task_only", "unsatisfiable"}
+    assert "no IK solution" in local.rows[-1]["error"]  # the mesh robot was loaded
     n = len(local.rows)
     wait_for(lambda: len(c.run_keys()) == n, "all runs submitted")  # no worker yet: none ran
     client_dir.rename(tmp_path / "gone")  # the files exist nowhere under their names now
-    homes = [c.add_worker("a"), c.add_worker("b")]
+    homes = c.add_workers("a", "b")
     code, err = _finish(proc)
     assert code == 0, err
     rows = {r["run_id"]: r for r in read_rows(out)}
@@ -131,14 +131,13 @@ def _catch_running(home: Path) -> tuple[int, str]:
 @pytest.mark.slow
 @pytest.mark.parametrize("allowed_failures", [3, 0])
 def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
-    manifest = _problems(tmp_path, runs=2, mesh=False)
+    manifest = _problems(tmp_path, runs=1, mesh=False)
     c = cluster(allowed_failures=allowed_failures)
-    home_a = c.add_worker("a")
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, tmp_path)
+    home_a, _ = c.add_workers("a", "b")
     _, victim = _catch_running(home_a)
     lost = c.worker_names()["a"]
-    c.add_worker("b")
     c.kill(c.workers["a"])
     code, err = _finish(proc)
     assert code == 0, err
@@ -159,17 +158,17 @@ def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
 
 @pytest.mark.slow
 def test_client_killed_half_way_then_rerun_finishes_the_rest(tmp_path, cluster):
-    manifest = _problems(tmp_path, runs=3, mesh=False)
+    manifest = _problems(tmp_path, runs=2, mesh=False)
     c = cluster()
-    c.add_worker("a")
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, tmp_path)
+    c.add_workers("a")
     wait_for(lambda: _lines(out) >= 2 or proc.poll() is not None, "2 rows")
     assert proc.poll() is None, "the batch ended before it could be killed"
     proc.kill()
     proc.wait(timeout=LIMIT)
     before = read_rows(out)
-    assert 2 <= len(before) < 12
+    assert 2 <= len(before) < 8
     code, err = _finish(_client(manifest, c.address, out, tmp_path))
     assert code == 0, err
     assert f"skipped {len(before)} already done" in err
@@ -180,11 +179,11 @@ def test_client_killed_half_way_then_rerun_finishes_the_rest(tmp_path, cluster):
 
 @pytest.mark.slow
 def test_scheduler_killed_mid_batch_is_a_clear_error_and_rows_are_kept(tmp_path, cluster):
-    manifest = _problems(tmp_path, runs=3, mesh=False)
+    manifest = _problems(tmp_path, runs=1, mesh=False)
     c = cluster()
-    c.add_worker("a")
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, tmp_path, "--connect-timeout", "1")
+    c.add_workers("a")
     wait_for(lambda: _lines(out) >= 1 or proc.poll() is not None, "a row")
     c.kill(c.scheduler)
     code, err = _finish(proc)
@@ -192,7 +191,7 @@ def test_scheduler_killed_mid_batch_is_a_clear_error_and_rows_are_kept(tmp_path,
     assert f"error: lost the Dask scheduler at {c.address} mid-batch" in err
     assert "Traceback" not in err, err
     rows = read_rows(out)
-    assert 1 <= len(rows) < 12 and len({r["run_id"] for r in rows}) == len(rows)
+    assert 1 <= len(rows) < 4 and len({r["run_id"] for r in rows}) == len(rows)
 
 
 def test_unreachable_scheduler_is_a_clear_input_error(tmp_path):
