@@ -7,10 +7,12 @@ from ltlmanip.batch._batch import BatchOutcome, Engine, run_batch
 from ltlmanip.batch._check import FAIL_ON, Failure, check, load_baseline
 from ltlmanip.batch._engine_dask import DaskEngine
 from ltlmanip.batch._engine_local import LocalEngine
+from ltlmanip.batch._inputs import InputReader, RunInputs
 from ltlmanip.batch._manifest import Manifest, RunSpec, load_manifest, run_id
 from ltlmanip.batch._process import WorkerProcess, execute
 from ltlmanip.batch._results import ResultsFile, read_rows, row_content
 from ltlmanip.batch._run import STATUSES, run_one
+from ltlmanip.batch._scratch import RunFolder, sweep_run_folders
 from ltlmanip.batch._summary import RENDERERS, GroupSummary, Stat, summarise
 
 ENGINES = ("local", "dask")
@@ -26,9 +28,12 @@ __all__ = [
     "Engine",
     "Failure",
     "GroupSummary",
+    "InputReader",
     "LocalEngine",
     "Manifest",
     "ResultsFile",
+    "RunFolder",
+    "RunInputs",
     "RunSpec",
     "Stat",
     "WorkerProcess",
@@ -42,4 +47,5 @@ __all__ = [
     "run_id",
     "run_one",
     "summarise",
+    "sweep_run_folders",
 ]
