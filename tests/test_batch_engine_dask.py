@@ -92,6 +92,7 @@ def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster)
     client_dir = tmp_path / "client"
     client_dir.mkdir()
     manifest = _problems(client_dir)
+    manifest.write_text(manifest.read_text().replace("[batch]\n", '[batch]\nplans = "plans"\n'))
     c = cluster()
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, client_dir)
@@ -101,6 +102,7 @@ def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster)
     n = len(local.rows)
     wait_for(lambda: len(c.run_keys()) == n, "all runs submitted")  # no worker yet: none ran
     client_dir.rename(tmp_path / "gone")  # the files exist nowhere under their names now
+    gone = tmp_path / "gone" / "plans"
     homes = c.add_workers("a", "b")
     code, err = _finish(proc)
     assert code == 0, err
@@ -110,6 +112,13 @@ def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster)
         row_content(r) for r in local.rows
     ]
     assert all(r["attempts"] == 1 and r["worker_losses"] == [] for r in rows.values())
+    plans = sorted((client_dir / "plans").iterdir())  # written by the client, from bytes
+    assert [p.name for p in plans] == sorted(f"{i}.json" for i, r in rows.items() if "actions" in r)
+    for plan in plans:
+        here, there = json.loads(plan.read_text()), json.loads((gone / plan.name).read_text())
+        assert here["inputs"]["scene"].startswith(str(client_dir))  # the client's paths
+        for key in ("status", "inputs", "options", "actions", "word", "dfa_run"):
+            assert here[key] == there[key]
     for home in homes:  # each run's private folder is gone with it
         assert not [p for p in home.iterdir() if p.name.startswith("ltlmanip-run-")]
 

@@ -14,6 +14,7 @@ import pytest
 from _batch_fixtures import small_manifest
 
 from ltlmanip.batch import LocalEngine, load_manifest, read_rows, row_content, run_batch
+from ltlmanip.plan import load_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -129,3 +130,19 @@ def test_jobs_do_not_change_results(tmp_path):
     assert [row_content(r) for r in one.rows] == [row_content(r) for r in two.rows]
     again = run_batch(manifest, LocalEngine(jobs=2), output=tmp_path / "b.jsonl", progress=False)
     assert again.ran == 0 and again.skipped == 4 and again.rows == two.rows
+
+
+def test_plans_come_back_to_the_manifests_plans_folder(tmp_path):
+    path = small_manifest(tmp_path, runs=1)
+    path.write_text(path.read_text().replace("[batch]\n", '[batch]\nplans = "out/plans"\n'))
+    manifest = load_manifest(path)
+    assert manifest.plans == tmp_path / "out" / "plans"
+    outcome = run_batch(manifest, LocalEngine(jobs=2), progress=False)
+    files = sorted(manifest.plans.iterdir())
+    assert [f.name for f in files] == sorted(f"{r.run_id}.json" for r in manifest.runs)
+    for row in outcome.rows:
+        plan = load_plan(manifest.plans / f"{row['run_id']}.json")
+        assert plan.status.value == row["status"] == "task_only"
+        assert plan.inputs["scene_sha256"] == row["scene_sha256"]
+        assert len(plan.actions) == row["actions"]
+    assert all("_plan" not in r for r in read_rows(manifest.output))  # not in the results file

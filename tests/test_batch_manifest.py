@@ -112,6 +112,8 @@ def test_duplicate_runs_across_sweeps_are_expanded_once(tmp_path, problem):
         ("[batch]\nouput = 'x.jsonl'\n[[sweep]]\nscenes = 'small.toml'\nspecs = 'serve.ltl'\n",
          ["batch.ouput", "did you mean 'output'"]),
         ("[batch]\nruns = 2\n", ["sweep", "at least one [[sweep]]"]),
+        ("[batch]\nplans = 3\n[[sweep]]\nscenes = 'small.toml'\nspecs = 'serve.ltl'\n",
+         ["batch.plans", "folder path"]),
         ("[batch]\nruns = 2\nseeds = [1]\n[[sweep]]\nscenes = 'small.toml'\nspecs = 'serve.ltl'\n",
          ["batch: give either 'seeds' or 'runs', not both"]),
         ("[[sweep]]\nscenes = [1,\n]\nx = = 2\n", ["invalid TOML", "line 4, column 5"]),

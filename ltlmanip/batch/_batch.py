@@ -7,9 +7,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
+from ltlmanip._output import write_output
 from ltlmanip.batch._manifest import Manifest, RunSpec
 from ltlmanip.batch._progress import Progress
 from ltlmanip.batch._results import ResultsFile, read_rows
+from ltlmanip.batch._run import PLAN_FIELD
 from ltlmanip.batch._scratch import sweep_run_folders
 
 log = logging.getLogger(__name__)
@@ -57,6 +59,12 @@ def run_batch(
         with Progress(len(todo), skipped=skipped, enabled=progress) as bar:
 
             def on_row(row: dict) -> None:
+                plan = row.pop(PLAN_FIELD, None)
+                if row["run_id"] in results.done:
+                    return
+                if plan is not None and manifest.plans is not None:  # before its row: a row
+                    manifest.plans.mkdir(parents=True, exist_ok=True)  # means its plan is there
+                    write_output(manifest.plans / f"{row['run_id']}.json", plan, force=True)
                 if results.append(row):
                     bar.update(row)
 

@@ -12,7 +12,7 @@ import itertools
 import json
 import os
 import tomllib
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from ltlmanip.api import PlanOptions
@@ -33,7 +33,7 @@ SWEEP_KEYS = (
     "task_only",
 )
 """Keys of a ``[[sweep]]`` table; all but ``name`` may also be defaults in ``[batch]``."""
-BATCH_KEYS = ("output", *SWEEP_KEYS)
+BATCH_KEYS = ("output", "plans", *SWEEP_KEYS)
 TOP_KEYS = ("batch", "sweep")
 
 DEFAULT_KILL_GRACE = 5.0
@@ -66,6 +66,8 @@ class RunSpec:
     kill_grace: float
     """Seconds past ``time_limit`` before the worker process is killed."""
     query_time: float | None
+    write_plan: bool = False
+    """Send the run's plan back (``[batch] plans``); not part of the run id."""
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -90,6 +92,8 @@ class Manifest:
     """Absolute path of the JSON-lines results file."""
     runs: tuple[RunSpec, ...]
     """Expanded runs in manifest order, duplicates removed."""
+    plans: Path | None = None
+    """Absolute folder for the runs' plans, ``<run_id>.json`` (``[batch] plans``); None: none."""
 
 
 def load_manifest(path: str | Path) -> Manifest:
@@ -131,7 +135,10 @@ def _build(path: Path, doc: dict, registries: tuple[tuple[str, ...], tuple[str, 
         raise ManifestError(path, "batch.output", "must be a non-empty path string")
     if "seeds" in defaults and "runs" in defaults:
         raise ManifestError(path, "batch", "give either 'seeds' or 'runs', not both")
-    shared = {k: v for k, v in defaults.items() if k not in ("output", "name")}
+    plans = defaults.get("plans")
+    if plans is not None and (not isinstance(plans, str) or not plans):
+        raise ManifestError(path, "batch.plans", "must be a non-empty folder path string")
+    shared = {k: v for k, v in defaults.items() if k not in ("output", "name", "plans")}
     runs: dict[str, RunSpec] = {}
     for i, sweep in enumerate(sweeps):
         key = f"sweep[{i}]"
@@ -143,12 +150,13 @@ def _build(path: Path, doc: dict, registries: tuple[tuple[str, ...], tuple[str, 
             inherited = {k: v for k, v in shared.items() if k not in ("seeds", "runs")}
         merged = {**inherited, **sweep}
         for run in _expand(path, key, base, merged, registries, default_name=f"sweep{i}"):
-            runs.setdefault(run.run_id, run)
+            runs.setdefault(run.run_id, replace(run, write_plan=plans is not None))
     return Manifest(
         path=path,
         name=str(defaults.get("name", path.stem)),
         output=(base / output).resolve(),
         runs=tuple(runs.values()),
+        plans=(base / plans).resolve() if plans is not None else None,
     )
 
 

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from ltlmanip.batch._inputs import RunInputs, lay_out
 from ltlmanip.batch._manifest import RunSpec
-from ltlmanip.batch._run import base_row
+from ltlmanip.batch._run import PLAN_FIELD, base_row
 from ltlmanip.batch._scratch import RunFolder
 
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
@@ -132,9 +132,10 @@ class WorkerProcess:
                 )
             else:
                 row.update(status="crash", error=self._crash_message(status))
-        if isinstance(row.get("error"), str):  # name the client's files, not this scratch copy
-            for scratch, root in self._rename.items():
-                row["error"] = row["error"].replace(scratch, root)
+        for field in ("error", PLAN_FIELD):  # name the client's files, not this scratch copy
+            if isinstance(row.get(field), str):
+                for scratch, root in self._rename.items():
+                    row[field] = row[field].replace(scratch, root)
         row["wall_time"] = wall
         row["peak_rss_mb"] = usage.ru_maxrss / 1024.0  # Linux reports KiB
         row["host"] = socket.gethostname()

@@ -7,6 +7,7 @@ process) wall time and peak memory. ``docs/batch.md`` lists the fields.
 
 from __future__ import annotations
 
+import json
 import logging
 import time
 
@@ -40,6 +41,8 @@ INPUT_FIELDS = (
     "time_limit",
     "query_time",
 )
+PLAN_FIELD = "_plan"
+"""Row field carrying the plan's JSON text back to the client; never written to results."""
 ITERATION_SUMS = ("expanded", "segments", "tried", "solved", "timed_out", "cached", "infeasible")
 """Per-iteration counters that a row also carries summed over iterations."""
 
@@ -80,12 +83,21 @@ def run_one(spec_doc: dict) -> dict:
         row.update(status="error", error=f"{type(err).__name__}: {err}")
     else:
         row.update(plan_row(plan))
+        if spec.write_plan:
+            row[PLAN_FIELD] = plan_text(plan)
     row["run_time"] = time.perf_counter() - start
     if problem is not None:
         row.update(n_objects=len(problem.scene.objects), n_locations=len(problem.scene.locations))
     else:  # the problem did not load; the scene alone may still (e.g. a bad spec)
         row.update(scene_size(spec.scene_path))
     return row
+
+
+def plan_text(plan) -> str:
+    """The plan as ``ltlmanip plan -o`` writes it."""
+    from ltlmanip.plan import plan_to_dict
+
+    return json.dumps(plan_to_dict(plan), indent=1) + "\n"
 
 
 def plan_row(plan) -> dict:
