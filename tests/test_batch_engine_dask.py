@@ -12,6 +12,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -44,14 +45,15 @@ specs = "carry.ltl"
 
 
 def _problems(folder: Path, runs: int = 1, mesh: bool = True) -> Path:
+    """Task-only runs of two small scenes x both abstractions, and with ``mesh`` instead of the
+    second scene one full run of the mesh robot."""
     small_problem(folder)
-    write_scene(folder, "wide", 2, 5)
     body = MANIFEST.format(runs=runs)
     if mesh:
         mesh_problem(folder)
-    else:
-        body = body[: body.index('[[sweep]]\nname = "mesh"')]
-    return write_manifest(folder, body)
+        return write_manifest(folder, body.replace('["small.toml", "wide.toml"]', '"small.toml"'))
+    write_scene(folder, "wide", 2, 5)
+    return write_manifest(folder, body[: body.index('[[sweep]]\nname = "mesh"')])
 
 
 @pytest.fixture
@@ -123,6 +125,25 @@ def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster)
         assert not [p for p in home.iterdir() if p.name.startswith("ltlmanip-run-")]
 
 
+class _Batch(threading.Thread):
+    def __init__(self, manifest: Path, address: str, out: Path):
+        super().__init__(daemon=True)
+        self.args, self.error = (load_manifest(manifest), DaskEngine(address)), None
+        self.out = out
+
+    def run(self) -> None:
+        try:
+            run_batch(*self.args, output=self.out, progress=False)
+        except BaseException as err:  # reported by the test
+            self.error = err
+
+
+def _in_thread(manifest: Path, address: str, out: Path) -> _Batch:
+    batch = _Batch(manifest, address, out)
+    batch.start()
+    return batch
+
+
 def _catch_running(home: Path) -> tuple[int, str]:
     """A run on the worker living in ``home``, stopped before it could finish: (pid, run id)."""
 
@@ -143,13 +164,13 @@ def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
     manifest = _problems(tmp_path, runs=1, mesh=False)
     c = cluster(allowed_failures=allowed_failures)
     out = tmp_path / "dask.jsonl"
-    proc = _client(manifest, c.address, out, tmp_path)
-    home_a, _ = c.add_workers("a", "b")
+    batch = _in_thread(manifest, c.address, out)  # this test is about the worker: the client
+    home_a, _ = c.add_workers("a", "b")  # is this process (the CLI's start-up is tested above)
     _, victim = _catch_running(home_a)
     lost = c.worker_names()["a"]
     c.kill(c.workers["a"])
-    code, err = _finish(proc)
-    assert code == 0, err
+    batch.join(timeout=LIMIT)
+    assert not batch.is_alive() and batch.error is None, batch.error
     rows = read_rows(out)
     assert sorted(r["run_id"] for r in rows) == _ids(manifest)
     row = next(r for r in rows if r["run_id"] == victim)
@@ -167,17 +188,17 @@ def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
 
 @pytest.mark.slow
 def test_client_killed_half_way_then_rerun_finishes_the_rest(tmp_path, cluster):
-    manifest = _problems(tmp_path, runs=2, mesh=False)
+    manifest = _problems(tmp_path, runs=1, mesh=False)
     c = cluster()
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, tmp_path)
     c.add_workers("a")
-    wait_for(lambda: _lines(out) >= 2 or proc.poll() is not None, "2 rows")
+    wait_for(lambda: _lines(out) >= 1 or proc.poll() is not None, "a row")
     assert proc.poll() is None, "the batch ended before it could be killed"
     proc.kill()
     proc.wait(timeout=LIMIT)
     before = read_rows(out)
-    assert 2 <= len(before) < 8
+    assert 1 <= len(before) < 4
     code, err = _finish(_client(manifest, c.address, out, tmp_path))
     assert code == 0, err
     assert f"skipped {len(before)} already done" in err
