@@ -11,11 +11,14 @@ run there, kills it past its deadline and returns the row.
 A run whose worker dies is rescheduled by the scheduler on another worker,
 up to its ``allowed-failures`` times (Dask's default: 3); each attempt reports
 its start as a Dask event, so the row records ``attempts`` and the addresses
-of the lost workers. A run still unfinished after that many worker deaths is
-the run's own fault (it kills its worker, e.g. out of memory) and ends as a
-``crash`` row saying so. The client writes rows as runs finish, so resume and
-the one-row-per-run guarantee are the local engine's. A lost scheduler ends
-the batch with :class:`~ltlmanip.errors.ClusterError`; rows received are kept.
+of the lost workers. When the scheduler gives up on a run, the run was on
+each of ``allowed-failures + 1`` workers that died: if it was running on every
+one of them it is the run's own fault (it kills its worker, e.g. out of
+memory) and it ends as a ``crash`` row saying so; if it was only queued on
+some, it is submitted again (up to :data:`MAX_REQUEUES` times). The client
+writes rows as runs finish, so resume and the one-row-per-run guarantee are
+the local engine's. A lost scheduler ends the batch with
+:class:`~ltlmanip.errors.ClusterError`; rows received are kept.
 """
 
 from __future__ import annotations

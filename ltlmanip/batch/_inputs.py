@@ -101,9 +101,10 @@ def scene_dependencies(scene_path: Path) -> tuple[Path, ...]:
     found: list[Path] = []
     if scene.robot is not None:
         found.extend(urdf_files(scene.robot.urdf, scene.robot.package_dirs))
-    for part in (*scene.obstacles, *scene.objects):
-        if isinstance(part.geometry, Mesh):
-            found.extend(mesh_files(part.geometry.path))
+    geometries = [o.geometry for o in scene.obstacles] + [o.geometry for o in scene.objects]
+    for geometry in geometries:
+        if isinstance(geometry, Mesh):
+            found.extend(mesh_files(geometry.path))
     return tuple(dict.fromkeys(p.resolve() for p in found))
 
 

@@ -56,7 +56,8 @@ class WorkerProcess:
                 self._folder.remove()
                 raise
             spec = dataclasses.replace(spec, scene_path=str(scene), spec_path=str(ltl))
-            self._rename = {str(cwd.resolve()): inputs.root, str(cwd): inputs.root}
+            root = inputs.root.rstrip("/")  # "" when the files' common folder is "/"
+            self._rename = {str(cwd.resolve()): root, str(cwd): root}
         spec_file = os.path.join(self._dir, "spec.json")
         with open(spec_file, "w") as fh:
             json.dump(spec.to_dict(), fh)

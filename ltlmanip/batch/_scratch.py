@@ -50,7 +50,7 @@ class RunFolder:
 def sweep_run_folders(parent: str | Path | None = None) -> list[Path]:
     """Delete the run folders under ``parent`` (default the temp dir) whose owner is gone."""
     parent = Path(parent if parent is not None else tempfile.gettempdir())
-    removed = []
+    removed: list[Path] = []
     try:
         entries = [p for p in parent.iterdir() if p.name.startswith(PREFIX)]
     except OSError:
