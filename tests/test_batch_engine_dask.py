@@ -7,6 +7,7 @@ scheduler are SIGKILLed mid-batch at states they report.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -166,9 +167,11 @@ def test_a_worker_killed_mid_run(tmp_path, cluster, allowed_failures):
     out = tmp_path / "dask.jsonl"
     batch = _in_thread(manifest, c.address, out)  # this test is about the worker: the client
     home_a, _ = c.add_workers("a", "b")  # is this process (the CLI's start-up is tested above)
-    _, victim = _catch_running(home_a)
+    stopped, victim = _catch_running(home_a)
     lost = c.worker_names()["a"]
     c.kill(c.workers["a"])
+    with contextlib.suppress(ProcessLookupError):  # had it been stopped before it asked to die
+        os.kill(stopped, signal.SIGCONT)  # with its parent, it now sees the parent gone and exits
     batch.join(timeout=LIMIT)
     assert not batch.is_alive() and batch.error is None, batch.error
     rows = read_rows(out)
@@ -192,16 +195,16 @@ def test_client_killed_half_way_then_rerun_finishes_the_rest(tmp_path, cluster):
     c = cluster()
     out = tmp_path / "dask.jsonl"
     proc = _client(manifest, c.address, out, tmp_path)
-    c.add_workers("a")
+    c.add_workers("a", "b")
     wait_for(lambda: _lines(out) >= 1 or proc.poll() is not None, "a row")
     assert proc.poll() is None, "the batch ended before it could be killed"
     proc.kill()
     proc.wait(timeout=LIMIT)
     before = read_rows(out)
     assert 1 <= len(before) < 4
-    code, err = _finish(_client(manifest, c.address, out, tmp_path))
-    assert code == 0, err
-    assert f"skipped {len(before)} already done" in err
+    # the same batch again (in this process: the CLI client's start-up is timed once above)
+    again = run_batch(load_manifest(manifest), DaskEngine(c.address), output=out, progress=False)
+    assert (again.skipped, again.ran) == (len(before), 4 - len(before))
     rows = read_rows(out)
     assert sorted(r["run_id"] for r in rows) == _ids(manifest)
     assert rows[: len(before)] == before

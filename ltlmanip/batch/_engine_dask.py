@@ -27,6 +27,7 @@ import contextlib
 import logging
 import threading
 from collections.abc import Callable, Iterable
+from concurrent.futures import CancelledError
 from dataclasses import dataclass, field
 
 from ltlmanip.batch._inputs import InputReader, RunInputs
@@ -171,7 +172,7 @@ class _Submission:
             result = future.result()
         except self.distributed.KilledWorker as err:
             return self._killed(run, err)
-        except (self.distributed.CancelledError, OSError) as err:
+        except (CancelledError, OSError) as err:
             raise ClusterError(
                 f"lost the Dask scheduler at {self.address} mid-batch "
                 f"({getattr(err, 'reason', None) or type(err).__name__}); the rows received so "
