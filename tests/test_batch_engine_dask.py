@@ -91,7 +91,8 @@ def _lines(path: Path) -> int:
 
 
 @pytest.mark.slow
-def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster):
+def test_workers_without_the_files_give_the_local_engine_rows(tmp_path, cluster, monkeypatch):
+    monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))  # the mesh run's
     client_dir = tmp_path / "client"
     client_dir.mkdir()
     manifest = _problems(client_dir)
