@@ -145,3 +145,13 @@ class PlanInvalidError(LtlManipError):
 class TimingError(LtlManipError):
     """A validated path could not be turned into a limit-respecting, collision-free
     timed trajectory (a bug or a numerical corner case: report it)."""
+
+
+EXIT_CLUSTER_LOST = 8
+
+
+class ClusterError(LtlManipError):
+    """The Dask cluster failed a batch: its scheduler went away, or a task failed on a worker
+    outside its run. The rows already received are kept; rerunning finishes the rest."""
+
+    exit_code = EXIT_CLUSTER_LOST

@@ -7,9 +7,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
+from ltlmanip._output import write_output
 from ltlmanip.batch._manifest import Manifest, RunSpec
 from ltlmanip.batch._progress import Progress
 from ltlmanip.batch._results import ResultsFile, read_rows
+from ltlmanip.batch._run import PLAN_FIELD
+from ltlmanip.batch._scratch import sweep_run_folders
 
 log = logging.getLogger(__name__)
 
@@ -43,7 +46,11 @@ def run_batch(
     resume: bool = True,
     progress: bool = True,
 ) -> BatchOutcome:
-    """Run the manifest's unfinished runs on ``engine``; rows are appended as they finish."""
+    """Run the manifest's unfinished runs on ``engine``; rows are appended as they finish.
+
+    Run folders that killed batches left in the temp dir are swept first.
+    """
+    sweep_run_folders()
     output = Path(output) if output is not None else manifest.output
     with ResultsFile(output, resume=resume) as results:
         todo: list[RunSpec] = [r for r in manifest.runs if r.run_id not in results.done]
@@ -52,6 +59,12 @@ def run_batch(
         with Progress(len(todo), skipped=skipped, enabled=progress) as bar:
 
             def on_row(row: dict) -> None:
+                plan = row.pop(PLAN_FIELD, None)
+                if row["run_id"] in results.done:
+                    return
+                if plan is not None and manifest.plans is not None:  # before its row: a row
+                    manifest.plans.mkdir(parents=True, exist_ok=True)  # means its plan is there
+                    write_output(manifest.plans / f"{row['run_id']}.json", plan, force=True)
                 if results.append(row):
                     bar.update(row)
 
