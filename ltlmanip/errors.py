@@ -140,3 +140,13 @@ class PlanInvalidError(LtlManipError):
     """Independent validation of a plan failed."""
 
     exit_code = EXIT_INVALID_PLAN
+
+
+class SimUnavailableError(InputError):
+    """A physics replay was asked for but MuJoCo (the ``sim`` extra) is not installed."""
+
+    def __init__(self, what: str = "the physics replay"):
+        super().__init__(
+            f"{what} needs MuJoCo, which is not installed; install it with "
+            "pip install 'ltlmanip[sim]'"
+        )

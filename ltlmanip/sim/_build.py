@@ -1,0 +1,286 @@
+"""Scene -> MuJoCo model: the robot through MuJoCo's URDF compiler, obstacles, free objects.
+
+Non-planning joints (fingers, say) are fixed at their scene values, as the
+planner's kinematics fold them; every planning joint gets a position and a
+velocity actuator (a PD controller); the arm's links are gravity-compensated
+(the controller's job on a real arm) while objects fall freely.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ltlmanip.errors import RobotError, SceneError
+from ltlmanip.robot import read_mesh
+from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, RobotSpec, Scene, Sphere
+from ltlmanip.sim._model import CONTACT_BITS, GeomKind, SimModel, SimObject
+from ltlmanip.sim._require import require_mujoco
+from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
+from ltlmanip.sim._urdf import NATIVE_MESHES, prepare_urdf
+
+TCP_SITE = "ltlmanip:tcp"
+
+
+def build_sim(scene: Scene, settings: SimSettings = DEFAULT_SETTINGS) -> SimModel:
+    """Compile ``scene`` into a :class:`SimModel`; errors name the file and what is wrong."""
+    mj = require_mujoco()
+    if scene.robot is None:
+        raise SceneError(scene.path or scene.name, "robot", "a physics replay needs a robot")
+    robot = scene.robot
+    try:
+        spec = mj.MjSpec.from_string(prepare_urdf(robot))
+    except ValueError as err:
+        raise RobotError(f"{robot.urdf}: MuJoCo cannot read the URDF: {err}") from None
+    _convert_meshes(mj, spec)
+    _check_joints(spec, robot)
+    _fix_joints(mj, spec, robot)
+    robot_bodies = [b for b in spec.bodies if b.name != "world"]
+    if robot.ee_link not in {b.name for b in robot_bodies}:
+        raise RobotError(f"{robot.urdf}: ee_link {robot.ee_link!r} is not a link of the URDF")
+    root = spec.worldbody.first_body()
+    root.pos, root.quat = list(robot.base.xyz), list(robot.base.quat)
+    gripper = _rigid_group(spec, robot.ee_link)
+    kinds: dict[str, GeomKind] = {}
+    labels: dict[str, str] = {}
+    for body in robot_bodies:
+        body.gravcomp = 1.0 if settings.gravity_compensation else 0.0
+        role = "gripper" if body.name in gripper else "arm"
+        for geom in body.geoms:
+            geom.contype, geom.conaffinity = CONTACT_BITS[role]
+            geom.name = geom.name or f"{body.name}:{len(kinds)}"
+            kinds[geom.name] = GeomKind.GRIPPER if role == "gripper" else GeomKind.ARM
+            labels[geom.name] = body.name
+    spec.body(robot.ee_link).add_site(name=TCP_SITE)
+    for name in robot.joints:
+        joint = spec.joint(name)
+        if joint.armature == 0:
+            joint.armature = settings.armature
+        pos = spec.add_actuator(name=f"pos:{name}", target=name, trntype=mj.mjtTrn.mjTRN_JOINT)
+        pos.set_to_position(kp=1.0)
+        vel = spec.add_actuator(name=f"vel:{name}", target=name, trntype=mj.mjtTrn.mjTRN_JOINT)
+        vel.set_to_velocity(kv=1.0)
+    for ob in scene.obstacles:
+        geom = _add_geom(mj, spec, spec.worldbody, f"obstacle:{ob.name}", ob.geometry)
+        geom.pos, geom.quat = list(ob.pose.xyz), list(ob.pose.quat)
+        geom.contype, geom.conaffinity = CONTACT_BITS["env"]
+        geom.rgba = [*ob.color, 1.0]
+        kinds[geom.name], labels[geom.name] = GeomKind.OBSTACLE, ob.name
+    for obj in scene.objects:
+        pose = scene.location(obj.initial).pose
+        body = spec.worldbody.add_body(name=f"object:{obj.name}", pos=list(pose.xyz))
+        body.quat = list(pose.quat)
+        body.add_freejoint(name=f"object:{obj.name}")
+        geom = _add_geom(mj, spec, body, f"object:{obj.name}", obj.geometry)
+        geom.contype, geom.conaffinity = CONTACT_BITS["env"]
+        geom.rgba = [*obj.color, 1.0]
+        kinds[geom.name], labels[geom.name] = GeomKind.OBJECT, obj.name
+        spec.add_equality(
+            name=f"weld:{obj.name}",
+            type=mj.mjtEq.mjEQ_WELD,
+            objtype=mj.mjtObj.mjOBJ_BODY,
+            name1=robot.ee_link,
+            name2=body.name,
+            active=False,
+            data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
+            solref=[2 * settings.timestep, 1.0],
+        )
+    spec.option.timestep = settings.timestep
+    spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
+    try:
+        model = spec.compile()
+    except ValueError as err:
+        raise RobotError(f"{robot.urdf}: MuJoCo cannot compile the scene: {err}") from None
+    sim = _index(mj, model, scene, robot, kinds, labels)
+    _tune(mj, sim, robot.start, settings)
+    return sim
+
+
+def _tune(mj, sim: SimModel, start, settings: SimSettings) -> None:
+    """PD gains from each joint's inertia at ``start``: every loop has the same bandwidth."""
+    model = sim.model
+    data = mj.MjData(model)
+    data.qpos[sim.qpos] = start
+    mj.mj_forward(model, data)
+    w = 2 * math.pi * settings.bandwidth
+    for j, dof in enumerate(sim.dof.tolist()):
+        unit, column = np.zeros(model.nv), np.zeros(model.nv)
+        unit[dof] = 1.0
+        mj.mj_mulM(model, data, column, unit)
+        kp, kv = column[dof] * w * w, 2 * settings.damping_ratio * column[dof] * w
+        p, v = sim.position_actuators[j], sim.velocity_actuators[j]
+        model.actuator_gainprm[p, 0], model.actuator_biasprm[p, 1] = kp, -kp
+        model.actuator_gainprm[v, 0], model.actuator_biasprm[v, 2] = kv, -kv
+
+
+def _check_joints(spec, robot: RobotSpec) -> None:
+    names = {j.name for j in spec.joints}
+    for name in robot.joints:
+        if name not in names:
+            raise RobotError(
+                f"{robot.urdf}: planning joint {name!r} is not a movable joint of the URDF; "
+                f"movable joints: {', '.join(sorted(names))}"
+            )
+
+
+def _joint_value(spec, robot: RobotSpec, joint, mimic: dict) -> float:
+    """Scene value of a non-planning joint: fixed_joints, its mimic source, else 0 or the lower
+    limit (as :func:`ltlmanip.robot.load_robot` folds it)."""
+    if joint.name in robot.fixed_joints:
+        return float(robot.fixed_joints[joint.name])
+    if joint.name in mimic:
+        source, offset, multiplier = mimic[joint.name]
+        return offset + multiplier * _joint_value(spec, robot, spec.joint(source), mimic)
+    lo, hi = (float(v) for v in joint.range)
+    return 0.0 if lo >= hi or lo <= 0.0 <= hi else lo
+
+
+def _fix_joints(mj, spec, robot: RobotSpec) -> None:
+    """Fold non-planning joints into their bodies at their scene values; drop their mimics."""
+    mimic = {}
+    for eq in list(spec.equalities):
+        if eq.type == mj.mjtEq.mjEQ_JOINT and eq.name2:
+            mimic[eq.name1] = (eq.name2, float(eq.data[0]), float(eq.data[1]))
+    values = {
+        j.name: _joint_value(spec, robot, j, mimic)
+        for j in spec.joints
+        if j.name not in robot.joints
+    }
+    for eq in list(spec.equalities):
+        if eq.type == mj.mjtEq.mjEQ_JOINT and eq.name1 in values:
+            if eq.name2 and eq.name2 not in values:
+                raise RobotError(
+                    f"{robot.urdf}: joint {eq.name1!r} mimics planning joint {eq.name2!r}; "
+                    "the physics replay cannot drive mimic joints of planning joints"
+                )
+            spec.delete(eq)
+    for joint in list(spec.joints):
+        if joint.name in values:
+            body = joint.parent
+            T = _pose_matrix(body.pos, body.quat) @ _joint_motion(mj, joint, values[joint.name])
+            body.pos, body.quat = list(T[:3, 3]), list(_quat(mj, T[:3, :3]))
+            spec.delete(joint)
+
+
+def _joint_motion(mj, joint, value: float) -> np.ndarray:
+    """``T_body_body'`` of moving ``joint`` (at the body's origin frame) to ``value``."""
+    T = np.eye(4)
+    axis = np.asarray(joint.axis, dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    if joint.type == mj.mjtJoint.mjJNT_SLIDE:
+        T[:3, 3] = axis * value
+    elif joint.type == mj.mjtJoint.mjJNT_HINGE:
+        K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        R = np.eye(3) + math.sin(value) * K + (1 - math.cos(value)) * K @ K
+        p = np.asarray(joint.pos, dtype=float)
+        T[:3, :3], T[:3, 3] = R, p - R @ p
+    return T
+
+
+def _pose_matrix(pos, quat) -> np.ndarray:
+    w, x, y, z = (float(v) for v in quat)
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    T = np.eye(4)
+    T[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ]
+    T[:3, 3] = np.asarray(pos, dtype=float)
+    return T
+
+
+def _quat(mj, R: np.ndarray) -> np.ndarray:
+    q = np.zeros(4)
+    mj.mju_mat2Quat(q, np.ascontiguousarray(R).ravel())
+    return q
+
+
+def _rigid_group(spec, link: str) -> set[str]:
+    """Bodies rigidly attached to ``link`` (no joint between them), ``link`` included."""
+    top = spec.body(link)
+    while not top.joints and top.parent is not None and top.parent.name != "world":
+        top = top.parent
+    group, stack = set(), [top]
+    while stack:
+        body = stack.pop()
+        group.add(body.name)
+        stack.extend(child for child in body.bodies if not child.joints)
+    return group
+
+
+def _convert_meshes(mj, spec) -> None:
+    """Meshes MuJoCo cannot decode (DAE, PLY, ...) become vertex lists read by trimesh."""
+    for mesh in spec.meshes:
+        if mesh.file and Path(mesh.file).suffix.lower() not in NATIVE_MESHES:
+            verts, faces = read_mesh(Path(mesh.file))
+            mesh.file = ""
+            mesh.uservert = verts.ravel().tolist()
+            mesh.userface = faces.ravel().tolist()
+
+
+def _add_geom(mj, spec, body, name: str, geometry: Geometry):
+    T = mj.mjtGeom
+    if isinstance(geometry, Box):
+        return body.add_geom(name=name, type=T.mjGEOM_BOX, size=[s / 2 for s in geometry.size])
+    if isinstance(geometry, Cylinder):
+        size = [geometry.radius, geometry.length / 2, 0]
+        return body.add_geom(name=name, type=T.mjGEOM_CYLINDER, size=size)
+    if isinstance(geometry, Sphere):
+        return body.add_geom(name=name, type=T.mjGEOM_SPHERE, size=[geometry.radius, 0, 0])
+    assert isinstance(geometry, Mesh)
+    mesh = spec.add_mesh(name=f"mesh:{name}", scale=list(geometry.scale))
+    if geometry.path.suffix.lower() in NATIVE_MESHES:
+        mesh.file = str(geometry.path)
+    else:
+        verts, faces = read_mesh(geometry.path)
+        mesh.uservert, mesh.userface = verts.ravel().tolist(), faces.ravel().tolist()
+    return body.add_geom(name=name, type=T.mjGEOM_MESH, meshname=mesh.name)
+
+
+def _index(mj, model, scene: Scene, robot: RobotSpec, kinds: dict, labels: dict) -> SimModel:
+    def jid(name: str) -> int:
+        return mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, name)
+
+    def aid(name: str) -> int:
+        return mj.mj_name2id(model, mj.mjtObj.mjOBJ_ACTUATOR, name)
+
+    geom_names = [model.geom(i).name for i in range(model.ngeom)]
+    geom_kind = np.array([kinds.get(n, GeomKind.ARM) for n in geom_names], dtype=int)
+    geom_label = tuple(labels.get(n, n) for n in geom_names)
+    objects = {}
+    for obj in scene.objects:
+        body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, f"object:{obj.name}")
+        geoms = tuple(int(g) for g in np.flatnonzero(model.geom_bodyid == body))
+        objects[obj.name] = SimObject(
+            obj.name,
+            body,
+            int(model.jnt_qposadr[jid(f"object:{obj.name}")]),
+            geoms,
+            mj.mj_name2id(model, mj.mjtObj.mjOBJ_EQUALITY, f"weld:{obj.name}"),
+        )
+    obstacle_geoms = {
+        ob.name: tuple(
+            i
+            for i, n in enumerate(geom_names)
+            if kinds.get(n) == GeomKind.OBSTACLE and labels[n] == ob.name
+        )
+        for ob in scene.obstacles
+    }
+    return SimModel(
+        model=model,
+        joint_names=tuple(robot.joints),
+        qpos=np.array([model.jnt_qposadr[jid(n)] for n in robot.joints], dtype=int),
+        dof=np.array([model.jnt_dofadr[jid(n)] for n in robot.joints], dtype=int),
+        position_actuators=np.array([aid(f"pos:{n}") for n in robot.joints], dtype=int),
+        velocity_actuators=np.array([aid(f"vel:{n}") for n in robot.joints], dtype=int),
+        tcp_site=mj.mj_name2id(model, mj.mjtObj.mjOBJ_SITE, TCP_SITE),
+        ee_body=mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, robot.ee_link),
+        objects=objects,
+        geom_kind=geom_kind,
+        geom_label=geom_label,
+        obstacle_geoms=obstacle_geoms,
+    )

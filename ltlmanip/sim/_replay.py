@@ -1,0 +1,277 @@
+"""Drive the simulated arm along a plan and judge what happens.
+
+Each action's trajectory is sampled on the simulation clock and fed to the
+joint PD actuators. At a grasp's contact waypoint (the one closest to the
+grasp pose, as ``validate`` finds it) the object is welded to the end
+effector with its relative pose at that moment; at a place's contact waypoint
+the weld is released. After the last action the arm holds still for
+``settle`` seconds, then every object is measured.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ltlmanip.plan import Plan, PlanAction, PlanStatus
+from ltlmanip.robot import link_poses_batch, load_robot
+from ltlmanip.scene import Scene
+from ltlmanip.sim._build import build_sim
+from ltlmanip.sim._contacts import Allowance, ContactLog, supports
+from ltlmanip.sim._model import CONTACT_BITS, SimModel
+from ltlmanip.sim._reference import sample
+from ltlmanip.sim._report import ActionTrack, ObjectEnd, PhysicsReport, PhysicsStatus
+from ltlmanip.sim._require import require_mujoco
+from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
+
+
+def replay_plan(
+    scene: Scene, plan: Plan, settings: SimSettings = DEFAULT_SETTINGS
+) -> PhysicsReport:
+    """Simulate ``plan`` in ``scene`` with MuJoCo and report tracking, contacts, object poses.
+
+    Raises :class:`ltlmanip.errors.SimUnavailableError` without MuJoCo and
+    :class:`ltlmanip.errors.PlanFileError` for a plan without trajectories.
+    """
+    from ltlmanip.errors import PlanFileError
+
+    if plan.status is PlanStatus.TASK_ONLY or any(a.trajectory is None for a in plan.actions):
+        raise PlanFileError("a task-only plan has no trajectories to simulate")
+    t0 = time.perf_counter()
+    sim = build_sim(scene, settings)
+    build_time = time.perf_counter() - t0
+    return _Replay(scene, plan, sim, settings, build_time).run()
+
+
+class _Replay:
+    def __init__(self, scene: Scene, plan: Plan, sim: SimModel, settings: SimSettings, build):
+        self.mj = require_mujoco()
+        self.scene, self.plan, self.sim, self.settings = scene, plan, sim, settings
+        self.build_time = build
+        robot = scene.robot
+        assert robot is not None
+        self.robot = load_robot(
+            robot.urdf,
+            ee_link=robot.ee_link,
+            joints=robot.joints,
+            T_world_base=robot.base.matrix(),
+            package_dirs=robot.package_dirs,
+            fixed_joints=robot.fixed_joints,
+        )
+        self.data = self.mj.MjData(sim.model)
+        self.log = ContactLog(sim, settings.contact_grace)
+        self.findings: list[str] = []
+        self.placements = {o.name: o.initial for o in scene.objects}
+        self.held: str | None = None
+        first = plan.actions[0].trajectory if plan.actions else None
+        self.q_last = np.asarray(first.positions[0] if first else robot.start, dtype=float)
+        self._supports: dict[tuple[str, str], frozenset[str]] = {}
+
+    def run(self) -> PhysicsReport:
+        mj, sim, data = self.mj, self.sim, self.data
+        for name, obj in sim.objects.items():
+            self.set_role(name, "env")
+            data.eq_active[obj.weld] = 0
+        data.qpos[sim.qpos] = self.q_last
+        data.ctrl[sim.position_actuators] = self.q_last
+        mj.mj_forward(sim.model, data)
+        t0 = time.perf_counter()
+        tracks = []
+        for i, action in enumerate(self.plan.actions, start=1):
+            names = action.trajectory.joint_names if action.trajectory else ()
+            if tuple(names) != sim.joint_names:
+                self.findings.append(
+                    f"action {i} ({action.kind}): trajectory joints "
+                    f"{list(names)} are not the scene's planning joints "
+                    f"{list(sim.joint_names)}"
+                )
+                break
+            tracks.append(self.action(i, action))
+        self.settle(len(tracks))
+        simulate_time = time.perf_counter() - t0
+        objects = self.objects()
+        return self.report(tuple(tracks), objects, simulate_time)
+
+    # -- driving --------------------------------------------------------------------------
+    def action(self, index: int, action: PlanAction) -> ActionTrack:
+        sim, data, mj, dt = self.sim, self.data, self.mj, self.settings.timestep
+        traj = action.trajectory
+        assert traj is not None
+        start = float(data.time)
+        duration = traj.duration
+        n = math.ceil(duration / dt - 1e-9)
+        s = np.minimum(np.arange(1, n + 1) * dt, duration) if n else np.array([duration])
+        Q, V = sample(traj, s)
+        X = link_poses_batch(self.robot, Q)[:, :3, 3]
+        switch, allow = self.contact_step(action, s), self.allowance(action)
+        err = np.empty(n) if n else np.linalg.norm(data.site_xpos[sim.tcp_site] - X, axis=1)
+        before = len(self.log.open)
+        for k in range(n):
+            if k == switch:
+                self.switch(action)
+            data.ctrl[sim.position_actuators] = Q[k]
+            data.ctrl[sim.velocity_actuators] = V[k]
+            mj.mj_step(sim.model, data)
+            err[k] = np.linalg.norm(data.site_xpos[sim.tcp_site] - X[k])
+            self.log.record(data, index, allow, float(data.time))
+        if switch is not None and switch >= n:  # contact at the end (or a still action)
+            self.switch(action)
+        self.q_last = Q[-1]
+        return ActionTrack(
+            index,
+            action.kind,
+            action.obj,
+            action.location,
+            start,
+            duration,
+            float(err.max()),
+            len(self.log.open) - before,
+        )
+
+    def settle(self, last: int) -> None:
+        sim, data, mj = self.sim, self.data, self.mj
+        allow = self.allowance(self.plan.actions[last - 1]) if last else Allowance()
+        data.ctrl[sim.position_actuators] = self.q_last
+        data.ctrl[sim.velocity_actuators] = 0.0
+        for _ in range(math.ceil(self.settings.settle / self.settings.timestep)):
+            mj.mj_step(sim.model, data)
+            self.log.record(data, max(last, 1), allow, float(data.time))
+
+    def contact_step(self, action: PlanAction, s: np.ndarray) -> int | None:
+        """Step at which a grasp welds / a place releases (None for move and hold)."""
+        if action.kind not in ("grasp", "place"):
+            return None
+        traj = action.trajectory
+        assert traj is not None and action.obj is not None and action.location is not None
+        target = (
+            self.scene.location(action.location).pose.matrix()
+            @ self.scene.object(action.obj).grasp.matrix()
+        )
+        T = link_poses_batch(self.robot, np.asarray(traj.positions, dtype=float))
+        dist = np.linalg.norm(T[:, :3, 3] - target[:3, 3], axis=1)
+        cos = (np.einsum("nij,ij->n", T[:, :3, :3], target[:3, :3]) - 1) / 2
+        angle = np.arccos(np.clip(cos, -1.0, 1.0))
+        k = min(range(len(dist)), key=lambda i: (dist[i], angle[i]))
+        return int(np.searchsorted(s, traj.times[k] - 1e-9))
+
+    def allowance(self, action: PlanAction) -> Allowance:
+        obj, loc = action.obj, action.location
+        if action.kind not in ("grasp", "place") or obj not in self.sim.objects or loc is None:
+            return Allowance()
+        assert obj is not None
+        key = (obj, loc)
+        if key not in self._supports:
+            pose = self.scene.location(loc).pose
+            self._supports[key] = supports(self.mj, self.sim, obj, pose, self.settings.support_gap)
+        return Allowance(obj, self._supports[key])
+
+    def switch(self, action: PlanAction) -> None:
+        """The contact moment of a grasp (weld) or a place (release)."""
+        assert action.obj is not None and action.location is not None
+        if action.kind == "grasp":
+            self.grasp(action.obj)
+        else:
+            self.release()
+            self.placements[action.obj] = action.location
+
+    def grasp(self, obj: str) -> None:
+        """Weld ``obj`` to the end effector at their current relative pose."""
+        mj, sim, data = self.mj, self.sim, self.data
+        o = sim.objects[obj]
+        e, b = sim.ee_body, o.body
+        R = data.xmat[e].reshape(3, 3)
+        inv, rel = np.zeros(4), np.zeros(4)
+        mj.mju_negQuat(inv, data.xquat[e])
+        mj.mju_mulQuat(rel, inv, data.xquat[b])
+        eq = sim.model.eq_data[o.weld]
+        eq[0:3] = 0.0
+        eq[3:6] = R.T @ (data.xpos[b] - data.xpos[e])
+        eq[6:10] = rel
+        eq[10] = 1.0
+        data.eq_active[o.weld] = 1
+        self.set_role(obj, "held")
+        self.held = obj
+        self.log.hold(obj)
+
+    def release(self) -> None:
+        if self.held is None:
+            return
+        o = self.sim.objects[self.held]
+        self.data.eq_active[o.weld] = 0
+        self.set_role(self.held, "env")
+        self.held = None
+        self.log.hold(None)
+
+    def set_role(self, obj: str, role: str) -> None:
+        contype, conaffinity = CONTACT_BITS[role]
+        for g in self.sim.objects[obj].geoms:
+            self.sim.model.geom_contype[g] = contype
+            self.sim.model.geom_conaffinity[g] = conaffinity
+
+    # -- judging --------------------------------------------------------------------------
+    def objects(self) -> tuple[ObjectEnd, ...]:
+        data, out = self.data, []
+        ee = link_poses_batch(self.robot, self.q_last[None])[0]
+        for obj in self.scene.objects:
+            if self.placements.get(obj.name) is None or obj.name == self.held:
+                planned, loc = ee @ np.linalg.inv(obj.grasp.matrix()), None
+            else:
+                loc = self.placements[obj.name]
+                planned = self.scene.location(loc).pose.matrix()
+            body = self.sim.objects[obj.name].body
+            pos = data.xpos[body].copy()
+            z = data.xmat[body].reshape(3, 3)[:, 2]
+            tilt = math.acos(max(-1.0, min(1.0, float(z @ planned[:3, 2]))))
+            out.append(
+                ObjectEnd(
+                    obj.name,
+                    loc,
+                    _xyz(planned[:3, 3]),
+                    _xyz(pos),
+                    float(np.linalg.norm(pos - planned[:3, 3])),
+                    tilt,
+                )
+            )
+        return tuple(out)
+
+    def report(self, tracks, objects, simulate_time: float) -> PhysicsReport:
+        st = self.settings
+        findings = list(self.findings)
+        for a in tracks:
+            if a.max_error > st.tracking_tolerance:
+                findings.append(
+                    f"action {a.index} ({a.kind}): TCP tracking error {a.max_error * 1000:.1f} mm"
+                    f" > {st.tracking_tolerance * 1000:.1f} mm"
+                )
+        contacts = self.log.contacts()
+        for c in contacts:
+            findings.append(
+                f"action {c.action}: {c.first} touches {c.second} "
+                f"(t = {c.start:.2f}-{c.end:.2f} s, {c.depth * 1000:.1f} mm deep), not allowed"
+            )
+        for o in objects:
+            if o.error > st.rest_tolerance:
+                where = f"at {o.location}" if o.location else "in the gripper"
+                findings.append(
+                    f"object {o.name} ends {o.error * 1000:.1f} mm from its planned pose {where}"
+                    f" (> {st.rest_tolerance * 1000:.1f} mm)"
+                )
+        status = PhysicsStatus.FAILED if findings else PhysicsStatus.PASSED
+        return PhysicsReport(
+            status,
+            tracks,
+            contacts,
+            objects,
+            tuple(findings),
+            st,
+            float(self.data.time),
+            round(self.data.time / st.timestep),
+            self.build_time,
+            simulate_time,
+        )
+
+
+def _xyz(v) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])

@@ -1,0 +1,77 @@
+"""The robot's URDF made ready for MuJoCo's URDF compiler.
+
+MuJoCo resolves neither ``package://`` URIs nor meshes relative to a URDF read
+from a string, strips mesh paths by default and fuses static bodies (the
+end-effector link would disappear). :func:`prepare_urdf` rewrites the URDF
+text so that none of this happens: visuals dropped (only collision geometry
+is simulated), every mesh an absolute path, compiler options fixed.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from ltlmanip.errors import RobotError
+from ltlmanip.scene import RobotSpec
+
+NATIVE_MESHES = (".stl", ".obj", ".msh")
+"""Mesh formats MuJoCo decodes itself; others are converted by :mod:`ltlmanip.robot`."""
+
+COMPILER = {
+    "strippath": "false",
+    "fusestatic": "false",
+    "discardvisual": "true",
+    "balanceinertia": "true",
+    "boundmass": "0.001",
+    "boundinertia": "1e-6",
+}
+"""MuJoCo compiler options for the robot (``boundmass``: URDF links without an inertial)."""
+
+
+def prepare_urdf(robot: RobotSpec) -> str:
+    """URDF text of ``robot`` for ``MjSpec.from_string``; :class:`RobotError` if unusable."""
+    path = Path(robot.urdf)
+    try:
+        root = ET.fromstring(path.read_text())
+    except FileNotFoundError:
+        raise RobotError(f"{path}: URDF file not found") from None
+    except (OSError, ET.ParseError) as err:
+        raise RobotError(f"{path}: cannot parse URDF: {err}") from None
+    for link in root.iter("link"):
+        for visual in link.findall("visual"):
+            link.remove(visual)
+        for mesh in link.iter("mesh"):
+            uri = mesh.get("filename", "")
+            mesh.set("filename", str(resolve_mesh(path, robot.package_dirs, link.get("name"), uri)))
+    ext = root.find("mujoco")
+    if ext is None:
+        ext = ET.SubElement(root, "mujoco")
+    compiler = ext.find("compiler")
+    if compiler is None:
+        compiler = ET.SubElement(ext, "compiler")
+    for key, value in COMPILER.items():
+        compiler.set(key, value)
+    return ET.tostring(root, encoding="unicode")
+
+
+def resolve_mesh(urdf: Path, package_dirs, link: str | None, uri: str) -> Path:
+    """Absolute path of a URDF mesh ``uri``, found as :func:`ltlmanip.robot.load_robot` does."""
+    if uri.startswith("package://"):
+        pkg, _, rest = uri[len("package://") :].partition("/")
+        tried = []
+        for d in [*map(Path, package_dirs), urdf.parent]:
+            for cand in (d / pkg / rest, d / rest if d.name == pkg else None):
+                if cand is not None:
+                    tried.append(str(cand))
+                    if cand.is_file():
+                        return cand.resolve()
+        raise RobotError(
+            f"{urdf}: link {link!r}: mesh {uri!r} not found; looked in: "
+            f"{', '.join(tried)}; name package directories with robot.package_dirs"
+        )
+    p = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
+    p = p if p.is_absolute() else urdf.parent / p
+    if not p.is_file():
+        raise RobotError(f"{urdf}: link {link!r}: mesh file {p} not found")
+    return p.resolve()
