@@ -11,13 +11,22 @@ from ltlmanip.errors import PlanInvalidError
 @click.argument("scene", type=click.Path(dir_okay=False))
 @click.argument("spec", type=click.Path(dir_okay=False))
 @click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
-def validate(scene: str, spec: str, plan_file: str) -> None:
+@click.option(
+    "--physics",
+    is_flag=True,
+    help="Also replay the plan in MuJoCo (pip install 'ltlmanip[sim]'): TCP tracking, "
+    "unplanned contacts, where objects end; see docs/physics.md.",
+)
+def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
     """Check PLAN against SCENE and SPEC, independently of the planner.
 
     Replays the plan: every trajectory must start where the last ended, stay
     within joint limits and be collision-free under dense re-validation;
     objects move only while grasped; the resulting word must be accepted by
-    the spec's DFA. Exit 0 only when all of this holds, 5 otherwise.
+    the spec's DFA. With --physics the plan is also simulated in MuJoCo and
+    must track within 2 cm, make no unplanned contact and leave every object
+    within 1 cm of where it should be. Exit 0 only when all of this holds, 5
+    otherwise.
     """
     from ltlmanip.api import load_problem
     from ltlmanip.plan import PlanStatus, load_plan
@@ -25,6 +34,10 @@ def validate(scene: str, spec: str, plan_file: str) -> None:
 
     problem = load_problem(scene, spec)
     plan = load_plan(plan_file)
+    if physics:
+        from ltlmanip.cli._physics import check_physics_inputs
+
+        check_physics_inputs(plan, plan_file)
     checker = None
     if plan.status is not PlanStatus.TASK_ONLY:
         from ltlmanip.motion import build_backend
@@ -39,10 +52,15 @@ def validate(scene: str, spec: str, plan_file: str) -> None:
         click.echo(f"note: {scene} changed since the plan was made", err=True)
     if plan.inputs.get("spec_sha256") not in (None, problem.inputs["spec_sha256"]):
         click.echo(f"note: {spec} changed since the plan was made", err=True)
-    if not report.ok:
-        lines = "\n".join(f"  {f}" for f in report.findings)
+    findings = list(report.findings)
+    if physics:
+        from ltlmanip.cli._physics import run_physics
+
+        findings += run_physics(problem.scene, plan)
+    if findings:
+        lines = "\n".join(f"  {f}" for f in findings)
         raise PlanInvalidError(f"{plan_file} is not a valid plan:\n{lines}")
     click.echo(
         f"{plan_file}: valid ({report.actions} actions, {report.waypoints} waypoints "
-        "re-validated, word accepted)"
+        "re-validated, word accepted" + (", physics replay passed)" if physics else ")")
     )

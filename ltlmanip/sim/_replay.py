@@ -270,6 +270,7 @@ class _Replay:
             round(self.data.time / st.timestep),
             self.build_time,
             simulate_time,
+            f"MuJoCo {self.mj.__version__}",
         )
 
 

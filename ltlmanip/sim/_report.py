@@ -89,6 +89,8 @@ class PhysicsReport:
     """Wall seconds to build the MuJoCo model."""
     simulate_time: float
     """Wall seconds of simulation."""
+    engine: str = ""
+    """Simulator and version, e.g. ``MuJoCo 3.3.0``."""
 
     @property
     def ok(self) -> bool:

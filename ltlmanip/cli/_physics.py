@@ -1,0 +1,100 @@
+"""``validate --physics``: the MuJoCo replay's report as tables."""
+
+from __future__ import annotations
+
+import math
+
+import click
+
+from ltlmanip.errors import PlanFileError
+from ltlmanip.plan import Plan, PlanStatus
+from ltlmanip.scene import Scene
+from ltlmanip.sim import PhysicsReport, replay_plan, require_mujoco
+
+
+def check_physics_inputs(plan: Plan, plan_file: str) -> None:
+    """Fail early (exit 2) without MuJoCo or without trajectories to simulate."""
+    require_mujoco()
+    if plan.status is PlanStatus.TASK_ONLY:
+        raise PlanFileError(
+            f"{plan_file}: a task-only plan has no trajectories; --physics needs a motion plan"
+        )
+
+
+def run_physics(scene: Scene, plan: Plan) -> list[str]:
+    """Replay ``plan``, print the report, return its findings (prefixed ``physics:``)."""
+    report = replay_plan(scene, plan)
+    click.echo(render_physics(report))
+    return [f"physics: {f}" for f in report.findings]
+
+
+def _table(head: tuple[str, ...], rows: list[tuple], right_from: int = 4) -> list[str]:
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
+
+    def fmt(cells) -> str:
+        return "  ".join(
+            str(c).ljust(w) if i < right_from else str(c).rjust(w)
+            for i, (c, w) in enumerate(zip(cells, widths, strict=True))
+        ).rstrip()
+
+    return [fmt(head), *(fmt(r) for r in rows)]
+
+
+def render_physics(report: PhysicsReport) -> str:
+    """The report as text: per-action tracking, object end poses, unplanned contacts, verdict."""
+    st = report.settings
+    track_mm, rest_mm = st.tracking_tolerance * 1000, st.rest_tolerance * 1000
+    lines = [
+        f"physics replay ({report.engine}): {len(report.actions)} actions, "
+        f"{report.sim_time:.1f} s simulated in {report.simulate_time:.2f} s "
+        f"(model built in {report.build_time:.2f} s)",
+        "",
+    ]
+    rows = [
+        (
+            a.index,
+            a.kind,
+            a.obj or "-",
+            a.location or "-",
+            f"{a.start:.2f}",
+            f"{a.duration:.2f}",
+            f"{a.max_error * 1000:.1f}" + (" !" if a.max_error * 1000 > track_mm else ""),
+            a.contacts or "",
+        )
+        for a in report.actions
+    ]
+    head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts")
+    lines += _table(head, rows, right_from=4)
+    lines.append("")
+    rows = [
+        (
+            o.name,
+            o.location or "(held)",
+            f"{o.error * 1000:.1f}" + (" !" if o.error * 1000 > rest_mm else ""),
+            f"{math.degrees(o.tilt):.1f}",
+        )
+        for o in report.objects
+    ]
+    lines += _table(("object", "planned at", "end error mm", "tilt deg"), rows, right_from=2)
+    if report.contacts:
+        lines += ["", "unplanned contacts:"]
+        rows = [
+            (
+                c.action,
+                c.first,
+                c.second,
+                f"{c.start:.2f}",
+                f"{c.end:.2f}",
+                f"{c.depth * 1000:.1f}",
+            )
+            for c in report.contacts
+        ]
+        lines += _table(("action", "robot", "touches", "from s", "to s", "depth mm"), rows, 3)
+    worst = max((o.error for o in report.objects), default=0.0) * 1000
+    lines += [
+        "",
+        f"physics: {report.status.value}: TCP tracking {report.max_tracking_error * 1000:.1f} mm "
+        f"(limit {track_mm:.0f}), {len(report.contacts)} unplanned contacts, objects end within "
+        f"{worst:.1f} mm (limit {rest_mm:.0f})",
+    ]
+    return "\n".join(lines)

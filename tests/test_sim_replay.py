@@ -1,0 +1,88 @@
+"""The MuJoCo replay of real plans: bundled plans pass, a plan through the table fails."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import pytest
+from _sim_plans import PROBLEMS, dive_into_table, make_plan, make_task_only_plan
+
+from ltlmanip.errors import PlanFileError
+from ltlmanip.plan import load_plan
+from ltlmanip.scene import load_scene
+from ltlmanip.sim import PhysicsStatus, replay_plan
+
+
+@pytest.fixture(scope="module")
+def plans(tmp_path_factory):
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("LTLMANIP_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+        out = tmp_path_factory.mktemp("plans")
+        yield {name: make_plan(out, name) for name in PROBLEMS}
+
+
+def final_placements(scene, plan) -> dict:
+    where = {o.name: o.initial for o in scene.objects}
+    where.update({a.obj: a.location for a in plan.actions if a.kind == "place"})
+    return where
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_bundled_plan_passes(plans, name):
+    scene, plan = load_scene(PROBLEMS[name][0]), load_plan(plans[name])
+    report = replay_plan(scene, plan)
+    assert report.status is PhysicsStatus.PASSED, report.findings
+    assert report.ok and report.findings == () and report.contacts == ()
+    assert [a.kind for a in report.actions] == [a.kind for a in plan.actions]
+    assert 0 < report.max_tracking_error <= 0.02
+    assert report.sim_time >= sum(a.trajectory.duration for a in plan.actions)
+    where = final_placements(scene, plan)
+    assert {o.name: o.location for o in report.objects} == where
+    for o in report.objects:  # measured, not assumed: the planned pose is the location's
+        assert o.planned == scene.location(where[o.name]).pose.xyz
+        assert o.error <= 0.01 and o.tilt < 0.05
+
+
+@pytest.mark.slow
+def test_plan_through_the_table_fails_with_the_contact_named(plans, tmp_path):
+    tampered = tmp_path / "dive.json"
+    assert dive_into_table(plans["serving"], tampered) < -0.04
+    report = replay_plan(load_scene(PROBLEMS["serving"][0]), load_plan(tampered))
+    assert report.status is PhysicsStatus.FAILED
+    table = [c for c in report.contacts if c.second == "obstacle table"]
+    assert table and table[0].action == 1 and table[0].first.startswith("link panda_")
+    assert table[0].depth > 0 and table[0].end >= table[0].start
+    assert report.actions[0].contacts >= 1
+    assert report.actions[0].max_error > 0.02  # the table stops the arm
+    assert any("touches obstacle table" in f for f in report.findings)
+    assert any("action 1 (move): TCP tracking error" in f for f in report.findings)
+
+
+@pytest.mark.slow
+def test_an_object_held_at_the_end_ends_in_the_gripper(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    first = plan.actions[:3]
+    assert [a.kind for a in first] == ["move", "grasp", "hold"]
+    report = replay_plan(scene, dataclasses.replace(plan, actions=first))
+    assert report.ok, report.findings
+    can = next(o for o in report.objects if o.name == first[1].obj)
+    assert can.location is None and can.error <= 0.01
+    assert can.simulated[2] > scene.location(first[1].location).pose.xyz[2] + 0.05  # lifted
+
+
+def test_a_task_only_plan_is_refused(tmp_path):
+    path = make_task_only_plan(tmp_path, "serving")
+    with pytest.raises(PlanFileError, match="task-only plan has no trajectories"):
+        replay_plan(load_scene(PROBLEMS["serving"][0]), load_plan(path))
+
+
+def test_wrong_joint_names_are_a_finding(plans, tmp_path):
+    doc = json.loads(plans["bar"].read_text())
+    doc["actions"] = doc["actions"][:1]
+    doc["actions"][0]["trajectory"]["joint_names"][0] = "elbow"
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(doc))
+    report = replay_plan(load_scene(PROBLEMS["bar"][0]), load_plan(path))
+    assert not report.ok and "are not the scene's planning joints" in report.findings[0]
