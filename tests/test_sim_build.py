@@ -1,0 +1,165 @@
+"""Scenes compiled for MuJoCo: kinematics agree with ours, meshes load, objects rest."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+import trimesh
+from _sim_plans import PROBLEMS
+from test_robot_urdf import write_mesh_robot
+
+from ltlmanip.errors import RobotError, SimUnavailableError
+from ltlmanip.geometry import Pose
+from ltlmanip.robot import link_pose, load_robot
+from ltlmanip.scene import (
+    Box,
+    Location,
+    LocationGraph,
+    Mesh,
+    RobotSpec,
+    Scene,
+    SceneObject,
+    load_scene,
+)
+from ltlmanip.sim import GeomKind, build_sim
+
+
+def fk_model(robot: RobotSpec):
+    return load_robot(
+        robot.urdf,
+        ee_link=robot.ee_link,
+        joints=robot.joints,
+        T_world_base=robot.base.matrix(),
+        package_dirs=robot.package_dirs,
+        fixed_joints=robot.fixed_joints,
+    )
+
+
+def tcp_agrees(scene: Scene, samples: int = 5) -> float:
+    """Largest distance (m) between MuJoCo's TCP site and our FK over random configurations."""
+    sim, model = build_sim(scene), fk_model(scene.robot)
+    data = mujoco.MjData(sim.model)
+    rng = np.random.default_rng(0)
+    worst = 0.0
+    for q in rng.uniform(model.lower, model.upper, (samples, model.n_joints)):
+        data.qpos[sim.qpos] = q
+        mujoco.mj_kinematics(sim.model, data)
+        T = link_pose(model, q)
+        worst = max(worst, float(np.linalg.norm(data.site_xpos[sim.tcp_site] - T[:3, 3])))
+        R = data.site_xmat[sim.tcp_site].reshape(3, 3)
+        worst = max(worst, float(np.abs(R - T[:3, :3]).max()))
+    return worst
+
+
+def test_serving_scene_compiles_with_fixed_fingers_and_free_objects():
+    scene = load_scene(PROBLEMS["serving"][0])
+    sim = build_sim(scene)
+    m = sim.model
+    assert m.nq == 7 + 7 * len(scene.objects)  # fingers fixed at 0.04, one free joint per object
+    assert m.nu == 2 * 7 and m.neq == len(scene.objects)  # no mimic equality left
+    assert sim.joint_names == scene.robot.joints
+    kinds = {k: {sim.geom_label[g] for g in np.flatnonzero(sim.geom_kind == k)} for k in GeomKind}
+    assert kinds[GeomKind.OBSTACLE] == {"table", "napkins", "bottle"}
+    assert kinds[GeomKind.OBJECT] == {"can", "snack", "tipjar"}
+    assert {"panda_hand", "panda_leftfinger", "panda_rightfinger", "panda_link7"} == kinds[
+        GeomKind.GRIPPER
+    ]
+    assert "panda_link1" in kinds[GeomKind.ARM]
+    # the fingers sit where the planner's kinematics fold them (open, 0.04 m each)
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    fk = fk_model(scene.robot)
+    left = link_pose(fk, np.zeros(7), "panda_leftfinger")[:3, 3]
+    assert np.allclose(data.body("panda_leftfinger").xpos, left, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_tcp_site_agrees_with_our_forward_kinematics(name):
+    assert tcp_agrees(load_scene(PROBLEMS[name][0])) < 1e-6
+
+
+def test_the_robot_base_pose_is_applied():
+    scene = load_scene(PROBLEMS["serving"][0])
+    base = Pose.from_rpy((0.3, -0.2, 0.1), (0.0, 0.0, 0.7))
+    moved = dataclasses.replace(scene, robot=dataclasses.replace(scene.robot, base=base))
+    assert tcp_agrees(moved) < 1e-6
+
+
+def mesh_scene(urdf, pkgs, objects=()) -> Scene:
+    spec = RobotSpec(
+        urdf=urdf,
+        base=Pose(),
+        ee_link="tip",
+        joints=("j1", "j2"),
+        start=(0.0, 0.0),
+        package_dirs=(pkgs,),
+    )
+    loc = Location("a", Pose((0.6, 0, 0.05)), frozenset())
+    table = Box((0.4, 0.4, 0.02))
+    from ltlmanip.scene import Obstacle
+
+    return Scene(
+        "mesh",
+        "",
+        None,
+        spec,
+        (Obstacle("table", table, Pose((0.6, 0, -0.01))),),
+        (loc,),
+        tuple(objects),
+        LocationGraph(("I",), (("I", "a"),)),
+        "I",
+    )
+
+
+def test_a_mesh_urdf_with_package_uris_loads(tmp_path):
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    scene = mesh_scene(urdf, pkgs)
+    sim = build_sim(scene)
+    assert sum(sim.model.geom_type == mujoco.mjtGeom.mjGEOM_MESH) == 2
+    assert tcp_agrees(scene) < 1e-6
+
+
+def test_meshes_mujoco_cannot_decode_are_converted(tmp_path):
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    arm = pkgs / "meshbot" / "meshes" / "arm.ply"
+    trimesh.creation.box((0.3, 0.05, 0.05)).export(arm)
+    urdf.write_text(urdf.read_text().replace("meshes/arm.stl", "meshes/arm.ply"))
+    jar = tmp_path / "jar.ply"
+    trimesh.creation.cylinder(radius=0.03, height=0.1).export(jar)
+    obj = SceneObject("jar", Mesh(jar), "a", Pose((0, 0, 0.02)))
+    sim = build_sim(mesh_scene(urdf, pkgs, [obj]))
+    assert sum(sim.model.geom_type == mujoco.mjtGeom.mjGEOM_MESH) == 3
+    data = mujoco.MjData(sim.model)
+    for _ in range(150):  # the converted jar stands on the table where the scene puts it
+        mujoco.mj_step(sim.model, data)
+    assert np.linalg.norm(data.xpos[sim.objects["jar"].body] - (0.6, 0, 0.05)) < 1e-3
+
+
+def test_a_missing_mesh_names_the_link_and_where_it_looked(tmp_path):
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    (pkgs / "meshbot" / "meshes" / "base.stl").unlink()
+    with pytest.raises(RobotError, match=r"link 'base': mesh 'package://meshbot/.*not found"):
+        build_sim(mesh_scene(urdf, pkgs))
+
+
+def test_objects_rest_where_the_scene_puts_them():
+    scene = load_scene(PROBLEMS["serving"][0])
+    sim = build_sim(scene)
+    data = mujoco.MjData(sim.model)
+    data.qpos[sim.qpos] = data.ctrl[sim.position_actuators] = scene.robot.start
+    for _ in range(250):  # half a second, the arm holding its start
+        mujoco.mj_step(sim.model, data)
+    for obj in scene.objects:
+        at = np.array(scene.location(obj.initial).pose.xyz)
+        assert np.linalg.norm(data.xpos[sim.objects[obj.name].body] - at) < 1e-3
+    assert np.abs(data.qpos[sim.qpos] - scene.robot.start).max() < 1e-3
+
+
+def test_without_mujoco_the_error_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # what an environment without it does
+    with pytest.raises(SimUnavailableError, match=r"pip install 'ltlmanip\[sim\]'"):
+        build_sim(load_scene(PROBLEMS["serving"][0]))

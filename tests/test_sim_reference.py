@@ -1,0 +1,47 @@
+"""The planned motion sampled on the simulation clock: linear pieces, or Hermite with velocities."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from ltlmanip.plan import Trajectory
+from ltlmanip.sim._reference import sample
+
+TRAJ = Trajectory(("a", "b"), ((0.0, 1.0), (1.0, 1.0), (1.0, -1.0)), (0.0, 1.0, 3.0))
+
+
+def test_linear_pieces_at_constant_velocity():
+    Q, V = sample(TRAJ, np.array([0.0, 0.5, 1.0, 2.0, 3.0, 4.0]))
+    assert np.allclose(Q, [[0, 1], [0.5, 1], [1, 1], [1, 0], [1, -1], [1, -1]])
+    assert np.allclose(V[:2], [[1, 0], [1, 0]]) and np.allclose(V[3], [0, -1])
+    assert np.allclose(V[-1], [0, -1])  # past the end: the last piece's velocity, clipped time
+
+
+def test_a_single_waypoint_holds_still():
+    Q, V = sample(Trajectory(("a",), ((0.3,),), (0.0,)), np.array([0.0, 1.0]))
+    assert np.allclose(Q, 0.3) and np.allclose(V, 0.0)
+
+
+def test_repeated_times_do_not_divide_by_zero():
+    traj = Trajectory(("a",), ((0.0,), (1.0,), (2.0,)), (0.0, 1.0, 1.0))
+    Q, V = sample(traj, np.array([0.5, 1.0]))
+    assert np.all(np.isfinite(Q)) and np.all(np.isfinite(V)) and np.isclose(Q[0, 0], 0.5)
+
+
+@given(st.lists(st.floats(-2, 2), min_size=6, max_size=6))
+def test_hermite_interpolates_positions_and_velocities(values):
+    P = np.array(values[:3])[:, None]
+    W = np.array(values[3:])[:, None]
+    traj = SimpleNamespace(positions=P.tolist(), times=(0.0, 0.5, 1.5), velocities=W.tolist())
+    Q, V = sample(traj, np.array([0.0, 0.5, 1.5]))
+    assert np.allclose(Q, P) and np.allclose(V, W)
+    # the derivative the sampler reports is the derivative of the positions it reports
+    s = np.linspace(0.01, 1.49, 200)
+    _, Vs = sample(traj, s)
+    Qh, _ = sample(traj, s + 1e-6)
+    Ql, _ = sample(traj, s - 1e-6)
+    assert np.allclose((Qh - Ql) / 2e-6, Vs, atol=1e-4)
