@@ -3,15 +3,11 @@
 Robot links never touch anything but, during a grasp or a place of object
 ``o`` at ``l``, the gripper may touch ``o`` and the held ``o`` may touch the
 obstacles that support it at ``l``. Contacts between resting objects and
-their supports are physics, not plan: they are not watched. A pair in
-allowed contact stays allowed while it keeps touching, with gaps of at most
-``grace`` seconds (the simulated arm lags the plan a little, so a gripper may
-still graze the object it just placed when the next action starts).
+their supports are physics, not plan: they are not watched.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,14 +29,12 @@ class Allowance:
 class ContactLog:
     """Collects unplanned contacts step by step, one :class:`Contact` per pair and action."""
 
-    def __init__(self, sim: SimModel, grace: float):
-        self.sim, self.grace_time = sim, grace
+    def __init__(self, sim: SimModel):
+        self.sim = sim
         self.robot = np.isin(sim.geom_kind, (GeomKind.ARM, GeomKind.GRIPPER))
         self.watch = self.robot.copy()
         self.held: str | None = None
         self.open: dict[tuple[int, str, str], list] = {}
-        self.grace: dict[tuple[str, str], float] = {}
-        """Pairs in allowed (or graced) contact: the last time they touched."""
 
     def hold(self, obj: str | None) -> None:
         """Watch the held object's geoms too (None: nothing is held)."""
@@ -52,17 +46,13 @@ class ContactLog:
     def record(self, data, action: int, allow: Allowance, time: float) -> None:
         """Log this step's contacts (``data`` a ``mujoco.MjData`` after a step)."""
         n = data.ncon
-        rows: list[int] = []
-        if n:
-            geoms = data.contact.geom[:n]
-            rows = np.flatnonzero(self.watch[geoms].any(axis=1)).tolist()
-        if not rows:
+        if n == 0:
             return
+        geoms = data.contact.geom[:n]
         dist = data.contact.dist[:n]
-        for r in rows:
+        for r in np.flatnonzero(self.watch[geoms].any(axis=1)).tolist():
             pair, allowed = self.classify(int(geoms[r, 0]), int(geoms[r, 1]), allow)
-            if allowed or time - self.grace.get(pair, -math.inf) <= self.grace_time:
-                self.grace[pair] = time
+            if allowed:
                 continue
             key = (action, *pair)
             entry = self.open.get(key)

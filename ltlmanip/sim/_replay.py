@@ -61,7 +61,7 @@ class _Replay:
             fixed_joints=robot.fixed_joints,
         )
         self.data = self.mj.MjData(sim.model)
-        self.log = ContactLog(sim, settings.contact_grace)
+        self.log = ContactLog(sim)
         self.findings: list[str] = []
         self.placements = {o.name: o.initial for o in scene.objects}
         self.held: str | None = None

@@ -26,9 +26,6 @@ class SimSettings:
     """Max distance (m) between the planned and the simulated TCP for a pass."""
     rest_tolerance: float = 0.01
     """Max distance (m) between where an object ends and where the plan puts it, for a pass."""
-    contact_grace: float = 0.1
-    """Seconds an allowed contact may break and resume and still count as the same, allowed,
-    contact (into the next action too: the simulated arm lags the plan)."""
     support_gap: float = 0.002
     """An obstacle within this distance (m) of an object resting at a location supports it there."""
 
