@@ -32,6 +32,12 @@ class ContactLog:
     def __init__(self, sim: SimModel):
         self.sim = sim
         self.robot = np.isin(sim.geom_kind, (GeomKind.ARM, GeomKind.GRIPPER))
+        self.gripper = (sim.geom_kind == GeomKind.GRIPPER).tolist()
+        role = {GeomKind.ARM: "link", GeomKind.GRIPPER: "link", GeomKind.OBSTACLE: "obstacle"}
+        self.sides = [
+            (role.get(GeomKind(k), "object"), label)
+            for k, label in zip(sim.geom_kind.tolist(), sim.geom_label, strict=True)
+        ]
         self.watch = self.robot.copy()
         self.held: str | None = None
         self.open: dict[tuple[int, str, str], list] = {}
@@ -63,12 +69,8 @@ class ContactLog:
                 entry[1], entry[2] = time, max(entry[2], depth)
 
     def side(self, g: int) -> tuple[str, str]:
-        kind, label = self.sim.geom_kind[g], self.sim.geom_label[g]
-        if kind in (GeomKind.ARM, GeomKind.GRIPPER):
-            return "link", label
-        if kind == GeomKind.OBJECT:
-            return ("held" if label == self.held else "object"), label
-        return "obstacle", label
+        side = self.sides[g]
+        return ("held", side[1]) if side == ("object", self.held) else side
 
     def classify(self, g1: int, g2: int, allow: Allowance) -> tuple[tuple[str, str], bool]:
         """``(robot side, other side)`` labels of a contact, and whether ``allow`` allows it."""
@@ -77,8 +79,7 @@ class ContactLog:
             a, b, g1, g2 = b, a, g2, g1
         if b[0] == "link":
             a, b, g1, g2 = b, a, g2, g1
-        gripper = self.sim.geom_kind[g1] == GeomKind.GRIPPER
-        allowed = (gripper and b == ("object", allow.obj)) or (
+        allowed = (self.gripper[g1] and b == ("object", allow.obj)) or (
             a == ("held", allow.obj) and b[0] == "obstacle" and b[1] in allow.supports
         )
         return (f"{a[0]} {a[1]}", f"{b[0]} {b[1]}"), allowed

@@ -106,7 +106,7 @@ class _Replay:
         Q, V = sample(traj, s)
         X = link_poses_batch(self.robot, Q)[:, :3, 3]
         switch, allow = self.contact_step(action, s), self.allowance(action)
-        err = np.empty(n) if n else np.linalg.norm(data.site_xpos[sim.tcp_site] - X, axis=1)
+        tcp = np.empty((n, 3)) if n else data.site_xpos[sim.tcp_site][None].copy()
         before = len(self.log.open)
         for k in range(n):
             if k == switch:
@@ -114,7 +114,7 @@ class _Replay:
             data.ctrl[sim.position_actuators] = Q[k]
             data.ctrl[sim.velocity_actuators] = V[k]
             mj.mj_step(sim.model, data)
-            err[k] = np.linalg.norm(data.site_xpos[sim.tcp_site] - X[k])
+            tcp[k] = data.site_xpos[sim.tcp_site]
             self.log.record(data, index, allow, float(data.time))
         if switch is not None and switch >= n:  # contact at the end (or a still action)
             self.switch(action)
@@ -126,7 +126,7 @@ class _Replay:
             action.location,
             start,
             duration,
-            float(err.max()),
+            float(np.linalg.norm(tcp - X, axis=1).max()),
             len(self.log.open) - before,
         )
 
