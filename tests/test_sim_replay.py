@@ -58,6 +58,7 @@ def test_plan_through_the_table_fails_with_the_contact_named(plans, tmp_path):
     assert report.actions[0].max_error > 0.02  # the table stops the arm
     assert any("touches obstacle table" in f for f in report.findings)
     assert any("action 1 (move): TCP tracking error" in f for f in report.findings)
+    assert any(o.error > 0.01 for o in report.objects)  # the arm knocked objects over
 
 
 @pytest.mark.slow
@@ -86,3 +87,19 @@ def test_wrong_joint_names_are_a_finding(plans, tmp_path):
     path.write_text(json.dumps(doc))
     report = replay_plan(load_scene(PROBLEMS["bar"][0]), load_plan(path))
     assert not report.ok and "are not the scene's planning joints" in report.findings[0]
+
+
+@pytest.mark.slow
+def test_a_grasp_where_the_object_is_not_misses(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    first = plan.actions[:3]  # move to the can at T4, grasp it, carry it away
+    can = scene.object(first[1].obj)
+    elsewhere = dataclasses.replace(can, initial="T1")  # ... but the can stands at T1
+    objects = tuple(elsewhere if o is can else o for o in scene.objects)
+    report = replay_plan(
+        dataclasses.replace(scene, objects=objects), dataclasses.replace(plan, actions=first)
+    )
+    assert not report.ok and report.actions[1].missed
+    assert "action 2 (grasp): can is" in report.findings[0] and "not grasped" in report.findings[0]
+    end = next(o for o in report.objects if o.name == can.name)
+    assert end.location == "T1" and end.error < 1e-3  # nothing welded: it stayed put

@@ -60,17 +60,20 @@ def render_physics(report: PhysicsReport) -> str:
             f"{a.duration:.2f}",
             f"{a.max_error * 1000:.1f}" + (" !" if a.max_error * 1000 > track_mm else ""),
             a.contacts or "",
+            "missed" if a.missed else "",
         )
         for a in report.actions
     ]
-    head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts")
+    head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts", "")
     lines += _table(head, rows, right_from=4)
     lines.append("")
     rows = [
         (
             o.name,
             o.location or "(held)",
-            f"{o.error * 1000:.1f}" + (" !" if o.error * 1000 > rest_mm else ""),
+            "fell off !"
+            if o.fell
+            else f"{o.error * 1000:.1f}" + (" !" * (o.error * 1000 > rest_mm)),
             f"{math.degrees(o.tilt):.1f}",
         )
         for o in report.objects
@@ -91,10 +94,15 @@ def render_physics(report: PhysicsReport) -> str:
         ]
         lines += _table(("action", "robot", "touches", "from s", "to s", "depth mm"), rows, 3)
     worst = max((o.error for o in report.objects), default=0.0) * 1000
+    ends = f"objects end within {worst:.1f} mm (limit {rest_mm:.0f})"
+    if any(o.fell for o in report.objects):
+        ends = "an object fell off the scene"
+    missed = sum(a.missed for a in report.actions)
+    if missed:
+        ends += f", {missed} missed grasps"
     lines += [
         "",
         f"physics: {report.status.value}: TCP tracking {report.max_tracking_error * 1000:.1f} mm "
-        f"(limit {track_mm:.0f}), {len(report.contacts)} unplanned contacts, objects end within "
-        f"{worst:.1f} mm (limit {rest_mm:.0f})",
+        f"(limit {track_mm:.0f}), {len(report.contacts)} unplanned contacts, {ends}",
     ]
     return "\n".join(lines)

@@ -63,6 +63,7 @@ class _Replay:
         self.data = self.mj.MjData(sim.model)
         self.log = ContactLog(sim)
         self.findings: list[str] = []
+        self.missed: set[int] = set()
         self.placements = {o.name: o.initial for o in scene.objects}
         self.held: str | None = None
         first = plan.actions[0].trajectory if plan.actions else None
@@ -110,14 +111,14 @@ class _Replay:
         before = len(self.log.open)
         for k in range(n):
             if k == switch:
-                self.switch(action)
+                self.switch(index, action)
             data.ctrl[sim.position_actuators] = Q[k]
             data.ctrl[sim.velocity_actuators] = V[k]
             mj.mj_step(sim.model, data)
             tcp[k] = data.site_xpos[sim.tcp_site]
             self.log.record(data, index, allow, float(data.time))
         if switch is not None and switch >= n:  # contact at the end (or a still action)
-            self.switch(action)
+            self.switch(index, action)
         self.q_last = Q[-1]
         return ActionTrack(
             index,
@@ -128,6 +129,7 @@ class _Replay:
             duration,
             float(np.linalg.norm(tcp - X, axis=1).max()),
             len(self.log.open) - before,
+            index in self.missed,
         )
 
     def settle(self, last: int) -> None:
@@ -167,14 +169,31 @@ class _Replay:
             self._supports[key] = supports(self.mj, self.sim, obj, pose, self.settings.support_gap)
         return Allowance(obj, self._supports[key])
 
-    def switch(self, action: PlanAction) -> None:
-        """The contact moment of a grasp (weld) or a place (release)."""
+    def switch(self, index: int, action: PlanAction) -> None:
+        """The contact moment of a grasp (weld, if the object is there) or a place (release)."""
         assert action.obj is not None and action.location is not None
         if action.kind == "grasp":
-            self.grasp(action.obj)
+            miss = self.grasp_miss(action.obj)
+            if miss <= self.settings.grasp_tolerance:
+                self.grasp(action.obj)
+            else:
+                self.missed.add(index)
+                self.findings.append(
+                    f"action {index} (grasp): {action.obj} is {miss * 1000:.1f} mm from where the "
+                    f"gripper would hold it (> {self.settings.grasp_tolerance * 1000:.1f} mm): "
+                    "not grasped"
+                )
         else:
             self.release()
             self.placements[action.obj] = action.location
+
+    def grasp_miss(self, obj: str) -> float:
+        """Distance (m) between ``obj`` and where the grasp pose puts it relative to the gripper."""
+        data, e = self.data, self.sim.ee_body
+        T_world_ee = np.eye(4)
+        T_world_ee[:3, :3], T_world_ee[:3, 3] = data.xmat[e].reshape(3, 3), data.xpos[e]
+        expected = T_world_ee @ np.linalg.inv(self.scene.object(obj).grasp.matrix())
+        return float(np.linalg.norm(data.xpos[self.sim.objects[obj].body] - expected[:3, 3]))
 
     def grasp(self, obj: str) -> None:
         """Weld ``obj`` to the end effector at their current relative pose."""
@@ -214,6 +233,10 @@ class _Replay:
     def objects(self) -> tuple[ObjectEnd, ...]:
         data, out = self.data, []
         ee = link_poses_batch(self.robot, self.q_last[None])[0]
+        geoms = [g for gs in self.sim.obstacle_geoms.values() for g in gs]
+        floor = min(
+            (data.geom_xpos[g, 2] - self.sim.model.geom_rbound[g] for g in geoms), default=0.0
+        )
         for obj in self.scene.objects:
             if self.placements.get(obj.name) is None or obj.name == self.held:
                 planned, loc = ee @ np.linalg.inv(obj.grasp.matrix()), None
@@ -232,6 +255,7 @@ class _Replay:
                     _xyz(pos),
                     float(np.linalg.norm(pos - planned[:3, 3])),
                     tilt,
+                    bool(pos[2] < floor),
                 )
             )
         return tuple(out)
@@ -252,7 +276,12 @@ class _Replay:
                 f"(t = {c.start:.2f}-{c.end:.2f} s, {c.depth * 1000:.1f} mm deep), not allowed"
             )
         for o in objects:
-            if o.error > st.rest_tolerance:
+            if o.fell:
+                findings.append(
+                    f"object {o.name} fell off the scene (ends at z = {o.simulated[2]:.3g} m, "
+                    f"below every obstacle)"
+                )
+            elif o.error > st.rest_tolerance:
                 where = f"at {o.location}" if o.location else "in the gripper"
                 findings.append(
                     f"object {o.name} ends {o.error * 1000:.1f} mm from its planned pose {where}"

@@ -33,6 +33,8 @@ class ActionTrack:
     """Largest distance (m) between the planned and the simulated TCP during the action."""
     contacts: int
     """Unplanned contacts that began during the action."""
+    missed: bool = False
+    """A grasp whose object was not where the gripper would hold it: nothing was welded."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +70,8 @@ class ObjectEnd:
     """Distance (m) between the two."""
     tilt: float
     """Angle (rad) between the planned and the simulated object z axes."""
+    fell: bool = False
+    """It ended below every obstacle: it fell off the scene (which has no floor)."""
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,9 @@ class SimSettings:
     """Max distance (m) between the planned and the simulated TCP for a pass."""
     rest_tolerance: float = 0.01
     """Max distance (m) between where an object ends and where the plan puts it, for a pass."""
+    grasp_tolerance: float = 0.02
+    """At a grasp's contact, the object must be within this distance (m) of where the grasp
+    pose puts it relative to the simulated gripper, or the grasp misses (no weld)."""
     support_gap: float = 0.002
     """An obstacle within this distance (m) of an object resting at a location supports it there."""
 
