@@ -145,8 +145,8 @@ class PlanInvalidError(LtlManipError):
 class SimUnavailableError(InputError):
     """A physics replay was asked for but MuJoCo (the ``sim`` extra) is not installed."""
 
-    def __init__(self, what: str = "the physics replay"):
+    def __init__(self, problem: str = "which is not installed"):
         super().__init__(
-            f"{what} needs MuJoCo, which is not installed; install it with "
+            f"the physics replay needs MuJoCo, {problem}; install it with "
             "pip install 'ltlmanip[sim]'"
         )

@@ -30,13 +30,14 @@ def build_sim(scene: Scene, settings: SimSettings = DEFAULT_SETTINGS) -> SimMode
     if scene.robot is None:
         raise SceneError(scene.path or scene.name, "robot", "a physics replay needs a robot")
     robot = scene.robot
+    urdf = prepare_urdf(robot)
     try:
-        spec = mj.MjSpec.from_string(prepare_urdf(robot))
+        spec = mj.MjSpec.from_string(urdf.text)
     except ValueError as err:
         raise RobotError(f"{robot.urdf}: MuJoCo cannot read the URDF: {err}") from None
     _convert_meshes(mj, spec)
     _check_joints(spec, robot)
-    _fix_joints(mj, spec, robot)
+    _fix_joints(mj, spec, robot, urdf.mimic)
     robot_bodies = [b for b in spec.bodies if b.name != "world"]
     if robot.ee_link not in {b.name for b in robot_bodies}:
         raise RobotError(f"{robot.urdf}: ee_link {robot.ee_link!r} is not a link of the URDF")
@@ -58,10 +59,8 @@ def build_sim(scene: Scene, settings: SimSettings = DEFAULT_SETTINGS) -> SimMode
         joint = spec.joint(name)
         if joint.armature == 0:
             joint.armature = settings.armature
-        pos = spec.add_actuator(name=f"pos:{name}", target=name, trntype=mj.mjtTrn.mjTRN_JOINT)
-        pos.set_to_position(kp=1.0)
-        vel = spec.add_actuator(name=f"vel:{name}", target=name, trntype=mj.mjtTrn.mjTRN_JOINT)
-        vel.set_to_velocity(kv=1.0)
+        _add_servo(mj, spec, f"pos:{name}", name, bias=(0.0, -1.0, 0.0))
+        _add_servo(mj, spec, f"vel:{name}", name, bias=(0.0, 0.0, -1.0))
     for ob in scene.obstacles:
         geom = _add_geom(mj, spec, spec.worldbody, f"obstacle:{ob.name}", ob.geometry)
         geom.pos, geom.quat = list(ob.pose.xyz), list(ob.pose.quat)
@@ -77,16 +76,18 @@ def build_sim(scene: Scene, settings: SimSettings = DEFAULT_SETTINGS) -> SimMode
         geom.contype, geom.conaffinity = CONTACT_BITS["env"]
         geom.rgba = [*obj.color, 1.0]
         kinds[geom.name], labels[geom.name] = GeomKind.OBJECT, obj.name
-        spec.add_equality(
+        weld = spec.add_equality(
             name=f"weld:{obj.name}",
             type=mj.mjtEq.mjEQ_WELD,
             objtype=mj.mjtObj.mjOBJ_BODY,
             name1=robot.ee_link,
             name2=body.name,
             active=False,
-            data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
             solref=[2 * settings.timestep, 1.0],
         )
+        data = [0.0] * len(weld.data)  # anchor, relative pose (set at the grasp), torquescale
+        data[6] = data[10] = 1.0
+        weld.data = data
     spec.option.timestep = settings.timestep
     spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
     try:
@@ -115,6 +116,14 @@ def _tune(mj, sim: SimModel, start, settings: SimSettings) -> None:
         model.actuator_gainprm[v, 0], model.actuator_biasprm[v, 2] = kv, -kv
 
 
+def _add_servo(mj, spec, name: str, joint: str, bias: tuple[float, float, float]) -> None:
+    """A joint actuator ``gain * ctrl + bias · (1, q, qdot)``; gains are set by :func:`_tune`."""
+    act = spec.add_actuator(name=name, target=joint, trntype=mj.mjtTrn.mjTRN_JOINT)
+    act.gaintype, act.biastype = mj.mjtGain.mjGAIN_FIXED, mj.mjtBias.mjBIAS_AFFINE
+    act.gainprm = [1.0] + [0.0] * (len(act.gainprm) - 1)
+    act.biasprm = [*bias] + [0.0] * (len(act.biasprm) - 3)
+
+
 def _check_joints(spec, robot: RobotSpec) -> None:
     names = {j.name for j in spec.joints}
     for name in robot.joints:
@@ -131,37 +140,42 @@ def _joint_value(spec, robot: RobotSpec, joint, mimic: dict) -> float:
     if joint.name in robot.fixed_joints:
         return float(robot.fixed_joints[joint.name])
     if joint.name in mimic:
-        source, offset, multiplier = mimic[joint.name]
+        source, multiplier, offset = mimic[joint.name]
         return offset + multiplier * _joint_value(spec, robot, spec.joint(source), mimic)
     lo, hi = (float(v) for v in joint.range)
     return 0.0 if lo >= hi or lo <= 0.0 <= hi else lo
 
 
-def _fix_joints(mj, spec, robot: RobotSpec) -> None:
+def _fix_joints(mj, spec, robot: RobotSpec, mimic: dict) -> None:
     """Fold non-planning joints into their bodies at their scene values; drop their mimics."""
-    mimic = {}
-    for eq in list(spec.equalities):
-        if eq.type == mj.mjtEq.mjEQ_JOINT and eq.name2:
-            mimic[eq.name1] = (eq.name2, float(eq.data[0]), float(eq.data[1]))
+    for name, (source, _, _) in mimic.items():
+        if source in robot.joints:
+            raise RobotError(
+                f"{robot.urdf}: joint {name!r} mimics planning joint {source!r}; "
+                "the physics replay cannot drive mimic joints of planning joints"
+            )
     values = {
         j.name: _joint_value(spec, robot, j, mimic)
         for j in spec.joints
         if j.name not in robot.joints
     }
-    for eq in list(spec.equalities):
+    for eq in list(spec.equalities):  # MuJoCo >= 4 turns URDF mimics into joint equalities
         if eq.type == mj.mjtEq.mjEQ_JOINT and eq.name1 in values:
-            if eq.name2 and eq.name2 not in values:
-                raise RobotError(
-                    f"{robot.urdf}: joint {eq.name1!r} mimics planning joint {eq.name2!r}; "
-                    "the physics replay cannot drive mimic joints of planning joints"
-                )
-            spec.delete(eq)
+            _delete(spec, eq)
     for joint in list(spec.joints):
         if joint.name in values:
             body = joint.parent
             T = _pose_matrix(body.pos, body.quat) @ _joint_motion(mj, joint, values[joint.name])
             body.pos, body.quat = list(T[:3, 3]), list(_quat(mj, T[:3, :3]))
-            spec.delete(joint)
+            _delete(spec, joint)
+
+
+def _delete(spec, element) -> None:
+    """Remove ``element`` from ``spec`` (``MjSpec.delete`` or, before it, ``element.delete``)."""
+    if hasattr(spec, "delete"):
+        spec.delete(element)
+    else:
+        element.delete()
 
 
 def _joint_motion(mj, joint, value: float) -> np.ndarray:

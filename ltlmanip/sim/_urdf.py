@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import NamedTuple
 
 from ltlmanip.errors import RobotError
 from ltlmanip.scene import RobotSpec
@@ -29,8 +30,16 @@ COMPILER = {
 """MuJoCo compiler options for the robot (``boundmass``: URDF links without an inertial)."""
 
 
-def prepare_urdf(robot: RobotSpec) -> str:
-    """URDF text of ``robot`` for ``MjSpec.from_string``; :class:`RobotError` if unusable."""
+class PreparedUrdf(NamedTuple):
+    text: str
+    """URDF for ``MjSpec.from_string``."""
+    mimic: dict[str, tuple[str, float, float]]
+    """Mimic joints: joint -> (source joint, multiplier, offset), read from the URDF (MuJoCo
+    versions differ in whether they turn them into equalities)."""
+
+
+def prepare_urdf(robot: RobotSpec) -> PreparedUrdf:
+    """``robot``'s URDF ready for MuJoCo; :class:`RobotError` if unusable."""
     path = Path(robot.urdf)
     try:
         root = ET.fromstring(path.read_text())
@@ -41,6 +50,8 @@ def prepare_urdf(robot: RobotSpec) -> str:
     for link in root.iter("link"):
         for visual in link.findall("visual"):
             link.remove(visual)
+        for i, col in enumerate(link.findall("collision")):
+            col.set("name", col.get("name") or f"{link.get('name')}:{i}")
         for mesh in link.iter("mesh"):
             uri = mesh.get("filename", "")
             mesh.set("filename", str(resolve_mesh(path, robot.package_dirs, link.get("name"), uri)))
@@ -52,7 +63,13 @@ def prepare_urdf(robot: RobotSpec) -> str:
         compiler = ET.SubElement(ext, "compiler")
     for key, value in COMPILER.items():
         compiler.set(key, value)
-    return ET.tostring(root, encoding="unicode")
+    mimic = {}
+    for joint in root.iter("joint"):
+        m = joint.find("mimic")
+        if m is not None and joint.get("name"):
+            scale, offset = float(m.get("multiplier", 1.0)), float(m.get("offset", 0.0))
+            mimic[joint.get("name", "")] = (m.get("joint", ""), scale, offset)
+    return PreparedUrdf(ET.tostring(root, encoding="unicode"), mimic)
 
 
 def resolve_mesh(urdf: Path, package_dirs, link: str | None, uri: str) -> Path:
