@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ltlmanip.plan import Trajectory
-from ltlmanip.sim._reference import sample
+from ltlmanip.sim import sample_reference as sample
 
 TRAJ = Trajectory(("a", "b"), ((0.0, 1.0), (1.0, 1.0), (1.0, -1.0)), (0.0, 1.0, 3.0))
 

@@ -42,14 +42,26 @@ def _table(head: tuple[str, ...], rows: list[tuple], right_from: int = 4) -> lis
 
 def render_physics(report: PhysicsReport) -> str:
     """The report as text: per-action tracking, object end poses, unplanned contacts, verdict."""
-    st = report.settings
-    track_mm, rest_mm = st.tracking_tolerance * 1000, st.rest_tolerance * 1000
     lines = [
         f"physics replay ({report.engine}): {len(report.actions)} actions, "
         f"{report.sim_time:.1f} s simulated in {report.simulate_time:.2f} s "
         f"(model built in {report.build_time:.2f} s)",
         "",
+        *_action_lines(report),
+        "",
+        *_object_lines(report),
     ]
+    if report.contacts:
+        lines += ["", "unplanned contacts:", *_contact_lines(report)]
+    return "\n".join([*lines, "", _verdict(report)])
+
+
+def _flag(value_mm: float, limit_mm: float) -> str:
+    return f"{value_mm:.1f}" + (" !" if value_mm > limit_mm else "")
+
+
+def _action_lines(report: PhysicsReport) -> list[str]:
+    limit = report.settings.tracking_tolerance * 1000
     rows = [
         (
             a.index,
@@ -58,51 +70,49 @@ def render_physics(report: PhysicsReport) -> str:
             a.location or "-",
             f"{a.start:.2f}",
             f"{a.duration:.2f}",
-            f"{a.max_error * 1000:.1f}" + (" !" if a.max_error * 1000 > track_mm else ""),
+            _flag(a.max_error * 1000, limit),
             a.contacts or "",
             "missed" if a.missed else "",
         )
         for a in report.actions
     ]
     head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts", "")
-    lines += _table(head, rows, right_from=4)
-    lines.append("")
+    return _table(head, rows, right_from=4)
+
+
+def _object_lines(report: PhysicsReport) -> list[str]:
+    limit = report.settings.rest_tolerance * 1000
     rows = [
         (
             o.name,
             o.location or "(held)",
-            "fell off !"
-            if o.fell
-            else f"{o.error * 1000:.1f}" + (" !" * (o.error * 1000 > rest_mm)),
+            "fell off !" if o.fell else _flag(o.error * 1000, limit),
             f"{math.degrees(o.tilt):.1f}",
         )
         for o in report.objects
     ]
-    lines += _table(("object", "planned at", "end error mm", "tilt deg"), rows, right_from=2)
-    if report.contacts:
-        lines += ["", "unplanned contacts:"]
-        rows = [
-            (
-                c.action,
-                c.first,
-                c.second,
-                f"{c.start:.2f}",
-                f"{c.end:.2f}",
-                f"{c.depth * 1000:.1f}",
-            )
-            for c in report.contacts
-        ]
-        lines += _table(("action", "robot", "touches", "from s", "to s", "depth mm"), rows, 3)
+    return _table(("object", "planned at", "end error mm", "tilt deg"), rows, right_from=2)
+
+
+def _contact_lines(report: PhysicsReport) -> list[str]:
+    rows = [
+        (c.action, c.first, c.second, f"{c.start:.2f}", f"{c.end:.2f}", f"{c.depth * 1000:.1f}")
+        for c in report.contacts
+    ]
+    return _table(("action", "robot", "touches", "from s", "to s", "depth mm"), rows, 3)
+
+
+def _verdict(report: PhysicsReport) -> str:
+    st = report.settings
     worst = max((o.error for o in report.objects), default=0.0) * 1000
-    ends = f"objects end within {worst:.1f} mm (limit {rest_mm:.0f})"
+    ends = f"objects end within {worst:.1f} mm (limit {st.rest_tolerance * 1000:.0f})"
     if any(o.fell for o in report.objects):
         ends = "an object fell off the scene"
     missed = sum(a.missed for a in report.actions)
     if missed:
         ends += f", {missed} missed grasps"
-    lines += [
-        "",
+    return (
         f"physics: {report.status.value}: TCP tracking {report.max_tracking_error * 1000:.1f} mm "
-        f"(limit {track_mm:.0f}), {len(report.contacts)} unplanned contacts, {ends}",
-    ]
-    return "\n".join(lines)
+        f"(limit {st.tracking_tolerance * 1000:.0f}), {len(report.contacts)} unplanned contacts, "
+        f"{ends}"
+    )

@@ -7,6 +7,7 @@ imported when a model is built, and its absence raises
 
 from ltlmanip.sim._build import build_sim
 from ltlmanip.sim._model import GeomKind, SimModel, SimObject
+from ltlmanip.sim._reference import sample as sample_reference
 from ltlmanip.sim._replay import replay_plan
 from ltlmanip.sim._report import ActionTrack, Contact, ObjectEnd, PhysicsReport, PhysicsStatus
 from ltlmanip.sim._require import require_mujoco
@@ -25,4 +26,5 @@ __all__ = [
     "build_sim",
     "replay_plan",
     "require_mujoco",
+    "sample_reference",
 ]

@@ -16,6 +16,7 @@ import numpy as np
 from ltlmanip.errors import RobotError, SceneError
 from ltlmanip.robot import read_mesh
 from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, RobotSpec, Scene, Sphere
+from ltlmanip.sim._joints import check_joints, fix_joints
 from ltlmanip.sim._model import CONTACT_BITS, GeomKind, SimModel, SimObject
 from ltlmanip.sim._require import require_mujoco
 from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
@@ -36,8 +37,8 @@ def build_sim(scene: Scene, settings: SimSettings = DEFAULT_SETTINGS) -> SimMode
     except ValueError as err:
         raise RobotError(f"{robot.urdf}: MuJoCo cannot read the URDF: {err}") from None
     _convert_meshes(mj, spec)
-    _check_joints(spec, robot)
-    _fix_joints(mj, spec, robot, urdf.mimic)
+    check_joints(spec, robot)
+    fix_joints(mj, spec, robot, urdf.mimic)
     robot_bodies = [b for b in spec.bodies if b.name != "world"]
     if robot.ee_link not in {b.name for b in robot_bodies}:
         raise RobotError(f"{robot.urdf}: ee_link {robot.ee_link!r} is not a link of the URDF")
@@ -122,95 +123,6 @@ def _add_servo(mj, spec, name: str, joint: str, bias: tuple[float, float, float]
     act.gaintype, act.biastype = mj.mjtGain.mjGAIN_FIXED, mj.mjtBias.mjBIAS_AFFINE
     act.gainprm = [1.0] + [0.0] * (len(act.gainprm) - 1)
     act.biasprm = [*bias] + [0.0] * (len(act.biasprm) - 3)
-
-
-def _check_joints(spec, robot: RobotSpec) -> None:
-    names = {j.name for j in spec.joints}
-    for name in robot.joints:
-        if name not in names:
-            raise RobotError(
-                f"{robot.urdf}: planning joint {name!r} is not a movable joint of the URDF; "
-                f"movable joints: {', '.join(sorted(names))}"
-            )
-
-
-def _joint_value(spec, robot: RobotSpec, joint, mimic: dict) -> float:
-    """Scene value of a non-planning joint: fixed_joints, its mimic source, else 0 or the lower
-    limit (as :func:`ltlmanip.robot.load_robot` folds it)."""
-    if joint.name in robot.fixed_joints:
-        return float(robot.fixed_joints[joint.name])
-    if joint.name in mimic:
-        source, multiplier, offset = mimic[joint.name]
-        return offset + multiplier * _joint_value(spec, robot, spec.joint(source), mimic)
-    lo, hi = (float(v) for v in joint.range)
-    return 0.0 if lo >= hi or lo <= 0.0 <= hi else lo
-
-
-def _fix_joints(mj, spec, robot: RobotSpec, mimic: dict) -> None:
-    """Fold non-planning joints into their bodies at their scene values; drop their mimics."""
-    for name, (source, _, _) in mimic.items():
-        if source in robot.joints:
-            raise RobotError(
-                f"{robot.urdf}: joint {name!r} mimics planning joint {source!r}; "
-                "the physics replay cannot drive mimic joints of planning joints"
-            )
-    values = {
-        j.name: _joint_value(spec, robot, j, mimic)
-        for j in spec.joints
-        if j.name not in robot.joints
-    }
-    for eq in list(spec.equalities):  # MuJoCo >= 4 turns URDF mimics into joint equalities
-        if eq.type == mj.mjtEq.mjEQ_JOINT and eq.name1 in values:
-            _delete(spec, eq)
-    for joint in list(spec.joints):
-        if joint.name in values:
-            body = joint.parent
-            T = _pose_matrix(body.pos, body.quat) @ _joint_motion(mj, joint, values[joint.name])
-            body.pos, body.quat = list(T[:3, 3]), list(_quat(mj, T[:3, :3]))
-            _delete(spec, joint)
-
-
-def _delete(spec, element) -> None:
-    """Remove ``element`` from ``spec`` (``MjSpec.delete`` or, before it, ``element.delete``)."""
-    if hasattr(spec, "delete"):
-        spec.delete(element)
-    else:
-        element.delete()
-
-
-def _joint_motion(mj, joint, value: float) -> np.ndarray:
-    """``T_body_body'`` of moving ``joint`` (at the body's origin frame) to ``value``."""
-    T = np.eye(4)
-    axis = np.asarray(joint.axis, dtype=float)
-    axis = axis / np.linalg.norm(axis)
-    if joint.type == mj.mjtJoint.mjJNT_SLIDE:
-        T[:3, 3] = axis * value
-    elif joint.type == mj.mjtJoint.mjJNT_HINGE:
-        K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-        R = np.eye(3) + math.sin(value) * K + (1 - math.cos(value)) * K @ K
-        p = np.asarray(joint.pos, dtype=float)
-        T[:3, :3], T[:3, 3] = R, p - R @ p
-    return T
-
-
-def _pose_matrix(pos, quat) -> np.ndarray:
-    w, x, y, z = (float(v) for v in quat)
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w / n, x / n, y / n, z / n
-    T = np.eye(4)
-    T[:3, :3] = [
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ]
-    T[:3, 3] = np.asarray(pos, dtype=float)
-    return T
-
-
-def _quat(mj, R: np.ndarray) -> np.ndarray:
-    q = np.zeros(4)
-    mj.mju_mat2Quat(q, np.ascontiguousarray(R).ravel())
-    return q
 
 
 def _rigid_group(spec, link: str) -> set[str]:

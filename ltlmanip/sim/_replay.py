@@ -25,6 +25,7 @@ from ltlmanip.sim._reference import sample
 from ltlmanip.sim._report import ActionTrack, ObjectEnd, PhysicsReport, PhysicsStatus
 from ltlmanip.sim._require import require_mujoco
 from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
+from ltlmanip.sim._verdict import findings_of
 
 
 def replay_plan(
@@ -262,31 +263,8 @@ class _Replay:
 
     def report(self, tracks, objects, simulate_time: float) -> PhysicsReport:
         st = self.settings
-        findings = list(self.findings)
-        for a in tracks:
-            if a.max_error > st.tracking_tolerance:
-                findings.append(
-                    f"action {a.index} ({a.kind}): TCP tracking error {a.max_error * 1000:.1f} mm"
-                    f" > {st.tracking_tolerance * 1000:.1f} mm"
-                )
         contacts = self.log.contacts()
-        for c in contacts:
-            findings.append(
-                f"action {c.action}: {c.first} touches {c.second} "
-                f"(t = {c.start:.2f}-{c.end:.2f} s, {c.depth * 1000:.1f} mm deep), not allowed"
-            )
-        for o in objects:
-            if o.fell:
-                findings.append(
-                    f"object {o.name} fell off the scene (ends at z = {o.simulated[2]:.3g} m, "
-                    f"below every obstacle)"
-                )
-            elif o.error > st.rest_tolerance:
-                where = f"at {o.location}" if o.location else "in the gripper"
-                findings.append(
-                    f"object {o.name} ends {o.error * 1000:.1f} mm from its planned pose {where}"
-                    f" (> {st.rest_tolerance * 1000:.1f} mm)"
-                )
+        findings = [*self.findings, *findings_of(st, tracks, contacts, objects)]
         status = PhysicsStatus.FAILED if findings else PhysicsStatus.PASSED
         return PhysicsReport(
             status,
