@@ -45,3 +45,23 @@ def test_hermite_interpolates_positions_and_velocities(values):
     Qh, _ = sample(traj, s + 1e-6)
     Ql, _ = sample(traj, s - 1e-6)
     assert np.allclose((Qh - Ql) / 2e-6, Vs, atol=1e-4)
+
+
+@given(st.lists(st.floats(-2, 2), min_size=9, max_size=9))
+def test_quintic_matches_positions_velocities_and_accelerations(values):
+    P, W, A = (np.array(values[k : k + 3])[:, None] for k in (0, 3, 6))
+    traj = SimpleNamespace(
+        positions=P.tolist(),
+        times=(0.0, 0.5, 1.5),
+        velocities=W.tolist(),
+        accelerations=A.tolist(),
+    )
+    Q, V = sample(traj, np.array([0.0, 0.5, 1.5]))
+    assert np.allclose(Q, P) and np.allclose(V, W)
+    e = 1e-5  # the second derivative at each point, from either side where there is one
+    for k, tk in enumerate((0.0, 0.5, 1.5)):
+        for side in (1, -1):
+            if 0.0 <= tk + 2 * side * e <= 1.5:
+                _, Vs = sample(traj, np.array([tk, tk + side * e, tk + 2 * side * e]))
+                acc = side * (-3 * Vs[0] + 4 * Vs[1] - Vs[2]) / (2 * e)
+                assert np.allclose(acc, A[k], atol=1e-3)

@@ -55,8 +55,11 @@ class ContactLog:
         if n == 0:
             return
         geoms = data.contact.geom[:n]
+        watched = self.watch[geoms]
+        if not watched.any():  # most steps: only resting objects on their supports
+            return
         dist = data.contact.dist[:n]
-        for r in np.flatnonzero(self.watch[geoms].any(axis=1)).tolist():
+        for r in np.flatnonzero(watched.any(axis=1)).tolist():
             pair, allowed = self.classify(int(geoms[r, 0]), int(geoms[r, 1]), allow)
             if allowed:
                 continue

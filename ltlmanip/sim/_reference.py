@@ -1,9 +1,12 @@
-"""The planned motion sampled on the simulation's clock (numpy only).
+"""The planned motion sampled on the simulation clock (numpy only).
 
-A trajectory of positions and times is followed as the piecewise-linear
-path it describes (constant velocity per piece). If its points also carry
-velocities (plan format 2), the reference is the cubic Hermite spline
-through positions and velocities, so the controller gets their feed-forward.
+A trajectory of positions and times (plan format 1) is followed as the
+piecewise-linear path it describes, at constant velocity per piece. If its
+points also carry velocities and accelerations (plan format 2), the reference
+between two points is the quintic that matches both points' positions,
+velocities and accelerations (what ROS's joint_trajectory_controller
+executes); with velocities only, the cubic Hermite spline. Either way the
+controller gets the planned velocity as feed-forward.
 """
 
 from __future__ import annotations
@@ -26,18 +29,26 @@ def sample(traj: Trajectory, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     i = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2)
     h = t[i + 1] - t[i]
     moving = h > 0
-    h = np.where(moving, h, 1.0)
-    u = np.where(moving, (s - t[i]) / h, 1.0)[:, None]
-    p0, p1 = P[i], P[i + 1]
-    velocities = getattr(traj, "velocities", None)
-    if not velocities:
-        V = np.where(moving[:, None], (p1 - p0) / h[:, None], 0.0)
-        return p0 + u * (p1 - p0), V
+    h = np.where(moving, h, 1.0)[:, None]
+    u = np.where(moving, (s - t[i]) / h[:, 0], 1.0)[:, None]
+    p0, d = P[i], P[i + 1] - P[i]
+    velocities = getattr(traj, "velocities", ())
+    accelerations = getattr(traj, "accelerations", ())
+    if len(velocities) != len(P):
+        return p0 + u * d, np.where(moving[:, None], d / h, 0.0)
     W = np.asarray(velocities, dtype=float)
-    m0, m1 = W[i] * h[:, None], W[i + 1] * h[:, None]
-    u2, u3 = u * u, u * u * u
-    Q = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1
-    Q += (u3 - u2) * m1
-    dQ = (6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0 + (6 * u - 6 * u2) * p1
-    dQ += (3 * u2 - 2 * u) * m1
-    return Q, np.where(moving[:, None], dQ / h[:, None], 0.0)
+    v0, v1 = W[i] * h, W[i + 1] * h
+    a0 = a1 = np.zeros_like(v0)
+    if len(accelerations) == len(P):
+        A = np.asarray(accelerations, dtype=float)
+        a0, a1 = A[i] * h * h, A[i + 1] * h * h
+    # P(u) = p0 + c1 u + ... + c5 u^5 in normalised time u = (s - t_i) / h
+    c1, c2 = v0, a0 / 2
+    c3 = 10 * d - 6 * v0 - 4 * v1 - (3 * a0 - a1) / 2
+    c4 = -15 * d + 8 * v0 + 7 * v1 + (3 * a0 - 2 * a1) / 2
+    c5 = 6 * d - 3 * (v0 + v1) - (a0 - a1) / 2
+    if len(accelerations) != len(P):  # cubic Hermite: no acceleration data
+        c2, c3, c4, c5 = 3 * d - 2 * v0 - v1, -2 * d + v0 + v1, 0 * d, 0 * d
+    Q = p0 + u * (c1 + u * (c2 + u * (c3 + u * (c4 + u * c5))))
+    dQ = c1 + u * (2 * c2 + u * (3 * c3 + u * (4 * c4 + u * 5 * c5)))
+    return Q, np.where(moving[:, None], dQ / h, 0.0)
