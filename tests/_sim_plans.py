@@ -41,12 +41,20 @@ def dive_into_table(plan: Path, out: Path) -> float:
     TCP height (m) at the bent waypoint (the table top is at z = 0)."""
     doc = json.loads(plan.read_text())
     traj = doc["actions"][0]["trajectory"]
-    P, t = np.asarray(traj["positions"]), traj["times"]
+    points = traj.get("points")  # plan format 2: timed points; format 1: positions, times
+    P = np.asarray([p["positions"] for p in points] if points else traj["positions"])
+    t = [p["time"] for p in points] if points else traj["times"]
     mid = (P[0] + P[-1]) / 2
     mid[0] += 0.4  # over the empty spot T2, clear of the napkins and the bottle,
     mid[1] += 0.9  # shoulder forward: the gripper goes 5 cm below the table top
-    traj["positions"] = [P[0].tolist(), mid.tolist(), *P[1:].tolist()]
-    traj["times"] = [t[0], (t[0] + t[-1]) / 2, *t[1:]]
+    if points:  # stop there: first point, the dive at rest, last point
+        still = [0.0] * len(mid)
+        dive = {"time": (t[0] + t[-1]) / 2, "positions": mid.tolist()}
+        traj["points"] = [points[0], {**dive, "velocities": still, "accelerations": still}]
+        traj["points"].append(points[-1])
+    else:
+        traj["positions"] = [P[0].tolist(), mid.tolist(), *P[1:].tolist()]
+        traj["times"] = [t[0], (t[0] + t[-1]) / 2, *t[1:]]
     out.write_text(json.dumps(doc))
     robot = load_scene(PROBLEMS["serving"][0]).robot
     model = load_robot(robot.urdf, ee_link=robot.ee_link, joints=robot.joints)
