@@ -79,6 +79,7 @@ def test_a_task_only_plan_is_refused(tmp_path):
         replay_plan(load_scene(PROBLEMS["serving"][0]), load_plan(path))
 
 
+@pytest.mark.slow
 def test_wrong_joint_names_are_a_finding(plans, tmp_path):
     doc = json.loads(plans["bar"].read_text())
     doc["actions"] = doc["actions"][:1]
