@@ -88,6 +88,16 @@ def test_wrong_joint_names_are_a_finding(plans, tmp_path):
     path.write_text(json.dumps(doc))
     report = replay_plan(load_scene(PROBLEMS["bar"][0]), load_plan(path))
     assert not report.ok and "are not the scene's planning joints" in report.findings[0]
+    assert report.actions == ()  # nothing simulated past the bad action
+
+
+@pytest.mark.slow
+def test_an_unknown_object_is_a_finding_not_a_crash(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    grasp = dataclasses.replace(plan.actions[1], obj="cup")
+    report = replay_plan(scene, dataclasses.replace(plan, actions=(plan.actions[0], grasp)))
+    assert not report.ok and len(report.actions) == 1
+    assert report.findings[0].startswith("action 2 (grasp): unknown object 'cup'; objects: can")
 
 
 @pytest.mark.slow

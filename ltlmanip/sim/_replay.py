@@ -38,8 +38,11 @@ def replay_plan(
     """
     from ltlmanip.errors import PlanFileError
 
-    if plan.status is PlanStatus.TASK_ONLY or any(a.trajectory is None for a in plan.actions):
+    if plan.status is PlanStatus.TASK_ONLY:
         raise PlanFileError("a task-only plan has no trajectories to simulate")
+    for i, action in enumerate(plan.actions, start=1):
+        if action.trajectory is None or not action.trajectory.positions:
+            raise PlanFileError(f"action {i} ({action.kind}) has no trajectory to simulate")
     t0 = time.perf_counter()
     sim = build_sim(scene, settings)
     build_time = time.perf_counter() - t0
@@ -82,19 +85,30 @@ class _Replay:
         t0 = time.perf_counter()
         tracks = []
         for i, action in enumerate(self.plan.actions, start=1):
-            names = action.trajectory.joint_names if action.trajectory else ()
-            if tuple(names) != sim.joint_names:
-                self.findings.append(
-                    f"action {i} ({action.kind}): trajectory joints "
-                    f"{list(names)} are not the scene's planning joints "
-                    f"{list(sim.joint_names)}"
-                )
+            problem = self.unusable(action)
+            if problem:
+                self.findings.append(f"action {i} ({action.kind}): {problem}; replay stopped")
                 break
             tracks.append(self.action(i, action))
         self.settle(len(tracks))
         simulate_time = time.perf_counter() - t0
         objects = self.objects()
         return self.report(tuple(tracks), objects, simulate_time)
+
+    def unusable(self, action: PlanAction) -> str | None:
+        """Why ``action`` cannot be simulated in this scene (None: it can)."""
+        names = action.trajectory.joint_names if action.trajectory else ()
+        if tuple(names) != self.sim.joint_names:
+            return (
+                f"trajectory joints {list(names)} are not the scene's planning joints "
+                f"{list(self.sim.joint_names)}"
+            )
+        if action.kind in ("grasp", "place"):
+            if action.obj not in self.sim.objects:
+                return f"unknown object {action.obj!r}; objects: {', '.join(self.sim.objects)}"
+            if action.location not in {loc.name for loc in self.scene.locations}:
+                return f"unknown location {action.location!r}"
+        return None
 
     # -- driving --------------------------------------------------------------------------
     def action(self, index: int, action: PlanAction) -> ActionTrack:
