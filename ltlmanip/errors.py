@@ -143,7 +143,7 @@ class PlanInvalidError(LtlManipError):
 
 
 class SimUnavailableError(InputError):
-    """A physics replay was asked for but MuJoCo (the ``sim`` extra) is not installed."""
+    """A physics replay was asked for but MuJoCo (the ``sim`` extra) is missing or broken."""
 
     def __init__(self, problem: str = "which is not installed"):
         super().__init__(

@@ -5,12 +5,15 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import numpy as np
 import pytest
 from _sim_plans import PROBLEMS, dive_into_table, make_plan, make_task_only_plan
 
 from ltlmanip.errors import PlanFileError
+from ltlmanip.geometry import Pose
 from ltlmanip.plan import load_plan
-from ltlmanip.scene import load_scene
+from ltlmanip.robot import link_pose, load_robot
+from ltlmanip.scene import Box, Obstacle, load_scene
 from ltlmanip.sim import PhysicsStatus, replay_plan
 
 
@@ -114,3 +117,30 @@ def test_a_grasp_where_the_object_is_not_misses(plans):
     assert "action 2 (grasp): can is" in report.findings[0] and "not grasped" in report.findings[0]
     end = next(o for o in report.objects if o.name == can.name)
     assert end.location == "T1" and end.error < 1e-3  # nothing welded: it stayed put
+
+
+@pytest.mark.slow
+def test_a_held_object_hitting_an_obstacle_is_reported(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    first = plan.actions[:3]  # move, grasp the can, carry it (the hold)
+    hold = first[2].trajectory
+    robot = scene.robot
+    fk = load_robot(robot.urdf, ee_link=robot.ee_link, joints=robot.joints)
+    mid = hold.positions[len(hold.positions) // 2]
+    can = link_pose(fk, mid) @ np.linalg.inv(scene.object(first[1].obj).grasp.matrix())
+    bottom = can[2, 3] - 0.06  # the can is 0.12 m tall
+    # a thin post under the carried can, 1 cm into it, far below the fingers
+    post = Obstacle(
+        "post", Box((0.02, 0.02, bottom + 0.01)), Pose((*can[:2, 3], (bottom + 0.01) / 2))
+    )
+    assert bottom > 0.03
+    report = replay_plan(
+        dataclasses.replace(scene, obstacles=(*scene.obstacles, post)),
+        dataclasses.replace(plan, actions=first),
+    )
+    assert not report.ok
+    hits = [(c.action, c.first, c.second) for c in report.contacts]
+    assert (3, "held can", "obstacle post") in hits
+    assert not any(
+        c.first.startswith("link") and c.second == "obstacle post" for c in report.contacts
+    )
