@@ -155,3 +155,13 @@ class ClusterError(LtlManipError):
     outside its run. The rows already received are kept; rerunning finishes the rest."""
 
     exit_code = EXIT_CLUSTER_LOST
+
+
+class SimUnavailableError(InputError):
+    """A physics replay was asked for but MuJoCo (the ``sim`` extra) is missing or broken."""
+
+    def __init__(self, problem: str = "which is not installed"):
+        super().__init__(
+            f"the physics replay needs MuJoCo, {problem}; install it with "
+            "pip install 'ltlmanip[sim]'"
+        )

@@ -9,7 +9,7 @@ from ltlmanip.robot._files import mesh_files, urdf_files
 from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._model import LinkShape, RobotModel
-from ltlmanip.robot._urdf import load_robot
+from ltlmanip.robot._urdf import load_robot, read_mesh
 
 __all__ = [
     "IkResult",
@@ -22,6 +22,7 @@ __all__ = [
     "link_poses_batch",
     "load_robot",
     "mesh_files",
+    "read_mesh",
     "solve_ik",
     "urdf_files",
 ]
