@@ -6,7 +6,22 @@ import os
 import tempfile
 from pathlib import Path
 
-from ltlmanip.errors import OutputExistsError
+from ltlmanip.errors import OutputDirectoryError, OutputExistsError
+
+
+def check_output(path: str | Path, *, force: bool = False, alternative: str | None = None) -> Path:
+    """Raise now if ``path`` could not be written later: it exists (without ``force``), or
+    its directory does not. Commands call this after reading their inputs and before the
+    long computation, so a user learns about the output last and never after waiting.
+
+    ``alternative`` completes the "pass --force" hint (e.g. ``"-o OTHER.json"``).
+    """
+    path = Path(path)
+    if path.exists() and not force:
+        raise OutputExistsError(path, alternative=alternative)
+    if not path.parent.is_dir():
+        raise OutputDirectoryError(path)
+    return path
 
 
 def write_output(path: str | Path, text: str, *, force: bool = False) -> Path:

@@ -104,8 +104,10 @@ class PlanFileError(InputError):
 class OutputExistsError(InputError):
     """Refusing to overwrite an existing output file without --force."""
 
-    def __init__(self, path: Path | str):
-        super().__init__(f"{path} exists; pass --force to overwrite it")
+    def __init__(self, path: Path | str, *, alternative: str | None = None):
+        self.path = str(path)
+        hint = f", or {alternative}" if alternative else ""
+        super().__init__(f"{path} exists; pass --force to overwrite it{hint}")
 
 
 class ManifestError(InputError):
@@ -140,3 +142,11 @@ class PlanInvalidError(LtlManipError):
     """Independent validation of a plan failed."""
 
     exit_code = EXIT_INVALID_PLAN
+
+
+class OutputDirectoryError(InputError):
+    """An output file's directory does not exist (checked before any long computation)."""
+
+    def __init__(self, path: Path | str):
+        self.path = str(path)
+        super().__init__(f"{path}: directory {Path(path).parent} does not exist; create it first")

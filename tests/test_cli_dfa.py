@@ -88,7 +88,6 @@ def test_subprocess_exit_codes():
     def proc(*args):
         return subprocess.run(
             [sys.executable, "-m", "ltlmanip", "dfa", *args],
-            cwd=ROOT,
             capture_output=True,
             text=True,
             timeout=60,

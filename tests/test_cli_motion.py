@@ -56,7 +56,6 @@ def test_motion_bad_input(args, msg):
 def test_motion_subprocess_no_leak_warnings():
     proc = subprocess.run(
         [sys.executable, "-m", "ltlmanip", "motion", SERVING, "--to", "snack@T2", "--time", "10"],
-        cwd=ROOT,
         capture_output=True,
         text=True,
         timeout=300,

@@ -78,6 +78,36 @@ def test_bad_options_are_refused_before_planning(tmp_path, spec):
     assert "Traceback" not in missing.output
 
 
+def test_inputs_are_checked_before_the_output(tmp_path, spec, monkeypatch):
+    """The README's first command run twice: a missing input is named before the existing
+    plan.json, and the refusal says how to go on (--force or -o)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "plan.json").write_text("{}")
+    runner = CliRunner()
+    missing_scene = runner.invoke(cli, ["plan", str(tmp_path / "nope.toml"), spec])
+    assert missing_scene.exit_code == EXIT_BAD_INPUT
+    assert "nope.toml: no such scene file" in missing_scene.output
+    missing_spec = runner.invoke(cli, ["plan", SERVING, str(tmp_path / "nope.ltl")])
+    assert missing_spec.exit_code == EXIT_BAD_INPUT and "nope.ltl" in missing_spec.output
+    exists = runner.invoke(cli, ["plan", SERVING, spec])
+    assert exists.exit_code == EXIT_BAD_INPUT
+    assert exists.output == (
+        "error: plan.json exists; pass --force to overwrite it, "
+        "or -o OTHER.json to write it elsewhere\n"
+    )
+    html = runner.invoke(cli, ["plan", SERVING, spec, "-o", "p.json", "--html", "plan.json"])
+    assert html.exit_code == EXIT_BAD_INPUT and "--html OTHER.html" in html.output
+    assert (tmp_path / "plan.json").read_text() == "{}" and not (tmp_path / "p.json").exists()
+
+
+def test_an_output_directory_that_does_not_exist_is_refused_before_planning(tmp_path, spec):
+    out = tmp_path / "no" / "such" / "plan.json"
+    result = CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
+    assert result.exit_code == EXIT_BAD_INPUT
+    assert f"directory {out.parent} does not exist" in result.output
+    assert "iteration" not in result.output  # nothing was planned
+
+
 def test_validate_rejects_a_file_that_is_not_a_plan(tmp_path, spec):
     junk = tmp_path / "junk.json"
     junk.write_text('{"hello": 1}')

@@ -49,7 +49,6 @@ def test_unsatisfiable_spec_exits_3_quickly(tmp_path):
         [sys.executable, "-m", "ltlmanip", "plan", SERVING, str(spec), "--task-only"],
         capture_output=True,
         text=True,
-        cwd=ROOT,
         check=False,
     )
     elapsed = time.perf_counter() - t0

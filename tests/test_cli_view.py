@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 from _browser import assert_scene_drawn, page, pixels  # noqa: F401
@@ -36,17 +35,17 @@ def test_html_is_written_and_not_overwritten(tmp_path):
 def test_bad_plan_file_is_a_clear_error(tmp_path):
     bad = tmp_path / "plan.json"
     bad.write_text("{not json")
-    result = CliRunner().invoke(cli, ["view", str(SERVING), str(bad), "--html", "x.html"])
+    html = tmp_path / "x.html"
+    result = CliRunner().invoke(cli, ["view", str(SERVING), str(bad), "--html", str(html)])
     assert result.exit_code == 2
     assert "plan.json:1:2: invalid JSON" in result.output
-    assert not Path("x.html").exists()
+    assert not html.exists()
 
 
 @pytest.mark.slow
 def test_serve_prints_url_and_stops_on_ctrl_c(page):  # noqa: F811
     proc = subprocess.Popen(
         [sys.executable, "-m", "ltlmanip", "view", str(SERVING)],
-        cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

@@ -14,10 +14,7 @@ DOWN = np.diag([1.0, -1.0, -1.0])  # gripper z pointing down
 
 
 @pytest.fixture(scope="module")
-def setup(tmp_path_factory):
-    import os
-
-    os.environ["LTLMANIP_CACHE_DIR"] = str(tmp_path_factory.mktemp("cache"))
+def setup():
     wall = Obstacle("wall", Box((0.3, 0.02, 0.3)), Pose((0.5, -0.15, 0.35)))
     scene = serving_scene(extra=(wall,))
     spec = scene.robot

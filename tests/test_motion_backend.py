@@ -21,10 +21,7 @@ CLUTTER = (
 
 
 @pytest.fixture(scope="module")
-def backend(tmp_path_factory):
-    import os
-
-    os.environ.setdefault("LTLMANIP_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
+def backend():
     b = build_backend(serving_scene(extra=CLUTTER), seed=3)
     yield b
     b.close()

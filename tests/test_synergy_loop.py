@@ -110,7 +110,7 @@ def _plan_subprocess(tmp_path: Path, name: str, seed: int) -> dict:
         "-m",
         "ltlmanip",
         "plan",
-        "scenes/serving.toml",
+        str(ROOT / "scenes/serving.toml"),
         str(tmp_path / "s.ltl"),
         "-o",
         str(out),
@@ -119,7 +119,7 @@ def _plan_subprocess(tmp_path: Path, name: str, seed: int) -> dict:
         "-q",
         "--no-validate",
     ]
-    subprocess.run(cmd, cwd=ROOT, check=True, timeout=300)
+    subprocess.run(cmd, check=True, timeout=300)
     return json.loads(out.read_text())
 
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import click
 
+from ltlmanip._output import check_output
 from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.errors import (
-    OutputExistsError,
     PlanInvalidError,
     PlanningTimeoutError,
 )
@@ -116,12 +116,11 @@ def plan(
     from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
     from ltlmanip.plan import write_plan
 
-    out = Path(output)
-    if out.exists() and not force:
-        raise OutputExistsError(out)
-    if html is not None and Path(html).exists() and not force:
-        raise OutputExistsError(html)
+    # Inputs first, then the outputs, both before any planning.
     problem = load_problem(scene, spec)
+    out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
+    if html is not None:
+        check_output(html, force=force, alternative="--html OTHER.html")
     options = PlanOptions(
         abstraction=abstraction,
         search=search,
