@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -18,10 +19,11 @@ from ltlmanip.batch import LocalEngine, load_manifest, read_rows, row_content, r
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _start_batch(manifest: Path) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+def _start_batch(manifest: Path, hold: Path) -> subprocess.Popen:
+    """The batch as a user starts it, with the test hook that holds chosen runs."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "LTLMANIP_TEST_HOLD": str(hold)}
     return subprocess.Popen(
-        [sys.executable, "-m", "ltlmanip", "batch", str(manifest), "-j", "1"],
+        [sys.executable, "-m", "ltlmanip", "batch", str(manifest), "-j", "1", "--no-progress"],
         cwd=manifest.parent,
         env=env,
         stdout=subprocess.PIPE,
@@ -30,33 +32,32 @@ def _start_batch(manifest: Path) -> subprocess.Popen:
     )
 
 
-def _wait_for_rows(path: Path, n: int, proc: subprocess.Popen, limit: float = 60.0) -> None:
+def _hold_all_but_two(manifest: Path, tmp_path: Path) -> tuple[Path, Path]:
+    """Hold every run after the first two (-j 1 runs them in manifest order); returns the
+    hold folder and the marker the first held run writes once it has started."""
+    hold = tmp_path / "hold"
+    hold.mkdir()
+    runs = load_manifest(manifest).runs
+    for run in runs[2:]:
+        (hold / f"{run.run_id}.hold").touch()
+    return hold, hold / f"{runs[2].run_id}.started"
+
+
+def _wait_until(state, proc: subprocess.Popen, what: str, limit: float = 120.0) -> None:
+    """Wait for a state the batch reports (a file it writes); the limit only ends a hang."""
     end = time.monotonic() + limit
-    while time.monotonic() < end:
-        if path.exists() and path.read_text().count("\n") >= n:
-            return
-        assert proc.poll() is None, "the batch ended before it could be interrupted"
-        time.sleep(0.02)
-    raise AssertionError(f"no {n} rows within {limit} s")
+    while not state():
+        assert proc.poll() is None, f"the batch ended before {what}: {proc.communicate()}"
+        assert time.monotonic() < end, f"not {what} within {limit} s"
+        time.sleep(0.01)
 
 
-def _workers(folder: Path) -> dict[int, Path]:
-    """Live worker processes of the batch in ``folder``: pid -> the row file it will write."""
-    found = {}
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            argv = (entry / "cmdline").read_bytes().decode(errors="replace").split("\0")
-            state = (entry / "stat").read_text().split(") ")[-1][:1]
-            if "ltlmanip.batch._child" not in argv or state == "Z":
-                continue
-            spec_file, row_file = argv[argv.index("ltlmanip.batch._child") + 1 :][:2]
-            if str(folder) in Path(spec_file).read_text():
-                found[int(entry.name)] = Path(row_file)
-        except OSError:
-            continue
-    return found
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().split(") ")[-1][:1]
+    except OSError:
+        return False
+    return state != "Z"
 
 
 def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
@@ -82,25 +83,24 @@ def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
 def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
     manifest = small_manifest(tmp_path, runs=4)
     out = tmp_path / "res.jsonl"
-    proc = _start_batch(manifest)
-    _wait_for_rows(out, 2, proc)
-    end = time.monotonic() + 10
-    # a worker still starting up (no row file yet), so it cannot finish by itself at once
-    while not (running := {p: f for p, f in _workers(tmp_path).items() if not f.exists()}):
-        assert time.monotonic() < end, "no worker running to orphan"
-        time.sleep(0.005)
+    hold, started = _hold_all_but_two(manifest, tmp_path)
+    proc = _start_batch(manifest, hold)
+    _wait_until(started.exists, proc, "the third run started")
+    worker = json.loads(started.read_text())
+    assert _alive(worker["pid"])
     proc.kill()
-    proc.communicate(timeout=30)
+    proc.communicate(timeout=60)
     before = read_rows(out)
-    assert 2 <= len(before) < 8
-    end = time.monotonic() + 10
-    while _workers(tmp_path) and time.monotonic() < end:
-        time.sleep(0.05)
-    assert not _workers(tmp_path), "orphaned worker outlived the batch"
-    # had the worker survived its parent, it would have finished its run and written its row
-    assert not any(f.exists() for f in running.values()), "a worker ran on after the batch died"
-    for row_file in running.values():
-        shutil.rmtree(row_file.parent)  # the killed batch could not clean up its temp folders
+    assert len(before) == 2
+    # the held worker never finishes by itself: only its parent's death can end it
+    end = time.monotonic() + 60
+    while _alive(worker["pid"]):
+        if time.monotonic() > end:
+            os.kill(worker["pid"], signal.SIGKILL)
+            raise AssertionError("orphaned worker outlived the batch")
+        time.sleep(0.01)
+    assert not Path(worker["row_file"]).exists(), "a worker ran on after the batch died"
+    shutil.rmtree(Path(worker["row_file"]).parent)  # the killed batch could not clean up
     _rerun_and_check(manifest, before)
 
 
@@ -108,15 +108,34 @@ def test_sigkill_half_way_then_rerun_finishes_the_rest(tmp_path):
 def test_sigint_half_way_exits_130_and_rerun_finishes_the_rest(tmp_path):
     manifest = small_manifest(tmp_path, runs=4)
     out = tmp_path / "res.jsonl"
-    proc = _start_batch(manifest)
-    _wait_for_rows(out, 2, proc)
+    hold, started = _hold_all_but_two(manifest, tmp_path)
+    proc = _start_batch(manifest, hold)
+    _wait_until(started.exists, proc, "the third run started")
+    worker = json.loads(started.read_text())
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err
+    assert len(read_rows(out)) == 2
+    assert not _alive(worker["pid"]), "the interrupted batch left its worker running"
     before = read_rows(out)
-    assert 2 <= len(before) < 8
     _rerun_and_check(manifest, before)
+
+
+def test_the_test_hook_holds_a_worker_until_released(tmp_path):
+    """The hold hook itself: the run waits while its .hold file exists, then finishes."""
+    manifest = small_manifest(tmp_path, runs=1)
+    run = load_manifest(manifest).runs[0]
+    hold = tmp_path / "hold"
+    hold.mkdir()
+    (hold / f"{run.run_id}.hold").touch()
+    proc = _start_batch(manifest, hold)
+    _wait_until((hold / f"{run.run_id}.started").exists, proc, "the run started")
+    assert proc.poll() is None and read_rows(tmp_path / "res.jsonl") == []
+    (hold / f"{run.run_id}.hold").unlink()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    assert len(read_rows(tmp_path / "res.jsonl")) == 2
 
 
 @pytest.mark.slow
