@@ -61,8 +61,11 @@ def test_serve_prints_url_and_stops_on_ctrl_c(page):  # noqa: F811
     finally:
         proc.send_signal(signal.SIGINT)
         try:
-            proc.wait(timeout=20)
+            # Shutdown is bounded by the CLI (tests/test_cli_interrupt.py); this limit only
+            # ends a hang of the test itself.
+            _, err = proc.communicate(timeout=120)
         except subprocess.TimeoutExpired:
             proc.kill()
             raise
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err

@@ -145,16 +145,18 @@ def plan(
     finally:
         backend.close()
     if view or html:
+        from ltlmanip.cli._interrupt import bounded_interrupt
         from ltlmanip.view import show_plan
 
-        show_plan(
-            problem.scene,
-            result,
-            html=html,
-            force=force,
-            view=view,
-            announce=lambda s: click.echo(s, err=quiet),
-        )
+        with bounded_interrupt():
+            show_plan(
+                problem.scene,
+                result,
+                html=html,
+                force=force,
+                view=view,
+                announce=lambda s: click.echo(s, err=quiet),
+            )
 
 
 def _report(result, out: Path, *, quiet: bool) -> None:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from ltlmanip.cli._interrupt import bounded_interrupt
+
 
 @click.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
@@ -38,6 +40,7 @@ def view(
 
     the_scene = load_scene(scene)
     plan = load_plan(plan_file) if plan_file is not None else None
-    show_plan(
-        the_scene, plan, html=html_out, force=force, host=host, port=port, announce=click.echo
-    )
+    with bounded_interrupt():
+        show_plan(
+            the_scene, plan, html=html_out, force=force, host=host, port=port, announce=click.echo
+        )
