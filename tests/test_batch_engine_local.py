@@ -43,7 +43,7 @@ def _hold_all_but_two(manifest: Path, tmp_path: Path) -> tuple[Path, Path]:
     return hold, hold / f"{runs[2].run_id}.started"
 
 
-def _wait_until(state, proc: subprocess.Popen, what: str, limit: float = 120.0) -> None:
+def _wait_until(state, proc: subprocess.Popen, what: str, limit: float = 300.0) -> None:
     """Wait for a state the batch reports (a file it writes); the limit only ends a hang."""
     end = time.monotonic() + limit
     while not state():
@@ -68,7 +68,7 @@ def _rerun_and_check(manifest: Path, before: list[dict]) -> None:
         env={**os.environ, "PYTHONPATH": str(ROOT)},
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=600,  # only ends a hang
     )
     assert done.returncode == 0, done.stderr
     assert f"skipped {len(before)} already done" in done.stderr

@@ -19,7 +19,25 @@ def _runs(tmp_path, extra=""):
     return load_manifest(write_manifest(tmp_path, body)).runs
 
 
-def _wait(proc, limit=60.0):
+def _held(tmp_path, monkeypatch, spec):
+    """Make the worker of ``spec`` report that it started, then wait (docs/batch.md)."""
+    hold = tmp_path / "hold"
+    hold.mkdir()
+    (hold / f"{spec.run_id}.hold").touch()
+    monkeypatch.setenv("LTLMANIP_TEST_HOLD", str(hold))
+    return hold / f"{spec.run_id}.started"
+
+
+def _wait_for_file(path, proc, limit=300.0):
+    """Wait for a marker the worker writes; the limit only ends a hang."""
+    end = time.monotonic() + limit
+    while not path.exists():
+        assert proc.poll() is None, "the worker ended before it reported"
+        assert time.monotonic() < end, f"no {path.name} within {limit} s"
+        time.sleep(0.01)
+
+
+def _wait(proc, limit=300.0):
     end = time.monotonic() + limit
     while time.monotonic() < end:
         row = proc.poll()
@@ -47,8 +65,9 @@ def test_a_run_row_carries_inputs_plan_statistics_time_and_memory(tmp_path):
     assert 5 < row["peak_rss_mb"] < 4000
 
 
-def test_a_run_past_its_deadline_is_killed_from_outside(tmp_path):
+def test_a_run_past_its_deadline_is_killed_from_outside(tmp_path, monkeypatch):
     (spec,) = _runs(tmp_path, "time_limit = 0.05\nkill_grace = 0\n")
+    _held(tmp_path, monkeypatch, spec)  # the run cannot finish in time, however fast
     start = time.monotonic()
     proc = WorkerProcess(spec)
     row = _wait(proc)
@@ -60,9 +79,11 @@ def test_a_run_past_its_deadline_is_killed_from_outside(tmp_path):
         os.kill(proc.pid, 0)
 
 
-def test_a_worker_killed_by_a_signal_is_a_crash_row(tmp_path):
+def test_a_worker_killed_by_a_signal_is_a_crash_row(tmp_path, monkeypatch):
     (spec,) = _runs(tmp_path)
+    started = _held(tmp_path, monkeypatch, spec)
     proc = WorkerProcess(spec)
+    _wait_for_file(started, proc)  # running its run, which it cannot finish
     os.kill(proc.pid, signal.SIGKILL)
     row = _wait(proc)
     assert row["status"] == "crash"

@@ -37,8 +37,10 @@ def test_seek_and_playback_move_the_clock():
         assert server.time == server.timeline.duration
         server.seek(0.0)
         server.play()
-        time.sleep(0.5)
-        assert server.time > 0.0
+        end = time.monotonic() + 60  # wait for the playback thread's tick; only ends a hang
+        while server.time == 0.0:
+            assert time.monotonic() < end, "playback did not advance the clock"
+            time.sleep(0.01)
 
 
 def test_held_object_rides_with_the_gripper():
