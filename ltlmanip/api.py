@@ -14,7 +14,7 @@ from pathlib import Path
 from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
-from ltlmanip.plan._model import (
+from ltlmanip.plan import (
     ActionKind,
     IterationStats,
     Plan,
@@ -22,20 +22,20 @@ from ltlmanip.plan._model import (
     PlanStatus,
     Totals,
     Trajectory,
+    letter_of,
 )
-from ltlmanip.plan._validate import letter_of
-from ltlmanip.planning._result import SearchResult
+from ltlmanip.planning import SearchResult
 from ltlmanip.scene import Scene
-from ltlmanip.synergy._loop import (
+from ltlmanip.synergy import (
     LoopConfig,
     LoopResult,
     LoopStatus,
+    MotionBackend,
     SolvedSegment,
     SynergyLoop,
+    time_path,
+    world_of,
 )
-from ltlmanip.synergy._protocols import MotionBackend
-from ltlmanip.synergy._segments import world_of
-from ltlmanip.synergy._timing import time_path
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
 from pathlib import Path
@@ -36,3 +37,53 @@ def test_ci_runs_the_readme_quick_start_verbatim_in_order():
     assert len(commands) == 2 and commands[0].startswith("pip install -e . && ltlmanip plan")
     ci = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()]
     assert ci[-2:] == commands, ".ci/run must end with the README's quick start, verbatim"
+
+
+def _private_imports(path: Path) -> list[str]:
+    """``ltlmanip.X._y`` (or ``from ltlmanip.X import _y``) imports in ``path`` from outside X."""
+    rel = path.relative_to(ROOT / "ltlmanip").with_suffix("")
+    own = rel.parts[0] if len(rel.parts) > 1 else None  # None: a top-level module
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            targets = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            targets = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+        else:
+            continue
+        for target in targets:
+            parts = target.split(".")
+            if parts[0] != "ltlmanip" or len(parts) < 3 or parts[1] == own:
+                continue
+            if parts[2].startswith("_"):
+                found.append(f"{rel}.py:{node.lineno}: {target}")
+    return found
+
+
+def test_packages_import_each_other_only_through_their_faces():
+    """STYLE.md 8: another package's ``__init__`` is its face; its ``_private`` modules are not."""
+    found = [
+        hit for path in sorted((ROOT / "ltlmanip").rglob("*.py")) for hit in _private_imports(path)
+    ]
+    assert not found, "imports of another package's private modules:\n" + "\n".join(found)
+
+
+IMPORT_EACH_FIRST = """
+import importlib, pkgutil, sys
+import ltlmanip
+first = ["ltlmanip." + m.name for m in pkgutil.iter_modules(ltlmanip.__path__)]
+for name in [n for n in first if n != "ltlmanip.__main__"]:
+    for key in [k for k in sys.modules if k.split(".")[0] == "ltlmanip"]:
+        del sys.modules[key]
+    importlib.import_module(name)  # an import cycle between faces fails for some entry
+print(len(first))
+"""
+
+
+def test_every_package_face_imports_first_in_a_fresh_interpreter():
+    """Faces importing each other (plan <-> synergy) work whichever is imported first."""
+    proc = subprocess.run(
+        [sys.executable, "-c", IMPORT_EACH_FIRST], capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert int(proc.stdout) > 15

@@ -4,21 +4,32 @@
 """
 
 from ltlmanip.batch._batch import BatchOutcome, Engine, run_batch
-from ltlmanip.batch._check import FAIL_ON, Failure, check, load_baseline
+from ltlmanip.batch._check import (
+    DEFAULT_RATIO,
+    DEFAULT_REGRESSION_METRICS,
+    FAIL_ON,
+    Failure,
+    check,
+    load_baseline,
+)
 from ltlmanip.batch._engine_dask import DaskEngine
 from ltlmanip.batch._engine_local import LocalEngine
 from ltlmanip.batch._manifest import Manifest, RunSpec, load_manifest, run_id
+from ltlmanip.batch._plot import plot_scaling
 from ltlmanip.batch._process import WorkerProcess, execute
 from ltlmanip.batch._results import ResultsFile, read_rows, row_content
 from ltlmanip.batch._run import STATUSES, run_one
-from ltlmanip.batch._summary import RENDERERS, GroupSummary, Stat, summarise
+from ltlmanip.batch._summary import METRICS, RENDERERS, GroupSummary, Stat, summarise
 
 ENGINES = ("local", "dask")
 """Engine names for ``--engine``."""
 
 __all__ = [
+    "DEFAULT_RATIO",
+    "DEFAULT_REGRESSION_METRICS",
     "ENGINES",
     "FAIL_ON",
+    "METRICS",
     "RENDERERS",
     "STATUSES",
     "BatchOutcome",
@@ -36,6 +47,7 @@ __all__ = [
     "execute",
     "load_baseline",
     "load_manifest",
+    "plot_scaling",
     "read_rows",
     "row_content",
     "run_batch",

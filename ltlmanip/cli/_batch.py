@@ -12,8 +12,11 @@ from pathlib import Path
 import click
 
 from ltlmanip.batch import (
+    DEFAULT_RATIO,
+    DEFAULT_REGRESSION_METRICS,
     ENGINES,
     FAIL_ON,
+    METRICS,
     RENDERERS,
     DaskEngine,
     LocalEngine,
@@ -24,8 +27,6 @@ from ltlmanip.batch import (
     run_batch,
     summarise,
 )
-from ltlmanip.batch._check import DEFAULT_RATIO, DEFAULT_REGRESSION_METRICS
-from ltlmanip.batch._summary import METRICS
 from ltlmanip.errors import BatchFailedError, InputError
 
 _SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".md": "markdown", ".txt": "table"}
@@ -183,7 +184,7 @@ def _report(rows, fmt, summary_out, plot) -> None:
             )
         path.write_text(RENDERERS[kind](groups))
     if plot is not None:
-        from ltlmanip.batch._plot import plot_scaling
+        from ltlmanip.batch import plot_scaling
 
         click.echo(f"plot: {plot_scaling(rows, plot)}", err=True)
 

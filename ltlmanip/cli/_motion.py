@@ -7,7 +7,7 @@ import json
 import click
 
 from ltlmanip.errors import InputError, PlanInvalidError, PlanningTimeoutError, UnknownNameError
-from ltlmanip.motion._planner import PLANNERS  # this module is imported only for `motion`
+from ltlmanip.motion import PLANNERS  # this module is imported only for `motion`
 
 
 def _endpoint(scene, text: str, option: str) -> tuple[str, str] | None:

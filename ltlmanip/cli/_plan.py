@@ -179,7 +179,7 @@ def _report(result, out: Path, *, quiet: bool) -> None:
 
 
 def _validate(problem, result, backend, out, *, quiet: bool) -> None:
-    from ltlmanip.plan._validate import validate_plan
+    from ltlmanip.plan import validate_plan
 
     report = validate_plan(problem.scene, problem.dfa, result, backend)
     if not report.ok:

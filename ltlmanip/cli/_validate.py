@@ -20,8 +20,7 @@ def validate(scene: str, spec: str, plan_file: str) -> None:
     the spec's DFA. Exit 0 only when all of this holds, 5 otherwise.
     """
     from ltlmanip.api import load_problem
-    from ltlmanip.plan import PlanStatus, load_plan
-    from ltlmanip.plan._validate import validate_plan
+    from ltlmanip.plan import PlanStatus, load_plan, validate_plan
 
     problem = load_problem(scene, spec)
     plan = load_plan(plan_file)

@@ -5,8 +5,7 @@ from __future__ import annotations
 import fcl
 import numpy as np
 
-from ltlmanip.robot._model import LinkShape
-from ltlmanip.robot._urdf import read_mesh
+from ltlmanip.robot import LinkShape, read_mesh
 from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, Sphere
 
 

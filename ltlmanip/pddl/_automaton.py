@@ -10,8 +10,7 @@ from __future__ import annotations
 from collections.abc import Hashable
 from dataclasses import dataclass
 
-from ltlmanip.planning._heuristic import _dfa_states
-from ltlmanip.planning._relaxed import RelaxedGraph
+from ltlmanip.planning import RelaxedGraph, dfa_states
 
 
 @dataclass(frozen=True)
@@ -40,7 +39,7 @@ class DfaTable:
 
 def dfa_table(abstraction, dfa) -> DfaTable:
     letters = sorted(set(RelaxedGraph(abstraction).letters))
-    states, table = _dfa_states(dfa, letters)
+    states, table = dfa_states(dfa, letters)
     accepting = [bool(dfa.is_accepting(q)) for q in states]
     live = list(accepting)
     changed = True

@@ -4,6 +4,7 @@ from ltlmanip.plan._json import load_plan, plan_from_dict, plan_to_dict, write_p
 from ltlmanip.plan._model import (
     PLAN_FORMAT,
     PLAN_VERSION,
+    ActionKind,
     IterationStats,
     Plan,
     PlanAction,
@@ -11,18 +12,23 @@ from ltlmanip.plan._model import (
     Totals,
     Trajectory,
 )
+from ltlmanip.plan._validate import ValidationReport, letter_of, validate_plan
 
 __all__ = [
     "PLAN_FORMAT",
     "PLAN_VERSION",
+    "ActionKind",
     "IterationStats",
     "Plan",
     "PlanAction",
     "PlanStatus",
     "Totals",
     "Trajectory",
+    "ValidationReport",
+    "letter_of",
     "load_plan",
     "plan_from_dict",
     "plan_to_dict",
+    "validate_plan",
     "write_plan",
 ]

@@ -16,7 +16,7 @@ import numpy as np
 
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
-from ltlmanip.synergy._protocols import Config, MotionBackend, WorldState
+from ltlmanip.synergy import Config, MotionBackend, WorldState
 
 START_TOLERANCE = 1e-6
 """Max joint gap (rad / m) between one trajectory's end and the next one's start."""

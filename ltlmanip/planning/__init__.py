@@ -12,7 +12,9 @@ from ltlmanip.planning._astar import astar, wastar
 from ltlmanip.planning._checker import check_guide, letter_of
 from ltlmanip.planning._dijkstra import build_guide, dijkstra
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
+from ltlmanip.planning._heuristic import _dfa_states as dfa_states
 from ltlmanip.planning._product import Q_BITS, Product
+from ltlmanip.planning._relaxed import RelaxedGraph
 from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus
 from ltlmanip.planning._task import plan_task
 from ltlmanip.planning._weights import Weights
@@ -30,6 +32,7 @@ __all__ = [
     "Guide",
     "GuideAction",
     "Product",
+    "RelaxedGraph",
     "SearchResult",
     "SearchStats",
     "SearchStatus",
@@ -38,6 +41,7 @@ __all__ = [
     "astar",
     "build_guide",
     "check_guide",
+    "dfa_states",
     "dijkstra",
     "letter_of",
     "plan_task",

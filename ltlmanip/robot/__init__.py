@@ -7,7 +7,7 @@ only while loading.
 from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._model import LinkShape, RobotModel
-from ltlmanip.robot._urdf import load_robot
+from ltlmanip.robot._urdf import load_robot, read_mesh
 
 __all__ = [
     "IkResult",
@@ -19,5 +19,6 @@ __all__ = [
     "link_pose",
     "link_poses_batch",
     "load_robot",
+    "read_mesh",
     "solve_ik",
 ]

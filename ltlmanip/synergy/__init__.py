@@ -11,13 +11,26 @@ from ltlmanip.synergy._protocols import (
     WorldState,
 )
 
+# isort: split
+# After the protocols: plan (imported by the loop) imports them back from this face.
+from ltlmanip.synergy._loop import LoopConfig, LoopResult, LoopStatus, SolvedSegment, SynergyLoop
+from ltlmanip.synergy._segments import world_of
+from ltlmanip.synergy._timing import time_path
+
 __all__ = [
     "Config",
+    "LoopConfig",
+    "LoopResult",
+    "LoopStatus",
     "MotionBackend",
     "MotionQuery",
     "MotionResult",
     "MotionStatus",
     "Preimage",
     "PreimageStatus",
+    "SolvedSegment",
+    "SynergyLoop",
     "WorldState",
+    "time_path",
+    "world_of",
 ]

@@ -14,8 +14,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ltlmanip.errors import PlanningTimeoutError
-from ltlmanip.plan._model import IterationStats
-from ltlmanip.planning._result import SearchResult
+from ltlmanip.plan import IterationStats
+from ltlmanip.planning import SearchResult
 from ltlmanip.synergy._protocols import (
     Config,
     MotionBackend,

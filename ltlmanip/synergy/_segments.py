@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ltlmanip.abstraction._protocol import GRIPPER, AbstractState
+from ltlmanip.abstraction import GRIPPER, AbstractState
 from ltlmanip.synergy._protocols import WorldState
 
 Transition = tuple[int, int]

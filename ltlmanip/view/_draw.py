@@ -8,8 +8,7 @@ import viser
 from viser.extras import ViserUrdf
 
 from ltlmanip.errors import SceneError
-from ltlmanip.geometry import Pose
-from ltlmanip.geometry._pose import pose_from_matrix
+from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, Scene, Sphere
 from ltlmanip.view._robot import ViewRobot
 from ltlmanip.view._timeline import Moment
