@@ -27,6 +27,7 @@ COMMANDS: dict[str, str] = {
     "compare": "ltlmanip.cli._compare:compare",
     "plan": "ltlmanip.cli._plan:plan",
     "motion": "ltlmanip.cli._motion:motion",
+    "new-scene": "ltlmanip.cli._new_scene:new_scene",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

@@ -4,16 +4,20 @@ yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf`, and
 only while loading.
 """
 
+from ltlmanip.robot._bundled import BUNDLED_ROBOTS, bundled_urdf
 from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._model import LinkShape, RobotModel
-from ltlmanip.robot._urdf import load_robot, read_mesh
+from ltlmanip.robot._urdf import UrdfOutline, load_robot, read_mesh, urdf_outline
 
 __all__ = [
+    "BUNDLED_ROBOTS",
     "IkResult",
     "LinkShape",
     "RobotModel",
+    "UrdfOutline",
     "all_link_poses",
+    "bundled_urdf",
     "frames",
     "frames_batch",
     "link_pose",
@@ -21,4 +25,5 @@ __all__ = [
     "load_robot",
     "read_mesh",
     "solve_ik",
+    "urdf_outline",
 ]

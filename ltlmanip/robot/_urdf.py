@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -67,6 +68,54 @@ def load_robot(
             )
     builder = _Builder(robot, path, list(joints), fixed, [Path(p) for p in package_dirs])
     return builder.build(text, ee_link, np.eye(4) if T_world_base is None else T_world_base)
+
+
+@dataclass(frozen=True)
+class UrdfOutline:
+    """A first guess at a URDF's arm, for writing a scene around it (``new-scene``)."""
+
+    joints: tuple[str, ...]
+    """Movable, non-mimic joints from the root to :attr:`ee_link`, root first."""
+    ee_link: str
+    """A leaf link named like a tool frame (tcp, tool, ee_link, ...), else the leaf with the
+    most joints above it (the tip of the longest chain)."""
+    start: tuple[float, ...]
+    """The middle of each joint's range (0 for a continuous joint), rad or m: a neutral pose
+    for most arms, where 0 is often folded into itself."""
+
+
+def urdf_outline(urdf: Path | str) -> UrdfOutline:
+    """Guess the planning joints, gripper link and a start of the URDF at ``urdf``."""
+    import yourdfpy
+
+    path = Path(urdf)
+    if not path.is_file():
+        raise RobotError(f"{path}: URDF file not found")
+    try:
+        robot = yourdfpy.URDF.load(
+            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
+        )
+    except Exception as err:  # yourdfpy/lxml raise many kinds
+        raise RobotError(f"{path}: cannot parse URDF: {err}") from err
+    above = {j.child: j for j in robot.joint_map.values()}
+    leaves = [n for n in robot.link_map if all(j.parent != n for j in robot.joint_map.values())]
+
+    def chain(link: str) -> list:
+        out = []
+        while link in above:
+            out.append(above[link])
+            link = above[link].parent
+        return out[::-1]
+
+    def toolish(name: str) -> bool:
+        return any(k in name.lower() for k in ("tcp", "tool", "ee_link", "end_effector", "grasp"))
+
+    tip = max(leaves, key=lambda n: (toolish(n), len(chain(n)), n), default=None)
+    joints = [j for j in chain(tip) if j.type in MOVABLE and j.mimic is None] if tip else []
+    if not joints:
+        raise RobotError(f"{path}: no movable joint to plan with")
+    start = tuple(round((lo + hi) / 2, 4) for lo, hi, _ in map(_limits, joints))
+    return UrdfOutline(tuple(j.name for j in joints), tip, start)
 
 
 def _limits(joint) -> tuple[float, float, float]:

@@ -1,4 +1,4 @@
-"""Scenes: frozen data (``_model``) and the TOML loader (``_load``)."""
+"""Scenes: frozen data (``_model``), the TOML loader (``_load``), starter scenes (``_starter``)."""
 
 from ltlmanip.scene._load import load_scene, parse_scene
 from ltlmanip.scene._model import (
@@ -15,6 +15,7 @@ from ltlmanip.scene._model import (
     SceneObject,
     Sphere,
 )
+from ltlmanip.scene._starter import StarterRobot, bundled_robot, starter_scene, starter_spec
 
 __all__ = [
     "Box",
@@ -29,6 +30,10 @@ __all__ = [
     "Scene",
     "SceneObject",
     "Sphere",
+    "StarterRobot",
+    "bundled_robot",
     "load_scene",
     "parse_scene",
+    "starter_scene",
+    "starter_spec",
 ]

@@ -75,12 +75,13 @@ def _location(name: str, xy, labels: list[str]) -> str:
     )
 
 
-def _object(name: str, initial: str) -> str:
+def _object(name: str, initial: str, color=None) -> str:
     radius = 0.04 if name == "tipjar" else 0.03
+    color = _COLORS[name] if color is None else color
     return (
         f'\n[[objects]]\nname = "{name}"\n'
         f'geometry = {{ type = "cylinder", radius = {radius:g}, length = {HEIGHT:g} }}\n'
-        f'initial = "{initial}"\ngrasp = {GRASP}\ncolor = {_fmt(_COLORS[name])}\n'
+        f'initial = "{initial}"\ngrasp = {GRASP}\ncolor = {_fmt(color)}\n'
     )
 
 
