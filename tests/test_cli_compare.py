@@ -5,11 +5,14 @@ from __future__ import annotations
 import csv
 import io
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
 
+from ltlmanip.cli._compare import full_rows
 from ltlmanip.cli.main import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -45,9 +48,60 @@ def test_json_and_csv():
 
 
 @pytest.mark.slow
-def test_full_compare_plans_with_both_abstractions():
-    result = CliRunner().invoke(cli, ["compare", *ARGS, "--runs", "1", "--format", "json"])
-    assert result.exit_code == 0, result.output
-    rows = json.loads(result.output)
+def test_full_compare_runs_each_seed_in_its_own_process_without_warnings(tmp_path):
+    spec = tmp_path / "trash.ltl"
+    spec.write_text("F can@trash\n")
+    cmd = ["compare", ARGS[0], str(spec), "--runs", "2", "--format", "json"]
+    proc = subprocess.run(
+        [sys.executable, "-m", "ltlmanip", *cmd],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""  # no "OMPL already seeded ... ignoring seed" or any other warning
+    rows = json.loads(proc.stdout)
     assert [r["abstraction"] for r in rows] == ["manip", "naive"]
     assert all(r["motion_time_s"] > 0 and r["actions"] == rows[0]["actions"] for r in rows)
+    assert [[s["seed"] for s in r["per_seed"]] for r in rows] == [[0, 1], [0, 1]]
+
+
+CLUTTER = """
+[[obstacles]]
+name = "post1"
+geometry = { type = "box", size = [0.04, 0.04, 0.45] }
+pose = { xyz = [0.52, -0.15, 0.225] }
+
+[[obstacles]]
+name = "post2"
+geometry = { type = "box", size = [0.04, 0.04, 0.45] }
+pose = { xyz = [0.52, 0.15, 0.225] }
+
+[[obstacles]]
+name = "beam"
+geometry = { type = "box", size = [0.04, 0.34, 0.04] }
+pose = { xyz = [0.52, 0.0, 0.47] }
+"""
+
+
+@pytest.mark.slow
+def test_the_seed_decides_the_motions(tmp_path):
+    """Two seeds give different paths; the same seed, in another process, the same path.
+
+    The serving table with a gate of posts in front of the robot: the motions need OMPL
+    (no straight joint-space edge is free), with a query budget that never runs out, so a
+    run depends on its seed only, not on the machine's load.
+    """
+    robots = ROOT / "scenes" / "robots"
+    text = (ROOT / "scenes" / "serving.toml").read_text()
+    text = text.replace('"robots/', f'"{robots}/').replace("query_time = 2.0", "query_time = 120.0")
+    scene = tmp_path / "gate.toml"
+    scene.write_text(text + CLUTTER)
+    (tmp_path / "t.ltl").write_text("F can@trash\n")
+    args = (str(scene), str(tmp_path / "t.ltl"))
+    (two,) = full_rows(*args, runs=2, abstractions=("manip",))
+    (one,) = full_rows(*args, runs=1, abstractions=("manip",))
+    seed0, seed1 = two["per_seed"]
+    assert seed0["path_length"] != seed1["path_length"]
+    assert one["per_seed"][0]["path_length"] == seed0["path_length"]
+    assert one["per_seed"][0]["generated"] == seed0["generated"]

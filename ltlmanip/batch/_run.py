@@ -7,7 +7,9 @@ process) wall time and peak memory. ``docs/batch.md`` lists the fields.
 
 from __future__ import annotations
 
+import itertools
 import logging
+import math
 import time
 
 from ltlmanip import __version__
@@ -93,6 +95,7 @@ def plan_row(plan) -> dict:
     row = {"status": plan.status.value, "error": None, **vars(plan.totals)}
     row["plan_time"] = row.pop("wall_time")  # the row's wall_time is the whole worker's
     row["actions"] = len(plan.actions)
+    row["path_length"] = path_length(plan)
     row["scene_sha256"] = plan.inputs.get("scene_sha256")
     row["spec_sha256"] = plan.inputs.get("spec_sha256")
     its = [_iteration(it) for it in plan.iterations]
@@ -101,6 +104,16 @@ def plan_row(plan) -> dict:
     row["iteration_stats"] = its
     row["diagnostics"] = len(plan.diagnostics)
     return row
+
+
+def path_length(plan) -> float:
+    """Joint-space length of all the plan's trajectories (rad, m for prismatic joints)."""
+    return sum(
+        math.dist(a, b)
+        for action in plan.actions
+        if action.trajectory is not None
+        for a, b in itertools.pairwise(action.trajectory.positions)
+    )
 
 
 def _iteration(it) -> dict:

@@ -66,7 +66,8 @@ def compare(
     (Dijkstra, as in the thesis); the speed-up column is the thesis' Table
     5.2 one: how much longer the naive abstraction's search takes, in percent
     of this abstraction's time. Without it: full synergy runs (default
-    search and planner), with |P|, Ttask and Tmotion as in Table 5.1.
+    search and planner), with |P|, Ttask and Tmotion as in Table 5.1, and the
+    joint-space path length; run i uses seed i, each in its own process.
     """
     from ltlmanip.errors import UnknownNameError
     from ltlmanip.planning import SEARCHES
@@ -151,53 +152,116 @@ FULL_COLUMNS = (
     "task_time_s",
     "motion_time_s",
     "wall_time_s",
+    "path_length",
     "actions",
 )
 
 
-def full_rows(scene: str, spec: str, *, runs: int, search: str = "astar") -> list[dict]:
-    """One row per abstraction: means over ``runs`` full synergy runs (seeds 0..runs-1)."""
-    from ltlmanip.abstraction import ABSTRACTIONS
-    from ltlmanip.api import PlanOptions, load_problem, plan_problem
+def full_rows(
+    scene: str,
+    spec: str,
+    *,
+    runs: int,
+    search: str = "astar",
+    abstractions: tuple[str, ...] | None = None,
+) -> list[dict]:
+    """One row per abstraction: means over ``runs`` full synergy runs, seeds 0..runs-1.
 
-    problem = load_problem(scene, spec)
+    Each run is a batch run in its own process (OMPL takes one seed per process),
+    one at a time so the timings do not compete. ``per_seed`` lists every run.
+    """
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import load_problem
+    from ltlmanip.batch import LocalEngine
+
+    load_problem(scene, spec)  # bad input is reported here, before any process starts
+    names = tuple(ABSTRACTIONS) if abstractions is None else abstractions
+    specs = [_run_spec(scene, spec, a, search, seed) for a in names for seed in range(runs)]
+    done: dict[tuple[str, int], dict] = {}
+    LocalEngine(jobs=1).run(
+        specs, lambda row: done.__setitem__((row["abstraction"], row["seed"]), row)
+    )
     rows = []
-    for name in ABSTRACTIONS:
-        plans = [
-            plan_problem(problem, PlanOptions(abstraction=name, search=search, seed=s))
-            for s in range(runs)
-        ]
-        totals = [p.totals for p in plans]
+    for name in names:
+        group = [done[(name, seed)] for seed in range(runs)]
+        _raise_if_failed(group, spec, scene)
         rows.append(
             {
                 "abstraction": name,
                 "runs": runs,
-                "generated": statistics.fmean(t.generated for t in totals),
-                "iterations": statistics.fmean(t.iterations for t in totals),
-                "task_time_s": statistics.fmean(t.task_time for t in totals),
-                "motion_time_s": statistics.fmean(t.motion_time for t in totals),
-                "wall_time_s": statistics.fmean(t.wall_time for t in totals),
-                "actions": len(plans[0].actions),
+                "generated": statistics.fmean(r["generated"] for r in group),
+                "iterations": statistics.fmean(r["iterations"] for r in group),
+                "task_time_s": statistics.fmean(r["task_time"] for r in group),
+                "motion_time_s": statistics.fmean(r["motion_time"] for r in group),
+                "wall_time_s": statistics.fmean(r["plan_time"] for r in group),
+                "path_length": statistics.fmean(r["path_length"] for r in group),
+                "actions": group[0]["actions"],
+                "per_seed": [{k: r[k] for k in ("seed", *PER_SEED)} for r in group],
             }
         )
     return rows
+
+
+PER_SEED = ("iterations", "generated", "motion_time", "path_length", "actions")
+"""Fields of each run listed under a row's ``per_seed`` (JSON output)."""
+
+
+def _run_spec(scene: str, spec: str, abstraction: str, search: str, seed: int):
+    from pathlib import Path
+
+    from ltlmanip.batch import RunSpec, run_id
+
+    inputs = {
+        "scene": scene,
+        "spec": spec,
+        "abstraction": abstraction,
+        "search": search,
+        "planner": None,
+        "seed": seed,
+        "task_only": False,
+        "time_limit": None,
+        "query_time": None,
+    }
+    return RunSpec(
+        run_id=run_id(inputs),
+        sweep="compare",
+        scene_path=str(Path(scene).resolve()),
+        spec_path=str(Path(spec).resolve()),
+        kill_grace=0.0,
+        **inputs,
+    )
+
+
+def _raise_if_failed(group: list[dict], spec: str, scene: str) -> None:
+    """A run that did not end in a complete plan ends the comparison with its error."""
+    from ltlmanip.errors import LtlManipError, PlanningTimeoutError, UnsatisfiableError
+
+    for row in group:
+        where = f"{row['abstraction']}, seed {row['seed']}"
+        if row["status"] == "complete":
+            continue
+        if row["status"] == "unsatisfiable":
+            raise UnsatisfiableError(f"{spec}: unsatisfiable in this scene {scene} ({where})")
+        if row["status"] in ("partial", "timeout"):
+            raise PlanningTimeoutError(f"{where}: {row.get('error') or 'time limit reached'}")
+        raise LtlManipError(f"{where}: {row['status']}: {row.get('error')}")
 
 
 def render_full(rows: list[dict], fmt: str) -> str:
     if fmt == "json":
         return json.dumps(rows, indent=2)
     if fmt == "csv":
-        return _csv(rows, FULL_COLUMNS)
+        return _csv([{k: r[k] for k in FULL_COLUMNS} for r in rows], FULL_COLUMNS)
     head = (
         f"{'abstraction':<12}{'runs':>5}{'|P|':>10}{'iters':>7}{'Ttask (s)':>11}"
-        f"{'Tmotion (s)':>13}{'wall (s)':>10}{'actions':>9}"
+        f"{'Tmotion (s)':>13}{'wall (s)':>10}{'path (rad)':>12}{'actions':>9}"
     )
     lines = [head, "-" * len(head)]
     for r in rows:
         lines.append(
             f"{r['abstraction']:<12}{r['runs']:>5}{r['generated']:>10,.0f}{r['iterations']:>7.1f}"
             f"{r['task_time_s']:>11.3f}{r['motion_time_s']:>13.2f}{r['wall_time_s']:>10.2f}"
-            f"{r['actions']:>9}"
+            f"{r['path_length']:>12.2f}{r['actions']:>9}"
         )
     return "\n".join(lines)
 
