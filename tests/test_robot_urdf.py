@@ -1,5 +1,7 @@
 """Bad robot input gets a clear RobotError; a mesh URDF with package:// URIs loads."""
 
+import warnings
+
 import numpy as np
 import pytest
 import trimesh
@@ -78,3 +80,31 @@ def test_unknown_joint():
 def test_fixed_joint_as_planning_joint():
     with pytest.raises(RobotError, match=r"panda_joint8.*is fixed, not movable"):
         load_robot(PANDA, ee_link="panda_tcp", joints=("panda_joint8",))
+
+
+ZERO_AXIS_URDF = """<?xml version="1.0"?>
+<robot name="zerobot">
+  <link name="base"/><link name="arm"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="{axis}"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="fixed"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 0 0"/></joint>
+</robot>
+"""
+
+
+def test_fixed_joint_with_a_zero_axis_loads_without_a_warning(tmp_path):
+    """Third-party URDFs often give fixed joints axis="0 0 0"; it must not warn (numpy 0/0)."""
+    urdf = tmp_path / "zero.urdf"
+    urdf.write_text(ZERO_AXIS_URDF.format(axis="0 0 1"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = load_robot(urdf, ee_link="tip", joints=["j1"])
+    assert np.allclose(link_pose(model, [np.pi / 2])[:3, 3], [0.0, 0.3, 0.0])
+
+
+def test_movable_joint_with_a_zero_axis_is_refused(tmp_path):
+    urdf = tmp_path / "zero.urdf"
+    urdf.write_text(ZERO_AXIS_URDF.format(axis="0 0 0"))
+    with pytest.raises(RobotError, match=r"joint 'j1' \(revolute\): axis is \[0.0, 0.0, 0.0\]"):
+        load_robot(urdf, ee_link="tip", joints=["j1"])

@@ -150,6 +150,19 @@ class _Builder:
         value = self.fixed.get(joint.name, 0.0 if lo <= 0.0 <= hi else lo)
         return -1, 0.0, float(value)
 
+    def axis(self, joint) -> np.ndarray:
+        """Unit axis of a movable joint; fixed joints' axes (often ``0 0 0``) are unused."""
+        if joint.type not in MOVABLE:
+            return np.zeros(3)
+        axis = np.asarray(joint.axis if joint.axis is not None else (1, 0, 0), dtype=float)
+        norm = float(np.linalg.norm(axis))
+        if not norm > 1e-12:
+            raise RobotError(
+                f"{self.path}: joint {joint.name!r} ({joint.type}): axis is {axis.tolist()}; "
+                "a movable joint needs a non-zero axis"
+            )
+        return axis / norm
+
     def build(self, text: str, ee_link: str, T_world_base: np.ndarray) -> RobotModel:
         robot = self.robot
         children: dict[str, list] = {}
@@ -181,8 +194,7 @@ class _Builder:
                 parent_link[j.child] = plink
                 queue.append(j.child)
                 idx, m, o = self.joint_value(j) if j.type in MOVABLE else (-1, 0.0, 0.0)
-                axis = np.asarray(j.axis if j.axis is not None else (1, 0, 0), dtype=float)
-                axis = axis / np.linalg.norm(axis)
+                axis = self.axis(j)
                 if idx < 0:
                     link_frame[j.child] = (pframe, A0 @ _motion(j.type, axis, o))
                     continue
