@@ -7,6 +7,7 @@ only while loading.
 from ltlmanip.robot._bundled import BUNDLED_ROBOTS, bundled_urdf
 from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
 from ltlmanip.robot._ik import IkResult, solve_ik
+from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
 from ltlmanip.robot._urdf import UrdfOutline, load_robot, read_mesh, urdf_outline
 
@@ -24,6 +25,7 @@ __all__ = [
     "link_poses_batch",
     "load_robot",
     "read_mesh",
+    "resolve_mesh",
     "solve_ik",
     "urdf_outline",
 ]

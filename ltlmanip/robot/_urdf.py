@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ltlmanip.errors import RobotError, UnknownRobotPartError
+from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -277,24 +278,7 @@ class _Builder:
         return out
 
     def resolve(self, link: str, uri: str) -> Path:
-        if uri.startswith("package://"):
-            pkg, _, rest = uri[len("package://") :].partition("/")
-            tried = []
-            for d in [*self.package_dirs, self.path.parent]:
-                for cand in (d / pkg / rest, d / rest if d.name == pkg else None):
-                    if cand is not None:
-                        tried.append(str(cand))
-                        if cand.is_file():
-                            return cand
-            raise RobotError(
-                f"{self.path}: link {link!r}: mesh {uri!r} not found; looked in: "
-                f"{', '.join(tried)}; name package directories with robot.package_dirs"
-            )
-        p = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-        p = p if p.is_absolute() else self.path.parent / p
-        if not p.is_file():
-            raise RobotError(f"{self.path}: link {link!r}: mesh file {p} not found")
-        return p
+        return resolve_mesh(uri, urdf=self.path, link=link, package_dirs=self.package_dirs)
 
     def load_mesh(self, link: str, mesh) -> tuple[np.ndarray, np.ndarray]:
         p = self.resolve(link, mesh.filename)

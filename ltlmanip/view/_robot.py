@@ -6,13 +6,11 @@ kinematics goes through yourdfpy directly.
 
 from __future__ import annotations
 
-from functools import partial
-from pathlib import Path
-
 import numpy as np
 import yourdfpy
 
 from ltlmanip.errors import RobotError, UnknownNameError
+from ltlmanip.robot import resolve_mesh
 from ltlmanip.scene import RobotSpec
 
 
@@ -52,7 +50,8 @@ class ViewRobot:
 
 
 def _load(spec: RobotSpec) -> yourdfpy.URDF:
-    handler = partial(_resolve_mesh, urdf_dir=spec.urdf.parent, package_dirs=spec.package_dirs)
+    """The URDF with its visual meshes, found by the planner's resolver (same errors)."""
+    meshes = _visual_meshes(spec)
     try:
         return yourdfpy.URDF.load(
             str(spec.urdf),
@@ -60,24 +59,32 @@ def _load(spec: RobotSpec) -> yourdfpy.URDF:
             load_meshes=True,
             build_collision_scene_graph=False,
             load_collision_meshes=False,
-            filename_handler=handler,
+            filename_handler=lambda fname: meshes.get(fname, fname),
         )
-    except FileNotFoundError:
-        raise RobotError(f"{spec.urdf}: no such URDF file") from None
     except Exception as err:  # yourdfpy raises many kinds on a bad URDF
-        raise RobotError(f"{spec.urdf}: cannot load URDF: {err}") from None
+        raise RobotError(f"{spec.urdf}: cannot parse URDF: {err}") from None
 
 
-def _resolve_mesh(fname: str, *, urdf_dir: Path, package_dirs: tuple[Path, ...]) -> str:
-    """Mesh path of a URDF ``filename``: package:// URIs searched in ``package_dirs``."""
-    if fname.startswith("package://"):
-        rest = fname[len("package://") :]
-        package, _, inner = rest.partition("/")
-        for root in (*package_dirs, urdf_dir):
-            for candidate in (root / package / inner, root / inner):
-                if candidate.exists():
-                    return str(candidate)
-    return yourdfpy.filename_handler_magic(fname, dir=str(urdf_dir))
+def _visual_meshes(spec: RobotSpec) -> dict[str, str]:
+    """URDF mesh filename -> file, for every visual mesh; RobotError if one is missing."""
+    if not spec.urdf.is_file():
+        raise RobotError(f"{spec.urdf}: URDF file not found")
+    try:
+        bare = yourdfpy.URDF.load(
+            str(spec.urdf), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
+        )
+    except Exception as err:  # yourdfpy/lxml raise many kinds
+        raise RobotError(f"{spec.urdf}: cannot parse URDF: {err}") from None
+    found = {}
+    for name, link in bare.link_map.items():
+        for visual in link.visuals:
+            mesh = visual.geometry.mesh if visual.geometry is not None else None
+            if mesh is not None:
+                path = resolve_mesh(
+                    mesh.filename, urdf=spec.urdf, link=name, package_dirs=spec.package_dirs
+                )
+                found[mesh.filename] = str(path)
+    return found
 
 
 def _full_config(urdf: yourdfpy.URDF, spec: RobotSpec) -> np.ndarray:
