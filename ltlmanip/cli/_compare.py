@@ -6,7 +6,7 @@ import csv
 import io
 import json
 import statistics
-from typing import Literal
+from typing import Any, Literal
 
 import click
 
@@ -211,7 +211,7 @@ def _run_spec(scene: str, spec: str, abstraction: str, search: str, seed: int):
 
     from ltlmanip.batch import RunSpec, run_id
 
-    inputs = {
+    inputs: dict[str, Any] = {
         "scene": scene,
         "spec": spec,
         "abstraction": abstraction,

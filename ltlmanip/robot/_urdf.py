@@ -113,7 +113,7 @@ def urdf_outline(urdf: Path | str) -> UrdfOutline:
 
     tip = max(leaves, key=lambda n: (toolish(n), len(chain(n)), n), default=None)
     joints = [j for j in chain(tip) if j.type in MOVABLE and j.mimic is None] if tip else []
-    if not joints:
+    if tip is None or not joints:
         raise RobotError(f"{path}: no movable joint to plan with")
     start = tuple(round((lo + hi) / 2, 4) for lo, hi, _ in map(_limits, joints))
     return UrdfOutline(tuple(j.name for j in joints), tip, start)
