@@ -2,7 +2,8 @@
 
 - The self-collision cache goes to a session temp dir through ``$LTLMANIP_CACHE_DIR`` (set
   before any test module is imported, so subprocesses inherit it too).
-- Hypothesis keeps its examples in memory, not in ``./.hypothesis``.
+- Hypothesis keeps its examples in memory and its caches in that temp dir, not in
+  ``./.hypothesis``.
 - Every test runs in its own empty working directory, and fails if it leaves anything there:
   a test that reads a relative path (``scenes/...``, ``plan.json``) or writes one shows at once,
   whichever directory pytest was started from.
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import settings
+from hypothesis.configuration import set_hypothesis_home_dir
 from hypothesis.database import InMemoryExampleDatabase
 
 _CACHE_DIR: str | None = None
@@ -26,6 +28,8 @@ def pytest_configure(config: pytest.Config) -> None:
     global _CACHE_DIR
     _CACHE_DIR = tempfile.mkdtemp(prefix="ltlmanip-test-cache-")
     os.environ["LTLMANIP_CACHE_DIR"] = _CACHE_DIR
+    # Hypothesis fixed ./.hypothesis at import (its charmap cache lands there): move it.
+    set_hypothesis_home_dir(os.path.join(_CACHE_DIR, "hypothesis"))
     settings.register_profile("ltlmanip", database=InMemoryExampleDatabase())
     settings.load_profile("ltlmanip")
 
