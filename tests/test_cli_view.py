@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 from _browser import assert_scene_drawn, page, pixels  # noqa: F401
@@ -36,17 +35,17 @@ def test_html_is_written_and_not_overwritten(tmp_path):
 def test_bad_plan_file_is_a_clear_error(tmp_path):
     bad = tmp_path / "plan.json"
     bad.write_text("{not json")
-    result = CliRunner().invoke(cli, ["view", str(SERVING), str(bad), "--html", "x.html"])
+    html = tmp_path / "x.html"
+    result = CliRunner().invoke(cli, ["view", str(SERVING), str(bad), "--html", str(html)])
     assert result.exit_code == 2
     assert "plan.json:1:2: invalid JSON" in result.output
-    assert not Path("x.html").exists()
+    assert not html.exists()
 
 
 @pytest.mark.slow
 def test_serve_prints_url_and_stops_on_ctrl_c(page):  # noqa: F811
     proc = subprocess.Popen(
         [sys.executable, "-m", "ltlmanip", "view", str(SERVING)],
-        cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -62,8 +61,11 @@ def test_serve_prints_url_and_stops_on_ctrl_c(page):  # noqa: F811
     finally:
         proc.send_signal(signal.SIGINT)
         try:
-            proc.wait(timeout=20)
+            # Shutdown is bounded by the CLI (tests/test_cli_interrupt.py); this limit only
+            # ends a hang of the test itself.
+            _, err = proc.communicate(timeout=120)
         except subprocess.TimeoutExpired:
             proc.kill()
             raise
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err

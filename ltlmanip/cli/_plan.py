@@ -7,9 +7,9 @@ from pathlib import Path
 
 import click
 
+from ltlmanip._output import check_output
 from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.errors import (
-    OutputExistsError,
     PlanInvalidError,
     PlanningTimeoutError,
 )
@@ -116,12 +116,11 @@ def plan(
     from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
     from ltlmanip.plan import write_plan
 
-    out = Path(output)
-    if out.exists() and not force:
-        raise OutputExistsError(out)
-    if html is not None and Path(html).exists() and not force:
-        raise OutputExistsError(html)
+    # Inputs first, then the outputs, both before any planning.
     problem = load_problem(scene, spec)
+    out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
+    if html is not None:
+        check_output(html, force=force, alternative="--html OTHER.html")
     options = PlanOptions(
         abstraction=abstraction,
         search=search,
@@ -146,16 +145,18 @@ def plan(
     finally:
         backend.close()
     if view or html:
+        from ltlmanip.cli._interrupt import bounded_interrupt
         from ltlmanip.view import show_plan
 
-        show_plan(
-            problem.scene,
-            result,
-            html=html,
-            force=force,
-            view=view,
-            announce=lambda s: click.echo(s, err=quiet),
-        )
+        with bounded_interrupt():
+            show_plan(
+                problem.scene,
+                result,
+                html=html,
+                force=force,
+                view=view,
+                announce=lambda s: click.echo(s, err=quiet),
+            )
 
 
 def _report(result, out: Path, *, quiet: bool) -> None:
@@ -178,7 +179,7 @@ def _report(result, out: Path, *, quiet: bool) -> None:
 
 
 def _validate(problem, result, backend, out, *, quiet: bool) -> None:
-    from ltlmanip.plan._validate import validate_plan
+    from ltlmanip.plan import validate_plan
 
     report = validate_plan(problem.scene, problem.dfa, result, backend)
     if not report.ok:

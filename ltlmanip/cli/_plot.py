@@ -26,7 +26,7 @@ def plot(plan_file: str, output: str, force: bool) -> None:
     from pathlib import Path
 
     from ltlmanip.errors import InputError, OutputExistsError
-    from ltlmanip.plan import load_plan
+    from ltlmanip.plan import load_plan, plot_joints
 
     path = Path(output)
     if path.exists() and not force:
@@ -36,6 +36,4 @@ def plot(plan_file: str, output: str, force: bool) -> None:
     if not path.parent.is_dir():
         raise InputError(f"{output}: no such directory {str(path.parent)!r}")
     plan = load_plan(plan_file)
-    from ltlmanip.plan._plot import plot_joints
-
     click.echo(f"wrote {plot_joints(plan, path, source=plan_file)}", err=True)

@@ -31,8 +31,7 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
     otherwise.
     """
     from ltlmanip.api import load_problem
-    from ltlmanip.plan import PlanStatus, load_plan
-    from ltlmanip.plan._validate import validate_plan
+    from ltlmanip.plan import PlanStatus, load_plan, validate_plan
 
     problem = load_problem(scene, spec)
     plan = load_plan(plan_file)

@@ -29,6 +29,7 @@ COMMANDS: dict[str, str] = {
     "motion": "ltlmanip.cli._motion:motion",
     "export": "ltlmanip.cli._export:export",
     "plot": "ltlmanip.cli._plot:plot",
+    "new-scene": "ltlmanip.cli._new_scene:new_scene",
 }
 """Command name -> ``module:attribute`` of its click command."""
 

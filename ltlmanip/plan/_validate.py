@@ -16,7 +16,7 @@ import numpy as np
 
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
-from ltlmanip.synergy._protocols import Config, MotionBackend, WorldState
+from ltlmanip.synergy import Config, MotionBackend, WorldState
 from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, dense
 
 START_TOLERANCE = 1e-6

@@ -5,11 +5,13 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ltlmanip.errors import RobotError, UnknownRobotPartError
+from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -69,6 +71,54 @@ def load_robot(
     return builder.build(text, ee_link, np.eye(4) if T_world_base is None else T_world_base)
 
 
+@dataclass(frozen=True)
+class UrdfOutline:
+    """A first guess at a URDF's arm, for writing a scene around it (``new-scene``)."""
+
+    joints: tuple[str, ...]
+    """Movable, non-mimic joints from the root to :attr:`ee_link`, root first."""
+    ee_link: str
+    """A leaf link named like a tool frame (tcp, tool, ee_link, ...), else the leaf with the
+    most joints above it (the tip of the longest chain)."""
+    start: tuple[float, ...]
+    """The middle of each joint's range (0 for a continuous joint), rad or m: a neutral pose
+    for most arms, where 0 is often folded into itself."""
+
+
+def urdf_outline(urdf: Path | str) -> UrdfOutline:
+    """Guess the planning joints, gripper link and a start of the URDF at ``urdf``."""
+    import yourdfpy
+
+    path = Path(urdf)
+    if not path.is_file():
+        raise RobotError(f"{path}: URDF file not found")
+    try:
+        robot = yourdfpy.URDF.load(
+            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
+        )
+    except Exception as err:  # yourdfpy/lxml raise many kinds
+        raise RobotError(f"{path}: cannot parse URDF: {err}") from err
+    above = {j.child: j for j in robot.joint_map.values()}
+    leaves = [n for n in robot.link_map if all(j.parent != n for j in robot.joint_map.values())]
+
+    def chain(link: str) -> list:
+        out = []
+        while link in above:
+            out.append(above[link])
+            link = above[link].parent
+        return out[::-1]
+
+    def toolish(name: str) -> bool:
+        return any(k in name.lower() for k in ("tcp", "tool", "ee_link", "end_effector", "grasp"))
+
+    tip = max(leaves, key=lambda n: (toolish(n), len(chain(n)), n), default=None)
+    joints = [j for j in chain(tip) if j.type in MOVABLE and j.mimic is None] if tip else []
+    if tip is None or not joints:
+        raise RobotError(f"{path}: no movable joint to plan with")
+    start = tuple(round((lo + hi) / 2, 4) for lo, hi, _ in map(_limits, joints))
+    return UrdfOutline(tuple(j.name for j in joints), tip, start)
+
+
 def _limits(joint) -> tuple[float, float, float]:
     lim = joint.limit
     vel = float(lim.velocity) if lim is not None and lim.velocity else 1.0
@@ -101,6 +151,19 @@ class _Builder:
         value = self.fixed.get(joint.name, 0.0 if lo <= 0.0 <= hi else lo)
         return -1, 0.0, float(value)
 
+    def axis(self, joint) -> np.ndarray:
+        """Unit axis of a movable joint; fixed joints' axes (often ``0 0 0``) are unused."""
+        if joint.type not in MOVABLE:
+            return np.zeros(3)
+        axis = np.asarray(joint.axis if joint.axis is not None else (1, 0, 0), dtype=float)
+        norm = float(np.linalg.norm(axis))
+        if not norm > 1e-12:
+            raise RobotError(
+                f"{self.path}: joint {joint.name!r} ({joint.type}): axis is {axis.tolist()}; "
+                "a movable joint needs a non-zero axis"
+            )
+        return axis / norm
+
     def build(self, text: str, ee_link: str, T_world_base: np.ndarray) -> RobotModel:
         robot = self.robot
         children: dict[str, list] = {}
@@ -132,8 +195,7 @@ class _Builder:
                 parent_link[j.child] = plink
                 queue.append(j.child)
                 idx, m, o = self.joint_value(j) if j.type in MOVABLE else (-1, 0.0, 0.0)
-                axis = np.asarray(j.axis if j.axis is not None else (1, 0, 0), dtype=float)
-                axis = axis / np.linalg.norm(axis)
+                axis = self.axis(j)
                 if idx < 0:
                     link_frame[j.child] = (pframe, A0 @ _motion(j.type, axis, o))
                     continue
@@ -216,24 +278,7 @@ class _Builder:
         return out
 
     def resolve(self, link: str, uri: str) -> Path:
-        if uri.startswith("package://"):
-            pkg, _, rest = uri[len("package://") :].partition("/")
-            tried = []
-            for d in [*self.package_dirs, self.path.parent]:
-                for cand in (d / pkg / rest, d / rest if d.name == pkg else None):
-                    if cand is not None:
-                        tried.append(str(cand))
-                        if cand.is_file():
-                            return cand
-            raise RobotError(
-                f"{self.path}: link {link!r}: mesh {uri!r} not found; looked in: "
-                f"{', '.join(tried)}; name package directories with robot.package_dirs"
-            )
-        p = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-        p = p if p.is_absolute() else self.path.parent / p
-        if not p.is_file():
-            raise RobotError(f"{self.path}: link {link!r}: mesh file {p} not found")
-        return p
+        return resolve_mesh(uri, urdf=self.path, link=link, package_dirs=self.package_dirs)
 
     def load_mesh(self, link: str, mesh) -> tuple[np.ndarray, np.ndarray]:
         p = self.resolve(link, mesh.filename)

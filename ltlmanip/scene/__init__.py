@@ -1,4 +1,4 @@
-"""Scenes: frozen data (``_model``) and the TOML loader (``_load``)."""
+"""Scenes: frozen data (``_model``), the TOML loader (``_load``), starter scenes (``_starter``)."""
 
 from ltlmanip.scene._load import load_scene, parse_scene
 from ltlmanip.scene._model import (
@@ -16,6 +16,7 @@ from ltlmanip.scene._model import (
     SceneObject,
     Sphere,
 )
+from ltlmanip.scene._starter import StarterRobot, bundled_robot, starter_scene, starter_spec
 
 __all__ = [
     "DEFAULT_ACCELERATION",
@@ -31,6 +32,10 @@ __all__ = [
     "Scene",
     "SceneObject",
     "Sphere",
+    "StarterRobot",
+    "bundled_robot",
     "load_scene",
     "parse_scene",
+    "starter_scene",
+    "starter_spec",
 ]
