@@ -13,7 +13,7 @@ from ltlmanip.errors import PlanFileError
 from ltlmanip.geometry import Pose
 from ltlmanip.plan import load_plan
 from ltlmanip.robot import link_pose, load_robot
-from ltlmanip.scene import Box, Obstacle, load_scene
+from ltlmanip.scene import Box, Cylinder, Obstacle, load_scene
 from ltlmanip.sim import PhysicsStatus, replay_plan
 
 
@@ -144,3 +144,20 @@ def test_a_held_object_hitting_an_obstacle_is_reported(plans):
     assert not any(
         c.first.startswith("link") and c.second == "obstacle post" for c in report.contacts
     )
+
+
+@pytest.mark.slow
+def test_an_object_the_open_hand_does_not_clear_is_dragged_after_its_place(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    first = plan.actions[:4]  # move, grasp the can at T4, carry it, place it at T3
+    assert [a.kind for a in first] == ["move", "grasp", "hold", "place"]
+    can = scene.object(first[1].obj)
+    wide = dataclasses.replace(can, geometry=Cylinder(0.04, can.geometry.length))  # 80 mm
+    objects = tuple(wide if o is can else o for o in scene.objects)
+    report = replay_plan(
+        dataclasses.replace(scene, objects=objects), dataclasses.replace(plan, actions=first)
+    )
+    # the fingers, 80 mm apart, carry the released can up as they retreat
+    assert not report.ok
+    assert report.findings[0].startswith("action 4 (place): the gripper moved can ")
+    assert "after releasing it (> 10.0 mm)" in report.findings[0]

@@ -4,8 +4,10 @@ Each action's trajectory is sampled on the simulation clock and fed to the
 joint PD actuators. At a grasp's contact waypoint (the one closest to the
 grasp pose, as ``validate`` finds it) the object is welded to the end
 effector with its relative pose at that moment; at a place's contact waypoint
-the weld is released. After the last action the arm holds still for
-``settle`` seconds, then every object is measured.
+the weld is released, and the placed object must stay where it was released
+while the gripper retreats (within ``rest_tolerance``: an object the open
+hand does not clear is carried up by the fingers). After the last action the
+arm holds still for ``settle`` seconds, then every object is measured.
 """
 
 from __future__ import annotations
@@ -124,16 +126,27 @@ class _Replay:
         switch, allow = self.contact_step(action, s), self.allowance(action)
         tcp = np.empty((n, 3)) if n else data.site_xpos[sim.tcp_site][None].copy()
         before = len(self.log.open)
+        released, moved = None, 0.0  # a placed object's body and position at its release
         for k in range(n):
             if k == switch:
                 self.switch(index, action)
+                if action.kind == "place":
+                    released = self.sim.objects[action.obj].body
+                    at = data.xpos[released].copy()
             data.ctrl[sim.position_actuators] = Q[k]
             data.ctrl[sim.velocity_actuators] = V[k]
             mj.mj_step(sim.model, data)
             tcp[k] = data.site_xpos[sim.tcp_site]
             self.log.record(data, index, allow, float(data.time))
+            if released is not None:
+                moved = max(moved, float(np.linalg.norm(data.xpos[released] - at)))
         if switch is not None and switch >= n:  # contact at the end (or a still action)
             self.switch(index, action)
+        if moved > self.settings.rest_tolerance:
+            self.findings.append(
+                f"action {index} (place): the gripper moved {action.obj} {moved * 1000:.1f} mm "
+                f"after releasing it (> {self.settings.rest_tolerance * 1000:.1f} mm)"
+            )
         self.q_last = Q[-1]
         return ActionTrack(
             index,
