@@ -5,8 +5,10 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from ltlmanip.robot import frames, link_pose, load_robot
 from ltlmanip.scene import load_scene, parse_scene
 from ltlmanip.scene._generate import bar_scene, bundled, serving_scene
 
@@ -44,3 +46,47 @@ def test_figure_5_1_variant_fills_both_cus1_spots():
     scene = load_scene(ROOT / "scenes" / "bar_k3_occupied.toml")
     at = {o.name: scene.location(o.initial).labels for o in scene.objects}
     assert at == {"drink1": {"prep"}, "tipjar": {"prep"}, "drink2": {"cus1"}, "snack": {"cus1"}}
+
+
+CLEARANCE = 0.003
+"""Gap (m) the open hand must leave around every object it grasps."""
+
+
+def _gripper_gap(scene, obj) -> float:
+    """Least horizontal gap (m) between ``obj`` and a box of the open hand at its grasp pose
+    (the object a cylinder about its z axis; the hand's boxes have vertical faces)."""
+    r = scene.robot
+    model = load_robot(r.urdf, ee_link=r.ee_link, joints=r.joints, fixed_joints=r.fixed_joints)
+    F = frames(model, r.start)
+    T_world_tcp = link_pose(model, r.start)
+    T_obj_world = obj.grasp.matrix() @ np.linalg.inv(T_world_tcp)
+    half = obj.geometry.length / 2
+    gap = np.inf
+    for shape in model.shapes:
+        if shape.kind != "box":
+            continue
+        T = T_obj_world @ F[shape.frame] @ shape.T_frame_shape
+        e = np.asarray(shape.params) / 2
+        axis = np.column_stack(
+            [np.zeros(50), np.zeros(50), np.linspace(-half, half, 50), np.ones(50)]
+        )
+        local = (np.linalg.inv(T) @ axis.T).T[:, :3]
+        nearest = (T[:3, :3] @ np.clip(local, -e, e).T).T + T[:3, 3]
+        beside = np.abs(nearest[:, 2]) <= half  # the nearest box point is beside the object
+        if beside.any():
+            gap = min(gap, float(np.hypot(*nearest[beside, :2].T).min()) - obj.geometry.radius)
+    return gap
+
+
+@pytest.mark.parametrize("name", sorted(bundled()))
+def test_every_object_fits_in_the_open_hand(name):
+    # a tip jar as wide as the open hand (80 mm) was carried up by the fingers after a place
+    scene = load_scene(ROOT / "scenes" / name)
+    for obj in scene.objects:
+        assert _gripper_gap(scene, obj) >= CLEARANCE, obj.name
+
+
+def test_the_open_hand_gap_is_measured():
+    scene = load_scene(ROOT / "scenes" / "serving.toml")
+    jar = next(o for o in scene.objects if o.name == "tipjar")
+    assert _gripper_gap(scene, jar) == pytest.approx(0.04 - jar.geometry.radius, abs=1e-9)

@@ -17,6 +17,10 @@ GRASP = "{ xyz = [0.0, 0.0, 0.025], rpy = [3.14159265, 0.0, 0.0] }"
 """T_object_gripper: top-down, fingertips 2.5 cm above the object centre."""
 HEIGHT = 0.12
 """Length of every object cylinder; locations sit at half this height."""
+RADIUS = {"tipjar": 0.035}
+"""Cylinder radius (m) of the objects that are not 0.03. The open Panda hand's finger pads
+are 80 mm apart: a radius of 0.04 leaves no clearance, and the fingers then carry the
+object up as they retreat from placing it (``validate --physics`` reports it)."""
 
 _COLORS = {
     "can": (0.15, 0.15, 0.15),
@@ -76,7 +80,7 @@ def _location(name: str, xy, labels: list[str]) -> str:
 
 
 def _object(name: str, initial: str) -> str:
-    radius = 0.04 if name == "tipjar" else 0.03
+    radius = RADIUS.get(name, 0.03)
     return (
         f'\n[[objects]]\nname = "{name}"\n'
         f'geometry = {{ type = "cylinder", radius = {radius:g}, length = {HEIGHT:g} }}\n'
