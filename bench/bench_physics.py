@@ -86,7 +86,8 @@ def main() -> None:
     ]
     print(
         f"{Path(args.scene).name} + {Path(args.spec).name}: {len(plan.actions)} actions, "
-        f"physics {report.status.value}, max TCP error {report.max_tracking_error * 1000:.1f} mm; "
+        f"physics {report.status.value}, max TCP error {report.max_tracking_error * 1000:.1f} mm, "
+        f"max object end error {max((o.error for o in report.objects), default=0) * 1000:.1f} mm; "
         f"median of {args.repeats} (load average {os.getloadavg()[0]:.1f} on "
         f"{os.cpu_count()} cores)"
     )
