@@ -237,7 +237,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
         raise UnsatisfiableError(f"{problem.inputs['spec']}: no plan exists: {reasons}")
     names = tuple(backend.joint_names)
     placements = {o.name: o.initial for o in problem.scene.objects}
-    held = None
+    held = held_grasp = None
     actions = []
     for item in result.items:
         if isinstance(item, SolvedSegment):
@@ -251,6 +251,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 source,
                 _trajectory(names, item.path, backend),
                 seg.world.placements,
+                grasp=held_grasp if seg.held else None,
             )
         else:
             a = item.action
@@ -265,9 +266,10 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 None,
                 _trajectory(names, item.path, backend),
                 resting,
+                grasp=item.grasp,
             )
             if a.kind == "grasp":
-                held = a.obj
+                held, held_grasp = a.obj, item.grasp
                 placements.pop(a.obj, None)
             else:
                 held = None

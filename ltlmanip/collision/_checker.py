@@ -53,7 +53,7 @@ class StateChecker:
             frame, T_fe = m.link_frame[m.ee_link]
             self.held = fcl.CollisionObject(geom, fcl.Transform())
             self.held_radius = r
-            self.T_frame_held = T_fe @ world.T_gripper_object[state.held]
+            self.T_frame_held = T_fe @ world.held_transform(state.held, state.grasp)
             ignore = (
                 set(world.supports(state.held, allow.held_support)) if allow.held_support else set()
             )

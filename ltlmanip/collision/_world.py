@@ -73,7 +73,12 @@ class CollisionWorld:
                 Body(ob.name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
             )
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
-        self.T_gripper_object = {o.name: np.linalg.inv(o.grasp.matrix()) for o in scene.objects}
+        self.T_gripper_object = {
+            (o.name, g.name): np.linalg.inv(g.pose.matrix())
+            for o in scene.objects
+            for g in o.grasps
+        }
+        """(object, grasp name) -> ``T_gripper_object`` of the object held by that grasp."""
         self.ee_frame = model.link_frame[model.ee_link][0]
         self.gripper_mask = np.array([s.frame == self.ee_frame for s in model.shapes])
         self.self_pairs = self._shape_pairs(self_pairs)
@@ -90,6 +95,10 @@ class CollisionWorld:
             if frozenset((shapes[i].link, shapes[j].link)) in wanted
         ]
         return np.array(pairs, dtype=int).reshape(-1, 2)
+
+    def held_transform(self, obj: str, grasp: str | None) -> np.ndarray:
+        """``T_gripper_object`` of ``obj`` held by ``grasp`` (None: its first grasp)."""
+        return self.T_gripper_object[(obj, self.scene.object(obj).grasp_named(grasp).name)]
 
     def object_body(self, name: str, location: str) -> Body:
         geom, _, half = self.object_geom[name]

@@ -22,6 +22,7 @@ from ltlmanip.synergy import (
     MotionResult,
     MotionStatus,
     Preimage,
+    PreimageStatus,
     WorldState,
 )
 
@@ -83,21 +84,34 @@ class OmplBackend:
             )
         seed_ompl(seed)
         self.resolution = scene.planner.resolution
-        self._preimages: dict[tuple[str, str], Preimage] = {}
+        self._preimages: dict[tuple[str, str, str], Preimage] = {}
         self._queries: dict[tuple, OmplQuery] = {}
         self._solved: dict[tuple, MotionResult] = {}
         self._vias: tuple[Config, ...] | None = None
         _open.add(self)
 
     # -- grasp/place ----------------------------------------------------------------------
-    def preimage(self, obj: str, location: str) -> Preimage:
+    def grasps(self, obj: str) -> tuple[str, ...]:
         names = [o.name for o in self.scene.objects]
         if obj not in names:
             raise UnknownNameError("object", obj, names)
+        return tuple(g.name for g in self.scene.object(obj).grasps)
+
+    def preimage(self, obj: str, location: str, grasp: str | None = None) -> Preimage:
+        grasps = self.grasps(obj)
         locs = [loc.name for loc in self.scene.locations]
         if location not in locs:
             raise UnknownNameError("location", location, locs)
-        key = (obj, location)
+        if grasp is None:
+            tried = [self.preimage(obj, location, g) for g in grasps]
+            ok = next((p for p in tried if p.status is PreimageStatus.OK), None)
+            if ok is not None:
+                return ok
+            reason = "; ".join(p.reason for p in tried)
+            return Preimage(obj, location, PreimageStatus.INFEASIBLE, None, None, (), reason)
+        if grasp not in grasps:
+            raise UnknownNameError("grasp", grasp, grasps, where=f"object {obj!r}")
+        key = (obj, location, grasp)
         if key not in self._preimages:
             pre = compute_preimage(
                 self.world,
@@ -105,6 +119,7 @@ class OmplBackend:
                 location,
                 approach=self.scene.robot.approach,
                 reference=self.start_config,
+                grasp=grasp,
             )
             if pre.reason:
                 log.info("infeasible: %s", pre.reason)
@@ -112,9 +127,11 @@ class OmplBackend:
         return self._preimages[key]
 
     # -- motion ---------------------------------------------------------------------------
-    def plan(self, query: MotionQuery, budget: float) -> MotionResult:
+    def plan(
+        self, query: MotionQuery, budget: float, *, resume: bool = True, reuse: bool = True
+    ) -> MotionResult:
         key = query.key
-        if key in self._solved:
+        if reuse and key in self._solved:
             return self._solved[key]
         checker = self.world.checker(query.world)
         for what, q in (("start", query.start), ("goal", query.goal)):
@@ -142,6 +159,8 @@ class OmplBackend:
             self._queries[key] = oq
         out = oq.solve(budget)
         if not out.solved:
+            if not resume:  # the next attempt at this query starts from an empty tree
+                self._queries.pop(key).close()
             return MotionResult(
                 MotionStatus.TIMEOUT,
                 (),
@@ -154,6 +173,8 @@ class OmplBackend:
         extra += repair_time
         oq.total_time += repair_time
         if path is None:
+            if not resume:
+                self._queries.pop(key).close()
             return MotionResult(
                 MotionStatus.TIMEOUT,
                 (),

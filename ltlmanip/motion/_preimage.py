@@ -32,24 +32,43 @@ MAX_JOINT_JUMP = 0.25
 """Largest joint change (rad) between approach waypoints before the approach is rejected."""
 
 
-def _fail(obj: str, loc: str, reason: str) -> Preimage:
+def _fail(obj: str, loc: str, grasp: str, reason: str) -> Preimage:
     return Preimage(
-        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{obj} at {loc}: {reason}"
+        obj,
+        loc,
+        PreimageStatus.INFEASIBLE,
+        None,
+        None,
+        (),
+        f"{obj} at {loc} (grasp {grasp}): {reason}",
+        grasp,
     )
 
 
 def compute_preimage(
-    world: CollisionWorld, obj: str, loc: str, *, approach: float, reference, seeds: int = 16
+    world: CollisionWorld,
+    obj: str,
+    loc: str,
+    *,
+    approach: float,
+    reference,
+    grasp: str | None = None,
+    seeds: int = 16,
 ) -> Preimage:
-    """The controller of grasping/placing ``obj`` at ``loc`` (see module docstring)."""
+    """The controller of grasping/placing ``obj`` at ``loc`` by ``grasp`` (see module docstring).
+
+    ``grasp`` None: the object's first grasp.
+    """
     scene, model = world.scene, world.model
-    T_contact = scene.location(loc).pose.matrix() @ scene.object(obj).grasp.matrix()
+    g = scene.object(obj).grasp_named(grasp)
+    T_contact = scene.location(loc).pose.matrix() @ g.pose.matrix()
     T_pre = T_contact.copy()
     T_pre[2, 3] += approach
-    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(WorldState((), obj)))
+    held = WorldState((), obj, g.name)
+    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(held))
     touch = (
         world.checker(WorldState(((obj, loc),), None), Allowance(gripper_touches=obj)),
-        world.checker(WorldState((), obj), Allowance(held_support=loc)),
+        world.checker(held, Allowance(held_support=loc)),
     )
 
     pre = solve_ik(
@@ -60,7 +79,7 @@ def compute_preimage(
         accept=lambda q: all(c.valid(q) for c in free),
     )
     if pre.config is None:
-        return _fail(obj, loc, f"pre-image: {pre.reason}")
+        return _fail(obj, loc, g.name, f"pre-image: {pre.reason}")
     last = "no pre-image candidate"
     for q_pre in pre.candidates[:4]:
         path, why = _approach(model, T_pre, T_contact, q_pre, seeds)
@@ -71,8 +90,8 @@ def compute_preimage(
         if bad:
             last = f"approach in collision: {bad}"
             continue
-        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path)
-    return _fail(obj, loc, last)
+        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path, grasp=g.name)
+    return _fail(obj, loc, g.name, last)
 
 
 def _approach(model, T_pre, T_contact, q_pre, seeds):

@@ -45,6 +45,7 @@ def _action_to_dict(action: PlanAction) -> dict:
         "location": action.location,
         "source": action.source,
         "placements": {obj: loc for obj, loc in action.placements},
+        "grasp": action.grasp,
         "trajectory": None
         if traj is None
         else {
@@ -99,6 +100,7 @@ def _action_from_dict(doc: dict) -> PlanAction:
         location=doc["location"],
         source=doc["source"],
         placements=tuple(sorted(doc.get("placements", {}).items())),
+        grasp=doc.get("grasp"),
         trajectory=None
         if traj is None
         else Trajectory(

@@ -58,6 +58,8 @@ class PlanAction:
     """Joint trajectory; None only for task-only plans."""
     placements: tuple[tuple[str, str], ...] = ()
     """(object, location) of every object resting somewhere during this action."""
+    grasp: str | None = None
+    """Name of the object's grasp used by a grasp/place/hold (None: the object's first grasp)."""
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,8 @@ class IterationStats:
     infeasible: int
     weight_changes: tuple[dict, ...] = ()
     """What the loop learned: {"segment", "status", "time", "transitions", "weight"}."""
+    banned_pairs: int = 0
+    """(object, location) pairs banned this iteration: no controller there for any grasp."""
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,8 @@ class _Replay:
         self.findings: list[str] = []
         self.placements = {o.name: o.initial for o in scene.objects}
         self.held: str | None = None
+        self.grasp: str | None = None
+        """Name of the grasp ``held`` is held by."""
         self.q: Config | None = None if checker is None else tuple(checker.start_config)
         self.waypoints = 0
 
@@ -61,10 +63,12 @@ class _Replay:
     def fail(self, where: str, what: str) -> None:
         self.findings.append(f"{where}: {what}")
 
-    def world(self, *, carrying: str | None = None) -> WorldState:
+    def world(self, *, carrying: str | None = None, grasp: str | None = None) -> WorldState:
         held = carrying or self.held
         return WorldState(
-            tuple(sorted((o, loc) for o, loc in self.placements.items() if o != held)), held
+            tuple(sorted((o, loc) for o, loc in self.placements.items() if o != held)),
+            held,
+            (grasp or self.grasp) if held else None,
         )
 
     def run(self) -> ValidationReport:
@@ -107,6 +111,8 @@ class _Replay:
             self.fail(where, f"moves with an empty gripper but {self.held!r} is held")
         elif action.kind == "hold" and self.held != action.obj:
             self.fail(where, f"holds {action.obj!r} but the gripper holds {self.held!r}")
+        elif action.kind == "hold" and action.grasp not in (None, self.grasp):
+            self.fail(where, f"holds by grasp {action.grasp!r} but grasped by {self.grasp!r}")
         if action.kind in ("move", "hold"):
             self.trajectory(where, action, self.world())
 
@@ -118,25 +124,34 @@ class _Replay:
         if loc not in {location.name for location in self.scene.locations}:
             self.fail(where, f"unknown location {loc!r}")
             return
+        grasps = [g.name for g in self.scene.object(obj).grasps]
+        grasp = action.grasp or grasps[0]
+        if grasp not in grasps:
+            self.fail(where, f"unknown grasp {grasp!r} of {obj!r}; its grasps: {', '.join(grasps)}")
+            return
         if action.kind == "grasp":
             if self.held is not None:
                 self.fail(where, f"grasps {obj!r} while holding {self.held!r}")
             if self.placements[obj] != loc:
                 self.fail(where, f"grasps {obj!r} at {loc!r} but it is at {self.placements[obj]!r}")
-            resting, carried = self.world(), self.world(carrying=obj)
-            self.trajectory(where, action, resting, contact=(obj, loc, resting, carried))
-            self.held = obj
+            resting, carried = self.world(), self.world(carrying=obj, grasp=grasp)
+            self.trajectory(where, action, resting, contact=(obj, loc, grasp, resting, carried))
+            self.held, self.grasp = obj, grasp
         else:
             if self.held != obj:
                 self.fail(where, f"places {obj!r} but the gripper holds {self.held!r}")
+            elif grasp != self.grasp:
+                self.fail(
+                    where, f"places by grasp {grasp!r} but {obj!r} was grasped by {self.grasp!r}"
+                )
             others = [o for o, at in self.placements.items() if at == loc and o != obj]
             if others:
                 self.fail(where, f"places {obj!r} at {loc!r}, occupied by {others[0]!r}")
-            carried = self.world(carrying=obj)
+            carried = self.world(carrying=obj, grasp=grasp)
             self.placements[obj] = loc
-            self.held = None
+            self.held = self.grasp = None
             resting = self.world()
-            self.trajectory(where, action, carried, contact=(obj, loc, carried, resting))
+            self.trajectory(where, action, carried, contact=(obj, loc, grasp, carried, resting))
 
     def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
         traj = action.trajectory
@@ -173,18 +188,18 @@ class _Replay:
         self.waypoints += len(traj.positions)
         self.q = tuple(traj.positions[-1])
 
-    def controller(self, where, kind, positions, obj, loc, world_in, world_out) -> None:
+    def controller(self, where, kind, positions, obj, loc, grasp, world_in, world_out) -> None:
         assert self.checker is not None
         """A grasp/place: reach the grasp pose, then leave with/without the object.
 
         Up to contact the gripper may touch the object at rest (grasp) or the
         held object its support (place); after contact the other way round.
         """
-        k, dist, angle = self.contact(positions, obj, loc)
+        k, dist, angle = self.contact(positions, obj, loc, grasp)
         if dist > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE:
             self.fail(
                 where,
-                f"never reaches the grasp pose of {obj!r} at {loc!r} "
+                f"never reaches the pose of grasp {grasp!r} of {obj!r} at {loc!r} "
                 f"(closest: {dist * 1000:.1f} mm, {angle:.3f} rad)",
             )
         resting_first = kind == "grasp"
@@ -199,10 +214,11 @@ class _Replay:
             if problem:
                 self.fail(where, f"collision check failed: {problem}")
 
-    def contact(self, positions, obj: str, loc: str) -> tuple[int, float, float]:
-        """Waypoint closest to the grasp pose of ``obj`` at ``loc``: (index, metres, radians)."""
+    def contact(self, positions, obj: str, loc: str, grasp: str) -> tuple[int, float, float]:
+        """Waypoint closest to ``grasp`` of ``obj`` at ``loc``: (index, metres, radians)."""
         assert self.checker is not None
-        target = self.scene.location(loc).pose.matrix() @ self.scene.object(obj).grasp.matrix()
+        T_object_gripper = self.scene.object(obj).grasp_named(grasp).pose.matrix()
+        target = self.scene.location(loc).pose.matrix() @ T_object_gripper
         best = (math.inf, math.inf, 0)
         for i, q in enumerate(positions):
             pose = self.checker.ee_pose(q).matrix()

@@ -9,8 +9,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from ltlmanip.errors import SceneError, did_you_mean, list_names
-from ltlmanip.geometry import Pose, quat_from_rpy
+from ltlmanip.geometry import Pose, pose_from_matrix, quat_from_rpy
 
 _MISSING = object()
 
@@ -97,19 +99,60 @@ class Table:
             self._read.add(name)
             return default
         t = self.table(name)
-        xyz = t.vector("xyz", 3, [0.0, 0.0, 0.0])
-        if t.has("rpy") and t.has("quat"):
-            raise t.error("quat", "give either rpy or quat, not both")
-        if t.has("quat"):
-            q = t.vector("quat", 4)
+        pose = t.own_pose()
+        t.done()
+        return pose
+
+    def own_pose(self) -> Pose:
+        """This table's ``xyz`` with ``rpy`` or ``quat``, or a 4x4 rigid ``matrix``.
+
+        Leaves other keys unread (the caller reads them and calls :meth:`done`).
+        """
+        self._read.update(("xyz", "rpy", "quat", "matrix"))  # named in "allowed keys"
+        if self.has("matrix"):
+            for other in ("xyz", "rpy", "quat"):
+                if self.has(other):
+                    raise self.error(other, "give either matrix or xyz/rpy/quat, not both")
+            return self.matrix("matrix")
+        xyz = self.vector("xyz", 3, [0.0, 0.0, 0.0])
+        if self.has("rpy") and self.has("quat"):
+            raise self.error("quat", "give either rpy or quat, not both")
+        if self.has("quat"):
+            q = self.vector("quat", 4)
             norm = math.sqrt(sum(v * v for v in q))
             if norm < 1e-9:
-                raise t.error("quat", "quaternion (w, x, y, z) must not be zero")
+                raise self.error(
+                    "quat", "quaternion (w, x, y, z) must not be zero: it is no rotation"
+                )
             quat = tuple(v / norm for v in q)
         else:
-            quat = quat_from_rpy(*t.vector("rpy", 3, [0.0, 0.0, 0.0]))
-        t.done()
+            quat = quat_from_rpy(*self.vector("rpy", 3, [0.0, 0.0, 0.0]))
         return Pose(xyz, quat)  # type: ignore[arg-type]
+
+    def matrix(self, name: str) -> Pose:
+        """A 4x4 homogeneous matrix (4 rows of 4 numbers) that must be a rigid transform."""
+        rows = self.raw(name)
+        shaped = (
+            isinstance(rows, list)
+            and len(rows) == 4
+            and all(isinstance(r, list) and len(r) == 4 for r in rows)
+        )
+        numbers = shaped and all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            for r in rows
+            for v in r
+        )
+        if not numbers:
+            raise self.error(name, f"must be 4 rows of 4 numbers (a 4x4 matrix), got {_kind(rows)}")
+        m = np.array(rows, dtype=float)
+        why = _not_rigid(m)
+        if why:
+            raise self.error(
+                name,
+                f"is not a rigid transform: {why}; allowed: a rotation (orthonormal, "
+                "determinant +1) and a translation, last row [0, 0, 0, 1]",
+            )
+        return pose_from_matrix(m)
 
     def done(self) -> None:
         """Reject keys that were never read."""
@@ -122,6 +165,23 @@ class Table:
                     f"unknown key{did_you_mean(name, allowed)}; allowed keys here: "
                     f"{list_names(allowed)}",
                 )
+
+
+RIGID_TOLERANCE = 1e-6
+"""Largest deviation of a matrix from a rigid transform that is accepted (rounding)."""
+
+
+def _not_rigid(m: np.ndarray) -> str:
+    """Why the 4x4 ``m`` is not a rigid transform, or "" if it is one."""
+    if np.abs(m[3] - [0.0, 0.0, 0.0, 1.0]).max() > RIGID_TOLERANCE:
+        return f"the last row is {m[3].tolist()}, not [0, 0, 0, 1]"
+    R = m[:3, :3]
+    off = float(np.abs(R.T @ R - np.eye(3)).max())
+    if off > RIGID_TOLERANCE:
+        return f"the rotation part is not orthonormal (R^T R differs from I by {off:.3g})"
+    if np.linalg.det(R) < 0:
+        return "the rotation part is a reflection (determinant -1)"
+    return ""
 
 
 def _kind(value: object) -> str:

@@ -14,9 +14,11 @@ from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_nam
 from ltlmanip.geometry import Pose
 from ltlmanip.scene._fields import Table
 from ltlmanip.scene._model import (
+    SINGLE_GRASP,
     Box,
     Cylinder,
     Geometry,
+    Grasp,
     Location,
     LocationGraph,
     Mesh,
@@ -189,11 +191,37 @@ def _object(t: Table, check_files: bool, locations: tuple[Location, ...]) -> Sce
         name=t.string("name"),
         geometry=_geometry(t, check_files),
         initial=initial,
-        grasp=t.pose("grasp", Pose()),
+        grasps=_grasps(t),
         color=t.color((0.8, 0.3, 0.2)),
     )
     t.done()
     return obj
+
+
+def _grasps(t: Table) -> tuple[Grasp, ...]:
+    """``grasp = {pose}`` (one grasp, named "grasp") or ``grasps = [{name, pose}, ...]``."""
+    if not t.has("grasps"):
+        return (Grasp(SINGLE_GRASP, t.pose("grasp", Pose())),)
+    if t.has("grasp"):
+        raise t.error("grasps", "give either grasp (one pose) or grasps (a list), not both")
+    raw = t.raw("grasps")
+    if not isinstance(raw, list) or not raw:
+        raise t.error(
+            "grasps",
+            "must be a non-empty list of grasps, e.g. "
+            'grasps = [{ name = "top", xyz = [0, 0, 0.02], rpy = [3.14159265, 0, 0] }]',
+        )
+    grasps: list[Grasp] = []
+    for j, g in enumerate(t.tables("grasps")):
+        name = g.string("name", f"grasp{j}")
+        if not name.replace("_", "").replace("-", "").isalnum():
+            raise g.error("name", f"grasp name {name!r} must be letters, digits, _ or -")
+        for earlier in grasps:
+            if earlier.name == name:
+                raise g.error("name", f"duplicate grasp name {name!r} (names must be unique)")
+        grasps.append(Grasp(name, g.own_pose()))
+        g.done()
+    return tuple(grasps)
 
 
 def _unique(file: Path, key: str, names: list[str]) -> None:

@@ -75,6 +75,20 @@ class Location:
     """Labels carried by this location (may be empty)."""
 
 
+SINGLE_GRASP = "grasp"
+"""Name of an object's grasp given by the single ``grasp`` key."""
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """One way of holding an object."""
+
+    name: str
+    """Unique among the object's grasps; plans record it (``"grasp"`` for a single grasp)."""
+    pose: Pose
+    """``T_object_gripper``: the end-effector frame relative to the object when grasped."""
+
+
 @dataclass(frozen=True)
 class SceneObject:
     """A manipulable object."""
@@ -83,10 +97,31 @@ class SceneObject:
     geometry: Geometry
     initial: str
     """Name of the location the object starts at."""
-    grasp: Pose
-    """``T_object_gripper``: the end-effector frame relative to the object when grasped."""
+    grasps: tuple[Grasp, ...]
+    """The object's grasps in order of preference (at least one, names unique)."""
     color: tuple[float, float, float] = (0.8, 0.3, 0.2)
     """RGB in [0, 1], for the viewer."""
+
+    def __post_init__(self) -> None:
+        # Code that builds scenes may pass one T_object_gripper Pose (the old single grasp).
+        if isinstance(self.grasps, Pose):
+            object.__setattr__(self, "grasps", (Grasp(SINGLE_GRASP, self.grasps),))
+        if not self.grasps:
+            raise ValueError(f"object {self.name!r} needs at least one grasp")
+
+    @property
+    def grasp(self) -> Pose:
+        """``T_object_gripper`` of the first (preferred) grasp."""
+        return self.grasps[0].pose
+
+    def grasp_named(self, name: str | None) -> Grasp:
+        """The grasp called ``name`` (the first grasp for None); KeyError if there is none."""
+        if name is None:
+            return self.grasps[0]
+        for g in self.grasps:
+            if g.name == name:
+                return g
+        raise KeyError(name)
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,8 @@ import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Literal
 
 from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.plan._model import IterationStats
@@ -45,6 +46,17 @@ class LoopConfig:
     """Global wall-clock limit in seconds."""
     penalty: float = 1.0
     """Weight added to each transition of a timed-out segment per ``query_time`` spent."""
+    cache: bool = True
+    """Reuse the path of a segment solved before (False: plan every guide's segments afresh)."""
+    resume: bool = True
+    """A timed-out query asked again grows its old tree (False: starts from an empty tree)."""
+    learn: Literal["pair", "transition"] = "pair"
+    """How an (object, location) without a controller for any grasp is learned: 'pair'
+    bans every grasp/place of the object there at once (``Weights.ban_pair``);
+    'transition' forbids only the guide's transition (thesis §4.2.3)."""
+    grasps: Literal["choose", "first"] = "choose"
+    """'choose': pick a grasp that has controllers at both ends of each grasp-hold-place;
+    'first': use only each object's first grasp (one grasp per object, as in the thesis)."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +77,8 @@ class SolvedAction:
 
     action: GuideAction
     path: tuple[Config, ...]
+    grasp: str | None = None
+    """Name of the grasp the controller uses."""
 
 
 @dataclass(frozen=True)
@@ -97,6 +111,7 @@ class _Iteration:
     timed_out: int = 0
     cached: int = 0
     infeasible: int = 0
+    banned: int = 0
     motion_time: float = 0.0
     changes: list[dict] = field(default_factory=list)
 
@@ -127,6 +142,7 @@ class SynergyLoop:
         self.progress = progress or (lambda p: None)
         self.cache: dict[tuple, tuple[Config, ...]] = {}
         self.diagnostics: list[str] = []
+        self._pair_reasons: dict[tuple[str, str], str] = {}
         self._start = 0.0
 
     def _elapsed(self) -> float:
@@ -182,6 +198,7 @@ class SynergyLoop:
                     cached=it.cached,
                     infeasible=it.infeasible,
                     weight_changes=tuple(it.changes),
+                    banned_pairs=it.banned,
                 )
             )
             if done:
@@ -205,18 +222,19 @@ class SynergyLoop:
         )
 
     def _solve(self, cut, it: _Iteration, iteration: int, cost: float, n_seg: int):
-        """Plan the guide's segments in order; stop at the first failure."""
+        """Choose the guide's controllers, then plan its segments in order; stop at a failure."""
         out: list[SolvedAction | SolvedSegment] = []
+        chosen = self._controllers(cut, it)
+        if chosen is None:
+            return out, False
         solved = 0
         for item in cut:
             if isinstance(item, GuideAction):
-                pre = self._preimage(item, it)
-                if pre is None:
-                    return out, False
+                pre = chosen[item.position]
                 controller = tuple(pre.approach) + tuple(reversed(pre.approach[:-1]))
-                out.append(SolvedAction(item, controller))
+                out.append(SolvedAction(item, controller, pre.grasp))
                 continue
-            path = self._segment(item, it)
+            path = self._segment(item, chosen, it)
             if path is None:
                 return out, False
             out.append(SolvedSegment(item, path))
@@ -233,51 +251,125 @@ class SynergyLoop:
             )
         return out, True
 
-    def _preimage(self, action: GuideAction, it: _Iteration) -> Preimage | None:
-        """The action's controller, or None (learned as infeasible) if it has none."""
-        t0 = time.perf_counter()
-        pre = self.backend.preimage(action.obj, action.location)
-        it.motion_time += time.perf_counter() - t0
-        if pre.status is PreimageStatus.OK:
-            return pre
-        self._infeasible(action, pre.reason, it)
-        return None
+    # -- grasp/place controllers ------------------------------------------------------------
+    def _grasps(self, obj: str) -> tuple[str, ...]:
+        grasps = tuple(self.backend.grasps(obj))
+        return grasps[:1] if self.config.grasps == "first" else grasps
 
-    def _infeasible(self, action: GuideAction, reason: str, it: _Iteration) -> None:
-        it.infeasible += 1
-        self.weights.set(*action.transition, math.inf)
-        what = f"{action.kind} {action.obj} at {action.location}"
-        _change(it, what, "infeasible", 0.0, 1, "inf")
-        note = f"{what} is infeasible: {reason}"
-        if note not in self.diagnostics:
-            self.diagnostics.append(note)
+    def _pair(self, obj: str, location: str) -> Preimage | None:
+        """A controller of ``obj`` at ``location`` for some allowed grasp, else None."""
+        tried = [self.backend.preimage(obj, location, g) for g in self._grasps(obj)]
+        ok = next((p for p in tried if p.status is PreimageStatus.OK), None)
+        if ok is None:
+            self._pair_reasons[(obj, location)] = "; ".join(p.reason for p in tried)
+        return ok
 
-    def _segment(self, seg: Segment, it: _Iteration) -> tuple[Config, ...] | None:
-        """A validated path for the segment, or None after learning why there is none."""
+    def _controllers(self, cut, it: _Iteration) -> dict[int, Preimage] | None:
+        """The controller of every grasp/place of the guide, keyed by the action's position.
+
+        First every (object, location) of the guide must have a controller for
+        some grasp; all that have none are learned at once. Then each grasp and
+        the place that follows it (same object) get one grasp that has
+        controllers at both locations. None after learning why there is no such choice.
+        """
         t0 = time.perf_counter()
         try:
-            return self._plan_segment(seg, it)
+            actions = [x for x in cut if isinstance(x, GuideAction)]
+            missing = [a for a in actions if self._pair(a.obj, a.location) is None]
+            for a in dict.fromkeys(missing):
+                self._infeasible(a, self._pair_reasons[(a.obj, a.location)], it)
+            if missing:
+                return None
+            chosen: dict[int, Preimage] = {}
+            for k, a in enumerate(actions):
+                if a.kind != "grasp":
+                    continue
+                place = actions[k + 1] if k + 1 < len(actions) else None
+                assert place is None or (place.kind == "place" and place.obj == a.obj)
+                pres = self._common_grasp(a, place)
+                if pres is None:
+                    self._no_common_grasp(cut, a, place, it)
+                    return None
+                for action, pre in zip((a, place), pres, strict=False):
+                    if action is not None:
+                        chosen[action.position] = pre
+            return chosen
         finally:
             it.motion_time += time.perf_counter() - t0
 
-    def _plan_segment(self, seg: Segment, it: _Iteration) -> tuple[Config, ...] | None:
+    def _common_grasp(self, grasp: GuideAction, place: GuideAction | None):
+        """(grasp controller, place controller) of the first grasp that has both, else None."""
+        for g in self._grasps(grasp.obj):
+            first = self.backend.preimage(grasp.obj, grasp.location, g)
+            if first.status is not PreimageStatus.OK:
+                continue
+            if place is None:
+                return (first,)
+            second = self.backend.preimage(place.obj, place.location, g)
+            if second.status is PreimageStatus.OK:
+                return first, second
+        return None
+
+    def _no_common_grasp(self, cut, grasp: GuideAction, place, it: _Iteration) -> None:
+        """Each end has a controller but no grasp serves both: learned for this carry only."""
+        it.infeasible += 1
+        hold = next(x for x in cut if isinstance(x, Segment) and x.before == grasp)
+        transitions = hold.transitions or (place.transition,)
+        self.weights.set_many(transitions, math.inf)
+        what = f"carry {grasp.obj} {grasp.location} -> {place.location}"
+        _change(it, what, "infeasible", 0.0, len(transitions), "inf")
+        note = (
+            f"{what}: no grasp of {grasp.obj} has controllers at both "
+            f"(grasps tried: {', '.join(self._grasps(grasp.obj))})"
+        )
+        if note not in self.diagnostics:
+            self.diagnostics.append(note)
+
+    def _infeasible(self, action: GuideAction, reason: str, it: _Iteration) -> None:
+        """``action`` has no controller for any grasp: learn it per pair or per transition."""
+        it.infeasible += 1
+        pair = (action.obj, action.location)
+        if self.config.learn == "pair":
+            if pair in self.weights.banned_pairs:
+                return
+            self.weights.ban_pair(*pair)
+            it.banned += 1
+            what = f"{action.obj} at {action.location}"
+            _change(it, what, "banned", 0.0, 0, "inf")
+            note = (
+                f"pair ({action.obj}, {action.location}) banned: no grasp of {action.obj} "
+                f"has a controller at {action.location}: {reason}"
+            )
+        else:
+            self.weights.set(*action.transition, math.inf)
+            what = f"{action.kind} {action.obj} at {action.location}"
+            _change(it, what, "infeasible", 0.0, 1, "inf")
+            note = f"{what} is infeasible: {reason}"
+        if note not in self.diagnostics:
+            self.diagnostics.append(note)
+
+    # -- motion segments --------------------------------------------------------------------
+    def _segment(self, seg: Segment, chosen, it: _Iteration) -> tuple[Config, ...] | None:
+        """A validated path for the segment, or None after learning why there is none."""
+        t0 = time.perf_counter()
+        try:
+            return self._plan_segment(seg, chosen, it)
+        finally:
+            it.motion_time += time.perf_counter() - t0
+
+    def _plan_segment(self, seg: Segment, chosen, it: _Iteration) -> tuple[Config, ...] | None:
         if seg.before is None:
             start: Config = tuple(self.backend.start_config)
         else:
-            before = self.backend.preimage(seg.before.obj, seg.before.location)
-            if before.config is None:  # infeasible: learned when the action was met
-                return None
-            start = before.config
-        after = self.backend.preimage(seg.after.obj, seg.after.location)
-        if after.config is None:
-            self._infeasible(seg.after, after.reason, it)
-            return None
+            start = chosen[seg.before.position].config
+        after = chosen[seg.after.position]
         goal = after.config
         if max((abs(a - b) for a, b in zip(start, goal, strict=True)), default=0.0) < 1e-9:
             it.solved += 1
             return (start,)
-        query = MotionQuery(start, goal, seg.world)
-        if query.key in self.cache:
+        world = replace(seg.world, grasp=after.grasp) if seg.held else seg.world
+        query = MotionQuery(start, goal, world)
+        if self.config.cache and query.key in self.cache:
             it.cached += 1
             it.solved += 1
             return self.cache[query.key]
@@ -285,7 +377,9 @@ class SynergyLoop:
         if budget <= 0:
             return None
         it.tried += 1
-        result = self.backend.plan(query, budget)
+        result = self.backend.plan(
+            query, budget, resume=self.config.resume, reuse=self.config.cache
+        )
         label = _describe(seg)
         n = len(seg.transitions)
         if result.status is MotionStatus.SOLVED:

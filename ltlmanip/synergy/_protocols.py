@@ -24,6 +24,8 @@ class WorldState:
     """(object, location) of every object resting at a location, sorted by object name."""
     held: str | None
     """Object attached to the end effector (with its grasp transform), or None."""
+    grasp: str | None = None
+    """Name of the grasp ``held`` is held by (None: the object's first grasp)."""
 
 
 class PreimageStatus(enum.Enum):
@@ -46,6 +48,8 @@ class Preimage:
     """Checked straight path from ``config`` to ``contact`` (both included)."""
     reason: str = ""
     """Why the pair is infeasible (empty when OK)."""
+    grasp: str | None = None
+    """Name of the object's grasp this controller uses (None: the first grasp)."""
 
 
 @dataclass(frozen=True)
@@ -103,12 +107,27 @@ class MotionBackend(Protocol):
         """``T_world_ee`` of the end-effector link at ``config`` (forward kinematics)."""
         ...
 
-    def preimage(self, obj: str, location: str) -> Preimage:
-        """Controller pre-image of grasping/placing ``obj`` at ``location`` (cached)."""
+    def grasps(self, obj: str) -> tuple[str, ...]:
+        """Names of ``obj``'s grasps, in the scene's order of preference."""
         ...
 
-    def plan(self, query: MotionQuery, budget: float) -> MotionResult:
-        """Plan for at most ``budget`` seconds; a repeated timed-out query resumes its tree."""
+    def preimage(self, obj: str, location: str, grasp: str | None = None) -> Preimage:
+        """Controller of grasping/placing ``obj`` at ``location`` with ``grasp`` (cached).
+
+        ``grasp`` None: the first grasp that has a controller there, or INFEASIBLE
+        with every grasp's reason when none has (the pair is then infeasible
+        whatever the other objects do: pre-images ignore them).
+        """
+        ...
+
+    def plan(
+        self, query: MotionQuery, budget: float, *, resume: bool = True, reuse: bool = True
+    ) -> MotionResult:
+        """Plan for at most ``budget`` seconds.
+
+        ``resume``: a repeated timed-out query grows its old tree (False: starts
+        afresh). ``reuse``: a query solved before returns its path (False: plans again).
+        """
         ...
 
     def check_path(

@@ -64,7 +64,7 @@ class SceneDrawing:
         resting = dict(moment.resting)
         for name, frame in self.objects.items():
             if name == moment.held and T_world_ee is not None:
-                T_object_gripper = self.scene.object(name).grasp.matrix()
+                T_object_gripper = _held_grasp(self.scene.object(name), moment.grasp).matrix()
                 pose = pose_from_matrix(T_world_ee @ np.linalg.inv(T_object_gripper))
             elif name in resting:
                 pose = self.scene.location(resting[name]).pose
@@ -74,6 +74,14 @@ class SceneDrawing:
             frame.visible = True
             frame.position = pose.xyz
             frame.wxyz = pose.quat
+
+
+def _held_grasp(obj, grasp: str | None):
+    """``T_object_gripper`` of ``grasp`` (the first grasp if the name is unknown or None)."""
+    try:
+        return obj.grasp_named(grasp).pose
+    except KeyError:
+        return obj.grasp
 
 
 def _add_geometry(sc, name: str, geometry: Geometry, pose: Pose, color) -> None:

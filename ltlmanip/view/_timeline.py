@@ -39,6 +39,8 @@ class Moment:
     """DFA state reached so far (``dfa_run`` entry); -1 if the plan has no run."""
     letter: tuple[str, ...]
     """Propositions true now (the word's letter reached so far)."""
+    grasp: str | None = None
+    """Name of the grasp ``held`` is held by (None: the object's first grasp)."""
 
 
 @dataclass(frozen=True)
@@ -67,10 +69,17 @@ class Timeline:
         resting = {o.name: o.initial for o in scene.objects}
         self._spans: list[_Span] = []
         t, q, held = 0.0, start, None
+        grasp: str | None = None
+        self._grasps: list[str | None] = []
+        """Per action, the grasp of the object held during it (the last grasp action's)."""
         for action in self.actions:
             span, q, resting, held = _span(action, t, q, joints, resting, held)
             self._spans.append(span)
+            self._grasps.append(grasp)
+            if action.kind == "grasp":
+                grasp = action.grasp
             t += span.duration
+        self._grasps.append(grasp)
         self._starts = [s.start for s in self._spans]
         self.plan_duration = t
         self._final = _Span(t, FINAL_DWELL, np.zeros(1), q[None, :], held, _sorted(resting))
@@ -91,7 +100,14 @@ class Timeline:
         config = _interpolate(span.times, span.configs, time - span.start)
         state, letter = self._logic(index)
         return Moment(
-            time, index, tuple(float(v) for v in config), span.held, span.resting, state, letter
+            time,
+            index,
+            tuple(float(v) for v in config),
+            span.held,
+            span.resting,
+            state,
+            letter,
+            self._grasps[index] if span.held else None,
         )
 
     def sample_times(self, fps: float) -> list[float]:

@@ -1,0 +1,103 @@
+"""Write the hard-scene suite: scenes where geometry matters (grasp sets, reach, clutter).
+
+Each scene comes with its spec; :func:`hard_scenes` and :func:`hard_specs`
+return file name -> text, and ``python -m ltlmanip.scene._generate`` writes
+them with the thesis scenes. ``docs/hard-scenes.md`` shows a picture of each.
+"""
+
+from __future__ import annotations
+
+from ltlmanip.scene._generate import (
+    HEIGHT,
+    PANDA_JOINTS,
+    PANDA_START,
+    _box,
+    _fmt,
+    _robot,
+)
+
+TOP = '{ name = "top", xyz = [0.0, 0.0, 0.025], rpy = [3.14159265, 0.0, 0.0] }'
+"""Top-down grasp: gripper z down, TCP 2.5 cm above the object centre."""
+SIDE = '{ name = "side", xyz = [0.0, 0.0, 0.0], rpy = [3.14159265, -1.57079633, 0.0] }'
+"""Side grasp: gripper z along the object's x axis (away from the robot), gripper x up."""
+WOOD = (0.55, 0.4, 0.25)
+
+
+def _location(name: str, xyz, labels: list[str]) -> str:
+    labs = ", ".join(f'"{lab}"' for lab in labels)
+    return f'\n[[locations]]\nname = "{name}"\npose = {{ xyz = {_fmt(xyz)} }}\nlabels = [{labs}]\n'
+
+
+def _object(name: str, initial: str, color, grasps: list[str], radius: float = 0.03) -> str:
+    return (
+        f'\n[[objects]]\nname = "{name}"\n'
+        f'geometry = {{ type = "cylinder", radius = {radius:g}, length = {HEIGHT:g} }}\n'
+        f'initial = "{initial}"\ngrasps = [\n'
+        + "".join(f"  {g},\n" for g in grasps)
+        + f"]\ncolor = {_fmt(color)}\n"
+    )
+
+
+def _header(name: str, description: str, labels: list[str]) -> str:
+    labs = ", ".join(f'"{lab}"' for lab in labels)
+    return f'name = "{name}"\ndescription = "{description}"\nlabels = [{labs}]\n\n'
+
+
+def _table() -> str:
+    return _box("table", (0.6, 0.0, -0.02), (0.9, 1.6, 0.04), WOOD)
+
+
+def shelf_scene() -> str:
+    """A two-level shelf ahead, a counter to the right; objects start on the counter.
+
+    The upper level is too low under the top board for the top-down grasp;
+    the side grasp fits there (and on the counter), so carrying an object up
+    needs the side grasp from the start. The lower level takes the top grasp.
+    """
+    x0, y0, depth, width = 0.74, 0.15, 0.24, 0.44
+    board, top = 0.54, 0.77
+    text = [
+        _header(
+            "shelf",
+            "Two-level shelf: only the side grasp fits under the top board of the upper level",
+            ["upper", "lower"],
+        ),
+        _robot("robots/panda.urdf", PANDA_JOINTS, PANDA_START),
+        _table(),
+        _box("shelf_board", (x0, y0, board - 0.01), (depth, width, 0.02), WOOD),
+        _box("shelf_top", (x0, y0, top + 0.01), (depth, width, 0.02), WOOD),
+        _box(
+            "shelf_back",
+            (x0 + depth / 2 + 0.01, y0, (top + 0.02) / 2),
+            (0.02, width, top + 0.02),
+            WOOD,
+        ),
+        _box("counter", (0.4, -0.32, (counter := 0.48) / 2), (0.3, 0.3, counter), (0.5, 0.5, 0.55)),
+    ]
+    for side, dy in (("left", -width / 2 - 0.01), ("right", width / 2 + 0.01)):
+        text.append(
+            _box(f"shelf_{side}", (x0, y0 + dy, (top + 0.02) / 2), (depth, 0.02, top + 0.02), WOOD)
+        )
+    text += [
+        _location("C1", (0.4, -0.39, counter + HEIGHT / 2), []),
+        _location("C2", (0.4, -0.25, counter + HEIGHT / 2), []),
+        _location("U1", (x0 - 0.03, y0, board + HEIGHT / 2), ["upper"]),
+        _location("L1", (x0 - 0.03, y0, HEIGHT / 2), ["lower"]),
+        _object("can", "C1", (0.15, 0.15, 0.15), [TOP, SIDE]),
+        _object("cup", "C2", (0.9, 0.9, 0.9), [TOP, SIDE]),
+        '\n[graph]\nstart = "I"\narea_positions = { I = [0.45, 0.0, 0.45] }\n',
+    ]
+    return "".join(text)
+
+
+def hard_scenes() -> dict[str, str]:
+    """File name -> text of every scene of the hard suite."""
+    return {"shelf.toml": shelf_scene()}
+
+
+def hard_specs() -> dict[str, str]:
+    """File name -> text of the specs of the hard suite."""
+    return {
+        "shelf.ltl": "# The can onto the shelf's upper level, the cup onto its lower level.\n"
+        "F can@upper & F cup@lower\n",
+    }
