@@ -140,3 +140,12 @@ class PlanInvalidError(LtlManipError):
     """Independent validation of a plan failed."""
 
     exit_code = EXIT_INVALID_PLAN
+
+
+EXIT_MEMORY = 7
+
+
+class SearchMemoryError(LtlManipError):
+    """A product search reached its memory budget (``--max-memory``) before finding a guide."""
+
+    exit_code = EXIT_MEMORY

@@ -15,6 +15,7 @@ from ltlmanip.automaton import build_dfa
 from ltlmanip.ltl import parse_file
 from ltlmanip.planning import (
     SEARCHES,
+    SearchContext,
     SearchStatus,
     Weights,
     astar,
@@ -22,7 +23,6 @@ from ltlmanip.planning import (
     dijkstra,
     wastar,
 )
-from ltlmanip.planning._astar import search_context
 from ltlmanip.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -76,27 +76,32 @@ def _synergy_rounds(seed: int, name: str, rounds: int = 4):
     weights = Weights(graph)
     rng = random.Random(seed)
     transitions = reachable_edges(graph)
+    context = SearchContext()  # one per run, as the loop owns one
     for _ in range(rounds):
         ref = dijkstra(graph, dfa, weights)
-        got = astar(graph, dfa, weights)
-        bounded = wastar(graph, dfa, weights)
-        yield scene, dfa, graph, weights, ref, got, bounded
+        got = astar(graph, dfa, weights, context=context)
+        factor = rng.choice((1.25, 2.0))
+        bounded = wastar(graph, dfa, weights, weight=factor, context=context)
+        yield scene, dfa, graph, weights, ref, got, (bounded, factor)
         guide = got.guide
         if guide is not None and guide.transitions:  # as the loop does: solve or fail a run
             run = rng.sample(guide.transitions, rng.randint(1, len(guide.transitions)))
             weights.set_many(run, rng.choice((0.0, 0.0, 1.5, math.inf)))
         perturb(rng, weights, transitions, rng.randint(0, 6))
+        if rng.random() < 0.3:  # per-pair learning: ban a pair the guide used, or any pair
+            lay = graph.layout
+            weights.ban_pair(rng.choice(lay.object_names), rng.choice(lay.location_names))
 
 
 @pytest.mark.parametrize("seed", range(150))
 @pytest.mark.parametrize("name", sorted(ABSTRACTIONS))
 def test_random_problems_under_weight_updates(seed, name):
-    for scene, dfa, _, weights, ref, got, bounded in _synergy_rounds(seed, name):
+    for scene, dfa, _, weights, ref, got, (bounded, factor) in _synergy_rounds(seed, name):
         assert got.status is ref.status is bounded.status
         assert got.stats.cost == pytest.approx(ref.stats.cost)
         if ref.guide is None:
             continue
-        assert ref.stats.cost <= bounded.stats.cost <= 2.0 * ref.stats.cost + 1e-9
+        assert ref.stats.cost <= bounded.stats.cost <= factor * ref.stats.cost + 1e-9
         for result in (got, bounded):
             check_guide(scene, dfa, result.guide, abstraction=name)
             assert result.guide.cost == pytest.approx(weights.path_cost(result.guide.nodes))
@@ -106,14 +111,16 @@ def test_the_context_is_built_once_and_reused():
     scene, dfa = _load("bar_k4", "bar_phi3_k4")
     graph = ABSTRACTIONS["manip"](scene, dfa.propositions)
     weights = Weights(graph)
-    first = astar(graph, dfa, weights)
-    ctx = search_context(graph, dfa)
+    ctx = SearchContext()
+    first = astar(graph, dfa, weights, context=ctx)
+    shared = ctx.get(graph, dfa)
     weights.set_many(first.guide.transitions[:4], 0.0)
-    second = astar(graph, dfa, weights)
-    assert search_context(graph, dfa) is ctx and ctx.searches == 2
+    second = astar(graph, dfa, weights, context=ctx)
+    assert ctx.get(graph, dfa) is shared and ctx.searches == 2
     assert second.stats.cost == dijkstra(graph, dfa, weights).stats.cost < first.stats.cost
     other = build_dfa(parse_file(ROOT / "specs" / "bar_phi3_k4.ltl"))
-    assert search_context(graph, other) is not ctx  # another DFA object gets its own
+    assert ctx.get(graph, other) is not shared  # another DFA object gets its own
+    assert SearchContext().get(graph, dfa) is not shared  # nothing shared between runs
 
 
 def test_deterministic():

@@ -67,6 +67,17 @@ class PackedNodes:
                 letter |= lay.masks[i][v]
         return node | (letter << self.letter_shift)
 
+    def pair_of(self, u: int, v: int) -> int:
+        """``obj * n_locations + loc`` of the grasp or place u -> v (object index, location
+        index), or -1 when the transition neither grasps nor places."""
+        gu = (u >> self._g_shift) & self._g_mask
+        gv = (v >> self._g_shift) & self._g_mask
+        if gu == gv:
+            return -1
+        i, node = (gv, u) if gu == self._m else (gu, v)  # grasp: where i was; place: where it is
+        loc = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
+        return i * self._n + loc
+
     def _object_at(self, node: int, loc: int) -> int:
         """Index of the object resting at ``loc``, or -1."""
         shift, bits, mask = self._o_shift, self._o_bits, self._o_mask

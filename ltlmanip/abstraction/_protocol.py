@@ -12,7 +12,10 @@ from __future__ import annotations
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:
+    from ltlmanip.abstraction._layout import Layout
 
 GRIPPER = "@gripper"
 """The 'location' of an object that is held."""
@@ -50,6 +53,8 @@ class Abstraction(Protocol):
     """Propositions ``obj@label`` the letters are over; bit i of a letter is propositions[i]."""
     object_names: tuple[str, ...]
     """Objects in the order of :attr:`AbstractState.objects`."""
+    layout: Layout
+    """Indices of the scene's objects, locations and graph nodes."""
 
     def start(self) -> int:
         """The start node."""
@@ -61,6 +66,11 @@ class Abstraction(Protocol):
 
     def letter(self, node: int) -> int:
         """Bit mask over :attr:`propositions` of the propositions that hold at ``node``."""
+        ...
+
+    def pair_of(self, u: int, v: int) -> int:
+        """``obj * len(layout.location_names) + loc`` (scene indices) when u -> v grasps
+        object ``obj`` from location ``loc`` or places it there, else -1."""
         ...
 
     def decode(self, node: int) -> AbstractState:

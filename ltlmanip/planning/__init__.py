@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ltlmanip.planning._astar import astar, wastar
+from ltlmanip.planning._astar import WASTAR_WEIGHT, SearchContext, astar, wastar
+from ltlmanip.planning._budget import DEFAULT_MAX_MEMORY, format_bytes, parse_bytes
 from ltlmanip.planning._checker import check_guide, letter_of
 from ltlmanip.planning._dijkstra import build_guide, dijkstra
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
@@ -25,11 +26,14 @@ SEARCHES: dict[str, Callable[..., SearchResult]] = {
 """Search registry name -> search function."""
 
 __all__ = [
+    "DEFAULT_MAX_MEMORY",
     "Q_BITS",
     "SEARCHES",
+    "WASTAR_WEIGHT",
     "Guide",
     "GuideAction",
     "Product",
+    "SearchContext",
     "SearchResult",
     "SearchStats",
     "SearchStatus",
@@ -39,7 +43,9 @@ __all__ = [
     "build_guide",
     "check_guide",
     "dijkstra",
+    "format_bytes",
     "letter_of",
+    "parse_bytes",
     "plan_task",
     "wastar",
 ]

@@ -1,56 +1,65 @@
-"""A* (and weighted A*) over the on-the-fly product, reusing its work across synergy iterations.
+"""A* and bounded-suboptimal weighted A* over the on-the-fly product.
 
 Heap entries are (f, h, counter, node, g): among equal f the deeper node
 (smaller h) comes first, then generation order, so runs are deterministic.
 With the consistent :class:`ProductHeuristic` the first accepting node
-popped has minimum cost, the same as :func:`dijkstra`'s. With ``weight`` w > 1
-(``f = g + w h``, nodes reopened when a cheaper path shows up) the guide
-costs at most w times the minimum.
+popped has minimum cost, the same as :func:`dijkstra`'s.
 
-Reuse: the synergy loop calls ``search(abstraction, dfa, weights)`` once per
-iteration with the same objects. A :class:`SearchContext` per (abstraction,
-DFA) keeps the heuristic (relaxed product distances, repaired only where
-weights dropped), the product's DFA-step memo and every expanded node's
-successor list (successor, initial weight, letter, relaxed node), so a later
-iteration re-expands a node with list reads instead of abstraction calls.
-The context is held weakly by the abstraction object, so it goes when the
-run's abstraction does; :func:`search_context` returns it for inspection.
+With ``weight`` w > 1 (``f = g + w h``) each node is expanded at most once:
+a cheaper path found to an already expanded node is ignored, not reopened.
+With a consistent h this still returns a guide of cost <= w x the minimum
+(Likhachev et al., ARA*, 2003; proof in ``docs/search.md``), and it bounds
+the work by the number of distinct nodes, which reopening did not.
+
+Reuse: the caller that owns a run (the synergy loop, a CLI invocation)
+creates one :class:`SearchContext` and passes it as ``context=`` to every
+search of the run. It keeps, per (abstraction, DFA) pair, the heuristic
+(relaxed product distances, repaired where weights dropped, rebuilt when
+pairs are banned), the product's DFA-step memo and every expanded node's
+successor list (successor, initial weight, letter, relaxed node, pair id),
+so a later search re-expands a node with list reads instead of
+abstraction calls. Without a context a search builds everything afresh.
 """
 
 from __future__ import annotations
 
 import math
-import weakref
 from heapq import heappop, heappush
 from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.errors import PlanningTimeoutError
-from ltlmanip.planning._dijkstra import _CHECK_EVERY, search_result
+from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_memory, problem_size
+from ltlmanip.planning._dijkstra import search_result
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._result import SearchResult
 from ltlmanip.planning._weights import Weights
 
 WASTAR_WEIGHT = 2.0
-"""Heuristic weight of the ``wastar`` registry entry: guides cost at most 2x the minimum."""
+"""Default heuristic weight of ``wastar``: guides cost at most 2x the minimum."""
+
+Successor = tuple[int, float, int, int, int]
+"""(successor, initial weight, letter, relaxed node, pair id or -1)."""
 
 
-class SearchContext:
-    """What one (abstraction, DFA) pair's searches share across calls."""
+class SharedSearch:
+    """What the searches of one (abstraction, DFA) pair share across calls."""
 
     def __init__(self, abstraction: Abstraction, dfa: SteppableDfa):
         t0 = perf_counter()
+        self.abstraction = abstraction
         self.dfa = dfa
         self.product = Product(abstraction, dfa)
         self.heuristic = ProductHeuristic(abstraction, dfa)
-        self.successors: dict[int, list[tuple[int, float, int, int]]] = {}
-        """Expanded abstraction node -> [(successor, initial weight, letter, relaxed node)]."""
+        self.successors: dict[int, list[Successor]] = {}
+        """Expanded abstraction node -> its successors."""
+        self.cached = 0
+        """Successor entries held in :attr:`successors` (for the memory budget)."""
         self.rows: list[int] = []
         """Product DFA-state id -> offset of its row in the heuristic's values."""
         self.build_time = perf_counter() - t0
         """Seconds spent building the heuristic (charged to the first search)."""
-        self.searches = 0
 
     def row(self, q: int) -> int:
         """Offset into ``heuristic.values`` of product DFA-state id ``q``."""
@@ -59,23 +68,35 @@ class SearchContext:
             rows.append(h.state_index[self.product.states[len(rows)]] * h.num_nodes)
         return rows[q]
 
-    def expand(self, u: int) -> list[tuple[int, float, int, int]]:
-        abstraction, alpha = self.product.abstraction, self.heuristic.alpha
-        letter = abstraction.letter
-        out = [(v, w, letter(v), alpha(v)) for v, w in abstraction.successors(u)]
+    def expand(self, u: int) -> list[Successor]:
+        abstraction, alpha = self.abstraction, self.heuristic.alpha
+        letter, pair_of = abstraction.letter, abstraction.pair_of
+        out = [(v, w, letter(v), alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)]
         self.successors[u] = out
+        self.cached += len(out)
         return out
 
 
-_CONTEXTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+class SearchContext:
+    """The search state one run owns: create one per run, pass it as ``context=``.
 
+    It holds the :class:`SharedSearch` of the last (abstraction, DFA) pair
+    searched, so a run that changes neither reuses it, and nothing outlives
+    the run that created the context.
+    """
 
-def search_context(abstraction: Abstraction, dfa: SteppableDfa) -> SearchContext:
-    """The shared context of this (abstraction, DFA) pair, built on first use."""
-    ctx = _CONTEXTS.get(abstraction)
-    if ctx is None or ctx.dfa is not dfa:
-        ctx = _CONTEXTS[abstraction] = SearchContext(abstraction, dfa)
-    return ctx
+    def __init__(self) -> None:
+        self.shared: SharedSearch | None = None
+        """The reused state, None until the first search."""
+        self.searches = 0
+        """Searches run with this context."""
+
+    def get(self, abstraction: Abstraction, dfa: SteppableDfa) -> SharedSearch:
+        """The shared state of this (abstraction, DFA) pair, built on first use."""
+        shared = self.shared
+        if shared is None or shared.abstraction is not abstraction or shared.dfa is not dfa:
+            shared = self.shared = SharedSearch(abstraction, dfa)
+        return shared
 
 
 def astar(
@@ -85,22 +106,30 @@ def astar(
     *,
     weight: float = 1.0,
     deadline: float | None = None,
+    max_memory: float | None = DEFAULT_MAX_MEMORY,
+    context: SearchContext | None = None,
 ) -> SearchResult:
     """Minimum-cost guide (``weight`` 1) or one within ``weight`` x the minimum.
 
     ``deadline`` is a ``time.perf_counter()`` value; passing it raises
     :class:`~ltlmanip.errors.PlanningTimeoutError` once it is reached.
+    ``max_memory`` (bytes, None for no limit) raises
+    :class:`~ltlmanip.errors.SearchMemoryError` when the estimated memory
+    of the search passes it. ``context`` carries reusable work between the
+    searches of one run (see :class:`SearchContext`).
     """
-    if not weight >= 1.0:
-        raise ValueError(f"the heuristic weight must be >= 1, got {weight!r}")
+    if not weight >= 1.0 or weight == math.inf:
+        raise ValueError(f"the heuristic weight must be >= 1 and finite, got {weight!r}")
     t0 = perf_counter()
-    ctx = search_context(abstraction, dfa)
+    ctx = context if context is not None else SearchContext()
+    shared = ctx.get(abstraction, dfa)
     over = weights.overrides if weights is not None else {}
-    ctx.heuristic.sync(over)
-    goal, best, parent, expanded = _run(ctx, over, weight, deadline)
-    ctx.searches += 1
+    bans = weights.banned_ids if weights is not None else frozenset()
+    shared.heuristic.sync(over, bans)
     name = "astar" if weight == 1.0 else "wastar"
-    return search_result(name, ctx.product, goal, best, parent, expanded, perf_counter() - t0)
+    goal, best, parent, expanded = _run(shared, over, bans, weight, deadline, max_memory, name)
+    ctx.searches += 1
+    return search_result(name, shared.product, goal, best, parent, expanded, perf_counter() - t0)
 
 
 def wastar(
@@ -110,22 +139,34 @@ def wastar(
     *,
     weight: float = WASTAR_WEIGHT,
     deadline: float | None = None,
+    max_memory: float | None = DEFAULT_MAX_MEMORY,
+    context: SearchContext | None = None,
 ) -> SearchResult:
     """Weighted A*: a guide costing at most ``weight`` (default 2) x the minimum."""
-    return astar(abstraction, dfa, weights, weight=weight, deadline=deadline)
+    return astar(
+        abstraction,
+        dfa,
+        weights,
+        weight=weight,
+        deadline=deadline,
+        max_memory=max_memory,
+        context=context,
+    )
 
 
-def _run(ctx: SearchContext, over, wh: float, deadline: float | None):
-    prod = ctx.product
-    values = ctx.heuristic.values
-    cache, expand, row = ctx.successors, ctx.expand, ctx.row
+def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name: str):
+    prod = shared.product
+    values = shared.heuristic.values
+    cache, expand, row = shared.successors, shared.expand, shared.row
     steps, step, accepting, dead = prod.steps, prod.step, prod.accepting, prod.dead
     inf = math.inf
+    reopen = wh == 1.0  # with consistent h, A* never finds a cheaper path to a closed node
 
     start = prod.start()
-    h0 = values[row(start & Q_MASK) + ctx.heuristic.alpha(start >> Q_BITS)]
+    h0 = values[row(start & Q_MASK) + shared.heuristic.alpha(start >> Q_BITS)]
     best = {start: 0.0}
     parent: dict[int, int] = {}
+    closed: set[int] = set()
     heap = [(wh * h0, h0, 0, start, 0.0)] if h0 < inf else []
     counter = 1
     expanded = 0
@@ -136,20 +177,29 @@ def _run(ctx: SearchContext, over, wh: float, deadline: float | None):
         q = pn & Q_MASK
         if accepting[q]:
             return pn, best, parent, expanded
+        if not reopen:
+            if pn in closed:
+                continue
+            closed.add(pn)
         expanded += 1
-        if deadline is not None and expanded % _CHECK_EVERY == 0 and perf_counter() > deadline:
-            raise PlanningTimeoutError(
-                f"product search ran out of time after {len(best)} nodes generated"
-            )
+        if expanded % CHECK_EVERY == 0:
+            if deadline is not None and perf_counter() > deadline:
+                raise PlanningTimeoutError(
+                    f"product search ran out of time after {len(best)} nodes generated"
+                )
+            size = problem_size(prod.abstraction, len(prod.states))
+            check_memory(name, size, max_memory, len(best), expanded, len(heap), shared.cached)
         u = pn >> Q_BITS
         succ = cache.get(u)
         if succ is None:
             succ = expand(u)
-        for v, w, letter, a in succ:
+        for v, w, letter, a, pair in succ:
             if over:
                 w = over.get((u, v), w)
                 if w == inf:
                     continue
+            if bans and pair in bans:
+                continue
             q2 = steps.get((letter << Q_BITS) | q)
             if q2 is None:
                 q2 = step(q, letter)
@@ -159,6 +209,8 @@ def _run(ctx: SearchContext, over, wh: float, deadline: float | None):
             nc = cost + w
             old = best.get(pv)
             if old is None or nc < old:
+                if not reopen and pv in closed:
+                    continue
                 best[pv] = nc
                 h = values[row(q2) + a]
                 if h == inf:

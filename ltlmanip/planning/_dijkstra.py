@@ -13,13 +13,19 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.errors import PlanningTimeoutError
+from ltlmanip.planning._budget import (
+    CHECK_EVERY,
+    DEFAULT_MAX_MEMORY,
+    check_memory,
+    problem_size,
+)
 from ltlmanip.planning._guide import Guide, actions_of
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus
 from ltlmanip.planning._weights import Weights
 
-_CHECK_EVERY = 4096
-"""Expansions between two looks at the clock when a deadline is set."""
+_CHECK_EVERY = CHECK_EVERY
+"""Expansions between two looks at the clock and the memory budget."""
 
 
 def dijkstra(
@@ -28,15 +34,23 @@ def dijkstra(
     weights: Weights | None = None,
     *,
     deadline: float | None = None,
+    max_memory: float | None = DEFAULT_MAX_MEMORY,
+    context=None,
 ) -> SearchResult:
     """Minimum-cost guide through abstraction x DFA, or a proof that none exists.
 
     ``deadline`` is a ``time.perf_counter()`` value; passing it raises
     :class:`~ltlmanip.errors.PlanningTimeoutError` once it is reached.
+    ``max_memory`` (bytes, None for no limit) raises
+    :class:`~ltlmanip.errors.SearchMemoryError` once the search's estimated
+    memory passes it. ``context`` is accepted for a uniform signature and
+    unused (Dijkstra keeps nothing between calls).
     """
     t0 = perf_counter()
     prod = Product(abstraction, dfa)
     over = weights.overrides if weights is not None else {}
+    bans = weights.banned_ids if weights is not None else frozenset()
+    pair_of = abstraction.pair_of
     shift = getattr(abstraction, "letter_shift", None)
     letter_of = abstraction.letter
     successors = abstraction.successors
@@ -59,16 +73,21 @@ def dijkstra(
             goal = pn
             break
         expanded += 1
-        if deadline is not None and expanded % _CHECK_EVERY == 0 and perf_counter() > deadline:
-            raise PlanningTimeoutError(
-                f"product search ran out of time after {len(best)} nodes generated"
-            )
+        if expanded % _CHECK_EVERY == 0:
+            if deadline is not None and perf_counter() > deadline:
+                raise PlanningTimeoutError(
+                    f"product search ran out of time after {len(best)} nodes generated"
+                )
+            size = problem_size(abstraction, len(prod.states))
+            check_memory("dijkstra", size, max_memory, len(best), expanded, len(heap))
         u = pn >> Q_BITS
         for v, w in successors(u):
             if over:
                 w = over.get((u, v), w)
                 if w == inf:
                     continue
+            if bans and pair_of(u, v) in bans:
+                continue
             letter = v >> shift if shift is not None else letter_of(v)
             q2 = steps.get((letter << Q_BITS) | q)
             if q2 is None:

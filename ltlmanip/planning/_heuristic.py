@@ -56,8 +56,13 @@ class ProductHeuristic:
         self.state_index: dict[Hashable, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
         self._n_letters = len(letters)
-        self.cost = [c for _, _, c in graph.edges]
-        """Current cost of each relaxed edge (lower bound of the concrete weights)."""
+        self.base = [c for _, _, c in graph.edges]
+        """Lowest weight seen of each relaxed edge's concrete transitions (overrides included)."""
+        self.cost = list(self.base)
+        """Current cost of each relaxed edge: :attr:`base`, or inf when all its pairs are banned."""
+        self.bans: frozenset[int] = frozenset()
+        """Banned pair ids the costs reflect."""
+        self._pair_ids: dict[tuple[int, int], frozenset[int]] = {}
         n = self.num_nodes
         self._edge = {a * n + b: e for e, (a, b, _) in enumerate(graph.edges)}
         """``a * num_nodes + b`` -> index of relaxed edge a -> b (int keys: nothing for the GC)."""
@@ -86,8 +91,12 @@ class ProductHeuristic:
 
     # -- weights ------------------------------------------------------------
 
-    def sync(self, overrides: Mapping[tuple[int, int], float]) -> int:
-        """Lower relaxed costs to the overrides seen since the last call; returns edges lowered."""
+    def sync(
+        self, overrides: Mapping[tuple[int, int], float], bans: frozenset[int] = frozenset()
+    ) -> int:
+        """Lower relaxed costs to the overrides seen since the last call and apply new pair
+        bans (an edge all of whose grasps/places are banned gets cost inf; the values are
+        then recomputed, since bans raise distances). Returns the edges lowered."""
         lowered: list[int] = []
         seen = self._seen
         for key, w in overrides.items():
@@ -98,12 +107,29 @@ class ProductHeuristic:
             if a == b:
                 continue
             e = self._edge[a * self.num_nodes + b]  # a missing edge would break the relaxation
-            if w < self.cost[e]:
-                self.cost[e] = w
-                lowered.append(e)
-        if lowered:
+            if w < self.base[e]:
+                self.base[e] = w
+                if self.cost[e] != math.inf:
+                    self.cost[e] = w
+                    lowered.append(e)
+        if bans != self.bans:
+            self._ban(bans)
+        elif lowered:
             self._repair(lowered)
         return len(lowered)
+
+    def _ban(self, bans: frozenset[int]) -> None:
+        """Costs from :attr:`base` with every fully banned grasp/place edge at inf; values anew."""
+        self.bans = bans
+        lay, ids = self.abstraction.layout, self._pair_ids
+        for e, key in enumerate(self.graph.edge_pairs):
+            if key is None:
+                continue
+            pairs = ids.get(key)
+            if pairs is None:
+                pairs = ids[key] = self.graph.pair_ids(key, lay)
+            self.cost[e] = math.inf if pairs <= bans else self.base[e]
+        self.values = self._initial_values()
 
     def _repair(self, lowered: list[int]) -> None:
         n, values, table = self.num_nodes, self.values, self._table
@@ -182,6 +208,7 @@ class ProductHeuristic:
         edge_cost = np.asarray(self.cost, dtype=np.float64)
         cost = np.concatenate([np.tile(edge_cost, n_states), np.zeros(n_states * n)])
         keep = (source != target) & ~accepting[source]  # accepting labels are 0 already
+        keep &= np.isfinite(cost)  # banned edges
         size = n_states * n
         matrix = csr_matrix((cost[keep], (target[keep], source[keep])), shape=(size, size))
         dist = csgraph_dijkstra(

@@ -74,6 +74,8 @@ class RelaxedGraph:
         """Letter of each relaxed node (equal to the letter of every node mapped onto it)."""
         self.edges: list[tuple[int, int, float]] = []
         """(source, target, initial cost): 1 for a move, 0 otherwise."""
+        self.edge_pairs: list[tuple[int, int] | None] = []
+        """Per edge: (held, class) of a grasp or place (relevant index or OTHER), else None."""
         self._build(self.alpha_state(abstraction.decode(abstraction.start())))
 
     # -- classes ------------------------------------------------------------
@@ -103,6 +105,18 @@ class RelaxedGraph:
                     adj[self.loc_class[x]].add(self.loc_class[y])
         adj[self.n_loc_classes] = set(self.loc_class)
         return tuple(tuple(sorted(s)) for s in adj)
+
+    def pair_ids(self, key: tuple[int, int], lay) -> frozenset[int]:
+        """Pair ids (``obj * n_locations + loc``) of the concrete grasps/places of edge ``key``."""
+        held, r = key
+        n = len(lay.location_names)
+        objs = (
+            [i for i in range(len(lay.object_names)) if i not in self.relevant]
+            if held == OTHER
+            else [self.relevant[held]]
+        )
+        locs = [loc for loc in range(n) if self.loc_class[loc] == r]
+        return frozenset(i * n + loc for i in objs for loc in locs)
 
     # -- the map ------------------------------------------------------------
 
@@ -139,9 +153,14 @@ class RelaxedGraph:
         self._add(start, queue)
         while queue:
             a = queue.popleft()
+            r, held, _ = self.nodes[a]
             for target, cost in self.successors(self.nodes[a]):
                 b = self._add(target, queue)
                 self.edges.append((a, b, cost))
+                moved = held if held != NONE else target[1]
+                self.edge_pairs.append(
+                    None if target[0] != r or moved == held == NONE else (moved, r)
+                )
 
     def successors(self, node: RelaxedNode) -> list[tuple[RelaxedNode, float]]:
         """Relaxed successors with their initial cost."""

@@ -1,0 +1,83 @@
+"""A memory budget for product searches, checked from node counts (cheap, deterministic).
+
+A search's memory is almost all in a few containers whose sizes it knows:
+the ``best`` and ``parent`` dicts (one entry per generated node), the heap
+(one tuple per push) and, for A*, the successor lists of expanded nodes. The
+bytes per item below were measured with ``tracemalloc`` on the bundled
+problems (CPython 3.12, 64-bit; product-node ints of 2-4 digits) and rounded
+up. ``resource.getrusage`` was not used: its peak RSS is per process and
+never goes down, so a second search in one process (the synergy loop, the
+benchmarks) could not be measured by it, and it counts the motion backend
+too.
+"""
+
+from __future__ import annotations
+
+from ltlmanip.errors import SearchMemoryError
+
+DEFAULT_MAX_MEMORY = 4 * 1024**3
+"""Default budget per search in bytes (4 GiB)."""
+NODE_BYTES = 260
+"""Per generated product node: its ``best`` and ``parent`` dict entries (keys, floats)."""
+HEAP_BYTES = 120
+"""Per heap entry (tuple, float f, counter int)."""
+SUCCESSOR_BYTES = 130
+"""Per cached successor of an expanded node (A*'s reuse lists)."""
+CHECK_EVERY = 4096
+"""Expansions between two budget (and deadline) checks."""
+
+
+def estimate(generated: int, heap: int, successors: int = 0) -> int:
+    """Estimated bytes held by a search with these container sizes."""
+    return generated * NODE_BYTES + heap * HEAP_BYTES + successors * SUCCESSOR_BYTES
+
+
+def check_memory(
+    name: str, problem: str, max_memory: float | None, generated: int, expanded: int,
+    heap: int, successors: int = 0,
+) -> None:  # fmt: skip
+    """Raise :class:`SearchMemoryError` when the estimate is past ``max_memory`` bytes."""
+    if max_memory is None:
+        return
+    used = estimate(generated, heap, successors)
+    if used > max_memory:
+        raise SearchMemoryError(
+            f"{name} search stopped at its memory budget of {format_bytes(max_memory)} "
+            f"(--max-memory): about {format_bytes(used)} in use after {generated:,} product "
+            f"nodes generated and {expanded:,} expanded, with no guide yet, on {problem}; "
+            "the product is too large for this search: try --search astar or "
+            "--search wastar --weight 2, fewer objects or locations, or a larger --max-memory"
+        )
+
+
+def format_bytes(n: float) -> str:
+    """'512 MiB', '4 GiB', '1.5 GiB'."""
+    for unit, size in (("GiB", 1024**3), ("MiB", 1024**2), ("KiB", 1024)):
+        if n >= size:
+            return f"{n / size:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+def parse_bytes(text: str) -> int:
+    """'4G', '4GiB', '512M', '2.5g', '1000000' -> bytes; ValueError for anything else."""
+    s = text.strip().lower().removesuffix("ib").removesuffix("b")
+    scale = {"k": 1024, "m": 1024**2, "g": 1024**3, "t": 1024**4}.get(s[-1:] if s else "", 1)
+    number = s[:-1] if scale != 1 else s
+    try:
+        value = float(number)
+    except ValueError:
+        raise ValueError(
+            f"not a memory size: {text!r} (give bytes or a number with K, M, G or T, e.g. 4G)"
+        ) from None
+    if not value > 0 or value * scale > 2**62:
+        raise ValueError(f"a memory size must be positive and finite, got {text!r}")
+    return int(value * scale)
+
+
+def problem_size(abstraction, n_states: int) -> str:
+    """'8 objects, 20 locations, 7 DFA states seen (manip abstraction)'."""
+    lay = abstraction.layout
+    return (
+        f"{len(lay.object_names)} objects, {len(lay.location_names)} locations, "
+        f"{n_states} DFA states seen ({abstraction.name} abstraction)"
+    )
