@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ltlmanip.automaton import Dfa
@@ -56,6 +56,9 @@ class PlanOptions:
     """Seed for the motion planner's random number generator."""
     task_only: bool = False
     """Compute only the first guide (no motion planning)."""
+    loop: LoopConfig | None = None
+    """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the
+    defaults. Its budgets are replaced by ``query_time`` / ``time_limit`` as resolved."""
 
 
 @dataclass(frozen=True)
@@ -173,6 +176,9 @@ def plan_problem(
         "time_limit": time_limit,
         "task_only": options.task_only,
     }
+    if options.loop is not None:  # recorded only when a switch was given
+        loop = options.loop
+        resolved.update(cache=loop.cache, resume=loop.resume, learn=loop.learn, grasps=loop.grasps)
     t0 = time.perf_counter()
     if options.task_only:
         return _task_only_plan(problem, options, resolved, t0)
@@ -188,7 +194,7 @@ def plan_problem(
             search,
             Weights(abstraction),
             backend,
-            LoopConfig(query_time=query_time, time_limit=time_limit),
+            replace(options.loop or LoopConfig(), query_time=query_time, time_limit=time_limit),
             progress=progress,
         )
         result = loop.run()
@@ -233,8 +239,18 @@ def _task_only_plan(problem: Problem, options: PlanOptions, resolved: dict, t0: 
 def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t0) -> Plan:
     """Turn the loop's result into a :class:`Plan` (raises UnsatisfiableError for no plan)."""
     if result.status is LoopStatus.NO_PLAN:
+        from ltlmanip.errors import NoPlanError
+
         reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
-        raise UnsatisfiableError(f"{problem.inputs['spec']}: no plan exists: {reasons}")
+        banned = tuple(sorted(result.banned_pairs))
+        pairs = ", ".join(f"({o}, {loc})" for o, loc in banned)
+        found = f" ({len(banned)} (object, location) pairs banned: {pairs})" if banned else ""
+        raise NoPlanError(
+            f"{problem.inputs['spec']}: no plan exists after {len(result.iterations)} "
+            f"iterations{found}: {reasons}",
+            iterations=result.iterations,
+            banned_pairs=banned,
+        )
     names = tuple(backend.joint_names)
     placements = {o.name: o.initial for o in problem.scene.objects}
     held = held_grasp = None

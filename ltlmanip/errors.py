@@ -149,3 +149,16 @@ class SearchMemoryError(LtlManipError):
     """A product search reached its memory budget (``--max-memory``) before finding a guide."""
 
     exit_code = EXIT_MEMORY
+
+
+class NoPlanError(UnsatisfiableError):
+    """The synergy loop proved that no plan exists: every guide left needs a banned move.
+
+    ``iterations`` (the loop's :class:`~ltlmanip.plan.IterationStats`) and
+    ``banned_pairs`` ((object, location) pairs without a controller) say how.
+    """
+
+    def __init__(self, message: str, *, iterations: tuple = (), banned_pairs: tuple = ()):
+        super().__init__(message)
+        self.iterations = iterations
+        self.banned_pairs = banned_pairs

@@ -60,7 +60,7 @@ def shelf_scene() -> str:
         _header(
             "shelf",
             "Two-level shelf: only the side grasp fits under the top board of the upper level",
-            ["upper", "lower"],
+            ["upper", "lower", "tray"],
         ),
         _robot("robots/panda.urdf", PANDA_JOINTS, PANDA_START),
         _table(),
@@ -83,6 +83,7 @@ def shelf_scene() -> str:
         _location("C2", (0.4, -0.25, counter + HEIGHT / 2), []),
         _location("U1", (x0 - 0.03, y0, board + HEIGHT / 2), ["upper"]),
         _location("L1", (x0 - 0.03, y0, HEIGHT / 2), ["lower"]),
+        _location("T1", (0.4, 0.05, HEIGHT / 2), ["tray"]),
         _object("can", "C1", (0.15, 0.15, 0.15), [TOP, SIDE]),
         _object("cup", "C2", (0.9, 0.9, 0.9), [TOP, SIDE]),
         '\n[graph]\nstart = "I"\narea_positions = { I = [0.45, 0.0, 0.45] }\n',
@@ -90,14 +91,76 @@ def shelf_scene() -> str:
     return "".join(text)
 
 
+def _serving(name: str, description: str, extra: list[str]) -> str:
+    """The serving table (thesis 5.3) with a low roof over T1 (cus1) and ``extra`` text."""
+    text = [
+        _header(name, description, ["cus1", "cus2", "trash"]),
+        _robot("robots/panda.urdf", PANDA_JOINTS, PANDA_START),
+        _table(),
+        _box("roof", (0.42, -0.4, 0.17), (0.16, 0.16, 0.02), (0.5, 0.5, 0.55)),
+        _box("roof_post", (0.42, -0.49, 0.08), (0.16, 0.02, 0.16), (0.5, 0.5, 0.55)),
+        *extra,
+        _location("T1", (0.42, -0.4, HEIGHT / 2), ["cus1"]),
+        _location("T2", (0.42, 0.0, HEIGHT / 2), ["cus2"]),
+        _location("T3", (0.42, 0.4, HEIGHT / 2), ["trash"]),
+        _location("T4", (0.62, -0.4, HEIGHT / 2), []),
+        _location("T5", (0.62, 0.0, HEIGHT / 2), []),
+        _location("T6", (0.62, 0.4, HEIGHT / 2), []),
+        _object("can", "T4", (0.15, 0.15, 0.15), [TOP]),
+        _object("snack", "T5", (0.2, 0.7, 0.3), [TOP]),
+        _object("tipjar", "T6", (0.95, 0.55, 0.1), [TOP], radius=0.04),
+    ]
+    return "".join(text)
+
+
+def roof_scene() -> str:
+    """cus1 (T1) sits under a low roof: no grasp reaches it, so the spec's second way is taken."""
+    return (
+        _serving(
+            "roof",
+            "Serving table with a low roof over the only cus1 spot: the spec's second way is taken",
+            [],
+        )
+        + '\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.35] }\n'
+    )
+
+
+def no_plan_scene() -> str:
+    """Both cus1 spots are unreachable (under the roof; beyond the arm's reach): no plan exists."""
+    far = [
+        _box("side_table", (1.1, -0.4, -0.02), (0.3, 0.3, 0.04), WOOD),
+        _location("T7", (1.1, -0.4, HEIGHT / 2), ["cus1"]),
+    ]
+    text = _serving(
+        "no_plan",
+        "Serving table whose two cus1 spots are out of reach (a low roof; too far): no plan",
+        far[:1],
+    )
+    # T7 after T1..T6 so the locations read in order
+    return (
+        text.replace("\n[[objects]]", far[1] + "\n[[objects]]", 1)
+        + '\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.35] }\n'
+    )
+
+
 def hard_scenes() -> dict[str, str]:
     """File name -> text of every scene of the hard suite."""
-    return {"shelf.toml": shelf_scene()}
+    return {
+        "shelf.toml": shelf_scene(),
+        "roof.toml": roof_scene(),
+        "no_plan.toml": no_plan_scene(),
+    }
 
 
 def hard_specs() -> dict[str, str]:
     """File name -> text of the specs of the hard suite."""
     return {
-        "shelf.ltl": "# The can onto the shelf's upper level, the cup onto its lower level.\n"
-        "F can@upper & F cup@lower\n",
+        "shelf.ltl": "# The can onto the shelf's upper level (side grasp only), the cup onto\n"
+        "# the tray on the table.\nF can@upper & F cup@tray\n",
+        "roof.ltl": "# The snack to customer 1, or else: trash the can, then serve snack and\n"
+        "# tip jar to customer 2. T1 (cus1) is under a roof, so only the second way works.\n"
+        "F snack@cus1 | F(can@trash & F(snack@cus2 & F tipjar@cus2))\n",
+        "no_plan.ltl": "# phi4 (thesis 5.3) in a scene where no cus1 spot is reachable: no plan\n"
+        "# exists; ltlmanip plan exits 3 naming the banned (object, location) pairs.\n"
+        "F(can@trash & F(snack@cus1 & F tipjar@cus1) & F(snack@cus2 & F tipjar@cus2))\n",
     }

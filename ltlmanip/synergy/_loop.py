@@ -100,6 +100,8 @@ class LoopResult:
     diagnostics: tuple[str, ...]
     task_time: float
     motion_time: float
+    banned_pairs: frozenset[tuple[str, str]] = frozenset()
+    """(object, location) pairs banned during the run: no controller there for any grasp."""
 
 
 @dataclass
@@ -219,6 +221,7 @@ class SynergyLoop:
             tuple(self.diagnostics),
             task_time,
             motion_time,
+            frozenset(self.weights.banned_pairs),
         )
 
     def _solve(self, cut, it: _Iteration, iteration: int, cost: float, n_seg: int):
@@ -336,10 +339,7 @@ class SynergyLoop:
             it.banned += 1
             what = f"{action.obj} at {action.location}"
             _change(it, what, "banned", 0.0, 0, "inf")
-            note = (
-                f"pair ({action.obj}, {action.location}) banned: no grasp of {action.obj} "
-                f"has a controller at {action.location}: {reason}"
-            )
+            note = f"({action.obj}, {action.location}) banned: {reason}"
         else:
             self.weights.set(*action.transition, math.inf)
             what = f"{action.kind} {action.obj} at {action.location}"
