@@ -1,7 +1,9 @@
 """Grasp/place controllers: pre-image, contact configuration and the straight approach.
 
 The pre-image puts the end effector at the object's grasp pose at the
-location, raised by the approach distance along world z. The contact
+location, raised by the approach distance along world z (or backed out along
+the gripper's z axis and raised by :data:`BACK_LIFT`, for a grasp with
+``retreat = "back"``). The contact
 configuration puts it at the grasp pose itself. The approach is a Cartesian
 straight line between them, solved by IK every :data:`APPROACH_STEP` metres
 (each solve seeded by the previous one). Everything is checked against the
@@ -22,6 +24,8 @@ from ltlmanip.collision import Allowance, CollisionWorld, interpolate
 from ltlmanip.robot import link_poses_batch, solve_ik
 from ltlmanip.synergy import Preimage, PreimageStatus, WorldState
 
+BACK_LIFT = 0.02
+"""Metres a ``retreat = "back"`` pre-image is raised too, so a held object clears its support."""
 APPROACH_STEP = 0.01
 """Metres between IK waypoints of the approach."""
 LINE_TOLERANCE = 0.001
@@ -63,7 +67,11 @@ def compute_preimage(
     g = scene.object(obj).grasp_named(grasp)
     T_contact = scene.location(loc).pose.matrix() @ g.pose.matrix()
     T_pre = T_contact.copy()
-    T_pre[2, 3] += approach
+    if g.retreat == "back":  # back out along the gripper's approach axis, a little raised
+        T_pre[:3, 3] -= approach * T_contact[:3, 2]
+        T_pre[2, 3] += BACK_LIFT
+    else:
+        T_pre[2, 3] += approach
     held = WorldState((), obj, g.name)
     free = (world.checker(WorldState(((obj, loc),), None)), world.checker(held))
     touch = (

@@ -18,8 +18,12 @@ from ltlmanip.scene._generate import (
 
 TOP = '{ name = "top", xyz = [0.0, 0.0, 0.025], rpy = [3.14159265, 0.0, 0.0] }'
 """Top-down grasp: gripper z down, TCP 2.5 cm above the object centre."""
-SIDE = '{ name = "side", xyz = [0.0, 0.0, 0.0], rpy = [3.14159265, -1.57079633, 0.0] }'
-"""Side grasp: gripper z along the object's x axis (away from the robot), gripper x up."""
+SIDE = (
+    '{ name = "side", xyz = [0.0, 0.0, 0.0], rpy = [3.14159265, -1.57079633, 0.0], '
+    'retreat = "back" }'
+)
+"""Side grasp: gripper z along the object's x axis (away from the robot), gripper x up;
+the pre-image is backed out horizontally."""
 WOOD = (0.55, 0.4, 0.25)
 
 
@@ -91,6 +95,58 @@ def shelf_scene() -> str:
     return "".join(text)
 
 
+def cabinet_scene() -> str:
+    """A cabinet whose front wall leaves a doorway; its one spot is reached through it.
+
+    The cup starts inside and must come out before the can goes in: the arm
+    reaches through the doorway with the side grasp (the cabinet's top rules
+    out the top-down one).
+    """
+    x_front, x_back, half, floor, ceiling, door = 0.6, 0.84, 0.3, 0.5, 0.8, 0.17
+    grey = (0.5, 0.5, 0.55)
+    mid_x, h = (x_front + x_back) / 2, ceiling - floor
+    text = [
+        _header(
+            "cabinet",
+            "Cabinet behind a doorway: the cup comes out, the can goes in, both by the side grasp",
+            ["cabinet", "tray"],
+        ),
+        _robot("robots/panda.urdf", PANDA_JOINTS, PANDA_START),
+        _table(),
+        _box("cabinet_base", (mid_x, 0.0, floor / 2), (x_back - x_front, 2 * half, floor), WOOD),
+        _box("cabinet_top", (mid_x, 0.0, ceiling + 0.01), (x_back - x_front, 2 * half, 0.02), WOOD),
+        _box("cabinet_back", (x_back + 0.01, 0.0, floor + h / 2), (0.02, 2 * half, h), WOOD),
+    ]
+    for side, sign in (("left", -1), ("right", 1)):
+        text.append(
+            _box(
+                f"cabinet_{side}",
+                (mid_x, sign * (half + 0.01), floor + h / 2),
+                (x_back - x_front, 0.02, h),
+                WOOD,
+            )
+        )
+        width = half - door
+        text.append(
+            _box(
+                f"door_frame_{side}",
+                (x_front - 0.01, sign * (door + width / 2), floor + h / 2),
+                (0.02, width, h),
+                grey,
+            )
+        )
+    text += [
+        _box("counter", (0.4, -0.32, 0.24), (0.3, 0.3, 0.48), grey),
+        _location("C1", (0.4, -0.39, 0.48 + HEIGHT / 2), []),
+        _location("C2", (0.4, -0.25, 0.48 + HEIGHT / 2), ["tray"]),
+        _location("K1", (0.72, 0.0, floor + HEIGHT / 2), ["cabinet"]),
+        _object("can", "C1", (0.15, 0.15, 0.15), [TOP, SIDE]),
+        _object("cup", "K1", (0.9, 0.9, 0.9), [TOP, SIDE]),
+        '\n[graph]\nstart = "I"\narea_positions = { I = [0.45, 0.0, 0.45] }\n',
+    ]
+    return "".join(text)
+
+
 def _serving(name: str, description: str, extra: list[str]) -> str:
     """The serving table (thesis 5.3) with a low roof over T1 (cus1) and ``extra`` text."""
     text = [
@@ -147,6 +203,7 @@ def hard_scenes() -> dict[str, str]:
     """File name -> text of every scene of the hard suite."""
     return {
         "shelf.toml": shelf_scene(),
+        "cabinet.toml": cabinet_scene(),
         "roof.toml": roof_scene(),
         "no_plan.toml": no_plan_scene(),
     }
@@ -157,6 +214,8 @@ def hard_specs() -> dict[str, str]:
     return {
         "shelf.ltl": "# The can onto the shelf's upper level (side grasp only), the cup onto\n"
         "# the tray on the table.\nF can@upper & F cup@tray\n",
+        "cabinet.ltl": "# Take the cup out of the cabinet to the tray, then put the can in.\n"
+        "F(cup@tray & F can@cabinet)\n",
         "roof.ltl": "# The snack to customer 1, or else: trash the can, then serve snack and\n"
         "# tip jar to customer 2. T1 (cus1) is under a roof, so only the second way works.\n"
         "F snack@cus1 | F(can@trash & F(snack@cus2 & F tipjar@cus2))\n",

@@ -14,6 +14,7 @@ from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_nam
 from ltlmanip.geometry import Pose
 from ltlmanip.scene._fields import Table
 from ltlmanip.scene._model import (
+    RETREATS,
     SINGLE_GRASP,
     Box,
     Cylinder,
@@ -219,7 +220,15 @@ def _grasps(t: Table) -> tuple[Grasp, ...]:
         for earlier in grasps:
             if earlier.name == name:
                 raise g.error("name", f"duplicate grasp name {name!r} (names must be unique)")
-        grasps.append(Grasp(name, g.own_pose()))
+        pose = g.own_pose()
+        retreat = g.string("retreat", "up")
+        if retreat not in RETREATS:
+            raise g.error(
+                "retreat",
+                f"unknown retreat {retreat!r}{did_you_mean(retreat, RETREATS)}; "
+                f"valid: {', '.join(RETREATS)}",
+            )
+        grasps.append(Grasp(name, pose, retreat))  # type: ignore[arg-type]
         g.done()
     return tuple(grasps)
 

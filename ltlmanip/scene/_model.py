@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 from ltlmanip.geometry import Pose
 
@@ -87,6 +88,13 @@ class Grasp:
     """Unique among the object's grasps; plans record it (``"grasp"`` for a single grasp)."""
     pose: Pose
     """``T_object_gripper``: the end-effector frame relative to the object when grasped."""
+    retreat: Literal["up", "back"] = "up"
+    """Where the pre-image lies from the grasp pose, ``RobotSpec.approach`` metres away:
+    'up' along world z (top grasps); 'back' along the gripper's -z and 2 cm up (side grasps)."""
+
+
+RETREATS: tuple[str, ...] = ("up", "back")
+"""Valid ``Grasp.retreat`` values."""
 
 
 @dataclass(frozen=True)
