@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from ltlmanip.scene import load_scene, parse_scene
-from ltlmanip.scene._generate import bar_scene, bundled, serving_scene
+from ltlmanip.scene._generate import bar_scene, bundled, bundled_specs, main, serving_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -16,6 +16,15 @@ ROOT = Path(__file__).resolve().parent.parent
 def test_bundled_files_are_what_the_generator_writes():
     for name, text in bundled().items():
         assert (ROOT / "scenes" / name).read_text() == text, f"regenerate scenes/{name}"
+    for name, text in bundled_specs().items():
+        assert (ROOT / "specs" / name).read_text() == text, f"regenerate specs/{name}"
+
+
+def test_generator_main_writes_scenes_and_specs(tmp_path, capsys):
+    main([str(tmp_path / "s"), str(tmp_path / "p")])
+    assert sorted(p.name for p in (tmp_path / "s").iterdir()) == sorted(bundled())
+    assert sorted(p.name for p in (tmp_path / "p").iterdir()) == sorted(bundled_specs())
+    assert "shelf.toml" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(

@@ -1,7 +1,8 @@
 """Write the bundled thesis scenes as TOML: the serving table and the bar with k customers.
 
-Run ``python -m ltlmanip.scene._generate scenes/`` to (re)write every file in
-``scenes/``; :func:`serving_scene` and :func:`bar_scene` return one file's text.
+Run ``python -m ltlmanip.scene._generate scenes/ specs/`` to (re)write every file in
+``scenes/`` and the hard suite's specs in ``specs/``; :func:`serving_scene` and
+:func:`bar_scene` return one file's text (the hard suite: ``_generate_hard``).
 The scenes recreate thesis §5.2 (bar, Figure 5.1), §5.3 (serving table) and
 the Table 5.2 sweep (3 objects in 6-12 locations, 4-5 objects in 6).
 """
@@ -167,15 +168,26 @@ def bundled() -> dict[str, str]:
     for k in range(2, 7):
         files[f"bar_k{k}.toml"] = bar_scene(k)
     files["bar_k3_occupied.toml"] = bar_scene(3, occupied=True)
-    return files
+    from ltlmanip.scene._generate_hard import hard_scenes
+
+    return files | hard_scenes()
+
+
+def bundled_specs() -> dict[str, str]:
+    """File name -> text of the specs written with the scenes (the hard suite's)."""
+    from ltlmanip.scene._generate_hard import hard_specs
+
+    return hard_specs()
 
 
 def main(argv: list[str]) -> None:
     out = Path(argv[0] if argv else "scenes")
-    out.mkdir(parents=True, exist_ok=True)
-    for name, text in bundled().items():
-        (out / name).write_text(text, encoding="utf-8")
-        print(out / name)
+    specs = Path(argv[1]) if len(argv) > 1 else out.parent / "specs"
+    for folder, files in ((out, bundled()), (specs, bundled_specs())):
+        folder.mkdir(parents=True, exist_ok=True)
+        for name, text in files.items():
+            (folder / name).write_text(text, encoding="utf-8")
+            print(folder / name)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from ltlmanip.scene._generate import (
     PANDA_JOINTS,
     PANDA_START,
     _box,
+    _cylinder_obstacle,
     _fmt,
     _robot,
 )
@@ -147,6 +148,76 @@ def cabinet_scene() -> str:
     return "".join(text)
 
 
+def two_tables_scene() -> str:
+    """Two tables far apart along the rail, each with its own intermediate area.
+
+    The location graph joins table A's spots to area IA, table B's to IB,
+    and IA to IB: every carry from A to B passes through both areas.
+    """
+    text = [
+        _header(
+            "two_tables",
+            "Two tables joined through two intermediate areas; the arm rides a rail between them",
+            ["A", "B"],
+        ),
+        _robot("robots/panda_rail.urdf", ["rail_joint", *PANDA_JOINTS], [-0.9, *PANDA_START]),
+        _box("table_a", (0.55, -0.9, -0.02), (0.5, 0.8, 0.04), WOOD),
+        _box("table_b", (0.55, 0.9, -0.02), (0.5, 0.8, 0.04), WOOD),
+        _box("divider", (0.55, 0.0, 0.15), (0.5, 0.04, 0.3), (0.5, 0.5, 0.55)),
+    ]
+    spots = {"A1": (0.45, -1.1), "A2": (0.45, -0.7), "A3": (0.65, -0.9)}
+    spots |= {"B1": (0.45, 0.7), "B2": (0.45, 1.1), "B3": (0.65, 0.9)}
+    for name, (x, y) in spots.items():
+        text.append(_location(name, (x, y, HEIGHT / 2), [name[0]]))
+    text += [
+        _object("can", "A1", (0.15, 0.15, 0.15), [TOP]),
+        _object("cup", "A2", (0.9, 0.9, 0.9), [TOP]),
+        '\n[graph]\nareas = ["IA", "IB"]\nstart = "IA"\n'
+        'edges = [["IA", "A1"], ["IA", "A2"], ["IA", "A3"], ["IA", "IB"], '
+        '["IB", "B1"], ["IB", "B2"], ["IB", "B3"]]\n'
+        "area_positions = { IA = [0.5, -0.9, 0.45], IB = [0.5, 0.9, 0.45] }\n",
+    ]
+    return "".join(text)
+
+
+def clutter_scene(gap: float = 0.145) -> str:
+    """A table crowded with tall bottles; P1 and P2 sit in narrow slots between two rows.
+
+    The gripper (20 cm across its fingers) must come straight down a slot
+    ``2 * gap`` wide between bottles: KPIECE1 often misses that within the
+    default 2 s, so segments time out and are resumed or avoided.
+    """
+    text = [
+        _header(
+            "clutter",
+            "Cluttered table: two spots in narrow slots between tall bottles, two in the open",
+            ["goal", "slot"],
+        ),
+        _robot("robots/panda.urdf", PANDA_JOINTS, PANDA_START),
+        _table(),
+    ]
+    k = 0
+    for sx, sy in ((0.55, 0.25), (0.55, -0.25)):
+        for dx in (-0.05, 0.05):
+            for dy in (-gap, gap):
+                k += 1
+                text.append(_cylinder_obstacle(f"bottle{k}", (sx + dx, sy + dy, 0.175), 0.02, 0.35))
+    for x, y in ((0.7, 0.0), (0.3, 0.25), (0.72, 0.42), (0.72, -0.42)):
+        k += 1
+        text.append(_cylinder_obstacle(f"bottle{k}", (x, y, 0.15), 0.025, 0.3))
+    text += [
+        _location("P1", (0.55, 0.25, HEIGHT / 2), ["goal", "slot"]),
+        _location("P2", (0.55, -0.25, HEIGHT / 2), ["slot"]),
+        _location("E1", (0.4, -0.45, HEIGHT / 2), ["goal"]),
+        _location("E2", (0.4, 0.45, HEIGHT / 2), []),
+        _location("E3", (0.4, 0.0, HEIGHT / 2), []),
+        _object("can", "E2", (0.15, 0.15, 0.15), [TOP]),
+        _object("cup", "E3", (0.9, 0.9, 0.9), [TOP]),
+        '\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.45] }\n',
+    ]
+    return "".join(text)
+
+
 def _serving(name: str, description: str, extra: list[str]) -> str:
     """The serving table (thesis 5.3) with a low roof over T1 (cus1) and ``extra`` text."""
     text = [
@@ -204,6 +275,8 @@ def hard_scenes() -> dict[str, str]:
     return {
         "shelf.toml": shelf_scene(),
         "cabinet.toml": cabinet_scene(),
+        "clutter.toml": clutter_scene(),
+        "two_tables.toml": two_tables_scene(),
         "roof.toml": roof_scene(),
         "no_plan.toml": no_plan_scene(),
     }
@@ -216,6 +289,10 @@ def hard_specs() -> dict[str, str]:
         "# the tray on the table.\nF can@upper & F cup@tray\n",
         "cabinet.ltl": "# Take the cup out of the cabinet to the tray, then put the can in.\n"
         "F(cup@tray & F can@cabinet)\n",
+        "two_tables.ltl": "# Both objects from table A to table B, over the divider, on the rail.\n"
+        "F can@B & F cup@B\n",
+        "clutter.ltl": "# The cup into a slot; the can to a goal spot (one is a slot, one open).\n"
+        "F cup@slot & F can@goal\n",
         "roof.ltl": "# The snack to customer 1, or else: trash the can, then serve snack and\n"
         "# tip jar to customer 2. T1 (cus1) is under a roof, so only the second way works.\n"
         "F snack@cus1 | F(can@trash & F(snack@cus2 & F tipjar@cus2))\n",
