@@ -137,3 +137,21 @@ def test_start_wrong_length():
 def test_no_robot():
     with pytest.raises(RobotError, match="no \\[robot\\]"):
         build_backend(dataclasses.replace(serving_scene(), robot=None))
+
+
+def test_without_resume_a_timed_out_query_starts_afresh_and_without_reuse_replans(backend):
+    a, b = backend.preimage("cup1", "l3"), backend.preimage("cup1", "l2")
+    world = WorldState((("cup0", "l0"),), "cup1")  # not the resume test's world: a new query
+    query = MotionQuery(a.config, b.config, world)
+    first = backend.plan(query, 0.0, resume=False)
+    again = backend.plan(query, 0.0, resume=False)
+    assert first.status is again.status is MotionStatus.TIMEOUT
+    assert again.total_time == pytest.approx(again.time)  # nothing carried over
+    backend.plan(query, 0.0)
+    resumed = backend.plan(query, 0.0)
+    assert resumed.total_time > resumed.time  # with resume (the default) the tree is kept
+    easy = MotionQuery(a.config, a.config, WorldState((), "cup1"))
+    solved = backend.plan(easy, 1.0)
+    assert solved.status is MotionStatus.SOLVED
+    assert backend.plan(easy, 1.0) is solved
+    assert backend.plan(easy, 1.0, reuse=False) is not solved

@@ -224,3 +224,105 @@ def test_missing_file_and_required_key(tmp_path):
         load_scene(tmp_path / "absent.toml")
     with pytest.raises(InputError, match=r"objects\[0\]: missing key 'initial'"):
         load_scene(write(tmp_path, GOOD.replace('initial = "T1"', "")))
+
+
+# -- grasp sets -------------------------------------------------------------------------------
+SIDE_MATRIX = "[[0, 0, 1, 0], [0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 1]]"
+
+
+def with_grasps(text: str) -> str:
+    return GOOD + text
+
+
+def test_single_grasp_key_is_one_grasp_named_grasp(tmp_path):
+    scene = load_scene(write(tmp_path, with_grasps('grasp = { xyz = [0, 0, 0.02] }\n')))
+    (only,) = scene.objects[0].grasps
+    assert only.name == "grasp" and only.pose.xyz == (0.0, 0.0, 0.02) and only.retreat == "up"
+    assert scene.objects[0].grasp == only.pose
+
+
+def test_grasp_list_with_names_matrix_and_retreat(tmp_path):
+    text = with_grasps(
+        "grasps = [\n"
+        '  { name = "top", xyz = [0, 0, 0.025], rpy = [3.14159265, 0, 0] },\n'
+        f'  {{ name = "side", matrix = {SIDE_MATRIX}, retreat = "back" }},\n'
+        "  { xyz = [0, 0, 0.01] },\n"
+        "]\n"
+    )
+    can = load_scene(write(tmp_path, text)).objects[0]
+    assert [g.name for g in can.grasps] == ["top", "side", "grasp2"]
+    assert can.grasp_named("side").retreat == "back"
+    assert can.grasp_named(None).name == "top"  # the first grasp is preferred
+    R = can.grasp_named("side").pose.matrix()[:3, :3]
+    assert abs(R[0, 2] - 1) < 1e-9 and abs(R[2, 0] - 1) < 1e-9
+
+
+@pytest.mark.parametrize(
+    ("text", "key", "message"),
+    [
+        ("grasps = []\n", "objects[0].grasps", "must be a non-empty list of grasps"),
+        ('grasps = "top"\n', "objects[0].grasps", "must be a non-empty list of grasps"),
+        (
+            'grasp = { xyz = [0, 0, 0] }\ngrasps = [{ name = "a" }]\n',
+            "objects[0].grasps",
+            "either grasp (one pose) or grasps (a list), not both",
+        ),
+        (
+            'grasps = [{ name = "a" }, { name = "a", xyz = [0, 0, 0.1] }]\n',
+            "objects[0].grasps[1].name",
+            "duplicate grasp name 'a'",
+        ),
+        (
+            'grasps = [{ name = "a", rpx = [0, 0, 0] }]\n',
+            "objects[0].grasps[0].rpx",
+            "unknown key (did you mean 'rpy'?); allowed keys here: matrix, name, quat, retreat,",
+        ),
+        (
+            'grasps = [{ name = "a b" }]\n',
+            "objects[0].grasps[0].name",
+            "must be letters, digits, _ or -",
+        ),
+        (
+            'grasps = [{ retreat = "sideways" }]\n',
+            "objects[0].grasps[0].retreat",
+            "unknown retreat 'sideways'; valid: up, back",
+        ),
+        (
+            "grasps = [{ matrix = [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }]\n",
+            "objects[0].grasps[0].matrix",
+            "is not a rigid transform: the rotation part is not orthonormal",
+        ),
+        (
+            "grasps = [{ matrix = [[-1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }]\n",
+            "objects[0].grasps[0].matrix",
+            "is not a rigid transform: the rotation part is a reflection",
+        ),
+        (
+            "grasps = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 1, 1]] }]\n",
+            "objects[0].grasps[0].matrix",
+            "the last row is [0.0, 0.0, 1.0, 1.0], not [0, 0, 0, 1]",
+        ),
+        (
+            "grasps = [{ matrix = [[1, 0, 0], [0, 1, 0], [0, 0, 1]] }]\n",
+            "objects[0].grasps[0].matrix",
+            "must be 4 rows of 4 numbers (a 4x4 matrix)",
+        ),
+        (
+            f"grasps = [{{ matrix = {SIDE_MATRIX}, xyz = [0, 0, 0] }}]\n",
+            "objects[0].grasps[0].xyz",
+            "give either matrix or xyz/rpy/quat, not both",
+        ),
+        (
+            "grasps = [{ quat = [0, 0, 0, 0] }]\n",
+            "objects[0].grasps[0].quat",
+            "must not be zero: it is no rotation",
+        ),
+    ],
+)
+def test_bad_grasp_list_gets_a_clear_error(tmp_path, text, key, message):
+    path = write(tmp_path, with_grasps(text))
+    with pytest.raises(SceneError) as err:
+        load_scene(path)
+    shown = str(err.value)
+    assert str(path.resolve()) in shown and key in shown, shown
+    assert message in shown, shown

@@ -5,6 +5,7 @@ Every plan made here is checked by the independent validator.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -15,8 +16,9 @@ from _caged_scene import write_caged_scene
 
 from ltlmanip.api import PlanOptions, load_problem, plan_problem
 from ltlmanip.motion import build_backend
-from ltlmanip.plan import PlanStatus, load_plan
+from ltlmanip.plan import PlanStatus, load_plan, write_plan
 from ltlmanip.plan._validate import validate_plan
+from ltlmanip.synergy._loop import LoopConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 pytestmark = pytest.mark.slow
@@ -132,7 +134,7 @@ def test_same_seed_gives_the_same_plan(tmp_path):
 
 def test_an_unreachable_place_gets_infinite_weight_and_a_diagnostic(tmp_path):
     scene = write_caged_scene(tmp_path, unreachable=True)
-    plan = plan_and_validate(scene, tmp_path / "goal.ltl")
+    plan = plan_and_validate(scene, tmp_path / "goal.ltl", loop=LoopConfig(learn="transition"))
     first = plan.iterations[0]
     assert first.infeasible == 1
     assert any(c["status"] == "infeasible" and c["weight"] == "inf" for c in first.weight_changes)
@@ -147,3 +149,53 @@ def test_a_spec_that_needs_the_unreachable_place_has_no_plan(tmp_path):
     (tmp_path / "pocket.ltl").write_text("F can@pocket\n")
     with pytest.raises(UnsatisfiableError, match="can at A"):
         plan_problem(load_problem(scene, tmp_path / "pocket.ltl"), PlanOptions())
+
+
+def test_shelf_upper_level_is_reached_with_the_side_grasp(tmp_path):
+    plan = plan_and_validate(ROOT / "scenes/shelf.toml", ROOT / "specs/shelf.ltl")
+    grasp_of = {(a.kind, a.obj): a.grasp for a in plan.actions if a.obj}
+    assert grasp_of[("grasp", "can")] == grasp_of[("hold", "can")] == "side"
+    assert grasp_of[("place", "can")] == "side"
+    assert grasp_of[("place", "cup")] == "top"  # the first grasp where it fits
+    assert ("can", "U1") in places(plan)
+    write_plan(plan, tmp_path / "plan.json")
+    assert load_plan(tmp_path / "plan.json").actions == plan.actions  # the grasp round-trips
+    # the validator checks the recorded grasp: the top grasp never reaches the side pose
+    problem = load_problem(ROOT / "scenes/shelf.toml", ROOT / "specs/shelf.ltl")
+    k = next(i for i, a in enumerate(plan.actions) if (a.kind, a.obj) == ("place", "can"))
+    with build_backend(problem.scene) as checker:
+        for name, finding in (("top", "places by grasp 'top'"), ("claw", "unknown grasp 'claw'")):
+            bad = dataclasses.replace(plan.actions[k], grasp=name)
+            actions = (*plan.actions[:k], bad, *plan.actions[k + 1 :])
+            report = validate_plan(
+                problem.scene, problem.dfa, dataclasses.replace(plan, actions=actions), checker
+            )
+            assert not report.ok and any(finding in f for f in report.findings), report.findings
+
+
+def test_a_pair_ban_keeps_every_later_guide_off_the_pair():
+    # T1, the only cus1 spot, is under a roof: the first guide serves the snack there
+    plan = plan_and_validate(ROOT / "scenes/roof.toml", ROOT / "specs/roof.ltl")
+    first, *later = plan.iterations
+    assert first.banned_pairs == 1 and first.infeasible == 1
+    assert any(
+        c["status"] == "banned" and c["segment"] == "snack at T1" for c in first.weight_changes
+    )
+    assert later and all(it.infeasible == 0 and it.banned_pairs == 0 for it in later)
+    assert ("snack", "T1") not in {(a.obj, a.location) for a in plan.actions}
+    assert any(d.startswith("(snack, T1) banned: snack at T1: pre-image") for d in plan.diagnostics)
+
+
+def test_no_plan_scene_exits_3_naming_the_banned_pairs(tmp_path):
+    out = tmp_path / "plan.json"
+    cmd = [sys.executable, "-m", "ltlmanip", "plan", "scenes/no_plan.toml", "specs/no_plan.ltl"]
+    proc = subprocess.run(
+        [*cmd, "-o", str(out), "-q"], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 3, proc.stderr
+    assert "Traceback" not in proc.stderr and not out.exists()
+    # both cus1 spots, for the two objects the spec sends there; at most objects x spots
+    for pair in ("(snack, T1)", "(snack, T7)", "(tipjar, T1)", "(tipjar, T7)"):
+        assert pair in proc.stderr, proc.stderr
+    iterations = int(proc.stderr.split("no plan exists after ")[1].split()[0])
+    assert iterations <= 3 * 2

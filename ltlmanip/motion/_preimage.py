@@ -36,16 +36,10 @@ MAX_JOINT_JUMP = 0.25
 """Largest joint change (rad) between approach waypoints before the approach is rejected."""
 
 
-def _fail(obj: str, loc: str, grasp: str, reason: str) -> Preimage:
+def _fail(obj: str, loc: str, grasp: str, reason: str, *, named: bool) -> Preimage:
+    where = f"{obj} at {loc} (grasp {grasp})" if named else f"{obj} at {loc}"
     return Preimage(
-        obj,
-        loc,
-        PreimageStatus.INFEASIBLE,
-        None,
-        None,
-        (),
-        f"{obj} at {loc} (grasp {grasp}): {reason}",
-        grasp,
+        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{where}: {reason}", grasp
     )
 
 
@@ -65,6 +59,7 @@ def compute_preimage(
     """
     scene, model = world.scene, world.model
     g = scene.object(obj).grasp_named(grasp)
+    named = len(scene.object(obj).grasps) > 1  # reasons name the grasp when there is a choice
     T_contact = scene.location(loc).pose.matrix() @ g.pose.matrix()
     T_pre = T_contact.copy()
     if g.retreat == "back":  # back out along the gripper's approach axis, a little raised
@@ -87,7 +82,7 @@ def compute_preimage(
         accept=lambda q: all(c.valid(q) for c in free),
     )
     if pre.config is None:
-        return _fail(obj, loc, g.name, f"pre-image: {pre.reason}")
+        return _fail(obj, loc, g.name, f"pre-image: {pre.reason}", named=named)
     last = "no pre-image candidate"
     for q_pre in pre.candidates[:4]:
         path, why = _approach(model, T_pre, T_contact, q_pre, seeds)
@@ -99,7 +94,7 @@ def compute_preimage(
             last = f"approach in collision: {bad}"
             continue
         return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path, grasp=g.name)
-    return _fail(obj, loc, g.name, last)
+    return _fail(obj, loc, g.name, last, named=named)
 
 
 def _approach(model, T_pre, T_contact, q_pre, seeds):
