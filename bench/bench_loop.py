@@ -14,7 +14,8 @@ their ratios are meaningful on a noisy machine:
 
 Columns: status, iterations, segments solved (cached) / timed out /
 infeasible summed over iterations, pairs banned, Ttask, Tmotion, wall (the
-loop, without process start-up), and whether the plan validated.
+loop, without process start-up), and whether the plan validated ('-': no
+plan, or a partial one at the time limit). Means over the seeds.
 
     python bench/bench_loop.py [--seeds 0] [--configs full,transition] [--scenes shelf,roof]
 """
@@ -49,6 +50,7 @@ def child(scene: str, config: str, seed: int, time_limit: float) -> dict:
     from ltlmanip.api import PlanOptions, load_problem, plan_problem
     from ltlmanip.errors import NoPlanError
     from ltlmanip.motion import build_backend
+    from ltlmanip.plan import PlanStatus
     from ltlmanip.plan._validate import validate_plan
     from ltlmanip.synergy._loop import LoopConfig
 
@@ -70,7 +72,8 @@ def child(scene: str, config: str, seed: int, time_limit: float) -> dict:
         wall = time.perf_counter() - t0
         its, status = plan.iterations, plan.status.value
         task = plan.totals.task_time
-        valid = validate_plan(problem.scene, problem.dfa, plan, backend).ok
+        complete = plan.status is PlanStatus.COMPLETE  # a partial plan is cut short
+        valid = validate_plan(problem.scene, problem.dfa, plan, backend).ok if complete else None
     finally:
         backend.close()
     return {
