@@ -235,7 +235,7 @@ def with_grasps(text: str) -> str:
 
 
 def test_single_grasp_key_is_one_grasp_named_grasp(tmp_path):
-    scene = load_scene(write(tmp_path, with_grasps('grasp = { xyz = [0, 0, 0.02] }\n')))
+    scene = load_scene(write(tmp_path, with_grasps("grasp = { xyz = [0, 0, 0.02] }\n")))
     (only,) = scene.objects[0].grasps
     assert only.name == "grasp" and only.pose.xyz == (0.0, 0.0, 0.02) and only.retreat == "up"
     assert scene.objects[0].grasp == only.pose

@@ -199,3 +199,16 @@ def test_no_plan_scene_exits_3_naming_the_banned_pairs(tmp_path):
         assert pair in proc.stderr, proc.stderr
     iterations = int(proc.stderr.split("no plan exists after ")[1].split()[0])
     assert iterations <= 3 * 2
+
+
+def test_a_carry_whose_ends_share_no_grasp_is_made_dearer_not_forbidden(tmp_path):
+    # on the shelf scene the tray T1 takes only the top grasp, the upper level only the side
+    (tmp_path / "up.ltl").write_text("F(can@tray & F can@upper)\n")
+    problem = load_problem(ROOT / "scenes/shelf.toml", tmp_path / "up.ltl")
+    plan = plan_problem(problem, PlanOptions(time_limit=4.0))
+    assert plan.status is PlanStatus.PARTIAL  # not "no plan": a regrasp elsewhere would do
+    first = plan.iterations[0]
+    (change,) = first.weight_changes
+    assert change["segment"] == "carry can T1 -> U1" and change["status"] == "no_common_grasp"
+    assert change["weight"] == LoopConfig().mismatch_penalty and first.banned_pairs == 0
+    assert any("no grasp of can has controllers at both ends" in d for d in plan.diagnostics)

@@ -54,6 +54,10 @@ class LoopConfig:
     """How an (object, location) without a controller for any grasp is learned: 'pair'
     bans every grasp/place of the object there at once (``Weights.ban_pair``);
     'transition' forbids only the guide's transition (thesis §4.2.3)."""
+    mismatch_penalty: float = 5.0
+    """Weight added to each transition of a carry whose two ends have controllers but no
+    grasp in common. Not inf: the abstraction does not know where the held object was
+    picked up, so the same transitions serve other carries (a regrasp elsewhere)."""
     grasps: Literal["choose", "first"] = "choose"
     """'choose': pick a grasp that has controllers at both ends of each grasp-hold-place;
     'first': use only each object's first grasp (one grasp per object, as in the thesis)."""
@@ -314,16 +318,18 @@ class SynergyLoop:
         return None
 
     def _no_common_grasp(self, cut, grasp: GuideAction, place, it: _Iteration) -> None:
-        """Each end has a controller but no grasp serves both: learned for this carry only."""
+        """Each end has a controller but no grasp serves both: this carry gets dearer."""
         it.infeasible += 1
         hold = next(x for x in cut if isinstance(x, Segment) and x.before == grasp)
-        transitions = hold.transitions or (place.transition,)
-        self.weights.set_many(transitions, math.inf)
+        transitions = (*hold.transitions, place.transition)
+        extra = self.config.mismatch_penalty
+        for u, v in transitions:
+            self.weights.add(u, v, extra)
         what = f"carry {grasp.obj} {grasp.location} -> {place.location}"
-        _change(it, what, "infeasible", 0.0, len(transitions), "inf")
+        _change(it, what, "no_common_grasp", 0.0, len(transitions), extra)
         note = (
-            f"{what}: no grasp of {grasp.obj} has controllers at both "
-            f"(grasps tried: {', '.join(self._grasps(grasp.obj))})"
+            f"{what}: no grasp of {grasp.obj} has controllers at both ends "
+            f"(grasps: {', '.join(self._grasps(grasp.obj))})"
         )
         if note not in self.diagnostics:
             self.diagnostics.append(note)

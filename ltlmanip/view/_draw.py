@@ -20,10 +20,14 @@ REACH_HEIGHT = 0.9
 """Metres above the robot base the camera keeps in view (an arm's height)."""
 
 
+CAMERA = (1.0, -0.6, 0.55)
+"""Default direction from the workspace centre to the camera: in front of the robot."""
+
+
 class SceneDrawing:
     """Handles of everything drawn for one scene; :meth:`show` poses the moving parts."""
 
-    def __init__(self, server: viser.ViserServer, scene: Scene):
+    def __init__(self, server: viser.ViserServer, scene: Scene, *, camera=None):
         self.scene = scene
         self.server = server
         sc = server.scene
@@ -51,7 +55,7 @@ class SceneDrawing:
             base = scene.robot.base
             sc.add_frame("/robot", show_axes=False, wxyz=base.quat, position=base.xyz)
             self.urdf = ViserUrdf(server, self.robot.urdf, root_node_name="/robot")
-        _aim_camera(server, scene)
+        _aim_camera(server, scene, CAMERA if camera is None else camera)
 
     def show(self, moment: Moment) -> None:
         """Pose the robot and the objects as they are at ``moment``."""
@@ -115,7 +119,7 @@ def _add_location(sc, name: str, pose: Pose, labels: frozenset[str]) -> None:
     sc.add_label(f"{frame}/label", text, position=(0, 0, -0.03), anchor="top-center")
 
 
-def _aim_camera(server: viser.ViserServer, scene: Scene) -> None:
+def _aim_camera(server: viser.ViserServer, scene: Scene, direction) -> None:
     """Look at the middle of the workspace from in front of the robot, seeing all of it."""
     points = [loc.pose.xyz for loc in scene.locations]
     points += [obs.pose.xyz for obs in scene.obstacles]
@@ -127,7 +131,6 @@ def _aim_camera(server: viser.ViserServer, scene: Scene) -> None:
     pts = np.array(points, dtype=float)
     centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
     radius = max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) / 2, 0.4)
-    direction = np.array([1.0, -0.6, 0.55])
-    direction /= np.linalg.norm(direction)
+    direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     server.initial_camera.look_at = tuple(centre)
     server.initial_camera.position = tuple(centre + 2.4 * radius * direction)

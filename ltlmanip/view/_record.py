@@ -22,12 +22,18 @@ RECORD_FPS = 20.0
 """Frames per second of plan time written into the page."""
 
 
-def record_html(scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_FPS) -> str:
-    """The HTML text of a page showing ``scene`` and playing ``plan`` in a loop."""
+def record_html(
+    scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_FPS, camera=None
+) -> str:
+    """The HTML text of a page showing ``scene`` and playing ``plan`` in a loop.
+
+    ``camera``: direction (x, y, z) from the workspace centre to the camera
+    (default :data:`~ltlmanip.view._draw.CAMERA`, in front of the robot).
+    """
     timeline = Timeline(scene, plan)
     server = start_server("127.0.0.1", None)
     try:
-        drawing = SceneDrawing(server, scene)
+        drawing = SceneDrawing(server, scene, camera=camera)
         drawing.show(timeline.at(0.0))  # the state the serializer's snapshot starts from
         serializer = server.get_scene_serializer()
         run_js = server._websock_server.queue_message  # the only route for recorded JS
@@ -49,12 +55,17 @@ def record_html(scene: Scene, plan: Plan | None = None, *, fps: float = RECORD_F
         stop_server(server)
 
 
-def write_html(scene: Scene, plan: Plan | None, path: str | Path, *, force: bool = False) -> Path:
-    """Write the self-contained page to ``path``; refuses to overwrite unless ``force``."""
+def write_html(
+    scene: Scene, plan: Plan | None, path: str | Path, *, force: bool = False, camera=None
+) -> Path:
+    """Write the self-contained page to ``path``; refuses to overwrite unless ``force``.
+
+    ``camera``: as for :func:`record_html`.
+    """
     path = Path(path)
     if path.exists() and not force:
         raise OutputExistsError(path)
-    text = record_html(scene, plan)
+    text = record_html(scene, plan, camera=camera)
     write_output(path, text, force=force)
     log.info("wrote %s (%d bytes)", path, len(text))
     return path
