@@ -14,8 +14,9 @@ their ratios are meaningful on a noisy machine:
 
 Columns: status, iterations, segments solved (cached) / timed out /
 infeasible summed over iterations, pairs banned, Ttask, Tmotion, wall (the
-loop, without process start-up), and whether the plan validated ('-': no
-plan, or a partial one at the time limit). Means over the seeds.
+loop, without process start-up), and how many of the complete plans
+validated ('2/2'; '-': no plan, or a partial one at the time limit). Means
+over the seeds; status lists every seed's outcome.
 
     python bench/bench_loop.py [--seeds 0] [--configs full,transition] [--scenes shelf,roof]
 """
@@ -130,8 +131,8 @@ def main() -> None:
             rows = [run(scene, config, seed, args.time_limit) for seed in seeds]
             totals[config] += rows
             status = "/".join(sorted({r["status"] for r in rows}))
-            valid = {r["valid"] for r in rows}
-            shown = "-" if valid == {None} else ("yes" if valid == {True} else "NO")
+            checked = [r["valid"] for r in rows if r["valid"] is not None]
+            shown = f"{sum(checked)}/{len(checked)}" if checked else "-"
             print(
                 f"{scene:<11} {config:<11} {status:<9} {_mean(rows, 'iterations'):>6.1f} "
                 f"{_mean(rows, 'solved'):>7.1f} {_mean(rows, 'cached'):>6.1f} "
