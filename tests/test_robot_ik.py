@@ -8,8 +8,10 @@ from ltlmanip.motion import build_backend
 from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.robot._ik import IkStatus, rotation_error
 from ltlmanip.scene import load_scene
+from ltlmanip.scene._generate_hard import hard_scenes
 
-BUNDLED = sorted(p for p in (ROOT / "scenes").glob("*.toml"))
+BUNDLED = sorted(p for p in (ROOT / "scenes").glob("*.toml") if p.name not in hard_scenes())
+"""The thesis' scenes; the hard suite has unreachable pairs by design (docs/hard-scenes.md)."""
 _SEEN: set = set()
 """(robot, obstacles, object shape and grasp, location pose) already checked in another scene."""
 
