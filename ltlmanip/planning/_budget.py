@@ -3,9 +3,10 @@
 A search's memory is almost all in a few containers whose sizes it knows:
 the ``best`` and ``parent`` dicts (one entry per generated node), the heap
 (one tuple per push) and, for A*, the successor lists of expanded nodes. The
-bytes per item below were measured with ``tracemalloc`` on the bundled
-problems (CPython 3.12, 64-bit; product-node ints of 2-4 digits) and rounded
-up. ``resource.getrusage`` was not used: its peak RSS is per process and
+bytes per item below were calibrated against the peak RSS of a run stopped
+by the budget (bar phi2 clutter 8/20: 9.2 M nodes generated, 5.1 GB peak
+RSS; CPython 3.11, 64-bit) and rounded up, so the estimate errs high.
+``resource.getrusage`` was not used: its peak RSS is per process and
 never goes down, so a second search in one process (the synergy loop, the
 benchmarks) could not be measured by it, and it counts the motion backend
 too.
@@ -17,11 +18,11 @@ from ltlmanip.errors import SearchMemoryError
 
 DEFAULT_MAX_MEMORY = 4 * 1024**3
 """Default budget per search in bytes (4 GiB)."""
-NODE_BYTES = 260
+NODE_BYTES = 340
 """Per generated product node: its ``best`` and ``parent`` dict entries (keys, floats)."""
-HEAP_BYTES = 120
+HEAP_BYTES = 160
 """Per heap entry (tuple, float f, counter int)."""
-SUCCESSOR_BYTES = 130
+SUCCESSOR_BYTES = 170
 """Per cached successor of an expanded node (A*'s reuse lists)."""
 CHECK_EVERY = 4096
 """Expansions between two budget (and deadline) checks."""

@@ -46,29 +46,29 @@ class ProductHeuristic:
     def __init__(self, abstraction, dfa: SteppableDfa):
         self.abstraction = abstraction
         self.graph = graph = RelaxedGraph(abstraction)
-        self.num_nodes = len(graph.nodes)
+        self.num_nodes = graph.num_nodes
         """Relaxed nodes (the stride of :attr:`values`)."""
-        letters = sorted(set(graph.letters))
-        index = {letter: i for i, letter in enumerate(letters)}
-        self._node_letter = [index[x] for x in graph.letters]
-        self.states, self._table = _dfa_states(dfa, letters)
+        letters = np.unique(graph.letters)
+        self._node_letter = np.searchsorted(letters, graph.letters).tolist()
+        self.states, self._table = _dfa_states(dfa, letters.tolist())
         """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
         self.state_index: dict[Hashable, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
         self._n_letters = len(letters)
-        self.base = [c for _, _, c in graph.edges]
+        n_edges = len(graph.src)
+        self.base = [1.0] * graph.n_moves + [0.0] * (n_edges - graph.n_moves)
         """Lowest weight seen of each relaxed edge's concrete transitions (overrides included)."""
         self.cost = list(self.base)
         """Current cost of each relaxed edge: :attr:`base`, or inf when all its pairs are banned."""
         self.bans: frozenset[int] = frozenset()
         """Banned pair ids the costs reflect."""
         self._pair_ids: dict[tuple[int, int], frozenset[int]] = {}
-        n = self.num_nodes
-        self._edge = {a * n + b: e for e, (a, b, _) in enumerate(graph.edges)}
-        """``a * num_nodes + b`` -> index of relaxed edge a -> b (int keys: nothing for the GC)."""
+        self._edge: dict[int, int] | None = None
+        """``a * num_nodes + b`` -> index of relaxed edge a -> b, built on the first override."""
+        self._ends: tuple[list[int], list[int]] | None = None
         self._preds: list[list[tuple[int, int]]] | None = None
         self._inverse: list[list[list[int]]] | None = None
-        """Predecessor lists and inverse DFA table, built on the first repair only."""
+        """Edge ends, predecessor lists and inverse DFA table, built on the first repair."""
         self._alpha: dict[int, int] = {}
         self._seen: dict[tuple[int, int], float] = {}
         self.values: list[float] = self._initial_values()
@@ -81,7 +81,7 @@ class ProductHeuristic:
         found = self._alpha.get(node)
         if found is None:
             state = self.abstraction.decode(node)
-            found = self._alpha[node] = self.graph.index[self.graph.alpha_state(state)]
+            found = self._alpha[node] = self.graph.index_of(self.graph.alpha_state(state))
         return found
 
     def __call__(self, node: int, state: Hashable) -> float:
@@ -106,6 +106,9 @@ class ProductHeuristic:
             a, b = self.alpha(key[0]), self.alpha(key[1])
             if a == b:
                 continue
+            if self._edge is None:
+                keys = self.graph.src * self.num_nodes + self.graph.dst
+                self._edge = dict(zip(keys.tolist(), range(len(keys)), strict=True))
             e = self._edge[a * self.num_nodes + b]  # a missing edge would break the relaxation
             if w < self.base[e]:
                 self.base[e] = w
@@ -122,9 +125,8 @@ class ProductHeuristic:
         """Costs from :attr:`base` with every fully banned grasp/place edge at inf; values anew."""
         self.bans = bans
         lay, ids = self.abstraction.layout, self._pair_ids
-        for e, key in enumerate(self.graph.edge_pairs):
-            if key is None:
-                continue
+        for k, key in enumerate(self.graph.edge_pairs):
+            e = self.graph.n_moves + k
             pairs = ids.get(key)
             if pairs is None:
                 pairs = ids[key] = self.graph.pair_ids(key, lay)
@@ -133,9 +135,10 @@ class ProductHeuristic:
 
     def _repair(self, lowered: list[int]) -> None:
         n, values, table = self.num_nodes, self.values, self._table
+        src, dst = self._edge_ends()
         seeds = []
         for e in lowered:
-            a, b, _ = self.graph.edges[e]
+            a, b = src[e], dst[e]
             c, lb = self.cost[e], self._node_letter[b]
             for qi, row in enumerate(table):
                 nd = c + values[row[lb] * n + b]
@@ -144,12 +147,17 @@ class ProductHeuristic:
                     seeds.append((nd, qi * n + a))
         self._propagate(seeds)
 
+    def _edge_ends(self) -> tuple[list[int], list[int]]:
+        if self._ends is None:
+            self._ends = (self.graph.src.tolist(), self.graph.dst.tolist())
+        return self._ends
+
     def _propagate(self, heap: list[tuple[float, int]]) -> None:
         """Backward Dijkstra from ``heap`` (labels already written to :attr:`values`)."""
         n, values, cost = self.num_nodes, self.values, self.cost
         if self._preds is None or self._inverse is None:
             self._preds = [[] for _ in range(n)]
-            for e, (a, b, _) in enumerate(self.graph.edges):
+            for e, (a, b) in enumerate(zip(*self._edge_ends(), strict=True)):
                 self._preds[b].append((a, e))
             self._inverse = _inverse(self._table, self._n_letters)
         preds, inverse, node_letter = self._preds, self._inverse, self._node_letter
@@ -193,8 +201,7 @@ class ProductHeuristic:
             return [math.inf] * (n_states * n)
         table = np.asarray(self._table, dtype=np.int64)
         node_letter = np.asarray(self._node_letter, dtype=np.int64)
-        ends = np.asarray(self.graph.edges, dtype=np.float64).reshape(-1, 3)
-        src_node, dst_node = ends[:, 0].astype(np.int64), ends[:, 1].astype(np.int64)
+        src_node, dst_node = self.graph.src, self.graph.dst
         rows_q = np.arange(n_states, dtype=np.int64)[:, None]
         nodes = np.arange(n, dtype=np.int64)
         # relaxed edge (a, qi) -> (b, delta(qi, L(b))) and stutter (a, qi) -> (a, delta(qi, L(a)))

@@ -8,6 +8,7 @@ the Table 5.2 sweep (3 objects in 6-12 locations, 4-5 objects in 6).
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -27,6 +28,8 @@ _COLORS = {
     "cup": (0.9, 0.9, 0.9),
     "plate": (0.6, 0.4, 0.8),
 }
+BOX_COLOR = (0.55, 0.5, 0.45)
+"""Colour of objects without one of their own (clutter boxes)."""
 EXTRA_OBJECTS = ("cup", "plate")
 """Objects irrelevant to the serving task, added for the Table 5.2 rows with 4 and 5 objects."""
 
@@ -80,7 +83,7 @@ def _object(name: str, initial: str) -> str:
     return (
         f'\n[[objects]]\nname = "{name}"\n'
         f'geometry = {{ type = "cylinder", radius = {radius:g}, length = {HEIGHT:g} }}\n'
-        f'initial = "{initial}"\ngrasp = {GRASP}\ncolor = {_fmt(_COLORS[name])}\n'
+        f'initial = "{initial}"\ngrasp = {GRASP}\ncolor = {_fmt(_COLORS.get(name, BOX_COLOR))}\n'
     )
 
 
@@ -152,6 +155,53 @@ def bar_scene(customers: int, *, occupied: bool = False) -> str:
         objects = [("drink1", "P1"), ("drink2", "C1a"), ("snack", "C1b"), ("tipjar", "P2")]
     else:
         objects = [("drink1", "C1a"), ("drink2", "C2a"), ("snack", "P1"), ("tipjar", "P2")]
+    text += [_object(obj, loc) for obj, loc in objects]
+    text.append('\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.35] }\n')
+    return "".join(text)
+
+
+def clutter_scene(n_objects: int, n_locations: int, *, task: str = "serving") -> str:
+    """A cluttered table for search benchmarks (issue 11): no robot, task-only.
+
+    ``task="serving"``: T1, T2, T3 carry cus1, cus2, trash and can, snack,
+    tipjar start on T4..T6 (the serving table); ``task="bar"``: the occupied
+    bar (P1, P2 prep, C<i>a, C<i>b cus<i> for 3 customers; drink1 P1, drink2
+    C1a, snack C1b, tipjar P2). The other ``n_objects`` are boxes, put first
+    on the free labelled spots, then on the unlabelled ones; locations past
+    the labelled ones are unlabelled. Spots lie on a grid, all one move
+    from the area ``I``.
+    """
+    if task == "serving":
+        named = [("T1", ["cus1"]), ("T2", ["cus2"]), ("T3", ["trash"])]
+        objects = [("can", "T4"), ("snack", "T5"), ("tipjar", "T6")]
+        labels, first_free = ["cus1", "cus2", "trash"], ["T1", "T2", "T3"]
+    elif task == "bar":
+        named = [("P1", ["prep"]), ("P2", ["prep"])]
+        named += [(f"C{j}{s}", [f"cus{j}"]) for j in (1, 2, 3) for s in "ab"]
+        objects = [("drink1", "P1"), ("drink2", "C1a"), ("snack", "C1b"), ("tipjar", "P2")]
+        labels, first_free = ["cus1", "cus2", "cus3", "prep"], ["C2a", "C2b", "C3a", "C3b"]
+    else:
+        raise ValueError(f"unknown clutter task {task!r}; valid tasks: bar, serving")
+    if n_locations < max(len(named), len(objects)) + 1 or n_objects < len(objects):
+        raise ValueError(f"a {task} clutter table needs more locations than objects")
+    names = [name for name, _ in named]
+    names += [f"T{i + 1}" for i in range(len(names), n_locations)]
+    label_of = dict(named)
+    taken = {loc for _, loc in objects}
+    free = [loc for loc in dict.fromkeys(first_free + names) if loc not in taken]
+    if len(free) < n_objects - len(objects) + 1:
+        raise ValueError(f"{n_objects} objects do not fit on {n_locations} locations")
+    objects += [(f"box{b + 1}", free[b]) for b in range(n_objects - len(objects))]
+    cols = max(2, math.ceil(math.sqrt(n_locations)))
+    text = [
+        f'name = "clutter_{task}_O{n_objects}_L{n_locations}"\n',
+        f'description = "Cluttered {task} table: {n_objects} objects on {n_locations} '
+        'locations (search benchmark, no robot)"\n',
+        "labels = [" + ", ".join(f'"{lab}"' for lab in labels) + "]\n",
+    ]
+    for i, name in enumerate(names):
+        xy = (0.3 + 0.6 * (i % cols) / (cols - 1), -0.5 + 1.0 * (i // cols) / (cols - 1))
+        text.append(_location(name, xy, label_of.get(name, [])))
     text += [_object(obj, loc) for obj, loc in objects]
     text.append('\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.35] }\n')
     return "".join(text)
