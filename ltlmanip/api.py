@@ -56,6 +56,10 @@ class PlanOptions:
     """Seed for the motion planner's random number generator."""
     task_only: bool = False
     """Compute only the first guide (no motion planning)."""
+    weight: float | None = None
+    """Bound of ``search='wastar'``: guides cost at most this x the minimum (default 2)."""
+    max_memory: float | None = 4 * 1024**3
+    """Memory budget of each product search in bytes (None: no limit)."""
 
 
 @dataclass(frozen=True)
@@ -97,12 +101,25 @@ def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
     return Problem(scene, formula, dfa, inputs)
 
 
-def first_guide(problem: Problem, *, abstraction: str, search: str) -> SearchResult:
+def first_guide(
+    problem: Problem,
+    *,
+    abstraction: str,
+    search: str,
+    weight: float | None = None,
+    max_memory: float | None = 4 * 1024**3,
+) -> SearchResult:
     """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
     from ltlmanip.planning import plan_task
 
     result = plan_task(
-        problem.scene, problem.formula, abstraction=abstraction, search=search, dfa=problem.dfa
+        problem.scene,
+        problem.formula,
+        abstraction=abstraction,
+        search=search,
+        dfa=problem.dfa,
+        weight=weight,
+        max_memory=max_memory,
     )
     if result.guide is None:
         raise UnsatisfiableError(
@@ -153,7 +170,7 @@ def plan_problem(
     """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.errors import UnknownNameError
-    from ltlmanip.planning import SEARCHES, Weights
+    from ltlmanip.planning import SEARCHES, Weights, bind_search
 
     if options.abstraction not in ABSTRACTIONS:
         raise UnknownNameError("abstraction", options.abstraction, ABSTRACTIONS)
@@ -177,7 +194,8 @@ def plan_problem(
     if options.task_only:
         return _task_only_plan(problem, options, resolved, t0)
     abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
-    search = SEARCHES[options.search]
+    # the run owns its search context: built here, gone with the run
+    search = bind_search(options.search, weight=options.weight, max_memory=options.max_memory)
     owned = backend is None
     if backend is None:
         backend = open_backend(problem, options)
@@ -199,7 +217,13 @@ def plan_problem(
 
 
 def _task_only_plan(problem: Problem, options: PlanOptions, resolved: dict, t0: float) -> Plan:
-    result = first_guide(problem, abstraction=options.abstraction, search=options.search)
+    result = first_guide(
+        problem,
+        abstraction=options.abstraction,
+        search=options.search,
+        weight=options.weight,
+        max_memory=options.max_memory,
+    )
     guide, stats = result.guide, result.stats
     assert guide is not None
     it = IterationStats(

@@ -13,7 +13,7 @@ from ltlmanip.errors import (
     PlanInvalidError,
     PlanningTimeoutError,
 )
-from ltlmanip.planning import SEARCHES, SearchResult
+from ltlmanip.planning import DEFAULT_MAX_MEMORY, SEARCHES, SearchResult
 
 DEFAULT_SEARCH = "astar"
 
@@ -47,7 +47,21 @@ DEFAULT_SEARCH = "astar"
     type=click.Choice(sorted(SEARCHES)),
     default=DEFAULT_SEARCH,
     show_default=True,
-    help="Product search: astar (exact), dijkstra (the thesis' reference), wastar (<= 2x).",
+    help="Product search: astar (exact, fastest), dijkstra (the thesis' reference), "
+    "wastar (bounded: cost <= --weight x the minimum).",
+)
+@click.option(
+    "--weight",
+    type=click.FloatRange(min=1.0),
+    default=None,
+    help="Bound W of --search wastar: the guide costs at most W x the minimum [default: 2].",
+)
+@click.option(
+    "--max-memory",
+    default="4G",
+    show_default=True,
+    help="Memory budget of each product search (bytes, or with K/M/G: 512M, 2G); past it "
+    "the search stops with exit code 7.",
 )
 @click.option(
     "--planner", default=None, help="OMPL geometric planner [default: the scene's, else KPIECE1]."
@@ -91,6 +105,8 @@ def plan(
     task_only,
     abstraction,
     search,
+    weight,
+    max_memory,
     planner,
     query_time,
     time_limit,
@@ -107,10 +123,23 @@ def plan(
     scene's abstraction for a guide, plan each of its motions with OMPL,
     feed failures back as weights, repeat until every motion is solved.
     Exit 0 with a validated plan, 3 if no plan exists, 4 if the time limit
-    ran out (the partial plan is still written).
+    ran out (the partial plan is still written), 7 if a product search hit
+    --max-memory.
+
+    The default search, astar, returns a minimum-cost guide. For large
+    tables, --search wastar --weight W returns one costing at most W times
+    the minimum, usually faster (docs/search.md).
     """
+    memory = _memory_option(max_memory)
+    if weight is not None and search != "wastar":
+        raise click.BadParameter(
+            f"--weight needs --search wastar, not {search}", param_hint="--weight"
+        )
     if task_only:
-        for line in task_only_lines(scene, spec, abstraction=abstraction, search=search):
+        lines = task_only_lines(
+            scene, spec, abstraction=abstraction, search=search, weight=weight, max_memory=memory
+        )
+        for line in lines:
             click.echo(line)
         return
     from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
@@ -129,6 +158,8 @@ def plan(
         query_time=query_time,
         time_limit=time_limit,
         seed=seed,
+        weight=weight,
+        max_memory=memory,
     )
     # One backend (robot, collision world, pre-image cache) serves planning and the
     # validation after it; the validator rebuilds every world from its own replay.
@@ -188,16 +219,41 @@ def _validate(problem, result, backend, out, *, quiet: bool) -> None:
         click.echo(f"validated: {report.waypoints} waypoints re-checked, word accepted")
 
 
-def task_only_plan(scene: str, spec: str, *, abstraction: str, search: str) -> SearchResult:
+def _memory_option(text: str) -> int:
+    from ltlmanip.planning import parse_bytes
+
+    try:
+        return parse_bytes(text)
+    except ValueError as err:
+        raise click.BadParameter(str(err), param_hint="--max-memory") from None
+
+
+def task_only_plan(
+    scene: str,
+    spec: str,
+    *,
+    abstraction: str,
+    search: str,
+    weight: float | None = None,
+    max_memory: float | None = DEFAULT_MAX_MEMORY,
+) -> SearchResult:
     """Load the problem and find the first guide (checked); raise if none exists."""
     from ltlmanip.api import first_guide, load_problem
 
-    return first_guide(load_problem(scene, spec), abstraction=abstraction, search=search)
+    return first_guide(
+        load_problem(scene, spec),
+        abstraction=abstraction,
+        search=search,
+        weight=weight,
+        max_memory=max_memory,
+    )
 
 
-def task_only_lines(scene: str, spec: str, *, abstraction: str, search: str) -> list[str]:
+def task_only_lines(
+    scene: str, spec: str, *, abstraction: str, search: str, **options
+) -> list[str]:
     """The text ``plan --task-only`` prints: numbered actions, then a summary line."""
-    result = task_only_plan(scene, spec, abstraction=abstraction, search=search)
+    result = task_only_plan(scene, spec, abstraction=abstraction, search=search, **options)
     guide, stats = result.guide, result.stats
     assert guide is not None
     lines = [f"{i}. {act.describe()}" for i, act in enumerate(guide.actions, start=1)]
@@ -206,9 +262,17 @@ def task_only_lines(scene: str, spec: str, *, abstraction: str, search: str) -> 
     lines.append(
         f"guide: {len(guide.actions)} actions, cost {stats.cost:g}; |P| = {stats.generated} "
         f"generated, {stats.expanded} expanded in {stats.time * 1000:.1f} ms "
-        f"({abstraction}, {search}); checked"
+        f"({abstraction}, {_search_name(search, options.get('weight'))}); checked"
     )
     return lines
+
+
+def _search_name(search: str, weight: float | None) -> str:
+    if search != "wastar":
+        return search
+    from ltlmanip.planning import WASTAR_WEIGHT
+
+    return f"wastar W={weight if weight is not None else WASTAR_WEIGHT:g}"
 
 
 class _Reporter:

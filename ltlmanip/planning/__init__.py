@@ -25,6 +25,34 @@ SEARCHES: dict[str, Callable[..., SearchResult]] = {
 }
 """Search registry name -> search function."""
 
+
+def bind_search(
+    name: str, *, weight: float | None = None, max_memory: float | None = DEFAULT_MAX_MEMORY
+) -> Callable[..., SearchResult]:
+    """Search ``name`` with its options and a new :class:`SearchContext`, for one run.
+
+    The run that calls this (the synergy loop's owner, a CLI invocation)
+    owns the context: every call of the returned function reuses it, and
+    it goes when the function does. ``weight`` is the bound of ``wastar``.
+    """
+    from functools import partial
+
+    from ltlmanip.errors import InputError, UnknownNameError
+
+    if name not in SEARCHES:
+        raise UnknownNameError("search", name, SEARCHES)
+    options: dict[str, object] = {"max_memory": max_memory}
+    if name != "dijkstra":
+        options["context"] = SearchContext()
+    if weight is not None:
+        if name != "wastar":
+            raise InputError(f"--weight {weight:g} needs --search wastar (got --search {name})")
+        if not 1.0 <= weight < float("inf"):
+            raise InputError(f"--weight must be a number >= 1, got {weight:g}")
+        options["weight"] = float(weight)
+    return partial(SEARCHES[name], **options)
+
+
 __all__ = [
     "DEFAULT_MAX_MEMORY",
     "Q_BITS",
@@ -40,6 +68,7 @@ __all__ = [
     "Weights",
     "actions_of",
     "astar",
+    "bind_search",
     "build_guide",
     "check_guide",
     "dijkstra",

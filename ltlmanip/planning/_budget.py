@@ -46,8 +46,8 @@ def check_memory(
             f"{name} search stopped at its memory budget of {format_bytes(max_memory)} "
             f"(--max-memory): about {format_bytes(used)} in use after {generated:,} product "
             f"nodes generated and {expanded:,} expanded, with no guide yet, on {problem}; "
-            "the product is too large for this search: try --search astar or "
-            "--search wastar --weight 2, fewer objects or locations, or a larger --max-memory"
+            "the product is too large for this search: try --search wastar --weight 2 "
+            "(bounded), fewer objects or locations, or a larger --max-memory"
         )
 
 
