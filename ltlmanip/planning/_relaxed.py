@@ -15,8 +15,9 @@ nodes map onto the move and hold nodes next to them, and the 0-weight
 move -> grasp and hold -> place transitions stay inside one relaxed node.
 
 Occupants are counted in the *tracked* classes: those where a relevant
-object has a letter bit and that hold no more locations than there are
-objects (a class that can never fill needs no count). So a relevant
+object has a letter bit, that hold occupants at the start and no more
+locations than there are objects (a class that can never fill needs no
+count; elsewhere occupants are not counted and may be taken for free). So a relevant
 object can only be put into a tracked class that has a free spot, and an
 occupant blocking the only trash spot must be grasped and carried away
 first, at the price of the moves that takes.
@@ -45,8 +46,9 @@ NONE, OTHER = -1, -2
 GRIP = -1
 """Class of a relevant object that is in the gripper."""
 
-RelaxedNode = tuple[int, int, tuple[int, ...], tuple[int, ...]]
-"""(robot class, held, class of each relevant object, occupants of each tracked class)."""
+RelaxedNode = tuple[int, int, tuple[int, ...], tuple[int, ...], int]
+"""(robot class, held, class of each relevant object, occupants of each tracked class, what
+stands at the robot's spot: NONE, OTHER or a relevant index)."""
 Config = tuple[int, tuple[int, ...], tuple[int, ...]]
 """A relaxed node without its robot class."""
 
@@ -87,10 +89,14 @@ class RelaxedGraph:
         """``class_masks[j][c]``: letter bits of relevant object j resting in class c."""
         m = len(lay.object_names)
         labelled = [any(cm[c] for cm in self.class_masks) for c in range(n_classes)]
+        blocked = [False] * n_classes
+        for i in self.irrelevant:
+            blocked[self.loc_class[lay.initial[i]]] = True
         self.tracked = tuple(
-            c for c in range(n_classes) if self.irrelevant and labelled[c] and size[c] <= m
+            c for c in range(n_classes) if labelled[c] and blocked[c] and size[c] <= m
         )
-        """Classes whose occupants are counted (labelled, and small enough to fill up)."""
+        """Classes whose occupants are counted: labelled, holding occupants at the start, and
+        small enough to fill up."""
         self._slot = [-1] * n_classes
         for k, c in enumerate(self.tracked):
             self._slot[c] = k
@@ -99,34 +105,93 @@ class RelaxedGraph:
         """Robot class -> the other robot classes one move away."""
         self._rel_index = {lay.object_names[i]: j for j, i in enumerate(self.relevant)}
         self._loc_index = dict(zip(lay.location_names, self.loc_class, strict=True))
-        self._irrelevant_names = frozenset(lay.object_names[i] for i in self.irrelevant)
+        self._names = lay.object_names
         self._node_class = dict(zip(lay.node_names, self._robot_class, strict=False))
         if not self.manip and lay.start_node >= n_loc:
             self._node_class[lay.node_names[lay.start_node]] = self.n_loc_classes
-        self.n_robot = n_robot = len(lay.node_names) - n_loc + n_classes + (not self.manip)
-        """Robot classes: location classes, then areas (the naive start area)."""
+        self.n_robot = len(self.robot_adj)
+        """Robot classes: location classes, then areas (naive: the start area)."""
+        self._internal = self._internal_moves(lay, n_loc)
         self.configs: list[Config] = []
-        """What the nodes hold besides the robot class: (held, classes, occupants)."""
+        """What the nodes hold besides the robot: (held, classes, occupants)."""
         self.config_index: dict[Config, int] = {}
         self._config_letters: list[int] = []
-        src: list[int] = []
-        dst: list[int] = []
+        self._manips: list[tuple[int, int, int, int, int, tuple[int, int]]] = []
+        """(config, robot class, at before, config after, at after, (held, class))."""
+        start = self.alpha_state(abstraction.decode(abstraction.start()))
+        self._build(start[1:4])
+        self._lay_out()
+
+    def _lay_out(self) -> None:
+        """Number the nodes (config, robot class, at) and write the edge arrays."""
+        self.index: dict[tuple[int, int, int], int] = {}
+        """(config, robot class, at) -> node index."""
+        self.keys: list[tuple[int, int, int]] = []
+        letters: list[int] = []
+        blocks: list[list[list[int]]] = []
+        for k, config in enumerate(self.configs):
+            block = []
+            for r in range(self.n_robot):
+                ats = self._at_values(r, config)
+                block.append(ats)
+                for at in ats:
+                    self.index[(k, r, at)] = len(self.keys)
+                    self.keys.append((k, r, at))
+                    letters.append(self._config_letters[k])
+            blocks.append(block)
+        index, src, dst = self.index, [], []
+        for k, block in enumerate(blocks):
+            for r, ats in enumerate(block):
+                for at in ats:
+                    a = index[(k, r, at)]
+                    for r2 in self.robot_adj[r]:
+                        for at2 in block[r2]:
+                            src.append(a)
+                            dst.append(index[(k, r2, at2)])
+                    if self._internal[r]:
+                        for at2 in ats:
+                            if at2 != at:
+                                src.append(a)
+                                dst.append(index[(k, r, at2)])
+        self.n_moves = len(src)
+        """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
         self.edge_pairs: list[tuple[int, int]] = []
         """Per grasp/place edge (after the moves): the (held, class) it moves."""
-        start = self.alpha_state(abstraction.decode(abstraction.start()))
-        self._build(start[1:], src, dst)
-        moves = [(a, b) for a, nbs in enumerate(self.robot_adj) for b in nbs]
-        k = np.arange(len(self.configs), dtype=np.int64)[:, None] * n_robot
-        ends = np.asarray(moves, dtype=np.int64).reshape(-1, 2)
-        self.n_moves = len(moves) * len(self.configs)
-        """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
-        self.src = np.concatenate([(k + ends[:, 0]).ravel(), np.asarray(src, dtype=np.int64)])
-        """Source node of each edge; node ``config * n_robot + robot class``."""
-        self.dst = np.concatenate([(k + ends[:, 1]).ravel(), np.asarray(dst, dtype=np.int64)])
+        for k, r, at, k2, at2, key in self._manips:
+            src.append(index[(k, r, at)])
+            dst.append(index[(k2, r, at2)])
+            self.edge_pairs.append(key)
+        self.src = np.asarray(src, dtype=np.int64)
+        """Source node of each edge."""
+        self.dst = np.asarray(dst, dtype=np.int64)
         """Target node of each edge."""
-        self.num_nodes = len(self.configs) * n_robot
-        self.letters = np.repeat(np.asarray(self._config_letters, dtype=np.int64), n_robot)
+        self.num_nodes = len(self.keys)
+        self.letters = np.asarray(letters, dtype=np.int64)
         """Letter of each relaxed node (equal to the letter of every node mapped onto it)."""
+
+    def _at_values(self, r: int, config: Config) -> list[int]:
+        """What may stand at the robot's spot in class r: NONE (free), OTHER, relevant j."""
+        if r >= self.n_loc_classes:
+            return [NONE]
+        _, cls, occ = config
+        k = self._slot[r]
+        used = sum(1 for c in cls if c == r) + (occ[k] if k >= 0 else 0)
+        out = [NONE] if used < self.capacity[r] else []
+        if self.irrelevant and (occ[k] > 0 if k >= 0 else used < self.capacity[r]):
+            out.append(OTHER)
+        return out + [j for j, c in enumerate(cls) if c == r]
+
+    def _internal_moves(self, lay, n_loc: int) -> list[bool]:
+        """Per robot class: whether the robot moves between two of its locations directly."""
+        out = [False] * self.n_robot
+        for c in range(self.n_loc_classes):
+            out[c] = not self.manip and self.capacity[c] > 1
+        if self.manip:
+            for a, nbs in enumerate(lay.neighbours):
+                for b in nbs:
+                    if a < n_loc and b < n_loc and self.loc_class[a] == self.loc_class[b]:
+                        out[self.loc_class[a]] = True
+        return out
 
     @property
     def edges(self) -> list[tuple[int, int, float]]:
@@ -136,23 +201,19 @@ class RelaxedGraph:
 
     def node(self, index: int) -> RelaxedNode:
         """The relaxed node of an index."""
-        k, r = divmod(index, self.n_robot)
-        return (r, *self.configs[k])
+        k, r, at = self.keys[index]
+        return (r, *self.configs[k], at)
 
     def index_of(self, node: RelaxedNode) -> int:
         """The index of a relaxed node (KeyError if unreachable)."""
-        return self.config_index[node[1:]] * self.n_robot + node[0]
+        return self.index[(self.config_index[node[1:4]], node[0], node[4])]
 
     # -- classes ------------------------------------------------------------
 
     def _classes(self, lay, n_loc: int) -> tuple[int, ...]:
-        """Letter classes; a letter-free location a relevant object starts on on its own."""
+        """Letter classes: locations where every relevant object gets the same letter bits."""
         masks = lay.masks
         keys: list[tuple] = [tuple(masks[i][loc] for i in self.relevant) for loc in range(n_loc)]
-        for i in self.relevant:
-            loc = lay.initial[i]
-            if not any(keys[loc]):
-                keys[loc] = ("start", loc)
         class_of_key: dict[tuple, int] = {}
         return tuple(class_of_key.setdefault(k, len(class_of_key)) for k in keys)
 
@@ -206,7 +267,11 @@ class RelaxedGraph:
             if where != GRIPPER and slot[loc_index[where]] >= 0:
                 occ[slot[loc_index[where]]] += 1
         held = NONE if state.grasped is None else self._rel_index.get(state.grasped, OTHER)
-        return (self._node_class[state.ee], held, classes, tuple(occ))
+        at = NONE
+        for i, where in enumerate(state.objects):
+            if where == state.ee:
+                at = self._rel_index.get(self._names[i], OTHER)
+        return (self._node_class[state.ee], held, classes, tuple(occ), at)
 
     # -- building -----------------------------------------------------------
 
@@ -226,36 +291,38 @@ class RelaxedGraph:
             queue.append(found)
         return found
 
-    def _build(self, start: Config, src: list[int], dst: list[int]) -> None:
+    def _build(self, start: Config) -> None:
         """Configs reachable by grasps and places (the robot reaches every class by moves)."""
         queue: deque[int] = deque()
         self._add(start, queue)
-        n_robot, pairs, configs, add = self.n_robot, self.edge_pairs, self.configs, self._add
+        configs, add, manips = self.configs, self._add, self._manips
         while queue:
             k = queue.popleft()
             held, cls, occ = configs[k]
             for r in range(self.n_loc_classes):
                 for target, key in self._manipulations((r, held, cls, occ)):
-                    src.append(k * n_robot + r)
-                    dst.append(add(target[1:], queue) * n_robot + r)
-                    pairs.append(key)
+                    k2 = add(target[1:4], queue)
+                    if held == NONE:  # grasp: the spot held the object, then is free
+                        manips.append((k, r, key[0], k2, NONE, key))
+                    else:  # place: the spot was free, then holds it
+                        manips.append((k, r, NONE, k2, key[0], key))
 
-    def _manipulations(self, node: RelaxedNode) -> list[tuple[RelaxedNode, tuple[int, int]]]:
-        """Grasps and places from ``node``, with the (held, class) they move."""
+    def _manipulations(self, node) -> list[tuple[tuple, tuple[int, int]]]:
+        """Grasps and places from (r, held, classes, occupants), with the (held, class) moved."""
         r, held, cls, occ = node
         if r >= self.n_loc_classes:  # an area: no grasp or place
             return []
         k = self._slot[r]
-        out: list[tuple[RelaxedNode, tuple[int, int]]] = []
+        out: list[tuple[tuple, tuple[int, int]]] = []
+        used = sum(1 for c in cls if c == r) + (occ[k] if k >= 0 else 0)
         if held == NONE:
             for j, c in enumerate(cls):
                 if c == r:
                     out.append(((r, j, _with(cls, j, GRIP), occ), (j, r)))
-            if self.irrelevant and (k < 0 or occ[k] > 0):
+            if self.irrelevant and (occ[k] > 0 if k >= 0 else used < self.capacity[r]):
                 taken = occ if k < 0 else _with(occ, k, occ[k] - 1)
                 out.append(((r, OTHER, cls, taken), (OTHER, r)))
             return out
-        used = sum(1 for c in cls if c == r) + (occ[k] if k >= 0 else 0)
         if used >= self.capacity[r]:
             return out
         if held == OTHER:
@@ -264,10 +331,9 @@ class RelaxedGraph:
             out.append(((r, NONE, _with(cls, held, r), occ), (held, r)))
         return out
 
-    def successors(self, node: RelaxedNode) -> list[tuple[RelaxedNode, float]]:
-        """Relaxed successors with their initial cost."""
-        out = [((r2, node[1], node[2], node[3]), 1.0) for r2 in self.robot_adj[node[0]]]
-        return out + [(target, 0.0) for target, _ in self._manipulations(node)]
+    def successors(self, index: int) -> list[tuple[int, float]]:
+        """Relaxed successors of a node index with their initial cost (for tests)."""
+        return [(b, c) for a, b, c in self.edges if a == index]
 
 
 def _with(values: tuple[int, ...], j: int, value: int) -> tuple[int, ...]:

@@ -1,0 +1,178 @@
+"""Cluttered tables (issue 11): task search as objects and locations grow. Prints a table.
+
+    python bench/bench_clutter.py                      # every row, both tasks
+    python bench/bench_clutter.py --task serving --rows 8x20 12x40
+    python bench/bench_clutter.py --no-fd --no-dijkstra
+
+Scenes come from ``ltlmanip.scene._generate.clutter_scene``: serving phi4
+(can, snack, tipjar + m - 3 boxes) or the occupied bar phi2 (drink1, drink2,
+snack, tipjar + m - 4 boxes), boxes first on the free labelled spots, then
+on unlabelled ones, n locations. Each entry is a whole process run from the
+files, timed here in this run: ``ltlmanip plan --task-only`` (exact astar,
+wastar W = 1.25 and 2, dijkstra capped by ``--cap`` seconds and
+``--max-memory``) and Fast Downward's driver on ``export-pddl``'s files
+(translator included) with ``astar(lmcut())`` and
+``lazy_greedy([ff()], preferred=[ff()])``, capped the same way. Peak memory
+is the process's maximum RSS from ``os.wait4`` (FD: the driver and the
+planner processes it waited for). Needs ``pip install 'ltlmanip[bench]'``
+for FD.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ltlmanip.scene._generate import clutter_scene  # noqa: E402
+
+ROWS = [(5, 12), (8, 20), (10, 30), (12, 40), (16, 60), (20, 100)]
+SPECS = {"serving": "serving_phi4", "bar": "bar_phi2"}
+LMCUT = "astar(lmcut())"
+LAZY_FF = "lazy_greedy([ff()], preferred=[ff()])"
+
+
+@dataclass(frozen=True)
+class Run:
+    cost: float | None
+    """Plan cost (None: no plan, or stopped)."""
+    generated: int | None
+    """|P| for our searches."""
+    seconds: float
+    """Whole-process wall seconds (inf: past the cap)."""
+    peak_mb: float
+    """Maximum resident set size, MB."""
+    note: str = ""
+
+
+def run_process(cmd: list[str], cap: float, cwd: Path) -> tuple[int | None, str, float, float]:
+    """(exit code or None if killed at the cap, stdout+stderr, seconds, peak RSS MB)."""
+    out = cwd / "out.txt"
+    with out.open("w") as sink:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, cwd=cwd, stdout=sink, stderr=subprocess.STDOUT,
+                                start_new_session=True)  # fmt: skip
+        killed = threading.Event()
+
+        def kill() -> None:
+            killed.set()
+            os.killpg(proc.pid, signal.SIGKILL)
+
+        timer = threading.Timer(cap, kill)
+        timer.start()
+        _, status, usage = os.wait4(proc.pid, 0)
+        seconds = time.perf_counter() - t0
+        timer.cancel()
+        proc.returncode = os.waitstatus_to_exitcode(status)
+    text = out.read_text()
+    return (None if killed.is_set() else proc.returncode), text, seconds, usage.ru_maxrss / 1024
+
+
+def ours(scene: Path, spec: Path, args: list[str], cap: float, cwd: Path) -> Run:
+    cmd = [sys.executable, "-m", "ltlmanip.cli.main", "plan", str(scene), str(spec),
+           "--task-only", *args]  # fmt: skip
+    code, text, seconds, peak = run_process(cmd, cap, cwd)
+    if code is None:
+        return Run(None, None, math.inf, peak, "cap")
+    found = re.search(r"cost ([0-9.]+); \|P\| = (\d+)", text)
+    if code != 0 or found is None:
+        return Run(None, None, seconds, peak, f"exit {code}")
+    return Run(float(found.group(1)), int(found.group(2)), seconds, peak)
+
+
+def downward(domain: Path, problem: Path, search: str, cap: float, cwd: Path) -> Run:
+    from ltlmanip.pddl import parse_plan_cost
+    from ltlmanip.pddl._downward import find_fast_downward
+
+    driver = find_fast_downward()
+    if driver is None:
+        return Run(None, None, math.nan, 0.0, "no FD")
+    plan = cwd / "sas_plan"
+    plan.unlink(missing_ok=True)
+    cmd = [sys.executable, str(driver), str(domain), str(problem), "--search", search]
+    code, _, seconds, peak = run_process(cmd, cap, cwd)
+    if code is None:
+        return Run(None, None, math.inf, peak, "cap")
+    if not plan.exists():
+        return Run(None, None, seconds, peak, f"exit {code}")
+    return Run(parse_plan_cost(plan), None, seconds, peak)
+
+
+def bench_row(task: str, m: int, n: int, args, tmp: Path) -> dict[str, Run]:
+    from ltlmanip.api import load_problem
+    from ltlmanip.pddl import export_pddl, write_pddl
+
+    scene = tmp / f"clutter_{task}_{m}_{n}.toml"
+    scene.write_text(clutter_scene(m, n, task=task), encoding="utf-8")
+    spec = ROOT / "specs" / f"{SPECS[task]}.ltl"
+    mem = ["--max-memory", args.max_memory]
+    runs = {
+        "astar": ours(scene, spec, mem, args.cap, tmp),
+        "W=1.25": ours(
+            scene, spec, [*mem, "--search", "wastar", "--weight", "1.25"], args.cap, tmp
+        ),
+        "W=2": ours(scene, spec, [*mem, "--search", "wastar", "--weight", "2"], args.cap, tmp),
+    }
+    if args.dijkstra:
+        runs["dijkstra"] = ours(scene, spec, [*mem, "--search", "dijkstra"], args.cap, tmp)
+    if args.fd:
+        problem = load_problem(scene, spec)
+        task_pddl = export_pddl(problem.scene, problem.dfa, abstraction="manip")
+        domain, prob = write_pddl(task_pddl, tmp / "pddl", force=True)
+        runs["FD LM-cut"] = downward(domain, prob, LMCUT, args.cap, tmp)
+        runs["FD lazy FF"] = downward(domain, prob, LAZY_FF, args.cap, tmp)
+    return runs
+
+
+def _cell(run: Run) -> str:
+    if run.note == "cap":
+        return f"> cap ({run.peak_mb:.0f} MB)"
+    if run.cost is None:
+        return run.note or "-"
+    size = f", {run.generated:,}" if run.generated is not None else ""
+    return f"{run.cost:g}{size}, {run.seconds:.2f} s, {run.peak_mb:.0f} MB"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--task", choices=[*SPECS, "both"], default="both")
+    ap.add_argument("--rows", nargs="+", default=[f"{m}x{n}" for m, n in ROWS])
+    ap.add_argument("--cap", type=float, default=120.0, help="seconds per process")
+    ap.add_argument("--max-memory", default="2G", help="our searches' --max-memory")
+    ap.add_argument("--no-fd", dest="fd", action="store_false")
+    ap.add_argument("--no-dijkstra", dest="dijkstra", action="store_false")
+    args = ap.parse_args()
+    rows = [tuple(int(x) for x in r.split("x")) for r in args.rows]
+    tasks = list(SPECS) if args.task == "both" else [args.task]
+    print("\n## Cluttered tables: whole-process first guide (cost, |P|, seconds, peak RSS)\n")
+    cols = ["astar", "W=1.25", "W=2"] + ["dijkstra"] * args.dijkstra
+    cols += ["FD LM-cut", "FD lazy FF"] * args.fd
+    print("| task | m / n | " + " | ".join(cols) + " | W=1.25 / lazy FF s |")
+    print("|---|---|" + "---|" * len(cols) + "---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for task in tasks:
+            for m, n in rows:
+                runs = bench_row(task, m, n, args, Path(tmp))
+                ratio = "-"
+                if args.fd and runs["FD lazy FF"].seconds not in (math.inf, math.nan):
+                    ratio = f"{runs['W=1.25'].seconds / runs['FD lazy FF'].seconds:.2f}"
+                cells = " | ".join(_cell(runs[c]) for c in cols)
+                print(f"| {task} | {m} / {n} | {cells} | {ratio} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
