@@ -3,6 +3,7 @@
     python bench/bench_clutter.py                      # every row, both tasks
     python bench/bench_clutter.py --task serving --rows 8x20 12x40
     python bench/bench_clutter.py --no-fd --no-dijkstra
+    python bench/bench_clutter.py --loop --rows 12x40   # re-searches after weight changes
 
 Scenes come from ``ltlmanip.scene._generate.clutter_scene``: serving phi4
 (can, snack, tipjar + m - 3 boxes) or the occupied bar phi2 (drink1, drink2,
@@ -136,6 +137,50 @@ def bench_row(task: str, m: int, n: int, args, tmp: Path) -> dict[str, Run]:
     return runs
 
 
+def bench_loop(task: str, m: int, n: int, tmp: Path) -> None:
+    """Searches as the synergy loop runs them: one context, weights changed in between."""
+    import random
+
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import load_problem
+    from ltlmanip.planning import Weights, bind_search
+    from ltlmanip.synergy._segments import Segment, cut_guide
+
+    scene = tmp / f"loop_{task}_{m}_{n}.toml"
+    scene.write_text(clutter_scene(m, n, task=task), encoding="utf-8")
+    problem = load_problem(scene, ROOT / "specs" / f"{SPECS[task]}.ltl")
+    graph = ABSTRACTIONS["manip"](problem.scene, tuple(problem.dfa.propositions))
+    weights = Weights(graph)
+    search = bind_search("astar")
+    rng = random.Random(0)
+    changes = ["first search (heuristic built)"]
+    for it in range(6):
+        t0 = time.perf_counter()
+        result = search(graph, problem.dfa, weights)
+        seconds = time.perf_counter() - t0
+        print(f"| {task} | {m} / {n} | {it + 1} | {changes[-1]} | {result.stats.cost:g} "
+              f"| {result.stats.generated:,} | {seconds:.3f} |", flush=True)  # fmt: skip
+        if result.guide is None:
+            break
+        segments = [x for x in cut_guide(graph.object_names, result.guide.nodes,
+                    result.guide.states) if isinstance(x, Segment)]  # fmt: skip
+        seg = segments[rng.randrange(len(segments))]
+        kind = ("solved: weight 0", "timed out: weight + 1", "infeasible: weight inf",
+                "pair banned")[it % 4]  # fmt: skip
+        if it % 4 == 0:
+            weights.set_many(seg.transitions, 0.0)
+        elif it % 4 == 1:
+            for u, v in seg.transitions:
+                weights.add(u, v, 1.0)
+        elif it % 4 == 2:
+            weights.set_many(seg.transitions, math.inf)
+        else:
+            act = next(a for a in result.guide.actions if a.kind == "place")
+            weights.ban_pair(act.obj, act.location)
+            kind = f"pair banned ({act.obj}, {act.location})"
+        changes.append(kind)
+
+
 def _cell(run: Run) -> str:
     if run.note == "cap":
         return f"> cap ({run.peak_mb:.0f} MB)"
@@ -155,9 +200,19 @@ def main() -> None:
     ap.add_argument("--max-memory", default="2G", help="our searches' --max-memory")
     ap.add_argument("--no-fd", dest="fd", action="store_false")
     ap.add_argument("--no-dijkstra", dest="dijkstra", action="store_false")
+    ap.add_argument("--loop", action="store_true", help="only the in-loop re-search table")
     args = ap.parse_args()
     rows = [tuple(int(x) for x in r.split("x")) for r in args.rows]
     tasks = list(SPECS) if args.task == "both" else [args.task]
+    if args.loop:
+        print("\n## Searches in the loop: one context, a weight change before each\n")
+        print("| task | m / n | search | after | cost | |P| | seconds |")
+        print("|---|---|---|---|---|---|---|")
+        with tempfile.TemporaryDirectory() as tmp:
+            for task in tasks:
+                for m, n in rows:
+                    bench_loop(task, m, n, Path(tmp))
+        return
     print("\n## Cluttered tables: whole-process first guide (cost, |P|, seconds, peak RSS)\n")
     cols = ["astar", "W=1.25", "W=2"] + ["dijkstra"] * args.dijkstra
     cols += ["FD LM-cut", "FD lazy FF"] * args.fd

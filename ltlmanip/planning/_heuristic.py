@@ -33,11 +33,13 @@ from collections.abc import Hashable, Mapping
 from heapq import heappop, heappush
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
 from ltlmanip.planning._product import SteppableDfa
 from ltlmanip.planning._relaxed import RelaxedGraph
+
+SMALL_PRODUCT = 100_000
+"""Relaxed product nodes up to which the initial values come from the heap Dijkstra of
+:meth:`ProductHeuristic._propagate` (no scipy import, ~0.3 s of a small run's start-up)."""
 
 
 class ProductHeuristic:
@@ -184,7 +186,8 @@ class ProductHeuristic:
                         heappush(heap, (nd, k))
 
     def _initial_values(self) -> list[float]:
-        """The backward Dijkstra from every accepting (a, qi), run by ``scipy.sparse.csgraph``.
+        """The backward Dijkstra from every accepting (a, qi), run by ``scipy.sparse.csgraph``
+        (small products: by :meth:`_propagate`).
 
         The relaxed product is built as a sparse matrix with numpy (row = the
         target of a product edge, column = its source, so a search from the
@@ -199,6 +202,13 @@ class ProductHeuristic:
         accepting = np.repeat(np.asarray(self._accepting, dtype=bool), n)
         if not accepting.any():
             return [math.inf] * (n_states * n)
+        if n_states * n <= SMALL_PRODUCT:  # a heap Dijkstra beats importing scipy
+            self.values = [0.0 if acc else math.inf for acc in accepting.tolist()]
+            self._propagate([(0.0, int(i)) for i in np.flatnonzero(accepting)])
+            return self.values
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
+
         table = np.asarray(self._table, dtype=np.int64)
         node_letter = np.asarray(self._node_letter, dtype=np.int64)
         src_node, dst_node = self.graph.src, self.graph.dst
