@@ -32,7 +32,7 @@ from ltlmanip.automaton import build_dfa  # noqa: E402
 from ltlmanip.geometry import Pose  # noqa: E402
 from ltlmanip.pddl import export_pddl  # noqa: E402
 from ltlmanip.pddl._downward import LMCUT, find_fast_downward, run_fast_downward  # noqa: E402
-from ltlmanip.planning import Weights, astar, check_guide, dijkstra  # noqa: E402
+from ltlmanip.planning import SearchContext, Weights, astar, check_guide, dijkstra  # noqa: E402
 from ltlmanip.scene import (  # noqa: E402
     Cylinder,
     Location,
@@ -222,9 +222,10 @@ def bench_synergy(runs: int) -> None:
                 rng = random.Random(run)
                 graph = ABSTRACTIONS[ab](scene, dfa.propositions)
                 weights = Weights(graph)
+                context = SearchContext()  # the run owns it, as the loop's does
                 for _ in range(40):
                     t0 = time.perf_counter()
-                    ra = astar(graph, dfa, weights)
+                    ra = astar(graph, dfa, weights, context=context)
                     tot_a += time.perf_counter() - t0
                     t0 = time.perf_counter()
                     rd = dijkstra(graph, dfa, weights)

@@ -39,7 +39,7 @@ class DfaTable:
 
 
 def dfa_table(abstraction, dfa) -> DfaTable:
-    letters = sorted(set(RelaxedGraph(abstraction).letters))
+    letters = sorted(set(RelaxedGraph(abstraction).letters.tolist()))
     states, table = _dfa_states(dfa, letters)
     accepting = [bool(dfa.is_accepting(q)) for q in states]
     live = list(accepting)
