@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ltlmanip.automaton import Dfa
@@ -56,6 +56,13 @@ class PlanOptions:
     """Seed for the motion planner's random number generator."""
     task_only: bool = False
     """Compute only the first guide (no motion planning)."""
+    weight: float | None = None
+    """Bound of ``search='wastar'``: guides cost at most this x the minimum (default 2)."""
+    max_memory: float | None = 4 * 1024**3
+    """Memory budget of each product search in bytes (None: no limit)."""
+    loop: LoopConfig | None = None
+    """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the
+    defaults. Its budgets are replaced by ``query_time`` / ``time_limit`` as resolved."""
 
 
 @dataclass(frozen=True)
@@ -97,12 +104,25 @@ def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
     return Problem(scene, formula, dfa, inputs)
 
 
-def first_guide(problem: Problem, *, abstraction: str, search: str) -> SearchResult:
+def first_guide(
+    problem: Problem,
+    *,
+    abstraction: str,
+    search: str,
+    weight: float | None = None,
+    max_memory: float | None = 4 * 1024**3,
+) -> SearchResult:
     """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
     from ltlmanip.planning import plan_task
 
     result = plan_task(
-        problem.scene, problem.formula, abstraction=abstraction, search=search, dfa=problem.dfa
+        problem.scene,
+        problem.formula,
+        abstraction=abstraction,
+        search=search,
+        dfa=problem.dfa,
+        weight=weight,
+        max_memory=max_memory,
     )
     if result.guide is None:
         raise UnsatisfiableError(
@@ -153,7 +173,7 @@ def plan_problem(
     """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.errors import UnknownNameError
-    from ltlmanip.planning import SEARCHES, Weights
+    from ltlmanip.planning import SEARCHES, Weights, bind_search
 
     if options.abstraction not in ABSTRACTIONS:
         raise UnknownNameError("abstraction", options.abstraction, ABSTRACTIONS)
@@ -173,11 +193,15 @@ def plan_problem(
         "time_limit": time_limit,
         "task_only": options.task_only,
     }
+    if options.loop is not None:  # recorded only when a switch was given
+        loop = options.loop
+        resolved.update(cache=loop.cache, resume=loop.resume, learn=loop.learn, grasps=loop.grasps)
     t0 = time.perf_counter()
     if options.task_only:
         return _task_only_plan(problem, options, resolved, t0)
     abstraction = ABSTRACTIONS[options.abstraction](scene, tuple(dfa.propositions))
-    search = SEARCHES[options.search]
+    # the run owns its search context: built here, gone with the run
+    search = bind_search(options.search, weight=options.weight, max_memory=options.max_memory)
     owned = backend is None
     if backend is None:
         backend = open_backend(problem, options)
@@ -189,7 +213,7 @@ def plan_problem(
             search,
             Weights(abstraction),
             backend,
-            LoopConfig(query_time=query_time, time_limit=time_limit),
+            replace(options.loop or LoopConfig(), query_time=query_time, time_limit=time_limit),
             progress=progress,
         )
         result = loop.run()
@@ -200,7 +224,13 @@ def plan_problem(
 
 
 def _task_only_plan(problem: Problem, options: PlanOptions, resolved: dict, t0: float) -> Plan:
-    result = first_guide(problem, abstraction=options.abstraction, search=options.search)
+    result = first_guide(
+        problem,
+        abstraction=options.abstraction,
+        search=options.search,
+        weight=options.weight,
+        max_memory=options.max_memory,
+    )
     guide, stats = result.guide, result.stats
     assert guide is not None
     it = IterationStats(
@@ -234,25 +264,38 @@ def _task_only_plan(problem: Problem, options: PlanOptions, resolved: dict, t0: 
 def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t0) -> Plan:
     """Turn the loop's result into a :class:`Plan` (raises UnsatisfiableError for no plan)."""
     if result.status is LoopStatus.NO_PLAN:
+        from ltlmanip.errors import NoPlanError
+
         reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
-        raise UnsatisfiableError(f"{problem.inputs['spec']}: no plan exists: {reasons}")
+        banned = tuple(sorted(result.banned_pairs))
+        pairs = ", ".join(f"({o}, {loc})" for o, loc in banned)
+        found = f" ({len(banned)} (object, location) pairs banned: {pairs})" if banned else ""
+        raise NoPlanError(
+            f"{problem.inputs['spec']}: no plan exists after {len(result.iterations)} "
+            f"iterations{found}: {reasons}",
+            iterations=result.iterations,
+            banned_pairs=banned,
+        )
     names = tuple(backend.joint_names)
     timer = _Timer(problem.scene, backend)
     placements = {o.name: o.initial for o in problem.scene.objects}
-    held = None
+    held = held_grasp = None
     actions = []
     for item in result.items:
         if isinstance(item, SolvedSegment):
             seg = item.segment
             kind: ActionKind = "hold" if seg.held else "move"
             source = None if seg.before is None else seg.before.location
+            # the world the loop planned this segment in: a held object by its chosen grasp
+            world = replace(seg.world, grasp=held_grasp) if seg.held else seg.world
             act = PlanAction(
                 kind,
                 seg.held,
                 seg.after.location,
                 source,
-                timer.segment(names, item.path, seg.world),
+                timer.segment(names, item.path, world),
                 seg.world.placements,
+                grasp=held_grasp if seg.held else None,
             )
         else:
             a = item.action
@@ -260,14 +303,18 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 sorted((o, at) for o, at in placements.items() if o not in (held, a.obj))
             )
             manipulation: ActionKind = "grasp" if a.kind == "grasp" else "place"
-            before = WorldState(tuple(sorted(placements.items())), held)
+            before = WorldState(
+                tuple(sorted(placements.items())), held, held_grasp if held else None
+            )
             if a.kind == "grasp":
-                held = a.obj
+                held, held_grasp = a.obj, item.grasp
                 placements.pop(a.obj, None)
             else:
                 held = None
                 placements[a.obj] = a.location
-            after = WorldState(tuple(sorted(placements.items())), held)
+            after = WorldState(
+                tuple(sorted(placements.items())), held, held_grasp if held else None
+            )
             act = PlanAction(
                 manipulation,
                 a.obj,
@@ -275,6 +322,7 @@ def assemble_plan(problem, abstraction, backend, result: LoopResult, resolved, t
                 None,
                 timer.controller(names, item.path, a, before, after),
                 resting,
+                grasp=item.grasp,
             )
         actions.append(act)
     word, run = _replay_word(problem, actions)

@@ -1,7 +1,9 @@
 """Grasp/place controllers: pre-image, contact configuration and the straight approach.
 
 The pre-image puts the end effector at the object's grasp pose at the
-location, raised by the approach distance along world z. The contact
+location, raised by the approach distance along world z (or backed out along
+the gripper's z axis and raised by :data:`BACK_LIFT`, for a grasp with
+``retreat = "back"``). The contact
 configuration puts it at the grasp pose itself. The approach is a Cartesian
 straight line between them, solved by IK every :data:`APPROACH_STEP` metres
 (each solve seeded by the previous one). Everything is checked against the
@@ -22,6 +24,8 @@ from ltlmanip.collision import Allowance, CollisionWorld, interpolate
 from ltlmanip.robot import link_poses_batch, solve_ik
 from ltlmanip.synergy import Preimage, PreimageStatus, WorldState
 
+BACK_LIFT = 0.02
+"""Metres a ``retreat = "back"`` pre-image is raised too, so a held object clears its support."""
 APPROACH_STEP = 0.01
 """Metres between IK waypoints of the approach."""
 LINE_TOLERANCE = 0.001
@@ -32,24 +36,42 @@ MAX_JOINT_JUMP = 0.25
 """Largest joint change (rad) between approach waypoints before the approach is rejected."""
 
 
-def _fail(obj: str, loc: str, reason: str) -> Preimage:
+def _fail(obj: str, loc: str, grasp: str, reason: str, *, named: bool) -> Preimage:
+    where = f"{obj} at {loc} (grasp {grasp})" if named else f"{obj} at {loc}"
     return Preimage(
-        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{obj} at {loc}: {reason}"
+        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{where}: {reason}", grasp
     )
 
 
 def compute_preimage(
-    world: CollisionWorld, obj: str, loc: str, *, approach: float, reference, seeds: int = 16
+    world: CollisionWorld,
+    obj: str,
+    loc: str,
+    *,
+    approach: float,
+    reference,
+    grasp: str | None = None,
+    seeds: int = 16,
 ) -> Preimage:
-    """The controller of grasping/placing ``obj`` at ``loc`` (see module docstring)."""
+    """The controller of grasping/placing ``obj`` at ``loc`` by ``grasp`` (see module docstring).
+
+    ``grasp`` None: the object's first grasp.
+    """
     scene, model = world.scene, world.model
-    T_contact = scene.location(loc).pose.matrix() @ scene.object(obj).grasp.matrix()
+    g = scene.object(obj).grasp_named(grasp)
+    named = len(scene.object(obj).grasps) > 1  # reasons name the grasp when there is a choice
+    T_contact = scene.location(loc).pose.matrix() @ g.pose.matrix()
     T_pre = T_contact.copy()
-    T_pre[2, 3] += approach
-    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(WorldState((), obj)))
+    if g.retreat == "back":  # back out along the gripper's approach axis, a little raised
+        T_pre[:3, 3] -= approach * T_contact[:3, 2]
+        T_pre[2, 3] += BACK_LIFT
+    else:
+        T_pre[2, 3] += approach
+    held = WorldState((), obj, g.name)
+    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(held))
     touch = (
         world.checker(WorldState(((obj, loc),), None), Allowance(gripper_touches=obj)),
-        world.checker(WorldState((), obj), Allowance(held_support=loc)),
+        world.checker(held, Allowance(held_support=loc)),
     )
 
     pre = solve_ik(
@@ -60,7 +82,7 @@ def compute_preimage(
         accept=lambda q: all(c.valid(q) for c in free),
     )
     if pre.config is None:
-        return _fail(obj, loc, f"pre-image: {pre.reason}")
+        return _fail(obj, loc, g.name, f"pre-image: {pre.reason}", named=named)
     last = "no pre-image candidate"
     for q_pre in pre.candidates[:4]:
         path, why = _approach(model, T_pre, T_contact, q_pre, seeds)
@@ -71,8 +93,8 @@ def compute_preimage(
         if bad:
             last = f"approach in collision: {bad}"
             continue
-        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path)
-    return _fail(obj, loc, last)
+        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path, grasp=g.name)
+    return _fail(obj, loc, g.name, last, named=named)
 
 
 def _approach(model, T_pre, T_contact, q_pre, seeds):

@@ -46,6 +46,7 @@ def _action_to_dict(action: PlanAction) -> dict:
         "location": action.location,
         "source": action.source,
         "placements": {obj: loc for obj, loc in action.placements},
+        "grasp": action.grasp,
         "trajectory": None if traj is None else _trajectory_to_dict(traj),
     }
 
@@ -114,6 +115,7 @@ def _action_from_dict(doc: dict) -> PlanAction:
         location=doc["location"],
         source=doc["source"],
         placements=tuple(sorted(doc.get("placements", {}).items())),
+        grasp=doc.get("grasp"),
         trajectory=None if traj is None else _trajectory_from_dict(traj),
     )
 
