@@ -11,6 +11,7 @@ from ltlmanip.scene._generate import (
     HEIGHT,
     PANDA_JOINTS,
     PANDA_START,
+    RADIUS,
     _box,
     _cylinder_obstacle,
     _fmt,
@@ -235,7 +236,7 @@ def _serving(name: str, description: str, extra: list[str]) -> str:
         _location("T6", (0.62, 0.4, HEIGHT / 2), []),
         _object("can", "T4", (0.15, 0.15, 0.15), [TOP]),
         _object("snack", "T5", (0.2, 0.7, 0.3), [TOP]),
-        _object("tipjar", "T6", (0.95, 0.55, 0.1), [TOP], radius=0.04),
+        _object("tipjar", "T6", (0.95, 0.55, 0.1), [TOP], radius=RADIUS["tipjar"]),
     ]
     return "".join(text)
 
