@@ -53,12 +53,15 @@ def assert_within_limits(traj: Trajectory, velocity, acceleration) -> None:
     assert np.all(np.abs(fine.a) <= np.asarray(acceleration) * (1 + LIMIT_TOLERANCE))
     # finite differences: over each interval, the change of position (velocity) matches
     # the integral of the stored velocity (acceleration) by the trapezoid rule, corrected
-    # with the end derivatives (exact for cubics); errors are relative to the limit x h
+    # with the end derivatives (exact for cubics); errors are relative to the limit x h.
+    # The velocity rule drops the jerk correction h^2 (j1 - j0) / 12, which for a quintic
+    # near a start from rest reaches about 0.15 x limit x h (seen on the shelf plan): 0.25
+    # still fails any tampering that scales the stored rates (errors of order 1).
     h = np.diff(p.t)[:, None]
     dq = np.diff(p.q, axis=0) - h * (p.v[1:] + p.v[:-1]) / 2 - h * h * (p.a[:-1] - p.a[1:]) / 12
     dv = np.diff(p.v, axis=0) - h * (p.a[1:] + p.a[:-1]) / 2
     assert np.max(np.abs(dq) / (h * np.asarray(velocity))) < 0.01
-    assert np.max(np.abs(dv) / (h * np.asarray(acceleration))) < 0.15
+    assert np.max(np.abs(dv) / (h * np.asarray(acceleration))) < 0.25
 
 
 def timed(waypoints, first_invalid=lambda Q: None, **kw) -> Trajectory:
