@@ -95,6 +95,7 @@ urdf = "../robots/pkgs/meshbot/meshbot.urdf"
 package_dirs = ["../robots/pkgs"]
 ee_link = "tip"
 joints = ["j1", "j2"]
+acceleration_limits = [5.0, 5.0]
 start = [0.0, 0.0]
 
 [planner]
