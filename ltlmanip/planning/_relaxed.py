@@ -109,6 +109,13 @@ class RelaxedGraph:
         self._node_class = dict(zip(lay.node_names, self._robot_class, strict=False))
         if not self.manip and lay.start_node >= n_loc:
             self._node_class[lay.node_names[lay.start_node]] = self.n_loc_classes
+        full = [0] * n_classes
+        for i in range(m):
+            full[self.loc_class[lay.initial[i]]] += 1
+        self.spot = self.manip or any(full[c] >= size[c] for c in self.tracked)
+        """Whether nodes record what stands at the robot's spot: always for the manipulation
+        abstraction; for the naive one (any-to-any moves make that many more edges) only when a
+        tracked class starts full, where it pays."""
         self.n_robot = len(self.robot_adj)
         """Robot classes: location classes, then areas (naive: the start area)."""
         self._internal = self._internal_moves(lay, n_loc)
@@ -171,7 +178,7 @@ class RelaxedGraph:
 
     def _at_values(self, r: int, config: Config) -> list[int]:
         """What may stand at the robot's spot in class r: NONE (free), OTHER, relevant j."""
-        if r >= self.n_loc_classes:
+        if r >= self.n_loc_classes or not self.spot:
             return [NONE]
         _, cls, occ = config
         k = self._slot[r]
@@ -184,9 +191,10 @@ class RelaxedGraph:
     def _internal_moves(self, lay, n_loc: int) -> list[bool]:
         """Per robot class: whether the robot moves between two of its locations directly."""
         out = [False] * self.n_robot
-        for c in range(self.n_loc_classes):
-            out[c] = not self.manip and self.capacity[c] > 1
-        if self.manip:
+        if self.spot and not self.manip:  # naive: any location to any other
+            for c in range(self.n_loc_classes):
+                out[c] = self.capacity[c] > 1
+        elif self.spot:
             for a, nbs in enumerate(lay.neighbours):
                 for b in nbs:
                     if a < n_loc and b < n_loc and self.loc_class[a] == self.loc_class[b]:
@@ -269,7 +277,7 @@ class RelaxedGraph:
         held = NONE if state.grasped is None else self._rel_index.get(state.grasped, OTHER)
         at = NONE
         for i, where in enumerate(state.objects):
-            if where == state.ee:
+            if where == state.ee and self.spot:
                 at = self._rel_index.get(self._names[i], OTHER)
         return (self._node_class[state.ee], held, classes, tuple(occ), at)
 
@@ -302,7 +310,9 @@ class RelaxedGraph:
             for r in range(self.n_loc_classes):
                 for target, key in self._manipulations((r, held, cls, occ)):
                     k2 = add(target[1:4], queue)
-                    if held == NONE:  # grasp: the spot held the object, then is free
+                    if not self.spot:
+                        manips.append((k, r, NONE, k2, NONE, key))
+                    elif held == NONE:  # grasp: the spot held the object, then is free
                         manips.append((k, r, key[0], k2, NONE, key))
                     else:  # place: the spot was free, then holds it
                         manips.append((k, r, NONE, k2, key[0], key))
