@@ -112,10 +112,10 @@ class RelaxedGraph:
         full = [0] * n_classes
         for i in range(m):
             full[self.loc_class[lay.initial[i]]] += 1
-        self.spot = self.manip or any(full[c] >= size[c] for c in self.tracked)
-        """Whether nodes record what stands at the robot's spot: always for the manipulation
-        abstraction; for the naive one (any-to-any moves make that many more edges) only when a
-        tracked class starts full, where it pays."""
+        self.spot = any(full[c] >= size[c] for c in self.tracked)
+        """Whether nodes record what stands at the robot's spot: only when a tracked class
+        starts full (blockers to clear), where it pays; elsewhere the extra nodes and edges
+        (many with the naive abstraction's any-to-any moves) cost more than they save."""
         self.n_robot = len(self.robot_adj)
         """Robot classes: location classes, then areas (naive: the start area)."""
         self._internal = self._internal_moves(lay, n_loc)
