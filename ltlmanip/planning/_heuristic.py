@@ -38,8 +38,9 @@ from ltlmanip.planning._product import SteppableDfa
 from ltlmanip.planning._relaxed import RelaxedGraph
 
 SMALL_PRODUCT = 100_000
-"""Relaxed product nodes up to which the initial values come from the heap Dijkstra of
-:meth:`ProductHeuristic._propagate` (no scipy import, ~0.3 s of a small run's start-up)."""
+"""Relaxed product size (DFA states x (nodes + edges)) up to which the initial values come
+from the heap Dijkstra of :meth:`ProductHeuristic._propagate` (no scipy import, ~0.3 s of a
+small run's start-up); larger ones go to ``scipy.sparse.csgraph``."""
 
 
 class ProductHeuristic:
@@ -202,7 +203,7 @@ class ProductHeuristic:
         accepting = np.repeat(np.asarray(self._accepting, dtype=bool), n)
         if not accepting.any():
             return [math.inf] * (n_states * n)
-        if n_states * n <= SMALL_PRODUCT:  # a heap Dijkstra beats importing scipy
+        if n_states * (n + len(self.graph.src)) <= SMALL_PRODUCT:  # beats importing scipy
             self.values = [0.0 if acc else math.inf for acc in accepting.tolist()]
             self._propagate([(0.0, int(i)) for i in np.flatnonzero(accepting)])
             return self.values

@@ -15,9 +15,10 @@ nodes map onto the move and hold nodes next to them, and the 0-weight
 move -> grasp and hold -> place transitions stay inside one relaxed node.
 
 Occupants are counted in the *tracked* classes: those where a relevant
-object has a letter bit, that hold occupants at the start and no more
-locations than there are objects (a class that can never fill needs no
-count; elsewhere occupants are not counted and may be taken for free). So a relevant
+object has a letter bit and that are full at the start with occupants
+among the objects there (elsewhere occupants are not counted and may be
+taken for free). Only when some class is tracked do nodes also record
+what stands at the robot's spot. So a relevant
 object can only be put into a tracked class that has a free spot, and an
 occupant blocking the only trash spot must be grasped and carried away
 first, at the price of the moves that takes.
@@ -92,11 +93,14 @@ class RelaxedGraph:
         blocked = [False] * n_classes
         for i in self.irrelevant:
             blocked[self.loc_class[lay.initial[i]]] = True
+        full = [0] * n_classes
+        for i in range(m):
+            full[self.loc_class[lay.initial[i]]] += 1
         self.tracked = tuple(
-            c for c in range(n_classes) if labelled[c] and blocked[c] and size[c] <= m
+            c for c in range(n_classes) if labelled[c] and blocked[c] and full[c] >= size[c]
         )
-        """Classes whose occupants are counted: labelled, holding occupants at the start, and
-        small enough to fill up."""
+        """Classes whose occupants are counted: labelled, and full at the start with occupants
+        among the objects there (blockers a relevant object may need to clear away)."""
         self._slot = [-1] * n_classes
         for k, c in enumerate(self.tracked):
             self._slot[c] = k
@@ -109,13 +113,10 @@ class RelaxedGraph:
         self._node_class = dict(zip(lay.node_names, self._robot_class, strict=False))
         if not self.manip and lay.start_node >= n_loc:
             self._node_class[lay.node_names[lay.start_node]] = self.n_loc_classes
-        full = [0] * n_classes
-        for i in range(m):
-            full[self.loc_class[lay.initial[i]]] += 1
-        self.spot = any(full[c] >= size[c] for c in self.tracked)
-        """Whether nodes record what stands at the robot's spot: only when a tracked class
-        starts full (blockers to clear), where it pays; elsewhere the extra nodes and edges
-        (many with the naive abstraction's any-to-any moves) cost more than they save."""
+        self.spot = bool(self.tracked)
+        """Whether nodes record what stands at the robot's spot: only when there are blockers
+        to clear (tracked classes), where it pays; elsewhere the extra nodes and edges (many
+        with the naive abstraction's any-to-any moves) cost more than they save."""
         self.n_robot = len(self.robot_adj)
         """Robot classes: location classes, then areas (naive: the start area)."""
         self._internal = self._internal_moves(lay, n_loc)
