@@ -2,13 +2,13 @@
 
 The map ``alpha`` keeps what decides the letter and what costs: the *class*
 of the end effector's graph node, what is held (a relevant object, some
-irrelevant one, nothing), the class of each relevant object's location
-and, for the few classes that can fill up, how many irrelevant objects
-stand there (the *occupants*). An object is relevant when some proposition
-mentions it. Two locations are in one class when every relevant object
-gets the same letter bits at either, except that a letter-free location a
-relevant object starts on gets a class of its own (so reaching that
-object from elsewhere costs a move). Intermediate areas keep a class each
+irrelevant one, nothing), the class of each relevant object's location,
+for the few classes blocked at the start how many irrelevant objects stand
+there (the *occupants*), and then also what stands at the robot's own spot
+(so reaching another object of the same class costs a move). An object is
+relevant when some proposition mentions it. Two locations are in one class
+when every relevant object gets the same letter bits at either.
+Intermediate areas keep a class each
 (manipulation abstraction); the naive abstraction's start area too. The
 manipulation abstraction's action field is dropped: its grasp and place
 nodes map onto the move and hold nodes next to them, and the 0-weight
