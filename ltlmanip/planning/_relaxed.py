@@ -2,22 +2,23 @@
 
 The map ``alpha`` keeps what decides the letter and what costs: the *class*
 of the end effector's graph node, what is held (a relevant object, some
-irrelevant one, nothing), the class of each relevant object's location
-and, for the few classes that can fill up, how many irrelevant objects
-stand there (the *occupants*). An object is relevant when some proposition
-mentions it. Two locations are in one class when every relevant object
-gets the same letter bits at either, except that a letter-free location a
-relevant object starts on gets a class of its own (so reaching that
-object from elsewhere costs a move). Intermediate areas keep a class each
+irrelevant one, nothing), the class of each relevant object's location,
+for the few classes blocked at the start how many irrelevant objects stand
+there (the *occupants*), and then also what stands at the robot's own spot
+(so reaching another object of the same class costs a move). An object is
+relevant when some proposition mentions it. Two locations are in one class
+when every relevant object gets the same letter bits at either.
+Intermediate areas keep a class each
 (manipulation abstraction); the naive abstraction's start area too. The
 manipulation abstraction's action field is dropped: its grasp and place
 nodes map onto the move and hold nodes next to them, and the 0-weight
 move -> grasp and hold -> place transitions stay inside one relaxed node.
 
 Occupants are counted in the *tracked* classes: those where a relevant
-object has a letter bit, that hold occupants at the start and no more
-locations than there are objects (a class that can never fill needs no
-count; elsewhere occupants are not counted and may be taken for free). So a relevant
+object has a letter bit and that are full at the start with occupants
+among the objects there (elsewhere occupants are not counted and may be
+taken for free). Only when some class is tracked do nodes also record
+what stands at the robot's spot. So a relevant
 object can only be put into a tracked class that has a free spot, and an
 occupant blocking the only trash spot must be grasped and carried away
 first, at the price of the moves that takes.
@@ -92,11 +93,14 @@ class RelaxedGraph:
         blocked = [False] * n_classes
         for i in self.irrelevant:
             blocked[self.loc_class[lay.initial[i]]] = True
+        full = [0] * n_classes
+        for i in range(m):
+            full[self.loc_class[lay.initial[i]]] += 1
         self.tracked = tuple(
-            c for c in range(n_classes) if labelled[c] and blocked[c] and size[c] <= m
+            c for c in range(n_classes) if labelled[c] and blocked[c] and full[c] >= size[c]
         )
-        """Classes whose occupants are counted: labelled, holding occupants at the start, and
-        small enough to fill up."""
+        """Classes whose occupants are counted: labelled, and full at the start with occupants
+        among the objects there (blockers a relevant object may need to clear away)."""
         self._slot = [-1] * n_classes
         for k, c in enumerate(self.tracked):
             self._slot[c] = k
@@ -109,6 +113,10 @@ class RelaxedGraph:
         self._node_class = dict(zip(lay.node_names, self._robot_class, strict=False))
         if not self.manip and lay.start_node >= n_loc:
             self._node_class[lay.node_names[lay.start_node]] = self.n_loc_classes
+        self.spot = bool(self.tracked)
+        """Whether nodes record what stands at the robot's spot: only when there are blockers
+        to clear (tracked classes), where it pays; elsewhere the extra nodes and edges (many
+        with the naive abstraction's any-to-any moves) cost more than they save."""
         self.n_robot = len(self.robot_adj)
         """Robot classes: location classes, then areas (naive: the start area)."""
         self._internal = self._internal_moves(lay, n_loc)
@@ -171,7 +179,7 @@ class RelaxedGraph:
 
     def _at_values(self, r: int, config: Config) -> list[int]:
         """What may stand at the robot's spot in class r: NONE (free), OTHER, relevant j."""
-        if r >= self.n_loc_classes:
+        if r >= self.n_loc_classes or not self.spot:
             return [NONE]
         _, cls, occ = config
         k = self._slot[r]
@@ -184,9 +192,10 @@ class RelaxedGraph:
     def _internal_moves(self, lay, n_loc: int) -> list[bool]:
         """Per robot class: whether the robot moves between two of its locations directly."""
         out = [False] * self.n_robot
-        for c in range(self.n_loc_classes):
-            out[c] = not self.manip and self.capacity[c] > 1
-        if self.manip:
+        if self.spot and not self.manip:  # naive: any location to any other
+            for c in range(self.n_loc_classes):
+                out[c] = self.capacity[c] > 1
+        elif self.spot:
             for a, nbs in enumerate(lay.neighbours):
                 for b in nbs:
                     if a < n_loc and b < n_loc and self.loc_class[a] == self.loc_class[b]:
@@ -269,7 +278,7 @@ class RelaxedGraph:
         held = NONE if state.grasped is None else self._rel_index.get(state.grasped, OTHER)
         at = NONE
         for i, where in enumerate(state.objects):
-            if where == state.ee:
+            if where == state.ee and self.spot:
                 at = self._rel_index.get(self._names[i], OTHER)
         return (self._node_class[state.ee], held, classes, tuple(occ), at)
 
@@ -302,7 +311,9 @@ class RelaxedGraph:
             for r in range(self.n_loc_classes):
                 for target, key in self._manipulations((r, held, cls, occ)):
                     k2 = add(target[1:4], queue)
-                    if held == NONE:  # grasp: the spot held the object, then is free
+                    if not self.spot:
+                        manips.append((k, r, NONE, k2, NONE, key))
+                    elif held == NONE:  # grasp: the spot held the object, then is free
                         manips.append((k, r, key[0], k2, NONE, key))
                     else:  # place: the spot was free, then holds it
                         manips.append((k, r, NONE, k2, key[0], key))
