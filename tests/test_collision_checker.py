@@ -144,3 +144,32 @@ def test_broadphase_agrees_with_brute_force(setup, held):
     first = c.first_invalid(Q)
     assert first == (fast.index(False) if False in fast else None)
     assert 0 < sum(fast) < len(fast)
+
+
+@pytest.mark.parametrize("allowed", [False, True])
+def test_batch_agrees_with_brute_force_at_contacts(setup, allowed):
+    """Near the table, an object and the wall (grasp approaches, a held object set down),
+    the batch check of each sample equals testing every shape against every body."""
+    scene, model, world = setup
+    cup = scene.object("cup2")
+    T = scene.location(cup.initial).pose.matrix() @ cup.grasp.matrix()
+    grasp = solve_ik(model, T, reference=START).config
+    T[2, 3] -= 0.06
+    deep = solve_ik(model, T, reference=grasp).config
+    wall = tcp_at(model, (0.5, -0.15, 0.5))
+    approach = interpolate(START, grasp, 0.01)
+    rng = np.random.default_rng(11)
+    Q = np.vstack([approach, interpolate(grasp, deep, 0.002), interpolate(grasp, wall, 0.01)])
+    Q = np.vstack([Q, Q + rng.normal(0.0, 0.05, Q.shape)])
+    rest = WorldState(placements(scene), None)
+    held = WorldState(placements(scene, skip=("cup2",)), "cup2")
+    checkers = [
+        world.checker(rest, Allowance(gripper_touches="cup2") if allowed else None),
+        world.checker(held, Allowance(held_support="l2") if allowed else None),
+    ]
+    for c in checkers:
+        brute = [c.explain(q) == "valid" for q in Q]
+        assert [c.first_invalid(q[None]) is None for q in Q] == brute
+        assert [c.valid(q) for q in Q] == brute
+        assert c.first_invalid(Q) == (brute.index(False) if False in brute else None)
+        assert 0 < sum(brute) < len(brute)

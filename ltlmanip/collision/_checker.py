@@ -8,14 +8,12 @@ import fcl
 import numpy as np
 
 from ltlmanip.collision._shapes import collide
-from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld, _manager
+from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
 from ltlmanip.robot import frames, frames_batch
 from ltlmanip.synergy import WorldState
 
 DENSE_RESOLUTION = 0.002
 """Joint-space step (rad, or m for prismatic joints) of dense re-validation."""
-
-_CB = fcl.defaultCollisionCallback
 
 
 class StateChecker:
@@ -31,18 +29,15 @@ class StateChecker:
         )
         self.radii = np.array([s.radius for s in m.shapes])
         grip = world.gripper_mask
-        self.grip = grip.tolist()
         self.arm_ids = np.flatnonzero(~grip)
         self.env = world.env_bodies(state)
         self.env_lo = np.array([b.center - b.half for b in self.env]).reshape(-1, 3)
         self.env_hi = np.array([b.center + b.half for b in self.env]).reshape(-1, 3)
-        self.r2 = self.radii**2
-        self.env_mgr = _manager(self.env)
-        if allow.gripper_touches:
-            self.grip_env = world.env_bodies(state, without={allow.gripper_touches})
-            self.grip_env_mgr = _manager(self.grip_env)
-        else:
-            self.grip_env, self.grip_env_mgr = self.env, self.env_mgr
+        touches = {allow.gripper_touches} if allow.gripper_touches else set()
+        self.grip_env = [b for b in self.env if b.name not in touches]
+        touched = np.array([b.name in touches for b in self.env], dtype=bool)
+        self.env_allowed = ~(grip[:, None] & touched)
+        """Shape (n_shapes, n_bodies): the pair is checked (False: a touch the gripper may make)."""
         self.sa, self.sb = (
             world.self_pairs.T if len(world.self_pairs) else (np.zeros(0, int), np.zeros(0, int))
         )
@@ -58,8 +53,9 @@ class StateChecker:
                 set(world.supports(state.held, allow.held_support)) if allow.held_support else set()
             )
             self.held_env = [b for b in self.env if b.name not in ignore]
-            self.held_env_mgr = _manager(self.held_env)
+            self.held_allowed = np.array([b.name not in ignore for b in self.env], dtype=bool)
             self.held_frame = frame
+        self._request, self._result = fcl.CollisionRequest(), fcl.CollisionResult()
 
     # -- single configurations ---------------------------------------------------------------
     def valid(self, q) -> bool:
@@ -72,53 +68,21 @@ class StateChecker:
         """:meth:`valid` for a ``q`` known to be within limits (the planner's samples)."""
         return self._valid_frames(frames(self.model, q))
 
-    def _candidates(self, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Shapes whose bounding sphere meets some world body's box, and self pairs whose
-        bounding spheres meet, for shape centres ``C`` of shape (..., n_shapes, 3)."""
-        near = np.clip(C[..., :, None, :], self.env_lo, self.env_hi) - C[..., :, None, :]
-        env = np.any(np.einsum("...k,...k->...", near, near) <= self.r2[:, None], axis=-1)
-        d = C[..., self.sa, :] - C[..., self.sb, :]
-        pairs = np.einsum("...k,...k->...", d, d) <= self.srad**2
-        return env, pairs
-
-    def _valid_frames(self, F: np.ndarray, P=None, env=None, pairs=None) -> bool:
-        if P is None:
-            P = F[self.idx] @ self.consts
-            env, pairs = self._candidates(P[:, :3, 3])
-        objs, placed = self.objs, set()
-
-        def put(i: int):
-            if i not in placed:
-                objs[i].setRotation(P[i, :3, :3])
-                objs[i].setTranslation(P[i, :3, 3])
-                placed.add(i)
-            return objs[i]
-
-        for i in np.flatnonzero(env).tolist():
-            data = fcl.CollisionData()
-            (self.grip_env_mgr if self.grip[i] else self.env_mgr).collide(put(i), data, _CB)
-            if data.result.is_collision:
-                return False
-        for k in np.flatnonzero(pairs).tolist():
-            if collide(put(int(self.sa[k])), put(int(self.sb[k]))):
-                return False
-        if self.held is not None:
-            T = F[self.held_frame] @ self.T_frame_held
-            self.held.setRotation(T[:3, :3])
-            self.held.setTranslation(T[:3, 3])
-            data = fcl.CollisionData()
-            self.held_env_mgr.collide(self.held, data, _CB)
-            if data.result.is_collision:
-                return False
-            d = np.linalg.norm(P[self.arm_ids, :3, 3] - T[:3, 3], axis=1)
-            for i in self.arm_ids[d <= self.radii[self.arm_ids] + self.held_radius].tolist():
-                if collide(self.held, put(i)):
-                    return False
-        return True
+    def _valid_frames(self, F: np.ndarray) -> bool:
+        """Collision-free with the frames ``F`` of one configuration (shape (n_frames, 4, 4))."""
+        P = F[self.idx] @ self.consts
+        H = None if self.held is None else F[self.held_frame] @ self.T_frame_held
+        rows = self._pairs(P[None], None if H is None else H[None])
+        return self._valid_candidates(P, H, rows, 0)
 
     # -- batches, edges, paths ---------------------------------------------------------------
     def first_invalid(self, Q) -> int | None:
-        """Index of the first invalid configuration of ``Q`` (batch FK), or None."""
+        """Index of the first invalid configuration of ``Q`` (batch FK), or None.
+
+        The broad phase runs over the whole batch (bounding sphere of each shape, and of a
+        held object, against each world body's box; self pairs sphere to sphere); the narrow
+        phase calls FCL for each candidate pair only, sample by sample, in order.
+        """
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         bad = np.flatnonzero(
             ~np.all((self.model.lower - 1e-9 <= Q) & (self.model.upper + 1e-9 >= Q), axis=1)
@@ -126,11 +90,75 @@ class StateChecker:
         limit = int(bad[0]) if len(bad) else len(Q)
         F = frames_batch(self.model, Q[:limit])
         P = F[:, self.idx] @ self.consts
-        env, pairs = self._candidates(P[:, :, :3, 3])
-        for i in range(limit):
-            if not self._valid_frames(F[i], P[i], env[i], pairs[i]):
+        H = None if self.held is None else F[:, self.held_frame] @ self.T_frame_held
+        rows = self._pairs(P, H)
+        for i in sorted(set().union(*rows)):
+            if not self._valid_candidates(P[i], None if H is None else H[i], rows, i):
                 return i
         return None if limit == len(Q) else limit
+
+    def _pairs(self, P: np.ndarray, H) -> list[dict[int, list[list[int]]]]:
+        """Broad phase of a batch: shape poses ``P`` (m, n_shapes, 4, 4), held-object poses
+        ``H`` (m, 4, 4) or None. Returns, per check kind (shape-body, self pair, held-body,
+        held-arm shape), {sample: candidate index pairs} for the samples that have some."""
+        m = len(P)
+        C = P[:, :, :3, 3]
+        env = self._near_bodies(C, self.radii) & self.env_allowed
+        d = C[:, self.sa] - C[:, self.sb]
+        pairs = np.einsum("...k,...k->...", d, d) <= self.srad**2
+        rows = [_by_row(np.nonzero(env), m), _by_row(np.nonzero(pairs), m)]
+        if H is not None:
+            h = H[:, None, :3, 3]
+            held_env = self._near_bodies(h, self.held_radius)[:, 0] & self.held_allowed
+            d = C[:, self.arm_ids] - h
+            reach = (self.radii[self.arm_ids] + self.held_radius) ** 2
+            held_arm = np.einsum("...k,...k->...", d, d) <= reach
+            rows += [_by_row(np.nonzero(held_env), m), _by_row(np.nonzero(held_arm), m)]
+        return rows
+
+    def _near_bodies(self, C: np.ndarray, r) -> np.ndarray:
+        """Bounding spheres (centres ``C`` of shape (m, k, 3), radii ``r``) that meet each
+        world body's box. Shape: (m, k, n_bodies)."""
+        near = np.clip(C[:, :, None, :], self.env_lo, self.env_hi) - C[:, :, None, :]
+        r2 = np.broadcast_to(np.square(r), C.shape[1:2])
+        return np.einsum("...k,...k->...", near, near) <= r2[:, None]
+
+    def _valid_candidates(self, P: np.ndarray, H, rows, i: int) -> bool:
+        """Narrow phase of sample ``i`` over its candidate pairs (``rows``: per check kind, a
+        dict from sample to its candidate index pairs)."""
+        objs, placed, req, res = self.objs, set(), self._request, self._result
+
+        def put(k: int):
+            if k not in placed:
+                objs[k].setRotation(P[k, :3, :3])
+                objs[k].setTranslation(P[k, :3, 3])
+                placed.add(k)
+            return objs[k]
+
+        def hit(a, b) -> bool:
+            if fcl.collide(a, b, req, res) == 0:
+                return False
+            res.is_collision, res.contacts[:] = False, []
+            return True
+
+        env = self.env
+        for s, b in rows[0].get(i, ()):
+            if hit(put(s), env[b].obj):
+                return False
+        sa, sb = self.sa, self.sb
+        for (k,) in rows[1].get(i, ()):
+            if hit(put(int(sa[k])), put(int(sb[k]))):
+                return False
+        if H is None:
+            return True
+        if i in rows[2] or i in rows[3]:
+            self.held.setRotation(H[:3, :3])
+            self.held.setTranslation(H[:3, 3])
+        for (b,) in rows[2].get(i, ()):
+            if hit(self.held, env[b].obj):
+                return False
+        arm = self.arm_ids
+        return not any(hit(self.held, put(int(arm[k]))) for (k,) in rows[3].get(i, ()))
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
         """Straight joint-space edge, checked every ``resolution`` (both ends included)."""
@@ -181,6 +209,17 @@ class StateChecker:
                 if collide(self.held, self.objs[i]):
                     return f"held object {self.state.held} collides with link {shapes[i].link}"
         return "valid"
+
+
+def _by_row(nonzero: tuple[np.ndarray, ...], m: int) -> dict[int, list[tuple[int, ...]]]:
+    """``np.nonzero`` of an (m, ...) array as {row: [the rest of each index, in order]}."""
+    rows, rest = nonzero[0], np.stack(nonzero[1:], axis=1).tolist()
+    if len(rows) == 0:
+        return {}
+    cuts = np.flatnonzero(np.diff(rows)) + 1
+    starts = [0, *cuts.tolist()]
+    ends = [*cuts.tolist(), len(rows)]
+    return {int(rows[a]): rest[a:b] for a, b in zip(starts, ends, strict=True)}
 
 
 def interpolate(q0, q1, resolution: float = DENSE_RESOLUTION) -> np.ndarray:

@@ -47,14 +47,6 @@ class Body:
     """Half extents of that world-axis-aligned box. Shape: (3,)."""
 
 
-def _manager(bodies: list[Body]) -> fcl.DynamicAABBTreeCollisionManager:
-    mgr = fcl.DynamicAABBTreeCollisionManager()
-    if bodies:
-        mgr.registerObjects([b.obj for b in bodies])
-    mgr.setup()
-    return mgr
-
-
 class CollisionWorld:
     """FCL geometry of one scene and one robot; hands out :class:`StateChecker` objects.
 
@@ -127,4 +119,4 @@ class CollisionWorld:
         return [fcl.CollisionObject(link_geometry(s), fcl.Transform()) for s in self.model.shapes]
 
 
-__all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld", "_manager"]
+__all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld"]
