@@ -334,7 +334,7 @@ class _Timer:
             velocity_scale=robot.velocity_scale,
             acceleration_scale=robot.acceleration_scale,
         )
-        self.topp = None  # TOPP-RA for these limits, made when the first motion is timed
+        self.memo = None  # the plan's timed pieces (TOPP-RA made when the first motion is timed)
         self.seconds = 0.0
         """Wall time spent timing and re-checking (s)."""
         self.corners = 0
@@ -353,13 +353,21 @@ class _Timer:
 
         The approach was checked with the manipulated object alone, so all of it is re-checked.
         """
-        from ltlmanip.trajectory import Part
 
         c = len(path) // 2
         grasp = action.kind == "grasp"
-        first = self._check(before, **_allowance(grasp, action))
-        second = self._check(after, **_allowance(not grasp, action))
-        return self._time(names, [Part(tuple(path[: c + 1]), first), Part(tuple(path[c:]), second)])
+        first, second = _allowance(grasp, action), _allowance(not grasp, action)
+        return self._time(
+            names,
+            [self._part(path[: c + 1], before, first), self._part(path[c:], after, second)],
+        )
+
+    def _part(self, waypoints, world: WorldState, allowance: dict):
+        """A part re-checked in full in ``world`` with ``allowance`` (its identity)."""
+        from ltlmanip.trajectory import Part
+
+        check = self._check(world, **allowance)
+        return Part(tuple(waypoints), check, world=(world, *sorted(allowance.items())))
 
     def _check(self, world: WorldState, **allowance):
         return lambda Q: self.backend.first_invalid(Q, world, **allowance)
@@ -368,11 +376,11 @@ class _Timer:
         from ltlmanip.trajectory import time_motion
 
         t0 = time.perf_counter()
-        if self.topp is None:
-            from ltlmanip.trajectory import piece_timer
+        if self.memo is None:
+            from ltlmanip.trajectory import PieceMemo, piece_timer
 
-            self.topp = piece_timer(self.limits)
-        timed = time_motion(parts, self.limits, topp=self.topp)
+            self.memo = PieceMemo(piece_timer(self.limits), self.limits)
+        timed = time_motion(parts, self.limits, memo=self.memo)
         self.seconds += time.perf_counter() - t0
         self.corners += timed.corners
         p = timed.points

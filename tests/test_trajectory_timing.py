@@ -115,3 +115,40 @@ def test_a_rechecked_part_follows_a_spline_and_stops_at_a_waypoint_where_it_fail
     assert seen[0] > 0 and m.corners == 1 and m.pieces == 2  # the spline left the edges
     k = int(np.argmin(np.abs(m.points.q - W[1]).max(axis=1)))
     assert np.allclose(m.points.v[k], 0)
+
+
+def test_a_plan_memo_checks_identical_samples_in_one_world_once():
+    """A regrasp where the object was just placed: the grasp's approach is the place's
+    retreat reversed, in the same world; its samples are checked there once, and again in
+    any other world; the reversed piece's samples are the forward samples, reversed."""
+    from ltlmanip.trajectory import PieceMemo, piece_timer
+
+    W = _square()
+    forth, back = tuple(map(tuple, W)), tuple(map(tuple, W[::-1]))
+    seen: list[tuple[str, np.ndarray]] = []
+
+    def check(world):
+        def first_invalid(Q):
+            seen.append((world, Q))
+            return None
+
+        return first_invalid
+
+    memo = PieceMemo(piece_timer(LIMITS), LIMITS)
+    place = time_motion(
+        [Part(forth, check("held"), world="held"), Part(back, check("rest"), world="rest")],
+        LIMITS,
+        memo=memo,
+    )
+    grasp = time_motion(
+        [Part(forth, check("rest"), world="rest"), Part(back, check("held"), world="held")],
+        LIMITS,
+        memo=memo,
+    )
+    other = time_motion([Part(back, check("moved"), world="moved")], LIMITS, memo=memo)
+    assert [w for w, _ in seen] == ["held", "rest", "moved"]
+    assert np.array_equal(seen[0][1], seen[1][1][::-1]) and np.array_equal(seen[2][1], seen[1][1])
+    assert np.array_equal(place.points.q, grasp.points.q)
+    assert len(other.points) == (len(place.points) + 1) // 2
+    unknown = time_motion([Part(forth, check(None))], LIMITS, memo=memo)  # no world: checked
+    assert len(seen) == 4 and np.array_equal(unknown.points.q, place.points.q[: len(other.points)])

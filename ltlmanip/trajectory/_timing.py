@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import itertools
 import logging
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +42,11 @@ class Part:
     validated: bool = False
     """The polyline's edges were checked densely in this same world: samples on them are
     not re-checked."""
+    world: Hashable | None = None
+    """What ``first_invalid`` checks against (world state and allowances), if known: parts
+    with equal worlds share a check, so a part re-checked in full whose samples were found
+    free in its world before (a regrasp where the object was just placed) is not checked
+    again within one :class:`PieceMemo`."""
 
 
 @dataclass(frozen=True)
@@ -61,18 +66,25 @@ class TimedMotion:
 TopP = Callable[["BlendedPath | SplinePath", Limits], tuple[Points, np.ndarray]]
 
 
-def time_motion(parts: Sequence[Part], limits: Limits, *, topp: TopP | None = None) -> TimedMotion:
+def time_motion(
+    parts: Sequence[Part],
+    limits: Limits,
+    *,
+    topp: TopP | None = None,
+    memo: PieceMemo | None = None,
+) -> TimedMotion:
     """Time ``parts`` one after the other; the robot is at rest between parts.
 
-    ``topp`` times one piece (default: :func:`piece_timer` of ``limits``).
+    ``topp`` times one piece (default: :func:`piece_timer` of ``limits``); ``memo`` keeps
+    timed pieces across the motions of a plan (default: one for this motion).
     Raises :class:`TimingError` if a straight piece cannot be timed validly.
     """
-    if topp is None:
-        topp = piece_timer(limits)
+    if memo is None:
+        memo = PieceMemo(topp or piece_timer(limits), limits)
+    assert memo.limits == limits
     chunks: list[Points] = []
     pieces = corners = 0
     stretch = 1.0
-    memo = _Reversible(topp)
     for part in parts:
         for timed, split, k in _time_part(part, limits, memo):
             chunks.append(timed)
@@ -114,7 +126,7 @@ def _corners(waypoints) -> np.ndarray:
     return np.array(keep)
 
 
-def _time_part(part: Part, limits: Limits, topp: TopP):
+def _time_part(part: Part, limits: Limits, memo: PieceMemo):
     """Yield (points, fallback stops, stretch) for each piece of ``part`` in order."""
     W = _corners(part.waypoints)
     if not part.validated and len(W) > 2:  # all re-checked anyway: drop IK jitter
@@ -124,11 +136,10 @@ def _time_part(part: Part, limits: Limits, topp: TopP):
     while todo:
         W = todo.pop(0)
         path = BlendedPath.build(W) if part.validated or len(W) == 2 else SplinePath(W)
-        timed, s = topp(path, limits)
-        timed, samples, k = _within_limits(timed, limits)
+        timed, s, samples, k = memo.piece(path)
         bad = _first_out_of_bounds(samples.q, limits)
         if bad is None:
-            bad = _first_invalid(part, path, samples, np.interp(samples.t, timed.t, s))
+            bad = memo.first_invalid(part, path, samples, np.interp(samples.t, timed.t, s))
         if bad is None:
             yield timed, split, k
             split = 0
@@ -146,24 +157,67 @@ def _time_part(part: Part, limits: Limits, topp: TopP):
         split += 1
 
 
-class _Reversible:
-    """``topp`` remembering its pieces: a piece traversed backwards (a grasp's retreat
-    along its approach) is the time-reversed trajectory of the piece forwards."""
+class PieceMemo:
+    """The timed pieces of one plan under one set of limits, by path.
 
-    def __init__(self, topp: TopP):
-        self.topp = topp
-        self.done: dict[bytes, tuple[Points, np.ndarray, float]] = {}
+    A piece met again (a regrasp where the object was just placed) is taken from here, and
+    one traversed backwards (a retreat along its approach) is the time reverse of the piece
+    forwards: the same trajectory points and the same dense samples, in reverse order. For
+    parts re-checked in full it also remembers the worlds (:attr:`Part.world`) in which all
+    of a piece's samples were found free, so identical samples in an identical world are
+    checked once.
+    """
 
-    def __call__(self, path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
+    def __init__(self, topp: TopP, limits: Limits):
+        self.topp, self.limits = topp, limits
+        self.done: dict[tuple, tuple[Points, np.ndarray, Points, float, float]] = {}
+        """(path kind, waypoints) -> points, path parameter at points, dense samples,
+        stretch, path length, of the piece as first timed."""
+        self.free: dict[tuple, set[Hashable]] = {}
+        """(path kind, waypoints) as first timed -> worlds where all its samples are free."""
+
+    def _key(self, path: BlendedPath | SplinePath, W: np.ndarray) -> tuple:
+        return type(path).__name__, W.shape, np.ascontiguousarray(W).tobytes()
+
+    def piece(self, path: BlendedPath | SplinePath) -> tuple[Points, np.ndarray, Points, float]:
+        """Points, path parameter at points, dense samples and stretch of ``path`` timed."""
         W = path.waypoints
-        back = self.done.get(W[::-1].tobytes())
+        hit = self.done.get(self._key(path, W))
+        if hit is not None:
+            p, s, d, k, _ = hit
+            return p, s, d, k
+        back = self.done.get(self._key(path, W[::-1]))
         if back is not None:
-            p, s, length = back
-            T = p.t[-1]
-            return Points(T - p.t[::-1], p.q[::-1], -p.v[::-1], p.a[::-1]), length - s[::-1]
-        p, s = self.topp(path, limits)
-        self.done[np.ascontiguousarray(W).tobytes()] = (p, s, path.length)
-        return p, s
+            p, s, d, k, length = back
+            return _reversed(p), length - s[::-1], _reversed(d), k
+        p, s = self.topp(path, self.limits)
+        p, d, k = _within_limits(p, self.limits)
+        self.done[self._key(path, W)] = (p, s, d, k, path.length)
+        return p, s, d, k
+
+    def first_invalid(
+        self, part: Part, path: BlendedPath | SplinePath, samples: Points, s: np.ndarray
+    ) -> int | None:
+        """:func:`_first_invalid`, skipped for a fully re-checked piece whose samples were
+        found free in the same world before."""
+        if part.validated or part.world is None:
+            return _first_invalid(part, path, samples, s)
+        W = path.waypoints
+        key = self._key(path, W)
+        if key not in self.done:  # timed as the reverse of the piece stored
+            key = self._key(path, W[::-1])
+        free = self.free.setdefault(key, set())
+        if part.world in free:
+            return None
+        bad = _first_invalid(part, path, samples, s)
+        if bad is None:
+            free.add(part.world)
+        return bad
+
+
+def _reversed(p: Points) -> Points:
+    """The time reverse of a motion from rest to rest."""
+    return Points(p.t[-1] - p.t[::-1], p.q[::-1], -p.v[::-1], p.a[::-1])
 
 
 def _simplify(W: np.ndarray, tolerance: float) -> np.ndarray:
