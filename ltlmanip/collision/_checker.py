@@ -72,7 +72,7 @@ class StateChecker:
         """Collision-free with the frames ``F`` of one configuration (shape (n_frames, 4, 4))."""
         P = F[self.idx] @ self.consts
         H = None if self.held is None else F[self.held_frame] @ self.T_frame_held
-        rows = self._pairs(P[None], None if H is None else H[None])
+        rows = self._pairs(P[None, :, :3, 3], None if H is None else H[None, :3, 3])
         return self._valid_candidates(P, H, rows, 0)
 
     # -- batches, edges, paths ---------------------------------------------------------------
@@ -89,28 +89,32 @@ class StateChecker:
         )
         limit = int(bad[0]) if len(bad) else len(Q)
         F = frames_batch(self.model, Q[:limit])
-        P = F[:, self.idx] @ self.consts
-        H = None if self.held is None else F[:, self.held_frame] @ self.T_frame_held
-        rows = self._pairs(P, H)
+        Fs = F[:, self.idx]
+        C = np.einsum("mkij,kj->mki", Fs[..., :3, :3], self.consts[:, :3, 3]) + Fs[..., :3, 3]
+        h = None
+        if self.held is not None:
+            Fh = F[:, self.held_frame]
+            h = np.einsum("mij,j->mi", Fh[:, :3, :3], self.T_frame_held[:3, 3]) + Fh[:, :3, 3]
+        rows = self._pairs(C, h)
         for i in sorted(set().union(*rows)):
-            if not self._valid_candidates(P[i], None if H is None else H[i], rows, i):
+            P = Fs[i] @ self.consts
+            H = None if h is None else F[i, self.held_frame] @ self.T_frame_held
+            if not self._valid_candidates(P, H, rows, i):
                 return i
         return None if limit == len(Q) else limit
 
-    def _pairs(self, P: np.ndarray, H) -> list[dict[int, list[list[int]]]]:
-        """Broad phase of a batch: shape poses ``P`` (m, n_shapes, 4, 4), held-object poses
-        ``H`` (m, 4, 4) or None. Returns, per check kind (shape-body, self pair, held-body,
+    def _pairs(self, C: np.ndarray, h) -> list[dict[int, list[list[int]]]]:
+        """Broad phase of a batch: shape centres ``C`` (m, n_shapes, 3), held-object centres
+        ``h`` (m, 3) or None. Returns, per check kind (shape-body, self pair, held-body,
         held-arm shape), {sample: candidate index pairs} for the samples that have some."""
-        m = len(P)
-        C = P[:, :, :3, 3]
+        m = len(C)
         env = self._near_bodies(C, self.radii) & self.env_allowed
         d = C[:, self.sa] - C[:, self.sb]
         pairs = np.einsum("...k,...k->...", d, d) <= self.srad**2
         rows = [_by_row(np.nonzero(env), m), _by_row(np.nonzero(pairs), m)]
-        if H is not None:
-            h = H[:, None, :3, 3]
-            held_env = self._near_bodies(h, self.held_radius)[:, 0] & self.held_allowed
-            d = C[:, self.arm_ids] - h
+        if h is not None:
+            held_env = self._near_bodies(h[:, None], self.held_radius)[:, 0] & self.held_allowed
+            d = C[:, self.arm_ids] - h[:, None]
             reach = (self.radii[self.arm_ids] + self.held_radius) ** 2
             held_arm = np.einsum("...k,...k->...", d, d) <= reach
             rows += [_by_row(np.nonzero(held_env), m), _by_row(np.nonzero(held_arm), m)]
@@ -119,9 +123,10 @@ class StateChecker:
     def _near_bodies(self, C: np.ndarray, r) -> np.ndarray:
         """Bounding spheres (centres ``C`` of shape (m, k, 3), radii ``r``) that meet each
         world body's box. Shape: (m, k, n_bodies)."""
-        near = np.clip(C[:, :, None, :], self.env_lo, self.env_hi) - C[:, :, None, :]
+        c = C[:, :, None, :]
+        out = np.maximum(np.maximum(self.env_lo - c, c - self.env_hi), 0.0)
         r2 = np.broadcast_to(np.square(r), C.shape[1:2])
-        return np.einsum("...k,...k->...", near, near) <= r2[:, None]
+        return np.einsum("...k,...k->...", out, out) <= r2[:, None]
 
     def _valid_candidates(self, P: np.ndarray, H, rows, i: int) -> bool:
         """Narrow phase of sample ``i`` over its candidate pairs (``rows``: per check kind, a
