@@ -128,10 +128,7 @@ def _corners(waypoints) -> np.ndarray:
 
 def _time_part(part: Part, limits: Limits, memo: PieceMemo):
     """Yield (points, fallback stops, stretch) for each piece of ``part`` in order."""
-    W = _corners(part.waypoints)
-    if not part.validated and len(W) > 2:  # all re-checked anyway: drop IK jitter
-        W = _simplify(W, SIMPLIFY)
-    todo = _split(W, BlendedPath.build(W).stops()) if len(W) >= 2 else []
+    todo = memo.pieces(part)
     split = 0
     while todo:
         W = todo.pop(0)
@@ -157,6 +154,13 @@ def _time_part(part: Part, limits: Limits, memo: PieceMemo):
         split += 1
 
 
+def _pieces(part: Part) -> list[np.ndarray]:
+    W = _corners(part.waypoints)
+    if not part.validated and len(W) > 2:  # all re-checked anyway: drop IK jitter
+        W = _simplify(W, SIMPLIFY)
+    return _split(W, BlendedPath.build(W).stops()) if len(W) >= 2 else []
+
+
 class PieceMemo:
     """The timed pieces of one plan under one set of limits, by path.
 
@@ -173,8 +177,23 @@ class PieceMemo:
         self.done: dict[tuple, tuple[Points, np.ndarray, Points, float, float]] = {}
         """(path kind, waypoints) -> points, path parameter at points, dense samples,
         stretch, path length, of the piece as first timed."""
+        self.split: dict[tuple, list[np.ndarray]] = {}
+        """(validated, waypoints) of a part -> the waypoints of its pieces."""
         self.free: dict[tuple, set[Hashable]] = {}
         """(path kind, waypoints) as first timed -> worlds where all its samples are free."""
+
+    def pieces(self, part: Part) -> list[np.ndarray]:
+        """Waypoints of each rest-to-rest piece of ``part`` (before any fallback): its
+        corners (thinned if re-checked in full), split where the path reverses. A part
+        traversed backwards has the reversed pieces of the part forwards."""
+        W = np.asarray(part.waypoints, dtype=float)
+        key = (part.validated, W.shape, W.tobytes())
+        if key not in self.split:
+            back = self.split.get((part.validated, W.shape, W[::-1].tobytes()))
+            if back is not None:
+                return [w[::-1] for w in back[::-1]]
+            self.split[key] = _pieces(part)
+        return list(self.split[key])
 
     def _key(self, path: BlendedPath | SplinePath, W: np.ndarray) -> tuple:
         return type(path).__name__, W.shape, np.ascontiguousarray(W).tobytes()
