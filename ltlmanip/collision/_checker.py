@@ -28,6 +28,7 @@ class StateChecker:
             np.stack([s.T_frame_shape for s in m.shapes]) if m.shapes else np.zeros((0, 4, 4))
         )
         self.radii = np.array([s.radius for s in m.shapes])
+        self.r2 = self.radii**2
         grip = world.gripper_mask
         self.arm_ids = np.flatnonzero(~grip)
         self.env = world.env_bodies(state)
@@ -42,12 +43,14 @@ class StateChecker:
             world.self_pairs.T if len(world.self_pairs) else (np.zeros(0, int), np.zeros(0, int))
         )
         self.srad = self.radii[self.sa] + self.radii[self.sb]
+        self.srad2 = self.srad**2
         self.held = None
         if state.held is not None:
             geom, r, _ = world.object_geom[state.held]
             frame, T_fe = m.link_frame[m.ee_link]
             self.held = fcl.CollisionObject(geom, fcl.Transform())
             self.held_radius = r
+            self.held_reach2 = (self.radii[self.arm_ids] + r) ** 2
             self.T_frame_held = T_fe @ world.T_gripper_object[state.held]
             ignore = (
                 set(world.supports(state.held, allow.held_support)) if allow.held_support else set()
@@ -71,9 +74,23 @@ class StateChecker:
     def _valid_frames(self, F: np.ndarray) -> bool:
         """Collision-free with the frames ``F`` of one configuration (shape (n_frames, 4, 4))."""
         P = F[self.idx] @ self.consts
-        H = None if self.held is None else F[self.held_frame] @ self.T_frame_held
-        rows = self._pairs(P[None, :, :3, 3], None if H is None else H[None, :3, 3])
-        return self._valid_candidates(P, H, rows, 0)
+        C = P[:, :3, 3]
+        c = C[:, None, :]
+        out = np.maximum(np.maximum(self.env_lo - c, c - self.env_hi), 0.0)
+        env = (np.einsum("kbi,kbi->kb", out, out) <= self.r2[:, None]) & self.env_allowed
+        d = C[self.sa] - C[self.sb]
+        pairs = np.einsum("pi,pi->p", d, d) <= self.srad2
+        cands = [np.argwhere(env).tolist(), np.flatnonzero(pairs).tolist()]
+        H = None
+        if self.held is not None:
+            H = F[self.held_frame] @ self.T_frame_held
+            h = H[:3, 3]
+            out = np.maximum(np.maximum(self.env_lo - h, h - self.env_hi), 0.0)
+            near = (np.einsum("bi,bi->b", out, out) <= self.held_radius**2) & self.held_allowed
+            d = C[self.arm_ids] - h
+            arm = np.einsum("ki,ki->k", d, d) <= self.held_reach2
+            cands += [np.flatnonzero(near).tolist(), np.flatnonzero(arm).tolist()]
+        return self._valid_candidates(P, H, cands)
 
     # -- batches, edges, paths ---------------------------------------------------------------
     def first_invalid(self, Q) -> int | None:
@@ -99,7 +116,7 @@ class StateChecker:
         for i in sorted(set().union(*rows)):
             P = Fs[i] @ self.consts
             H = None if h is None else F[i, self.held_frame] @ self.T_frame_held
-            if not self._valid_candidates(P, H, rows, i):
+            if not self._valid_candidates(P, H, [r.get(i, ()) for r in rows]):
                 return i
         return None if limit == len(Q) else limit
 
@@ -110,13 +127,12 @@ class StateChecker:
         m = len(C)
         env = self._near_bodies(C, self.radii) & self.env_allowed
         d = C[:, self.sa] - C[:, self.sb]
-        pairs = np.einsum("...k,...k->...", d, d) <= self.srad**2
+        pairs = np.einsum("...k,...k->...", d, d) <= self.srad2
         rows = [_by_row(np.nonzero(env), m), _by_row(np.nonzero(pairs), m)]
         if h is not None:
             held_env = self._near_bodies(h[:, None], self.held_radius)[:, 0] & self.held_allowed
             d = C[:, self.arm_ids] - h[:, None]
-            reach = (self.radii[self.arm_ids] + self.held_radius) ** 2
-            held_arm = np.einsum("...k,...k->...", d, d) <= reach
+            held_arm = np.einsum("...k,...k->...", d, d) <= self.held_reach2
             rows += [_by_row(np.nonzero(held_env), m), _by_row(np.nonzero(held_arm), m)]
         return rows
 
@@ -128,9 +144,10 @@ class StateChecker:
         r2 = np.broadcast_to(np.square(r), C.shape[1:2])
         return np.einsum("...k,...k->...", out, out) <= r2[:, None]
 
-    def _valid_candidates(self, P: np.ndarray, H, rows, i: int) -> bool:
-        """Narrow phase of sample ``i`` over its candidate pairs (``rows``: per check kind, a
-        dict from sample to its candidate index pairs)."""
+    def _valid_candidates(self, P: np.ndarray, H, cands) -> bool:
+        """Narrow phase of one sample: shape poses ``P``, held-object pose ``H`` (or None),
+        and its candidates per check kind: [shape, body] pairs, self pairs, bodies near the
+        held object, arm shapes near it."""
         objs, placed, req, res = self.objs, set(), self._request, self._result
 
         def put(k: int):
@@ -147,23 +164,22 @@ class StateChecker:
             return True
 
         env = self.env
-        for s, b in rows[0].get(i, ()):
+        for s, b in cands[0]:
             if hit(put(s), env[b].obj):
                 return False
         sa, sb = self.sa, self.sb
-        for (k,) in rows[1].get(i, ()):
+        for k in cands[1]:
             if hit(put(int(sa[k])), put(int(sb[k]))):
                 return False
-        if H is None:
+        if H is None or not (cands[2] or cands[3]):
             return True
-        if i in rows[2] or i in rows[3]:
-            self.held.setRotation(H[:3, :3])
-            self.held.setTranslation(H[:3, 3])
-        for (b,) in rows[2].get(i, ()):
+        self.held.setRotation(H[:3, :3])
+        self.held.setTranslation(H[:3, 3])
+        for b in cands[2]:
             if hit(self.held, env[b].obj):
                 return False
         arm = self.arm_ids
-        return not any(hit(self.held, put(int(arm[k]))) for (k,) in rows[3].get(i, ()))
+        return not any(hit(self.held, put(int(arm[k]))) for k in cands[3])
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
         """Straight joint-space edge, checked every ``resolution`` (both ends included)."""
@@ -216,9 +232,11 @@ class StateChecker:
         return "valid"
 
 
-def _by_row(nonzero: tuple[np.ndarray, ...], m: int) -> dict[int, list[tuple[int, ...]]]:
-    """``np.nonzero`` of an (m, ...) array as {row: [the rest of each index, in order]}."""
-    rows, rest = nonzero[0], np.stack(nonzero[1:], axis=1).tolist()
+def _by_row(nonzero: tuple[np.ndarray, ...], m: int) -> dict[int, list]:
+    """``np.nonzero`` of an (m, ...) array as {row: [the rest of each index, in order]}
+    (an int for an (m, n) array, a list for more dimensions)."""
+    rows = nonzero[0]
+    rest = nonzero[1].tolist() if len(nonzero) == 2 else np.stack(nonzero[1:], axis=1).tolist()
     if len(rows) == 0:
         return {}
     cuts = np.flatnonzero(np.diff(rows)) + 1
