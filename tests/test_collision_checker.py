@@ -173,3 +173,6 @@ def test_batch_agrees_with_brute_force_at_contacts(setup, allowed):
         assert [c.valid(q) for q in Q] == brute
         assert c.first_invalid(Q) == (brute.index(False) if False in brute else None)
         assert 0 < sum(brute) < len(brute)
+        beyond = np.array(START)
+        beyond[3] = 0.5  # outside panda_joint4's limits
+        assert c.first_invalid(np.vstack([beyond, Q])) == 0

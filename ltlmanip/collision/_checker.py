@@ -125,24 +125,35 @@ class StateChecker:
         ``h`` (m, 3) or None. Returns, per check kind (shape-body, self pair, held-body,
         held-arm shape), {sample: candidate index pairs} for the samples that have some."""
         m = len(C)
-        env = self._near_bodies(C, self.radii) & self.env_allowed
+        env = self._near_bodies(C, self.radii, self.env_allowed)
         d = C[:, self.sa] - C[:, self.sb]
         pairs = np.einsum("...k,...k->...", d, d) <= self.srad2
         rows = [_by_row(np.nonzero(env), m), _by_row(np.nonzero(pairs), m)]
         if h is not None:
-            held_env = self._near_bodies(h[:, None], self.held_radius)[:, 0] & self.held_allowed
+            near = self._near_bodies(h[:, None], self.held_radius, self.held_allowed[None])
+            held_env = near[:, 0]
             d = C[:, self.arm_ids] - h[:, None]
             held_arm = np.einsum("...k,...k->...", d, d) <= self.held_reach2
             rows += [_by_row(np.nonzero(held_env), m), _by_row(np.nonzero(held_arm), m)]
         return rows
 
-    def _near_bodies(self, C: np.ndarray, r) -> np.ndarray:
+    def _near_bodies(self, C: np.ndarray, r, allowed: np.ndarray) -> np.ndarray:
         """Bounding spheres (centres ``C`` of shape (m, k, 3), radii ``r``) that meet each
-        world body's box. Shape: (m, k, n_bodies)."""
-        c = C[:, :, None, :]
-        out = np.maximum(np.maximum(self.env_lo - c, c - self.env_hi), 0.0)
-        r2 = np.broadcast_to(np.square(r), C.shape[1:2])
-        return np.einsum("...k,...k->...", out, out) <= r2[:, None]
+        world body's box, for the (sphere, body) pairs ``allowed`` (k, n_bodies). Shape:
+        (m, k, n_bodies). Only pairs whose box around all m spheres meets the body's box are
+        tested sample by sample (no other pair can meet)."""
+        m, k = C.shape[:2]
+        near = np.zeros((m, k, len(self.env)), dtype=bool)
+        if m == 0:
+            return near
+        r = np.broadcast_to(np.asarray(r, dtype=float), (k,))
+        lo, hi = C.min(axis=0) - r[:, None], C.max(axis=0) + r[:, None]
+        maybe = np.all((lo[:, None] <= self.env_hi) & (hi[:, None] >= self.env_lo), axis=-1)
+        ks, bs = np.nonzero(maybe & allowed)
+        c = C[:, ks]
+        out = np.maximum(np.maximum(self.env_lo[bs] - c, c - self.env_hi[bs]), 0.0)
+        near[:, ks, bs] = np.einsum("...k,...k->...", out, out) <= np.square(r[ks])
+        return near
 
     def _valid_candidates(self, P: np.ndarray, H, cands) -> bool:
         """Narrow phase of one sample: shape poses ``P``, held-object pose ``H`` (or None),
