@@ -10,6 +10,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
@@ -35,6 +36,9 @@ from ltlmanip.synergy._loop import (
 )
 from ltlmanip.synergy._protocols import MotionBackend, WorldState
 from ltlmanip.synergy._segments import world_of
+
+if TYPE_CHECKING:
+    from ltlmanip.trajectory import PieceMemo
 
 
 @dataclass(frozen=True)
@@ -334,7 +338,7 @@ class _Timer:
             velocity_scale=robot.velocity_scale,
             acceleration_scale=robot.acceleration_scale,
         )
-        self.memo = None  # the plan's timed pieces (TOPP-RA made when the first motion is timed)
+        self.memo: PieceMemo | None = None  # the plan's pieces (made when a motion is first timed)
         self.seconds = 0.0
         """Wall time spent timing and re-checking (s)."""
         self.corners = 0

@@ -182,15 +182,16 @@ class StateChecker:
         for k in cands[1]:
             if hit(put(int(sa[k])), put(int(sb[k]))):
                 return False
-        if H is None or not (cands[2] or cands[3]):
+        held = self.held
+        if H is None or held is None or not (cands[2] or cands[3]):
             return True
-        self.held.setRotation(H[:3, :3])
-        self.held.setTranslation(H[:3, 3])
+        held.setRotation(H[:3, :3])
+        held.setTranslation(H[:3, 3])
         for b in cands[2]:
-            if hit(self.held, env[b].obj):
+            if hit(held, env[b].obj):
                 return False
         arm = self.arm_ids
-        return not any(hit(self.held, put(int(arm[k]))) for k in cands[3])
+        return not any(hit(held, put(int(arm[k]))) for k in cands[3])
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
         """Straight joint-space edge, checked every ``resolution`` (both ends included)."""
