@@ -10,6 +10,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
@@ -36,6 +37,9 @@ from ltlmanip.synergy import (
     WorldState,
     world_of,
 )
+
+if TYPE_CHECKING:
+    from ltlmanip.trajectory import TopP
 
 
 @dataclass(frozen=True)
@@ -335,7 +339,8 @@ class _Timer:
             velocity_scale=robot.velocity_scale,
             acceleration_scale=robot.acceleration_scale,
         )
-        self.topp = None  # TOPP-RA for these limits, made when the first motion is timed
+        self.topp: TopP | None = None
+        """TOPP-RA for these limits, made when the first motion is timed."""
         self.seconds = 0.0
         """Wall time spent timing and re-checking (s)."""
         self.corners = 0

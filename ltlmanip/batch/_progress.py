@@ -9,6 +9,11 @@ from __future__ import annotations
 import sys
 import time
 from collections import Counter
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from rich.progress import Progress as RichProgress
+    from rich.progress import TaskID
 
 
 def _clock(seconds: float | None) -> str:
@@ -23,6 +28,9 @@ def _clock(seconds: float | None) -> str:
 class Progress:
     """Report finished runs; use as a context manager around the batch."""
 
+    _task: TaskID
+    """The rich bar's task; set in ``__enter__`` together with ``_rich``."""
+
     def __init__(self, total: int, *, skipped: int = 0, enabled: bool = True, stream=None):
         self.total = total
         self.skipped = skipped
@@ -31,7 +39,7 @@ class Progress:
         self.enabled = enabled
         self.stream = stream or sys.stderr
         self.started = time.monotonic()
-        self._rich = None
+        self._rich: RichProgress | None = None
 
     def eta(self) -> float | None:
         """Seconds left, from the mean time per finished run so far."""

@@ -90,20 +90,23 @@ def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") 
     from ltlmanip.planning import SEARCHES, check_guide
 
     problem = load_problem(scene, spec)
-    rows = []
+    rows: list[dict[str, Any]] = []
     for name, cls in ABSTRACTIONS.items():
         graph = cls(problem.scene, tuple(problem.dfa.propositions))
         results = [SEARCHES[search](graph, problem.dfa) for _ in range(runs)]
         first = results[0]
-        if first.guide is None:
+        guide = first.guide
+        if guide is None:
             raise UnsatisfiableError(
                 f"{spec}: unsatisfiable in this scene {scene} "
                 f"({first.stats.generated} product nodes, {name})"
             )
-        check_guide(problem.scene, problem.dfa, first.guide, abstraction=name)
-        assert all(r.guide.nodes == first.guide.nodes for r in results), "search not deterministic"
+        check_guide(problem.scene, problem.dfa, guide, abstraction=name)
+        assert all(r.guide is not None and r.guide.nodes == guide.nodes for r in results), (
+            "search not deterministic"
+        )
         times = [r.stats.time for r in results]
-        counts = first.guide.counts()
+        counts = guide.counts()
         rows.append(
             {
                 "abstraction": name,
@@ -115,7 +118,7 @@ def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") 
                 "grasps": counts["grasp"],
                 "places": counts["place"],
                 "moves": counts["move"] + counts["hold"],
-                "actions": [a.describe() for a in first.guide.actions],
+                "actions": [a.describe() for a in guide.actions],
             }
         )
     naive = next(r["time_mean_s"] for r in rows if r["abstraction"] == "naive")

@@ -41,8 +41,12 @@ def dfa(
 
     if (spec is None) == (formula_text is None):
         raise InputError("give exactly one of SPEC (a .ltl file) or --formula TEXT")
-    source = str(spec) if spec is not None else "--formula"
-    formula = parse_file(spec) if spec is not None else parse(formula_text, source=source)
+    if spec is not None:
+        source, formula = str(spec), parse_file(spec)
+    else:
+        assert formula_text is not None  # exactly one of the two, checked above
+        source = "--formula"
+        formula = parse(formula_text, source=source)
     if scene is not None:
         from ltlmanip.scene import load_scene
 

@@ -220,7 +220,7 @@ class _Reporter:
     def __init__(self, *, quiet: bool, verbose: bool):
         self.quiet, self.verbose = quiet, verbose
         self.tty = sys.stderr.isatty()
-        self._last = None
+        self._last: str | None = None
         self._progress = None
         if self.tty and not quiet:
             from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn

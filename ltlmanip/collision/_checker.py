@@ -43,6 +43,8 @@ class StateChecker:
             self.grip_env_mgr = _manager(self.grip_env)
         else:
             self.grip_env, self.grip_env_mgr = self.env, self.env_mgr
+        self.sa: np.ndarray
+        self.sb: np.ndarray
         self.sa, self.sb = (
             world.self_pairs.T if len(world.self_pairs) else (np.zeros(0, int), np.zeros(0, int))
         )

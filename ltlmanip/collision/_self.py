@@ -16,10 +16,11 @@ import logging
 import os
 from pathlib import Path
 
+import fcl
 import numpy as np
 
 from ltlmanip.collision._shapes import collide, link_geometry, placed
-from ltlmanip.robot import RobotModel, frames_batch
+from ltlmanip.robot import LinkShape, RobotModel, frames_batch
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +61,7 @@ def sample_contacts(model: RobotModel, n: int, seed: int = 0) -> dict[frozenset[
     Q = rng.uniform(model.lower, model.upper, size=(n, model.n_joints))
     F = frames_batch(model, Q)
     links = sorted({s.link for s in model.shapes})
-    objs = {lk: [] for lk in links}
+    objs: dict[str, list[tuple[LinkShape, fcl.CollisionGeometry]]] = {lk: [] for lk in links}
     for s in model.shapes:
         objs[s.link].append((s, link_geometry(s)))
     counts = {frozenset(p): 0 for p in itertools.combinations(links, 2)}
@@ -102,7 +103,7 @@ def checked_pairs(
     counts = sample_contacts(model, samples)
     frame = {s.link: s.frame for s in model.shapes}
     checked = sorted(
-        tuple(sorted(p))
+        (min(p), max(p))
         for p, c in counts.items()
         if p not in adjacent
         and len({frame[lk] for lk in p}) == 2  # links on one rigid frame never move apart

@@ -27,6 +27,7 @@ def link_geometry(shape: LinkShape):
         return fcl.Cylinder(*shape.params)
     if shape.kind == "sphere":
         return fcl.Sphere(*shape.params)
+    assert shape.vertices is not None and shape.faces is not None, "a mesh shape has its mesh"
     return _bvh(shape.vertices, shape.faces)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Set
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -104,7 +105,7 @@ class CollisionWorld:
             self._supports[key] = tuple(o.name for o in self.obstacles if collide(body.obj, o.obj))
         return self._supports[key]
 
-    def env_bodies(self, world: WorldState, *, without: set[str] = frozenset()) -> list[Body]:
+    def env_bodies(self, world: WorldState, *, without: Set[str] = frozenset()) -> list[Body]:
         bodies = [o for o in self.obstacles if o.name not in without]
         bodies += [
             self.object_body(o, loc)

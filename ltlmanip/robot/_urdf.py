@@ -298,7 +298,7 @@ def read_mesh(path: Path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray
         tm = trimesh.load(str(path), force="mesh")
     except Exception as err:
         raise RobotError(f"cannot read mesh {path}: {err}") from err
-    if len(getattr(tm, "faces", ())) == 0:
+    if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
         raise RobotError(f"mesh {path} has no triangles")
     verts = np.asarray(tm.vertices, dtype=float) * np.asarray(scale, dtype=float)
     return verts, np.asarray(tm.faces, dtype=np.int64)

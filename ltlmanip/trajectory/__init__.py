@@ -6,7 +6,7 @@ The core of this package is numpy only; TOPP-RA (toppra) is imported by
 
 from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits
 from ltlmanip.trajectory._quintic import DENSE_STEP, RATE_SUBSAMPLES, Points, dense, evaluate
-from ltlmanip.trajectory._timing import Part, TimedMotion, piece_timer, time_motion
+from ltlmanip.trajectory._timing import Part, TimedMotion, TopP, piece_timer, time_motion
 
 __all__ = [
     "DENSE_STEP",
@@ -16,6 +16,7 @@ __all__ = [
     "Part",
     "Points",
     "TimedMotion",
+    "TopP",
     "dense",
     "evaluate",
     "piece_timer",

@@ -189,6 +189,7 @@ def _first_invalid(
     """First sample the part's check rejects; samples on a validated edge are not re-checked."""
     check = np.ones(len(samples), dtype=bool)
     if part.validated:
+        assert isinstance(path, BlendedPath), "a validated part is timed along its polyline"
         edge = np.array([e.edge for e in path.elements])[path.element_at(s)]
         on_line = edge >= 0
         j = np.where(on_line, edge, 0)

@@ -89,6 +89,8 @@ def _add_geometry(sc, name: str, geometry: Geometry, pose: Pose, color) -> None:
             mesh = trimesh.load(geometry.path, force="mesh")
         except (OSError, ValueError) as err:
             raise SceneError(geometry.path, "", f"cannot read mesh: {err}") from None
+        if not isinstance(mesh, trimesh.Trimesh):
+            raise SceneError(geometry.path, "", "cannot read mesh: not a triangle mesh")
         mesh.apply_scale(geometry.scale)
         sc.add_mesh_simple(name, mesh.vertices, mesh.faces, **common)
     else:  # pragma: no cover - Geometry is a closed union
