@@ -1,4 +1,4 @@
-"""The tree stays lint-clean and formatted (ruff, configured in pyproject.toml)."""
+"""The tree stays lint-clean, formatted and type-clean (ruff, mypy; see pyproject.toml)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ import ast
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -28,6 +30,20 @@ def test_ruff_lint_is_clean():
 def test_ruff_format_is_clean():
     proc = ruff("format", "--check", ".")
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+@pytest.mark.slow
+def test_mypy_is_clean(tmp_path):
+    """mypy over the package (``[tool.mypy]``: ``packages = ["ltlmanip"]``) reports nothing;
+    its cache goes to ``tmp_path``, so the run writes nothing in the repo."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "mypy", "--cache-dir", str(tmp_path / "mypy-cache")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, "mypy findings:\n" + proc.stdout + proc.stderr
 
 
 def test_ci_runs_the_readme_quick_start_verbatim_in_order():
