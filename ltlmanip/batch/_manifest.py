@@ -188,6 +188,7 @@ def _expand(path, key, base, sweep, registries, *, default_name):
     seeds = _seeds(path, key, sweep)
     time_limit = _number(path, f"{key}.time_limit", sweep.get("time_limit"), positive=True)
     grace = _number(path, f"{key}.kill_grace", sweep.get("kill_grace", DEFAULT_KILL_GRACE))
+    assert grace is not None  # TOML has no null, and the default is a number
     query_time = _number(path, f"{key}.query_time", sweep.get("query_time"), positive=True)
     task_only = sweep.get("task_only", False)
     if not isinstance(task_only, bool):
