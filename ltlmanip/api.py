@@ -198,8 +198,13 @@ def plan_problem(
         "task_only": options.task_only,
     }
     if options.loop is not None:  # recorded only when a switch was given
-        loop = options.loop
-        resolved.update(cache=loop.cache, resume=loop.resume, learn=loop.learn, grasps=loop.grasps)
+        switches = options.loop
+        resolved.update(
+            cache=switches.cache,
+            resume=switches.resume,
+            learn=switches.learn,
+            grasps=switches.grasps,
+        )
     t0 = time.perf_counter()
     if options.task_only:
         return _task_only_plan(problem, options, resolved, t0)

@@ -8,7 +8,7 @@ from ltlmanip.abstraction._manipulation import ManipulationAbstraction
 from ltlmanip.abstraction._naive import NaiveAbstraction
 from ltlmanip.abstraction._protocol import GRIPPER, Abstraction, AbstractState, Action
 
-ABSTRACTIONS: dict[str, type] = {
+ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] = {
     "manip": ManipulationAbstraction,
     "naive": NaiveAbstraction,
 }

@@ -39,6 +39,8 @@ class StateChecker:
         touched = np.array([b.name in touches for b in self.env], dtype=bool)
         self.env_allowed = ~(grip[:, None] & touched)
         """Shape (n_shapes, n_bodies): the pair is checked (False: a touch the gripper may make)."""
+        self.sa: np.ndarray
+        self.sb: np.ndarray
         self.sa, self.sb = (
             world.self_pairs.T if len(world.self_pairs) else (np.zeros(0, int), np.zeros(0, int))
         )

@@ -15,7 +15,7 @@ from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
 from ltlmanip.motion._preimage import compute_preimage
 from ltlmanip.robot import link_pose, load_robot, solve_ik
-from ltlmanip.scene import Scene
+from ltlmanip.scene import RobotSpec, Scene
 from ltlmanip.synergy import (
     Config,
     MotionQuery,
@@ -50,6 +50,7 @@ class OmplBackend:
         if spec is None:
             raise RobotError(f"{where}: the scene has no [robot]; motion planning needs one")
         self.scene, self.planner_name, self.seed = scene, planner, seed
+        self.robot: RobotSpec = spec
         self.model = load_robot(
             spec.urdf,
             ee_link=spec.ee_link,
@@ -94,9 +95,8 @@ class OmplBackend:
     def acceleration_limits(self) -> tuple[float, ...]:
         """Unscaled acceleration limit per planning joint; RobotError if the scene has none
         for a joint without a default (only timing trajectories needs them)."""
-        spec = self.scene.robot
         try:
-            return tuple(float(a) for a in spec.joint_accelerations())
+            return tuple(float(a) for a in self.robot.joint_accelerations())
         except KeyError as err:
             raise RobotError(
                 f"{self.scene.path or self.scene.name}: robot.acceleration_limits: not given, and "
@@ -131,7 +131,7 @@ class OmplBackend:
                 self.world,
                 obj,
                 location,
-                approach=self.scene.robot.approach,
+                approach=self.robot.approach,
                 reference=self.start_config,
                 grasp=grasp,
             )
@@ -250,14 +250,14 @@ class OmplBackend:
 
     def _repair(self, checker, path):
         """Re-plan path segments that fail the dense check, finer each time."""
-        spent, path, bad = 0.0, list(path), 0
+        spent, path, passed = 0.0, list(path), 0
         fine = DENSE_RESOLUTION / extent(self.model.lower, self.model.upper)
         for attempt in range(REPAIRS + 1):
             # segments before the last repaired one already passed
             bad = next(
                 (
                     k
-                    for k in range(bad, len(path) - 1)
+                    for k in range(passed, len(path) - 1)
                     if not checker.edge_valid(path[k], path[k + 1])
                 ),
                 None,
@@ -280,6 +280,7 @@ class OmplBackend:
             if not out.solved:
                 break
             path[bad : bad + 2] = out.path
+            passed = bad
         return None, spent, checker.check_path(path)
 
     def check_path(

@@ -64,8 +64,8 @@ class OmplQuery:
 
     def __init__(
         self,
-        lower: Sequence[float],
-        upper: Sequence[float],
+        lower: Sequence[float] | np.ndarray,
+        upper: Sequence[float] | np.ndarray,
         valid: Callable[[list[float]], bool],
         start,
         goal,

@@ -8,6 +8,7 @@ the searches), so a bug in either shows up as a rejected guide.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NoReturn
 
 from ltlmanip.abstraction import GRIPPER, AbstractState, Action
 from ltlmanip.errors import PlanInvalidError
@@ -57,7 +58,7 @@ def letter_of(scene: Scene, state: AbstractState, propositions: Sequence[str]) -
     return sum(1 << i for i, prop in enumerate(propositions) if prop in true)
 
 
-def _fail(message: str) -> None:
+def _fail(message: str) -> NoReturn:
     raise PlanInvalidError(f"invalid guide: {message}")
 
 
@@ -171,11 +172,21 @@ def _check_actions(scene: Scene, guide: Guide) -> None:
             if (idle.objects, idle.ee, idle.grasped) != (world, robot, held):
                 _fail(f"the world changes before {act.describe()!r} with no action for it")
         if act.kind == "grasp":
-            if held or where.get(act.obj) != act.location or robot != act.location:
+            if (
+                act.obj is None
+                or held
+                or where.get(act.obj) != act.location
+                or robot != act.location
+            ):
                 _fail(f"{act.describe()!r} is not possible here")
             held, where[act.obj] = act.obj, GRIPPER
         elif act.kind == "place":
-            if held != act.obj or robot != act.location or act.location in where.values():
+            if (
+                act.obj is None
+                or held != act.obj
+                or robot != act.location
+                or act.location in where.values()
+            ):
                 _fail(f"{act.describe()!r} is not possible here")
             held, where[act.obj] = None, act.location
         else:

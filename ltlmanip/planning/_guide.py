@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -46,7 +46,7 @@ class Guide:
     """Abstraction nodes of the path."""
     states: tuple[AbstractState, ...]
     """The abstraction nodes decoded."""
-    dfa_states: tuple[Hashable, ...]
+    dfa_states: tuple[int, ...]
     """DFA state of each product node (after reading that node's letter)."""
     letters: tuple[int, ...]
     """Letter (bit mask over the DFA's propositions) of each node."""

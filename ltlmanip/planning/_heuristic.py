@@ -29,7 +29,7 @@ them can reach acceptance either, so the search prunes them.
 from __future__ import annotations
 
 import math
-from collections.abc import Hashable, Mapping
+from collections.abc import Mapping
 from heapq import heappop, heappush
 
 import numpy as np
@@ -55,7 +55,7 @@ class ProductHeuristic:
         self._node_letter = np.searchsorted(letters, graph.letters).tolist()
         self.states, self._table = _dfa_states(dfa, letters.tolist())
         """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
-        self.state_index: dict[Hashable, int] = {q: i for i, q in enumerate(self.states)}
+        self.state_index: dict[int, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
         self._n_letters = len(letters)
         n_edges = len(graph.src)
@@ -87,7 +87,7 @@ class ProductHeuristic:
             found = self._alpha[node] = self.graph.index_of(self.graph.alpha_state(state))
         return found
 
-    def __call__(self, node: int, state: Hashable) -> float:
+    def __call__(self, node: int, state: int) -> float:
         """h of concrete product node (abstraction node, DFA state)."""
         qi = self.state_index[state]
         return self.values[qi * self.num_nodes + self.alpha(node)]
@@ -235,9 +235,9 @@ class ProductHeuristic:
         return dist.tolist()
 
 
-def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[Hashable], list[list[int]]]:
+def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[int], list[list[int]]]:
     """DFA states reachable from the initial one on ``letters``, and the step table."""
-    states: list[Hashable] = [dfa.initial]
+    states: list[int] = [dfa.initial]
     index = {dfa.initial: 0}
     table: list[list[int]] = []
     i = 0

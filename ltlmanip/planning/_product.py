@@ -9,7 +9,6 @@ is an abstraction edge and q' = δ(q, L(v)); the start is (v0, δ(z0, L(v0))).
 
 from __future__ import annotations
 
-from collections.abc import Hashable
 from typing import Protocol
 
 from ltlmanip.abstraction import Abstraction
@@ -22,12 +21,15 @@ Q_MASK = (1 << Q_BITS) - 1
 class SteppableDfa(Protocol):
     """What the product needs of a DFA (``automaton.Dfa`` and ``LazyDfa`` both fit)."""
 
-    propositions: tuple[str, ...]
-    initial: Hashable
+    @property
+    def propositions(self) -> tuple[str, ...]: ...
 
-    def is_accepting(self, state: Hashable) -> bool: ...
+    @property
+    def initial(self) -> int: ...
 
-    def step_mask(self, state: Hashable, mask: int) -> Hashable: ...
+    def is_accepting(self, state: int) -> bool: ...
+
+    def step_mask(self, state: int, mask: int) -> int: ...
 
 
 class Product:
@@ -41,7 +43,7 @@ class Product:
             )
         self.abstraction = abstraction
         self.dfa = dfa
-        self.states: list[Hashable] = []
+        self.states: list[int] = []
         """DFA state of each id."""
         self.accepting: list[bool] = []
         """Whether each id is accepting."""
@@ -49,10 +51,10 @@ class Product:
         """Whether each id is the rejecting sink (no accepting state reachable)."""
         self.steps: dict[int, int] = {}
         """``(letter << Q_BITS) | q`` -> id of δ(q, letter)."""
-        self._ids: dict[Hashable, int] = {}
+        self._ids: dict[int, int] = {}
         self._rejecting = getattr(dfa, "rejecting", None)
 
-    def state_id(self, state: Hashable) -> int:
+    def state_id(self, state: int) -> int:
         """The id of a DFA state, assigning the next one on first sight."""
         q = self._ids.get(state)
         if q is None:

@@ -131,6 +131,7 @@ class _Replay:
             if k == switch:
                 self.switch(index, action)
                 if action.kind == "place":
+                    assert action.obj is not None  # checked before the replay
                     released = self.sim.objects[action.obj].body
                     at = data.xpos[released].copy()
             data.ctrl[sim.position_actuators] = Q[k]

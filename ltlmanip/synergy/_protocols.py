@@ -102,8 +102,11 @@ class MotionBackend(Protocol):
     """Per planning joint, from the URDF (rad/s or m/s)."""
     joint_limits: tuple[tuple[float, float], ...]
     """(lower, upper) per planning joint, from the URDF."""
-    acceleration_limits: tuple[float, ...]
-    """Per planning joint, from the scene or its defaults (rad/s² or m/s²), unscaled."""
+
+    @property
+    def acceleration_limits(self) -> tuple[float, ...]:
+        """Per planning joint, from the scene or its defaults (rad/s² or m/s²), unscaled."""
+        ...
 
     def ee_pose(self, config: Config) -> Pose:
         """``T_world_ee`` of the end-effector link at ``config`` (forward kinematics)."""
