@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from ltlmanip.errors import RobotError
+from ltlmanip.robot import resolve_mesh
 from ltlmanip.scene import RobotSpec
 
 NATIVE_MESHES = (".stl", ".obj", ".msh")
@@ -54,7 +55,10 @@ def prepare_urdf(robot: RobotSpec) -> PreparedUrdf:
             col.set("name", col.get("name") or f"{link.get('name')}:{i}")
         for mesh in link.iter("mesh"):
             uri = mesh.get("filename", "")
-            mesh.set("filename", str(resolve_mesh(path, robot.package_dirs, link.get("name"), uri)))
+            found = resolve_mesh(
+                uri, urdf=path, link=link.get("name", ""), package_dirs=robot.package_dirs
+            )
+            mesh.set("filename", str(found.resolve()))
     ext = root.find("mujoco")
     if ext is None:
         ext = ET.SubElement(root, "mujoco")
@@ -70,25 +74,3 @@ def prepare_urdf(robot: RobotSpec) -> PreparedUrdf:
             scale, offset = float(m.get("multiplier", 1.0)), float(m.get("offset", 0.0))
             mimic[joint.get("name", "")] = (m.get("joint", ""), scale, offset)
     return PreparedUrdf(ET.tostring(root, encoding="unicode"), mimic)
-
-
-def resolve_mesh(urdf: Path, package_dirs, link: str | None, uri: str) -> Path:
-    """Absolute path of a URDF mesh ``uri``, found as :func:`ltlmanip.robot.load_robot` does."""
-    if uri.startswith("package://"):
-        pkg, _, rest = uri[len("package://") :].partition("/")
-        tried = []
-        for d in [*map(Path, package_dirs), urdf.parent]:
-            for cand in (d / pkg / rest, d / rest if d.name == pkg else None):
-                if cand is not None:
-                    tried.append(str(cand))
-                    if cand.is_file():
-                        return cand.resolve()
-        raise RobotError(
-            f"{urdf}: link {link!r}: mesh {uri!r} not found; looked in: "
-            f"{', '.join(tried)}; name package directories with robot.package_dirs"
-        )
-    p = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-    p = p if p.is_absolute() else urdf.parent / p
-    if not p.is_file():
-        raise RobotError(f"{urdf}: link {link!r}: mesh file {p} not found")
-    return p.resolve()
