@@ -30,7 +30,18 @@ def _start_batch(manifest: Path, hold: Path) -> subprocess.Popen:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_ctrl_c_as_at_a_terminal,
     )
+
+
+def _ctrl_c_as_at_a_terminal() -> None:
+    """SIGINT back to its default in the batch, as a terminal's Ctrl-C finds it.
+
+    A suite started in the background of a non-interactive shell (``cmd &``, as CI
+    runners may) inherits SIGINT ignored, and Python then installs no KeyboardInterrupt
+    handler: the batch would rightly ignore the test's SIGINT, as ``nohup`` intends.
+    """
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def _hold_all_but_two(manifest: Path, tmp_path: Path) -> tuple[Path, Path]:
