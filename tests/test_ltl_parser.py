@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from _ltl_errors import syntax_error
 
 from ltlmanip.errors import InputError, SpecSyntaxError
 from ltlmanip.ltl import (
@@ -67,12 +68,6 @@ def test_spans_point_at_tokens():
     assert f.operand.span == (2, 5)
 
 
-def _error(text: str) -> SpecSyntaxError:
-    with pytest.raises(SpecSyntaxError) as info:
-        parse(text, source="t.ltl")
-    return info.value
-
-
 @pytest.mark.parametrize(
     ("text", "line", "column", "words"),
     [
@@ -95,14 +90,14 @@ def _error(text: str) -> SpecSyntaxError:
     ],
 )
 def test_syntax_errors(text, line, column, words):
-    err = _error(text)
+    err = syntax_error(text)
     assert (err.line, err.column) == (line, column)
     assert words in str(err)
     assert str(err).startswith(f"t.ltl:{line}:{column}: ")
 
 
 def test_error_shows_line_and_caret():
-    err = _error("F a@x &\n  (b@x | )\n")
+    err = syntax_error("F a@x &\n  (b@x | )\n")
     shown, caret = str(err).splitlines()[1:3]
     assert shown == "    (b@x | )"
     assert caret.index("^") == shown.index(")")

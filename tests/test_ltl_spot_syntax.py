@@ -7,13 +7,14 @@ reference for aliases, fused operators (``GFa``) and precedence.
 from __future__ import annotations
 
 import pytest
+from _ltl_errors import syntax_error
 from _ltl_strategies import atom_names, cosafe_formulas, words
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ltlmanip import ltl
 from ltlmanip.automaton import build_dfa
-from ltlmanip.errors import NotCoSafeError, SpecSyntaxError, UnknownNameError
+from ltlmanip.errors import NotCoSafeError, UnknownNameError
 from ltlmanip.ltl import (
     And,
     Atom,
@@ -161,12 +162,6 @@ def test_spot_precedence_fused_operators_and_quotes(text, tree):
     assert parse(text) == tree
 
 
-def _syntax_error(text: str) -> SpecSyntaxError:
-    with pytest.raises(SpecSyntaxError) as info:
-        parse(text, source="t.ltl")
-    return info.value
-
-
 @pytest.mark.parametrize(
     ("text", "line", "column", "words"),
     [
@@ -193,7 +188,7 @@ def _syntax_error(text: str) -> SpecSyntaxError:
     ],
 )
 def test_spot_syntax_errors_point_at_the_spot(text, line, column, words):
-    err = _syntax_error(text)
+    err = syntax_error(text)
     assert (err.line, err.column) == (line, column), str(err)
     assert words in str(err)
     caret = str(err).splitlines()[2]
@@ -201,7 +196,7 @@ def test_spot_syntax_errors_point_at_the_spot(text, line, column, words):
 
 
 def test_unknown_word_lists_spot_spellings():
-    message = str(_syntax_error("a@x and b@x"))
+    message = str(syntax_error("a@x and b@x"))
     for spelling in ("&&", "||", "xor/^", "=>", "<=>", "X[!]", "<>", "[]", "R/V", "W", "M"):
         assert spelling in message
 
