@@ -62,8 +62,8 @@ def cli() -> None:
     """Plan robot manipulation for tasks written in co-safe LTL.
 
     Exit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan exists,
-    4 timed out, 5 plan failed validation, 6 batch failed, 7 cluster lost,
-    130 interrupted.
+    4 timed out, 5 plan failed validation, 6 batch failed, 7 search memory
+    budget reached, 8 Dask cluster lost, 130 interrupted (docs/exit-codes.md).
     """
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
 
