@@ -3,6 +3,7 @@
     python bench/bench_clutter.py                      # every row, both tasks
     python bench/bench_clutter.py --task serving --rows 8x20 12x40
     python bench/bench_clutter.py --no-fd --no-dijkstra
+    python bench/bench_clutter.py --no-lmcut --no-dijkstra --repeat 5   # the speed targets
     python bench/bench_clutter.py --loop --rows 12x40   # re-searches after weight changes
 
 Scenes come from ``ltlmanip.scene._generate.clutter_scene``: serving phi4
@@ -112,6 +113,7 @@ def downward(domain: Path, problem: Path, search: str, cap: float, cwd: Path) ->
 
 
 def bench_row(task: str, m: int, n: int, args, tmp: Path) -> dict[str, Run]:
+    """Every configuration of one row, ``args.repeat`` rounds interleaved; the median run."""
     from ltlmanip.api import load_problem
     from ltlmanip.pddl import export_pddl, write_pddl
 
@@ -119,22 +121,37 @@ def bench_row(task: str, m: int, n: int, args, tmp: Path) -> dict[str, Run]:
     scene.write_text(clutter_scene(m, n, task=task), encoding="utf-8")
     spec = ROOT / "specs" / f"{SPECS[task]}.ltl"
     mem = ["--max-memory", args.max_memory]
-    runs = {
-        "astar": ours(scene, spec, mem, args.cap, tmp),
-        "W=1.25": ours(
+    configs = {
+        "astar": lambda: ours(scene, spec, mem, args.cap, tmp),
+        "W=1.25": lambda: ours(
             scene, spec, [*mem, "--search", "wastar", "--weight", "1.25"], args.cap, tmp
         ),
-        "W=2": ours(scene, spec, [*mem, "--search", "wastar", "--weight", "2"], args.cap, tmp),
+        "W=2": lambda: ours(
+            scene, spec, [*mem, "--search", "wastar", "--weight", "2"], args.cap, tmp
+        ),
     }
+    once = {}
     if args.dijkstra:
-        runs["dijkstra"] = ours(scene, spec, [*mem, "--search", "dijkstra"], args.cap, tmp)
+        once["dijkstra"] = lambda: ours(scene, spec, [*mem, "--search", "dijkstra"], args.cap, tmp)
     if args.fd:
         problem = load_problem(scene, spec)
         task_pddl = export_pddl(problem.scene, problem.dfa, abstraction="manip")
         domain, prob = write_pddl(task_pddl, tmp / "pddl", force=True)
-        runs["FD LM-cut"] = downward(domain, prob, LMCUT, args.cap, tmp)
-        runs["FD lazy FF"] = downward(domain, prob, LAZY_FF, args.cap, tmp)
+        if args.lmcut:
+            once["FD LM-cut"] = lambda: downward(domain, prob, LMCUT, args.cap, tmp)
+        configs["FD lazy FF"] = lambda: downward(domain, prob, LAZY_FF, args.cap, tmp)
+    rounds: dict[str, list[Run]] = {name: [] for name in configs}
+    for _ in range(args.repeat):
+        for name, run in configs.items():
+            rounds[name].append(run())
+    runs = {name: _median(found) for name, found in rounds.items()}
+    runs.update({name: run() for name, run in once.items()})
     return runs
+
+
+def _median(runs: list[Run]) -> Run:
+    """The run of median seconds (a capped run counts as inf)."""
+    return sorted(runs, key=lambda r: r.seconds)[len(runs) // 2]
 
 
 def bench_loop(task: str, m: int, n: int, tmp: Path) -> None:
@@ -200,6 +217,13 @@ def main() -> None:
     ap.add_argument("--max-memory", default="2G", help="our searches' --max-memory")
     ap.add_argument("--no-fd", dest="fd", action="store_false")
     ap.add_argument("--no-dijkstra", dest="dijkstra", action="store_false")
+    ap.add_argument("--no-lmcut", dest="lmcut", action="store_false", help="skip FD's A*+LM-cut")
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=3,
+        help="rounds of our runs and FD lazy FF, interleaved; the median is shown",
+    )
     ap.add_argument("--loop", action="store_true", help="only the in-loop re-search table")
     args = ap.parse_args()
     rows = [tuple(int(x) for x in r.split("x")) for r in args.rows]
@@ -213,9 +237,10 @@ def main() -> None:
                 for m, n in rows:
                     bench_loop(task, m, n, Path(tmp))
         return
-    print("\n## Cluttered tables: whole-process first guide (cost, |P|, seconds, peak RSS)\n")
+    print("\n## Cluttered tables: whole-process first guide (cost, |P|, seconds, peak RSS)")
+    print(f"median of {args.repeat} interleaved rounds (Dijkstra, LM-cut: one run)\n")
     cols = ["astar", "W=1.25", "W=2"] + ["dijkstra"] * args.dijkstra
-    cols += ["FD LM-cut", "FD lazy FF"] * args.fd
+    cols += (["FD LM-cut"] * args.lmcut + ["FD lazy FF"]) * args.fd
     print("| task | m / n | " + " | ".join(cols) + " | W=1.25 / lazy FF s |")
     print("|---|---|" + "---|" * len(cols) + "---|")
     with tempfile.TemporaryDirectory() as tmp:

@@ -34,13 +34,14 @@ from heapq import heappop, heappush
 
 import numpy as np
 
+from ltlmanip.planning._layers import relaxed_values
 from ltlmanip.planning._product import SteppableDfa
 from ltlmanip.planning._relaxed import RelaxedGraph
 
 SMALL_PRODUCT = 100_000
 """Relaxed product size (DFA states x (nodes + edges)) up to which the initial values come
 from the heap Dijkstra of :meth:`ProductHeuristic._propagate` (no scipy import, ~0.3 s of a
-small run's start-up); larger ones go to ``scipy.sparse.csgraph``."""
+small run's start-up); larger ones go to ``scipy.sparse.csgraph`` (:mod:`._layers`)."""
 
 
 class ProductHeuristic:
@@ -187,52 +188,25 @@ class ProductHeuristic:
                         heappush(heap, (nd, k))
 
     def _initial_values(self) -> list[float]:
-        """The backward Dijkstra from every accepting (a, qi), run by ``scipy.sparse.csgraph``
-        (small products: by :meth:`_propagate`).
-
-        The relaxed product is built as a sparse matrix with numpy (row = the
-        target of a product edge, column = its source, so a search from the
-        accepting rows walks the edges backwards) and searched in C: the
-        same labels as :meth:`_propagate` from the accepting seeds (the tests
-        compare them), several times faster. Explicit zero entries are edges
-        to ``csgraph``; no (target, source) pair occurs twice (relaxed edges
-        are distinct and never loops, stutters are loops of the relaxed
-        graph), so no entries get summed.
-        """
+        """The backward Dijkstra from every accepting (a, qi): for small products the heap
+        Dijkstra of :meth:`_propagate`, for larger ones ``scipy.sparse.csgraph``, one SCC of
+        DFA states at a time (:func:`._layers.relaxed_values`; the tests compare the two)."""
         n, n_states = self.num_nodes, len(self.states)
-        accepting = np.repeat(np.asarray(self._accepting, dtype=bool), n)
-        if not accepting.any():
+        if not any(self._accepting):
             return [math.inf] * (n_states * n)
         if n_states * (n + len(self.graph.src)) <= SMALL_PRODUCT:  # beats importing scipy
-            self.values = [0.0 if acc else math.inf for acc in accepting.tolist()]
-            self._propagate([(0.0, int(i)) for i in np.flatnonzero(accepting)])
+            self.values = [0.0 if acc else math.inf for acc in self._accepting for _ in range(n)]
+            self._propagate([(0.0, i) for i, v in enumerate(self.values) if v == 0.0])
             return self.values
-        from scipy.sparse import csr_matrix
-        from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
-
-        table = np.asarray(self._table, dtype=np.int64)
-        node_letter = np.asarray(self._node_letter, dtype=np.int64)
-        src_node, dst_node = self.graph.src, self.graph.dst
-        rows_q = np.arange(n_states, dtype=np.int64)[:, None]
-        nodes = np.arange(n, dtype=np.int64)
-        # relaxed edge (a, qi) -> (b, delta(qi, L(b))) and stutter (a, qi) -> (a, delta(qi, L(a)))
-        source = np.concatenate([(rows_q * n + src_node).ravel(), (rows_q * n + nodes).ravel()])
-        target = np.concatenate(
-            [
-                (table[:, node_letter[dst_node]] * n + dst_node).ravel(),
-                (table[:, node_letter] * n + nodes).ravel(),
-            ]
+        values = relaxed_values(
+            self.graph.src,
+            self.graph.dst,
+            np.asarray(self.cost, dtype=np.float64),
+            np.asarray(self._node_letter, dtype=np.int64),
+            np.asarray(self._table, dtype=np.int64),
+            np.asarray(self._accepting, dtype=bool),
         )
-        edge_cost = np.asarray(self.cost, dtype=np.float64)
-        cost = np.concatenate([np.tile(edge_cost, n_states), np.zeros(n_states * n)])
-        keep = (source != target) & ~accepting[source]  # accepting labels are 0 already
-        keep &= np.isfinite(cost)  # banned edges
-        size = n_states * n
-        matrix = csr_matrix((cost[keep], (target[keep], source[keep])), shape=(size, size))
-        dist = csgraph_dijkstra(
-            matrix, directed=True, indices=np.flatnonzero(accepting), min_only=True
-        )
-        return dist.tolist()
+        return values.ravel().tolist()
 
 
 def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[int], list[list[int]]]:

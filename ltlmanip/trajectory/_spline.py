@@ -10,13 +10,17 @@ validated polyline, so every sample of it is checked.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 
 class SplinePath:
     """Clamped cubic spline through ``waypoints`` (shape (m >= 2, n_joints))."""
 
     def __init__(self, waypoints: np.ndarray):
+        # scipy.interpolate costs ~0.3 s to import: paid by the first spline,
+        # not by every command that imports the trajectory package (plan
+        # --task-only, check, dfa never build one).
+        from scipy.interpolate import CubicSpline
+
         self.waypoints = np.asarray(waypoints, dtype=float)
         steps = np.linalg.norm(np.diff(self.waypoints, axis=0), axis=1)
         self.knots = np.concatenate([[0.0], np.cumsum(steps)])
