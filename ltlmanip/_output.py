@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 from ltlmanip.errors import OutputDirectoryError, OutputExistsError
@@ -32,6 +31,8 @@ def write_output(path: str | Path, text: str, *, force: bool = False) -> Path:
     path = Path(path)
     if path.exists() and not force:
         raise OutputExistsError(path)
+    import tempfile  # 4 ms of start-up (shutil, random): only when a file is written
+
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as fh:

@@ -1,20 +1,18 @@
 """The library entry point: plan a (scene file, spec file) problem.
 
 ``ltlmanip plan``, ``compare`` and ``batch`` all go through :func:`plan_files`.
+Loading a problem and its first guide live in :mod:`ltlmanip.problem`
+(re-exported here), so commands that only search do not import the loop.
 """
 
 from __future__ import annotations
 
-import hashlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ltlmanip.automaton import Dfa
-from ltlmanip.errors import UnsatisfiableError
-from ltlmanip.ltl import Formula
 from ltlmanip.plan import (
     ActionKind,
     IterationStats,
@@ -25,7 +23,7 @@ from ltlmanip.plan import (
     Trajectory,
     letter_of,
 )
-from ltlmanip.planning import SearchResult
+from ltlmanip.problem import Problem, first_guide, load_problem
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import (
     LoopConfig,
@@ -67,74 +65,6 @@ class PlanOptions:
     loop: LoopConfig | None = None
     """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the
     defaults. Its budgets are replaced by ``query_time`` / ``time_limit`` as resolved."""
-
-
-@dataclass(frozen=True)
-class Problem:
-    """A loaded (scene, spec) pair with its DFA."""
-
-    scene: Scene
-    formula: Formula
-    """The parsed, co-safe formula (negation normal form)."""
-    dfa: Dfa
-    """The minimal DFA of the formula."""
-    inputs: dict
-    """Paths and SHA-256 of the scene and spec files, and the formula text."""
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
-    """Load and check a scene and a spec: names in the spec must exist in the scene."""
-    from ltlmanip.automaton import build_dfa
-    from ltlmanip.ltl import check_cosafe, check_names, parse_file
-    from ltlmanip.scene import load_scene
-
-    scene_path, spec_path = Path(scene_path), Path(spec_path)
-    scene = load_scene(scene_path)
-    formula = parse_file(spec_path)
-    check_names(formula, [o.name for o in scene.objects], scene.labels, source=str(spec_path))
-    formula = check_cosafe(formula)
-    dfa = build_dfa(formula)
-    inputs = {
-        "scene": str(scene_path),
-        "scene_sha256": _sha256(scene_path),
-        "spec": str(spec_path),
-        "spec_sha256": _sha256(spec_path),
-        "formula": str(formula),
-    }
-    return Problem(scene, formula, dfa, inputs)
-
-
-def first_guide(
-    problem: Problem,
-    *,
-    abstraction: str,
-    search: str,
-    weight: float | None = None,
-    max_memory: float | None = 4 * 1024**3,
-) -> SearchResult:
-    """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
-    from ltlmanip.planning import plan_task
-
-    result = plan_task(
-        problem.scene,
-        problem.formula,
-        abstraction=abstraction,
-        search=search,
-        dfa=problem.dfa,
-        weight=weight,
-        max_memory=max_memory,
-    )
-    if result.guide is None:
-        raise UnsatisfiableError(
-            f"{problem.inputs['spec']}: unsatisfiable in this scene {problem.inputs['scene']}: "
-            f"the whole reachable product ({result.stats.generated} nodes, {abstraction} "
-            "abstraction) has no accepting node"
-        )
-    return result
 
 
 def open_backend(problem: Problem, options: PlanOptions = PlanOptions()) -> MotionBackend:

@@ -21,7 +21,7 @@ def check(scene: str, spec: str | None) -> None:
     for line in scene_summary(loaded):
         click.echo(line)
     if spec is not None:
-        from ltlmanip.api import load_problem
+        from ltlmanip.problem import load_problem
 
         problem = load_problem(scene, spec)
         dfa = problem.dfa

@@ -85,9 +85,9 @@ def compare(
 def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") -> list[dict]:
     """One row per abstraction: first-guide statistics over ``runs`` searches."""
     from ltlmanip.abstraction import ABSTRACTIONS
-    from ltlmanip.api import load_problem
     from ltlmanip.errors import UnsatisfiableError
     from ltlmanip.planning import SEARCHES, check_guide
+    from ltlmanip.problem import load_problem
 
     problem = load_problem(scene, spec)
     rows: list[dict[str, Any]] = []
@@ -174,8 +174,8 @@ def full_rows(
     one at a time so the timings do not compete. ``per_seed`` lists every run.
     """
     from ltlmanip.abstraction import ABSTRACTIONS
-    from ltlmanip.api import load_problem
     from ltlmanip.batch import LocalEngine
+    from ltlmanip.problem import load_problem
 
     load_problem(scene, spec)  # bad input is reported here, before any process starts
     names = tuple(ABSTRACTIONS) if abstractions is None else abstractions

@@ -32,8 +32,8 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
     costs. The spec's DFA is compiled into the domain; see docs/search.md.
     Example: fast-downward.py DIR/domain.pddl DIR/problem.pddl --search "astar(lmcut())".
     """
-    from ltlmanip.api import load_problem
     from ltlmanip.pddl import export_pddl, write_pddl
+    from ltlmanip.problem import load_problem
 
     problem = load_problem(scene, spec)
     task = export_pddl(problem.scene, problem.dfa, abstraction=abstraction)

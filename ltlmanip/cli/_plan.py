@@ -241,7 +241,7 @@ def task_only_plan(
     max_memory: float | None = DEFAULT_MAX_MEMORY,
 ) -> SearchResult:
     """Load the problem and find the first guide (checked); raise if none exists."""
-    from ltlmanip.api import first_guide, load_problem
+    from ltlmanip.problem import first_guide, load_problem
 
     return first_guide(
         load_problem(scene, spec),

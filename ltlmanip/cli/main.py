@@ -2,7 +2,8 @@
 
 Commands live one per module in this package and are imported lazily (so
 ``ltlmanip dfa`` does not pay for importing OMPL or viser). Add a command by
-adding its ``"name": "module:function"`` entry to :data:`COMMANDS`.
+adding its ``"name": ("module:function", "one line of help")`` entry to
+:data:`COMMANDS`.
 """
 
 from __future__ import annotations
@@ -17,35 +18,50 @@ import click
 from ltlmanip import __version__
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
 
-COMMANDS: dict[str, str] = {
-    "dfa": "ltlmanip.cli._dfa:dfa",
-    "export-pddl": "ltlmanip.cli._export_pddl:export_pddl_command",
-    "validate": "ltlmanip.cli._validate:validate",
-    "view": "ltlmanip.cli._view:view",
-    "batch": "ltlmanip.cli._batch:batch",
-    "check": "ltlmanip.cli._check:check",
-    "compare": "ltlmanip.cli._compare:compare",
-    "plan": "ltlmanip.cli._plan:plan",
-    "motion": "ltlmanip.cli._motion:motion",
-    "export": "ltlmanip.cli._export:export",
-    "plot": "ltlmanip.cli._plot:plot",
-    "new-scene": "ltlmanip.cli._new_scene:new_scene",
+COMMANDS: dict[str, tuple[str, str]] = {
+    "batch": ("ltlmanip.cli._batch:batch", "Run a manifest of benchmark sweeps (docs/batch.md)."),
+    "check": ("ltlmanip.cli._check:check", "Validate a scene (and a spec against it)."),
+    "compare": (
+        "ltlmanip.cli._compare:compare",
+        "Plan a spec with each abstraction, side by side.",
+    ),
+    "dfa": ("ltlmanip.cli._dfa:dfa", "Build a spec's minimal DFA (text, JSON or Graphviz)."),
+    "export": ("ltlmanip.cli._export:export", "Write a plan's trajectories as ROS JSON or CSV."),
+    "export-pddl": (
+        "ltlmanip.cli._export_pddl:export_pddl_command",
+        "Write scene x spec as a PDDL domain and problem.",
+    ),
+    "motion": ("ltlmanip.cli._motion:motion", "Plan one motion, to debug the continuous side."),
+    "new-scene": ("ltlmanip.cli._new_scene:new_scene", "Write a commented starter scene and spec."),
+    "plan": ("ltlmanip.cli._plan:plan", "Plan a spec in a scene and write the plan (main job)."),
+    "plot": (
+        "ltlmanip.cli._plot:plot",
+        "Plot a plan's joint positions, velocities, accelerations.",
+    ),
+    "validate": ("ltlmanip.cli._validate:validate", "Check a plan independently of the planner."),
+    "view": ("ltlmanip.cli._view:view", "Show a scene (and a plan) in the browser."),
 }
-"""Command name -> ``module:attribute`` of its click command."""
+"""Command name -> (``module:attribute`` of its click command, one line for ``--help``)."""
 
 
 class LazyGroup(click.Group):
-    """A group whose commands are imported only when used."""
+    """A group whose commands are imported only when used (``--help`` imports none)."""
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(COMMANDS)
 
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
-        target = COMMANDS.get(cmd_name)
-        if target is None:
+        found = COMMANDS.get(cmd_name)
+        if found is None:
             return None
-        module_name, attr = target.split(":")
+        module_name, attr = found[0].split(":")
         return getattr(importlib.import_module(module_name), attr)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list from :data:`COMMANDS`, without importing the commands (some
+        import OMPL, viser or Dask: 0.7 s for ``ltlmanip --help``)."""
+        with formatter.section("Commands"):
+            formatter.write_dl([(name, COMMANDS[name][1]) for name in self.list_commands(ctx)])
 
     def invoke(self, ctx: click.Context):
         """Run the command; an ltlmanip error becomes its message and exit code."""

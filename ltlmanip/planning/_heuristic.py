@@ -52,9 +52,11 @@ class ProductHeuristic:
         self.graph = graph = RelaxedGraph(abstraction)
         self.num_nodes = graph.num_nodes
         """Relaxed nodes (the stride of :attr:`values`)."""
-        letters = np.unique(graph.letters)
-        self._node_letter = np.searchsorted(letters, graph.letters).tolist()
-        self.states, self._table = _dfa_states(dfa, letters.tolist())
+        node_letters = graph.letters.tolist()
+        letters = sorted(set(node_letters))  # not np.unique: it imports numpy.ma (10 ms)
+        letter_index = {letter: i for i, letter in enumerate(letters)}
+        self._node_letter = [letter_index[letter] for letter in node_letters]
+        self.states, self._table = _dfa_states(dfa, letters)
         """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
         self.state_index: dict[int, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]

@@ -1,0 +1,87 @@
+"""A loaded (scene file, spec file) problem and its first guide.
+
+Kept apart from :mod:`ltlmanip.api` (which re-exports both) so that the
+commands that only load and search (``plan --task-only``, ``check``,
+``export-pddl``) import neither the synergy loop nor the plan model:
+about a third of a small ``plan --task-only`` run's start-up.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from ltlmanip.automaton import Dfa
+from ltlmanip.errors import UnsatisfiableError
+from ltlmanip.ltl import Formula
+from ltlmanip.planning import SearchResult
+from ltlmanip.scene import Scene
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A loaded (scene, spec) pair with its DFA."""
+
+    scene: Scene
+    formula: Formula
+    """The parsed, co-safe formula (negation normal form)."""
+    dfa: Dfa
+    """The minimal DFA of the formula."""
+    inputs: dict
+    """Paths and SHA-256 of the scene and spec files, and the formula text."""
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
+    """Load and check a scene and a spec: names in the spec must exist in the scene."""
+    from ltlmanip.automaton import build_dfa
+    from ltlmanip.ltl import check_cosafe, check_names, parse_file
+    from ltlmanip.scene import load_scene
+
+    scene_path, spec_path = Path(scene_path), Path(spec_path)
+    scene = load_scene(scene_path)
+    formula = parse_file(spec_path)
+    check_names(formula, [o.name for o in scene.objects], scene.labels, source=str(spec_path))
+    formula = check_cosafe(formula)
+    dfa = build_dfa(formula)
+    inputs = {
+        "scene": str(scene_path),
+        "scene_sha256": _sha256(scene_path),
+        "spec": str(spec_path),
+        "spec_sha256": _sha256(spec_path),
+        "formula": str(formula),
+    }
+    return Problem(scene, formula, dfa, inputs)
+
+
+def first_guide(
+    problem: Problem,
+    *,
+    abstraction: str,
+    search: str,
+    weight: float | None = None,
+    max_memory: float | None = 4 * 1024**3,
+) -> SearchResult:
+    """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
+    from ltlmanip.planning import plan_task
+
+    result = plan_task(
+        problem.scene,
+        problem.formula,
+        abstraction=abstraction,
+        search=search,
+        dfa=problem.dfa,
+        weight=weight,
+        max_memory=max_memory,
+    )
+    if result.guide is None:
+        raise UnsatisfiableError(
+            f"{problem.inputs['spec']}: unsatisfiable in this scene {problem.inputs['scene']}: "
+            f"the whole reachable product ({result.stats.generated} nodes, {abstraction} "
+            "abstraction) has no accepting node"
+        )
+    return result
