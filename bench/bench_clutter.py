@@ -17,7 +17,8 @@ wastar W = 1.25 and 2, dijkstra capped by ``--cap`` seconds and
 ``lazy_greedy([ff()], preferred=[ff()])``, capped the same way. Peak memory
 is the process's maximum RSS from ``os.wait4`` (FD: the driver and the
 planner processes it waited for). Needs ``pip install 'ltlmanip[bench]'``
-for FD.
+for FD. Every configuration runs ``--repeat`` times, interleaved, and the
+median is shown; the first round also writes the byte-code caches.
 """
 
 from __future__ import annotations
@@ -44,6 +45,10 @@ ROWS = [(5, 12), (8, 20), (10, 30), (12, 40), (16, 60), (20, 100)]
 SPECS = {"serving": "serving_phi4", "bar": "bar_phi2"}
 LMCUT = "astar(lmcut())"
 LAZY_FF = "lazy_greedy([ff()], preferred=[ff()])"
+USER_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+"""The environment of the timed processes, as on a user's machine: Python may cache byte code.
+(With PYTHONDONTWRITEBYTECODE set, as in some sandboxes, an editable install recompiles its
+~50 modules in every process: +80 ms a run. FD's files were compiled by pip.)"""
 
 
 @dataclass(frozen=True)
@@ -65,7 +70,7 @@ def run_process(cmd: list[str], cap: float, cwd: Path) -> tuple[int | None, str,
     with out.open("w") as sink:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=sink, stderr=subprocess.STDOUT,
-                                start_new_session=True)  # fmt: skip
+                                start_new_session=True, env=USER_ENV)  # fmt: skip
         killed = threading.Event()
 
         def kill() -> None:
@@ -237,6 +242,8 @@ def main() -> None:
                 for m, n in rows:
                     bench_loop(task, m, n, Path(tmp))
         return
+    warm = "import ltlmanip.api, ltlmanip.cli._plan, ltlmanip.pddl"  # byte-code caches
+    subprocess.run([sys.executable, "-c", warm], env=USER_ENV, check=True)
     print("\n## Cluttered tables: whole-process first guide (cost, |P|, seconds, peak RSS)")
     print(f"median of {args.repeat} interleaved rounds (Dijkstra, LM-cut: one run)\n")
     cols = ["astar", "W=1.25", "W=2"] + ["dijkstra"] * args.dijkstra
