@@ -17,6 +17,7 @@ from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.api import load_problem
 from ltlmanip.automaton import build_dfa
 from ltlmanip.planning import Weights, dijkstra
+from ltlmanip.planning import _heuristic as heuristic_module
 from ltlmanip.planning._heuristic import ProductHeuristic
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -134,8 +135,10 @@ def test_a_letter_no_location_gives_is_proved_unreachable_by_the_relaxation():
         assert easy(v0, dfa.step_mask(dfa.initial, 0)) < math.inf
 
 
-def test_initial_labels_equal_the_heap_dijkstra_labels():
-    """The initial build (scipy's Dijkstra on a sparse matrix) equals the heap Dijkstra's labels."""
+def test_initial_labels_equal_the_heap_dijkstra_labels(monkeypatch):
+    """The initial build (scipy's Dijkstra, one SCC at a time) equals the heap Dijkstra's labels."""
+    monkeypatch.setattr(heuristic_module, "SMALL_PRODUCT", 0)
+    monkeypatch.setattr(heuristic_module, "COLD_SMALL_PRODUCT", 0)
     for scene, spec in [("bar_k3_occupied", "bar_phi2"), ("serving", "serving_phi4")]:
         problem = load_problem(ROOT / f"scenes/{scene}.toml", ROOT / f"specs/{spec}.ltl")
         for cls in ABSTRACTIONS.values():

@@ -29,6 +29,7 @@ them can reach acceptance either, so the search prunes them.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping
 from heapq import heappop, heappush
 
@@ -40,8 +41,12 @@ from ltlmanip.planning._relaxed import RelaxedGraph
 
 SMALL_PRODUCT = 100_000
 """Relaxed product size (DFA states x (nodes + edges)) up to which the initial values come
-from the heap Dijkstra of :meth:`ProductHeuristic._propagate` (no scipy import, ~0.3 s of a
-small run's start-up); larger ones go to ``scipy.sparse.csgraph`` (:mod:`._layers`)."""
+from the heap Dijkstra of :meth:`ProductHeuristic._propagate` once scipy is imported (by IK,
+say); larger ones go to ``scipy.sparse.csgraph`` (:mod:`._layers`, ~4x faster per node)."""
+COLD_SMALL_PRODUCT = 600_000
+"""The same bound while ``scipy.sparse.csgraph`` is not imported yet: importing it costs
+~0.18 s, what the heap Dijkstra spends on ~450 k (measured: 207 k in 85 ms; bar_k3_occupied
+phi2, Table 5.2's rows, stays below it)."""
 
 
 class ProductHeuristic:
@@ -196,7 +201,8 @@ class ProductHeuristic:
         n, n_states = self.num_nodes, len(self.states)
         if not any(self._accepting):
             return [math.inf] * (n_states * n)
-        if n_states * (n + len(self.graph.src)) <= SMALL_PRODUCT:  # beats importing scipy
+        small = COLD_SMALL_PRODUCT if "scipy.sparse.csgraph" not in sys.modules else SMALL_PRODUCT
+        if n_states * (n + len(self.graph.src)) <= small:
             self.values = [0.0 if acc else math.inf for acc in self._accepting for _ in range(n)]
             self._propagate([(0.0, i) for i, v in enumerate(self.values) if v == 0.0])
             return self.values
