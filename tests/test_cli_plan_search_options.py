@@ -57,3 +57,10 @@ def test_a_search_past_its_budget_exits_7_with_the_problem_size(tmp_path):
     assert proc.returncode == EXIT_MEMORY, proc.stderr
     assert "memory budget of 1 MiB" in proc.stderr
     assert "3 objects, 6 locations" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_heuristic_past_the_budget_exits_7_before_the_search_starts():
+    result = _plan("--max-memory", "100K")
+    assert result.exit_code == EXIT_MEMORY, result.output
+    assert "astar's heuristic stopped at the search's memory budget of 100 KiB" in result.output
+    assert "Traceback" not in result.output

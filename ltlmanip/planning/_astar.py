@@ -29,7 +29,14 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.errors import PlanningTimeoutError
-from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_memory, problem_size
+from ltlmanip.planning._budget import (
+    CHECK_EVERY,
+    DEFAULT_MAX_MEMORY,
+    NO_LIMITS,
+    BuildLimits,
+    check_memory,
+    problem_size,
+)
 from ltlmanip.planning._dijkstra import search_result
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
@@ -46,12 +53,14 @@ Successor = tuple[int, float, int, int, int]
 class SharedSearch:
     """What the searches of one (abstraction, DFA) pair share across calls."""
 
-    def __init__(self, abstraction: Abstraction, dfa: SteppableDfa):
+    def __init__(
+        self, abstraction: Abstraction, dfa: SteppableDfa, limits: BuildLimits = NO_LIMITS
+    ):
         t0 = perf_counter()
         self.abstraction = abstraction
         self.dfa = dfa
         self.product = Product(abstraction, dfa)
-        self.heuristic = ProductHeuristic(abstraction, dfa)
+        self.heuristic = ProductHeuristic(abstraction, dfa, limits)
         self.successors: dict[int, list[Successor]] = {}
         """Expanded abstraction node -> its successors."""
         self.cached = 0
@@ -91,11 +100,14 @@ class SearchContext:
         self.searches = 0
         """Searches run with this context."""
 
-    def get(self, abstraction: Abstraction, dfa: SteppableDfa) -> SharedSearch:
-        """The shared state of this (abstraction, DFA) pair, built on first use."""
+    def get(
+        self, abstraction: Abstraction, dfa: SteppableDfa, limits: BuildLimits = NO_LIMITS
+    ) -> SharedSearch:
+        """The shared state of this (abstraction, DFA) pair, built on first use (within
+        ``limits``: the first search's deadline and memory budget)."""
         shared = self.shared
         if shared is None or shared.abstraction is not abstraction or shared.dfa is not dfa:
-            shared = self.shared = SharedSearch(abstraction, dfa)
+            shared = self.shared = SharedSearch(abstraction, dfa, limits)
         return shared
 
 
@@ -122,10 +134,11 @@ def astar(
         raise ValueError(f"the heuristic weight must be >= 1 and finite, got {weight!r}")
     t0 = perf_counter()
     ctx = context if context is not None else SearchContext()
-    shared = ctx.get(abstraction, dfa)
+    limits = BuildLimits(deadline, max_memory, problem_size(abstraction))
+    shared = ctx.get(abstraction, dfa, limits)
     over = weights.overrides if weights is not None else {}
     bans = weights.banned_ids if weights is not None else frozenset()
-    shared.heuristic.sync(over, bans)
+    shared.heuristic.sync(over, bans, limits)
     name = "astar" if weight == 1.0 else "wastar"
     goal, best, parent, expanded = _run(shared, over, bans, weight, deadline, max_memory, name)
     ctx.searches += 1

@@ -14,7 +14,10 @@ too.
 
 from __future__ import annotations
 
-from ltlmanip.errors import SearchMemoryError
+from dataclasses import dataclass
+from time import perf_counter
+
+from ltlmanip.errors import PlanningTimeoutError, SearchMemoryError
 
 DEFAULT_MAX_MEMORY = 4 * 1024**3
 """Default budget per search in bytes (4 GiB)."""
@@ -26,6 +29,48 @@ SUCCESSOR_BYTES = 170
 """Per cached successor of an expanded node (A*'s reuse lists)."""
 CHECK_EVERY = 4096
 """Expansions between two budget (and deadline) checks."""
+RELAXED_NODE_BYTES = 450
+"""Per relaxed-graph node of the heuristic (its key tuple, index entry, letter; measured
+98 k nodes in 43 MB, bar clutter 8/20), and a config's share before the nodes exist."""
+RELAXED_EDGE_BYTES = 40
+"""Per relaxed edge (source and target in lists, then numpy arrays)."""
+VALUE_BYTES = 80
+"""Per relaxed product node (DFA states x relaxed nodes): its value as a Python float in a
+list, the numpy array and scipy's work arrays (measured 43-66 B at the peak)."""
+
+
+@dataclass(frozen=True)
+class BuildLimits:
+    """What bounds building A*'s heuristic: the search's deadline and memory budget.
+
+    The relaxed graph and its product with the DFA are built before the
+    first expansion, and on a spec that names many objects they are what
+    grows (configs are roughly the label classes to the power of the named
+    objects), so they are held to the same limits as the search.
+    """
+
+    deadline: float | None = None
+    """``time.perf_counter()`` value past which the build raises PlanningTimeoutError."""
+    max_memory: float | None = DEFAULT_MAX_MEMORY
+    """Bytes (None: no limit) past which it raises SearchMemoryError."""
+    problem: str = ""
+    """The problem's size for the messages ('8 objects, 20 locations (manip abstraction)')."""
+
+    def check(self, what: str, used: int) -> None:
+        """Raise if the deadline has passed or ``used`` bytes exceed the budget."""
+        if self.deadline is not None and perf_counter() > self.deadline:
+            raise PlanningTimeoutError(f"building the search heuristic ran out of time at {what}")
+        if self.max_memory is not None and used > self.max_memory:
+            raise SearchMemoryError(
+                f"astar's heuristic stopped at the search's memory budget of "
+                f"{format_bytes(self.max_memory)} (--max-memory): about {format_bytes(used)} "
+                f"for {what}, on {self.problem}; its relaxation grows with the objects the "
+                "spec names: name fewer, or give a larger --max-memory"
+            )
+
+
+NO_LIMITS = BuildLimits(max_memory=None)
+"""No deadline, no memory budget (a heuristic built outside a search: tests, PDDL export)."""
 
 
 def estimate(generated: int, heap: int, successors: int = 0) -> int:
@@ -75,10 +120,11 @@ def parse_bytes(text: str) -> int:
     return int(value * scale)
 
 
-def problem_size(abstraction, n_states: int) -> str:
+def problem_size(abstraction, n_states: int | None = None) -> str:
     """'8 objects, 20 locations, 7 DFA states seen (manip abstraction)'."""
     lay = abstraction.layout
+    states = "" if n_states is None else f", {n_states} DFA states seen"
     return (
-        f"{len(lay.object_names)} objects, {len(lay.location_names)} locations, "
-        f"{n_states} DFA states seen ({abstraction.name} abstraction)"
+        f"{len(lay.object_names)} objects, {len(lay.location_names)} locations"
+        f"{states} ({abstraction.name} abstraction)"
     )

@@ -35,6 +35,7 @@ from heapq import heappop, heappush
 
 import numpy as np
 
+from ltlmanip.planning._budget import NO_LIMITS, VALUE_BYTES, BuildLimits
 from ltlmanip.planning._layers import relaxed_values
 from ltlmanip.planning._product import SteppableDfa
 from ltlmanip.planning._relaxed import RelaxedGraph
@@ -52,9 +53,11 @@ phi2, Table 5.2's rows, stays below it)."""
 class ProductHeuristic:
     """h(u, q) for one (abstraction, DFA) pair; :meth:`sync` it with the weights before a search."""
 
-    def __init__(self, abstraction, dfa: SteppableDfa):
+    def __init__(self, abstraction, dfa: SteppableDfa, limits: BuildLimits = NO_LIMITS):
         self.abstraction = abstraction
-        self.graph = graph = RelaxedGraph(abstraction)
+        self.limits = limits
+        """Deadline and memory budget of building (and, after a ban, rebuilding) the values."""
+        self.graph = graph = RelaxedGraph(abstraction, limits)
         self.num_nodes = graph.num_nodes
         """Relaxed nodes (the stride of :attr:`values`)."""
         node_letters = graph.letters.tolist()
@@ -103,11 +106,17 @@ class ProductHeuristic:
     # -- weights ------------------------------------------------------------
 
     def sync(
-        self, overrides: Mapping[tuple[int, int], float], bans: frozenset[int] = frozenset()
+        self,
+        overrides: Mapping[tuple[int, int], float],
+        bans: frozenset[int] = frozenset(),
+        limits: BuildLimits | None = None,
     ) -> int:
         """Lower relaxed costs to the overrides seen since the last call and apply new pair
         bans (an edge all of whose grasps/places are banned gets cost inf; the values are
-        then recomputed, since bans raise distances). Returns the edges lowered."""
+        then recomputed, since bans raise distances, within ``limits``: the calling
+        search's). Returns the edges lowered."""
+        if limits is not None:
+            self.limits = limits
         lowered: list[int] = []
         seen = self._seen
         for key, w in overrides.items():
@@ -199,6 +208,8 @@ class ProductHeuristic:
         Dijkstra of :meth:`_propagate`, for larger ones ``scipy.sparse.csgraph``, one SCC of
         DFA states at a time (:func:`._layers.relaxed_values`; the tests compare the two)."""
         n, n_states = self.num_nodes, len(self.states)
+        what = f"the relaxed product ({n_states} DFA states x {n:,} relaxed nodes)"
+        self.limits.check(what, self.graph.bytes + n_states * n * VALUE_BYTES)
         if not any(self._accepting):
             return [math.inf] * (n_states * n)
         small = COLD_SMALL_PRODUCT if "scipy.sparse.csgraph" not in sys.modules else SMALL_PRODUCT
@@ -213,6 +224,7 @@ class ProductHeuristic:
             np.asarray(self._node_letter, dtype=np.int64),
             np.asarray(self._table, dtype=np.int64),
             np.asarray(self._accepting, dtype=bool),
+            check=lambda: self.limits.check(what, 0),  # the deadline, between two SCCs
         )
         return values.ravel().tolist()
 

@@ -24,6 +24,8 @@ never holds more than one SCC's edges.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 
@@ -34,12 +36,14 @@ def relaxed_values(
     node_letter: np.ndarray,
     table: np.ndarray,
     accepting: np.ndarray,
+    check: Callable[[], None] | None = None,
 ) -> np.ndarray:
     """Values V[q, a] of the relaxed product (shape: DFA states x relaxed nodes).
 
     ``src``/``dst``/``cost``: the relaxed edges (cost >= 0, inf for a banned
     edge); ``node_letter[a]``: the letter index of relaxed node a;
     ``table[q, l]``: the DFA step on letter index l; ``accepting[q]``.
+    ``check`` is called before each SCC (a deadline check may raise there).
     """
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
@@ -51,6 +55,8 @@ def relaxed_values(
     src, dst, cost = src[finite], dst[finite], cost[finite]
     dst_letter = node_letter[dst]
     for scc in _sccs_sinks_first(table):
+        if check is not None:
+            check()
         k = len(scc)
         local = np.full(n_states, -1, dtype=np.int64)
         local[scc] = np.arange(k)

@@ -41,6 +41,13 @@ from collections import deque
 import numpy as np
 
 from ltlmanip.abstraction import GRIPPER, AbstractState
+from ltlmanip.planning._budget import (
+    CHECK_EVERY,
+    NO_LIMITS,
+    RELAXED_EDGE_BYTES,
+    RELAXED_NODE_BYTES,
+    BuildLimits,
+)
 
 NONE, OTHER = -1, -2
 """``held`` values besides a relevant object's index: nothing, an irrelevant object."""
@@ -64,7 +71,9 @@ class RelaxedGraph:
     n_robot + robot class``. Edges are numpy arrays, moves first.
     """
 
-    def __init__(self, abstraction):
+    def __init__(self, abstraction, limits: BuildLimits = NO_LIMITS):
+        self.limits = limits
+        """Deadline and memory budget of the build (checked every few thousand configs)."""
         lay = abstraction.layout
         self.manip = abstraction.name == "manip"
         """Whether moves follow the location graph (else: any location to any other)."""
@@ -129,6 +138,9 @@ class RelaxedGraph:
         start = self.alpha_state(abstraction.decode(abstraction.start()))
         self._build(start[1:4])
         self._lay_out()
+        self.bytes = self.num_nodes * RELAXED_NODE_BYTES + len(self.src) * RELAXED_EDGE_BYTES
+        """Estimated memory of the graph."""
+        limits.check(f"a relaxed graph of {self.num_nodes:,} nodes", self.bytes)
 
     def _lay_out(self) -> None:
         """Number the nodes (config, robot class, at) and write the edge arrays."""
@@ -305,8 +317,11 @@ class RelaxedGraph:
         queue: deque[int] = deque()
         self._add(start, queue)
         configs, add, manips = self.configs, self._add, self._manips
+        per_config = 2 * self.n_robot * RELAXED_NODE_BYTES  # about 2 `at` values per class
         while queue:
             k = queue.popleft()
+            if k % CHECK_EVERY == 0:
+                self.limits.check(f"{len(configs):,} relaxed configs", len(configs) * per_config)
             held, cls, occ = configs[k]
             for r in range(self.n_loc_classes):
                 for target, key in self._manipulations((r, held, cls, occ)):
