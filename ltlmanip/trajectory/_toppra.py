@@ -12,17 +12,20 @@ import logging
 import math
 
 import numpy as np
-import toppra
-import toppra.algorithm
-import toppra.constraint
-import toppra.interpolator
 from scipy.interpolate import make_interp_spline
 
 from ltlmanip.errors import TimingError
 from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import Limits
+from ltlmanip.trajectory._pyplot import deferred_pyplot
 from ltlmanip.trajectory._quintic import Points
 from ltlmanip.trajectory._spline import SplinePath
+
+with deferred_pyplot():  # toppra imports pyplot for plots we never draw: 0.3 s a process
+    import toppra
+    import toppra.algorithm
+    import toppra.constraint
+    import toppra.interpolator
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
