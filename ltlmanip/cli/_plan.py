@@ -60,8 +60,8 @@ DEFAULT_SEARCH = "astar"
     "--max-memory",
     default="4G",
     show_default=True,
-    help="Memory budget of each product search (bytes, or with K/M/G: 512M, 2G); past it "
-    "the search stops with exit code 7.",
+    help="Memory budget of each product search and of building A*'s heuristic (bytes, or "
+    "with K/M/G: 512M, 2G); past it the search stops with exit code 7.",
 )
 @click.option(
     "--planner", default=None, help="OMPL geometric planner [default: the scene's, else KPIECE1]."
@@ -126,9 +126,9 @@ def plan(
     ran out (the partial plan is still written), 7 if a product search hit
     --max-memory.
 
-    The default search, astar, returns a minimum-cost guide. For large
-    tables, --search wastar --weight W returns one costing at most W times
-    the minimum, usually faster (docs/search.md).
+    The default search, astar, returns a minimum-cost guide. Where it
+    expands many nodes, --search wastar --weight W returns one costing at
+    most W times the minimum, usually with fewer (docs/search.md).
     """
     memory = _memory_option(max_memory)
     if weight is not None and search != "wastar":
