@@ -34,7 +34,7 @@ def deferred_pyplot() -> Iterator[None]:
         yield  # already paid for
         return
     parent, pyplot = _Deferred("matplotlib"), _Deferred("matplotlib.pyplot")
-    parent.pyplot = pyplot  # ``import matplotlib.pyplot as plt`` reads it from the parent
+    vars(parent)["pyplot"] = pyplot  # ``import matplotlib.pyplot as plt`` reads it there
     sys.modules["matplotlib"], sys.modules["matplotlib.pyplot"] = parent, pyplot
     try:
         yield
