@@ -45,6 +45,18 @@ def product_dijkstra(src, dst, cost, node_letter, table, accepting) -> np.ndarra
     return out
 
 
+def heuristic_instance(h: ProductHeuristic):
+    """The arguments of ``relaxed_values`` for a heuristic's relaxed product."""
+    return (
+        h.graph.src,
+        h.graph.dst,
+        np.asarray(h.cost),
+        np.asarray(h._node_letter),
+        np.asarray(h._table),
+        np.asarray(h._accepting),
+    )
+
+
 def random_instance(rng: np.random.Generator):
     n, n_states, n_letters = rng.integers(2, 25), rng.integers(1, 7), rng.integers(1, 5)
     pairs = {(int(a), int(b)) for a, b in rng.integers(0, n, size=(rng.integers(0, 3 * n), 2))}
@@ -87,14 +99,7 @@ def test_a_dfa_with_a_cycle_between_states_is_solved_as_one_scc():
         h = ProductHeuristic(cls(problem.scene, dfa.propositions), dfa)
         table = np.asarray(h._table)
         assert any(len(scc) > 1 for scc in _sccs_sinks_first(table))
-        instance = (
-            h.graph.src,
-            h.graph.dst,
-            np.asarray(h.cost),
-            np.asarray(h._node_letter),
-            table,
-            np.asarray(h._accepting),
-        )
+        instance = heuristic_instance(h)
         assert np.array_equal(relaxed_values(*instance), product_dijkstra(*instance))
 
 
@@ -103,12 +108,5 @@ def test_bundled_pairs_equal_the_plain_product_dijkstra():
         problem = load_problem(ROOT / f"scenes/{scene}.toml", ROOT / f"specs/{spec}.ltl")
         for cls in ABSTRACTIONS.values():
             h = ProductHeuristic(cls(problem.scene, problem.dfa.propositions), problem.dfa)
-            instance = (
-                h.graph.src,
-                h.graph.dst,
-                np.asarray(h.cost),
-                np.asarray(h._node_letter),
-                np.asarray(h._table),
-                np.asarray(h._accepting),
-            )
+            instance = heuristic_instance(h)
             assert np.array_equal(relaxed_values(*instance), product_dijkstra(*instance))
