@@ -52,11 +52,18 @@ def relaxed_values(
     values = np.full((n_states, n), np.inf)
     nodes = np.arange(n)
     finite = np.isfinite(cost)
-    src, dst, cost = src[finite], dst[finite], cost[finite]
+    order = np.argsort(src[finite], kind="stable")  # by source, for the seeds' reduceat
+    src, dst, cost = src[finite][order], dst[finite][order], cost[finite][order]
     dst_letter = node_letter[dst]
+    single = _SingleState(src, dst, n, csr_matrix)
     for scc in _sccs_sinks_first(table):
         if check is not None:
             check()
+        if len(scc) == 1 and not accepting[scc[0]]:
+            q = scc[0]
+            values[q] = single.solve(q, cost, table[q][dst_letter], table[q][node_letter],
+                                     values, dijkstra)  # fmt: skip
+            continue
         k = len(scc)
         local = np.full(n_states, -1, dtype=np.int64)
         local[scc] = np.arange(k)
@@ -104,6 +111,40 @@ def relaxed_values(
         for i, q in enumerate(scc):
             values[q] = dist[i * n : (i + 1) * n]
     return values
+
+
+class _SingleState:
+    """The SCCs of one DFA state (most of them): one fixed backward matrix of the relaxed edges
+    plus a row from the extra source to every node, whose entries alone change per state."""
+
+    def __init__(self, src: np.ndarray, dst: np.ndarray, n: int, csr_matrix):
+        self.src, self.dst, self.n = src, dst, n
+        change = np.flatnonzero(src[1:] != src[:-1]) + 1
+        self.starts = np.concatenate([[0], change]) if len(src) else change
+        """First edge of each source (edges are sorted by source)."""
+        self.heads = src[self.starts]
+        rows = np.concatenate([dst, np.full(n, n)])
+        cols = np.concatenate([src, np.arange(n)])
+        slots = np.arange(1, len(rows) + 1, dtype=np.float64)  # 1-based: no zero is dropped
+        self.matrix = csr_matrix((slots, (rows, cols)), shape=(n + 1, n + 1))
+        self.perm = self.matrix.data.astype(np.int64) - 1
+        """Edge (or extra-source entry) of each stored entry: (target, source) pairs are
+        distinct, so the matrix stored every one of them once."""
+
+    def solve(self, q, cost, edge_next, stutter_next, values, dijkstra) -> np.ndarray:
+        """Values of non-accepting state q, given the values of every state it leads to."""
+        inside = edge_next == q
+        offer = np.where(inside, np.inf, cost + values[edge_next, self.dst])
+        seed = np.full(self.n, np.inf)
+        if len(self.starts):
+            seed[self.heads] = np.minimum.reduceat(offer, self.starts)
+        moved = np.flatnonzero(stutter_next != q)  # a stutter that keeps q is a loop
+        seed[moved] = np.minimum(seed[moved], values[stutter_next[moved], moved])
+        if not np.isfinite(seed).any():
+            return seed  # nothing here reaches acceptance
+        data = np.concatenate([np.where(inside, cost, np.inf), seed])
+        self.matrix.data = data[self.perm]  # inf entries relax nothing
+        return dijkstra(self.matrix, directed=True, indices=self.n)[: self.n]
 
 
 def _sccs_sinks_first(table: np.ndarray) -> list[list[int]]:
