@@ -104,3 +104,56 @@ def test_alpha_sees_blockers_and_what_stands_at_the_robot():
     assert relaxed.alpha_state(on_box)[4] == OTHER
     on_can = start.__class__(start.objects, "T4", None, start.action)
     assert relaxed.alpha_state(on_can)[4] == relaxed.relevant.index(names.index("can"))
+
+
+def _reference_layout(graph):
+    """Nodes and edges the direct way: each config's `at` values by the rule, nested loops."""
+
+    def at_values(r, config):
+        if r >= graph.n_loc_classes or not graph.spot:
+            return [NONE]
+        _, cls, occ = config
+        k = graph._slot[r]
+        used = sum(1 for c in cls if c == r) + (occ[k] if k >= 0 else 0)
+        out = [NONE] if used < graph.capacity[r] else []
+        if graph.irrelevant and (occ[k] > 0 if k >= 0 else used < graph.capacity[r]):
+            out.append(OTHER)
+        return out + [j for j, c in enumerate(cls) if c == r]
+
+    keys = []
+    blocks = [[at_values(r, config) for r in range(graph.n_robot)] for config in graph.configs]
+    for k, block in enumerate(blocks):
+        keys += [(k, r, at) for r, ats in enumerate(block) for at in ats]
+    index = {key: i for i, key in enumerate(keys)}
+    moves = []
+    for k, block in enumerate(blocks):
+        for r, ats in enumerate(block):
+            for at in ats:
+                for r2 in graph.robot_adj[r]:
+                    moves += [(index[(k, r, at)], index[(k, r2, at2)]) for at2 in block[r2]]
+                if graph._internal[r]:
+                    moves += [(index[(k, r, at)], index[(k, r, b)]) for b in ats if b != at]
+    manips = [(index[(k, r, at)], index[(k2, r, at2)], key)
+              for k, r, at, k2, at2, key in graph._manips]  # fmt: skip
+    return keys, moves, manips
+
+
+@pytest.mark.parametrize(
+    "task, m, n, spec",
+    [("serving", 8, 12, "serving_phi4"), ("bar", 7, 12, "bar_phi2"), ("bar", 5, 10, "bar_phi1")],
+)
+@pytest.mark.parametrize("name", ["manip", "naive"])
+def test_the_numpy_layout_equals_the_nested_loops(task, m, n, spec, name):
+    from ltlmanip.planning._relaxed import RelaxedGraph
+
+    scene, dfa = _clutter(task, m, n, spec)
+    graph = RelaxedGraph(ABSTRACTIONS[name](scene, dfa.propositions))
+    keys, moves, manips = _reference_layout(graph)
+    assert graph.keys == keys and graph.index == {key: i for i, key in enumerate(keys)}
+    edges = list(zip(graph.src.tolist(), graph.dst.tolist(), strict=True))
+    assert graph.n_moves == len(moves) and sorted(edges[: graph.n_moves]) == sorted(moves)
+    got = [
+        (a, b, key) for (a, b), key in zip(edges[graph.n_moves :], graph.edge_pairs, strict=True)
+    ]
+    assert got == manips
+    assert graph.letters.tolist() == [graph._config_letters[k] for k, _, _ in keys]

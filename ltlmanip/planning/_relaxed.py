@@ -143,63 +143,83 @@ class RelaxedGraph:
         limits.check(f"a relaxed graph of {self.num_nodes:,} nodes", self.bytes)
 
     def _lay_out(self) -> None:
-        """Number the nodes (config, robot class, at) and write the edge arrays."""
-        self.index: dict[tuple[int, int, int], int] = {}
+        """Number the nodes (config, robot class, at) and write the edge arrays, with numpy.
+
+        ``allowed[k, r, c]`` says whether config k with the robot in class r
+        has a node whose ``at`` is column c: NONE, OTHER, then relevant object
+        j at column 2 + j. Nodes are numbered in (k, r, c) order; a move joins
+        every node of (k, r) to every node of (k, r2) for a neighbouring class
+        r2, and two nodes of (k, r) when the class has an internal move.
+        """
+        allowed = self._allowed()
+        n_robot = allowed.shape[1]
+        ids = np.full(allowed.size, -1, dtype=np.int64)
+        ids[allowed.ravel()] = np.arange(int(allowed.sum()))
+        ids = ids.reshape(allowed.shape)
+        ks, rs, cols = np.nonzero(allowed)  # in (k, r, c) order: the numbering's
+        ats = np.where(cols == 0, NONE, np.where(cols == 1, OTHER, cols - 2))
+        keys = zip(ks.tolist(), rs.tolist(), ats.tolist(), strict=True)
+        self.keys: list[tuple[int, int, int]] = list(keys)
+        """(config, robot class, at) of each node."""
+        self.index: dict[tuple[int, int, int], int] = {key: i for i, key in enumerate(self.keys)}
         """(config, robot class, at) -> node index."""
-        self.keys: list[tuple[int, int, int]] = []
-        letters: list[int] = []
-        blocks: list[list[list[int]]] = []
-        for k, config in enumerate(self.configs):
-            block = []
-            for r in range(self.n_robot):
-                ats = self._at_values(r, config)
-                block.append(ats)
-                for at in ats:
-                    self.index[(k, r, at)] = len(self.keys)
-                    self.keys.append((k, r, at))
-                    letters.append(self._config_letters[k])
-            blocks.append(block)
-        index, src, dst = self.index, [], []
-        for k, block in enumerate(blocks):
-            for r, ats in enumerate(block):
-                for at in ats:
-                    a = index[(k, r, at)]
-                    for r2 in self.robot_adj[r]:
-                        for at2 in block[r2]:
-                            src.append(a)
-                            dst.append(index[(k, r2, at2)])
-                    if self._internal[r]:
-                        for at2 in ats:
-                            if at2 != at:
-                                src.append(a)
-                                dst.append(index[(k, r, at2)])
-        self.n_moves = len(src)
+        some = allowed.any(axis=0)  # (r, c) columns with a node at all
+        src: list[np.ndarray] = []
+        dst: list[np.ndarray] = []
+        for r in range(n_robot):
+            for r2 in (*self.robot_adj[r], *((r,) if self._internal[r] else ())):
+                for c in np.flatnonzero(some[r]):
+                    for c2 in np.flatnonzero(some[r2]):
+                        if r2 == r and c2 == c:
+                            continue
+                        both = np.flatnonzero(allowed[:, r, c] & allowed[:, r2, c2])
+                        src.append(ids[both, r, c])
+                        dst.append(ids[both, r2, c2])
+        moves = sum(len(x) for x in src)
+        self.n_moves = moves
         """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
-        self.edge_pairs: list[tuple[int, int]] = []
+        self.edge_pairs: list[tuple[int, int]] = [m[5] for m in self._manips]
         """Per grasp/place edge (after the moves): the (held, class) it moves."""
-        for k, r, at, k2, at2, key in self._manips:
-            src.append(index[(k, r, at)])
-            dst.append(index[(k2, r, at2)])
-            self.edge_pairs.append(key)
-        self.src = np.asarray(src, dtype=np.int64)
+        if self._manips:
+            k, r, at, k2, at2 = np.asarray([m[:5] for m in self._manips], dtype=np.int64).T
+            src.append(ids[k, r, _column(at)])
+            dst.append(ids[k2, r, _column(at2)])
+        self.src = np.concatenate(src) if src else np.zeros(0, dtype=np.int64)
         """Source node of each edge."""
-        self.dst = np.asarray(dst, dtype=np.int64)
+        self.dst = np.concatenate(dst) if dst else np.zeros(0, dtype=np.int64)
         """Target node of each edge."""
+        if (self.src < 0).any() or (self.dst < 0).any():  # a grasp/place to a node not laid out
+            raise AssertionError("relaxed graph: an edge ends at a node that was not laid out")
         self.num_nodes = len(self.keys)
-        self.letters = np.asarray(letters, dtype=np.int64)
+        self.letters = np.asarray(self._config_letters, dtype=np.int64)[ks]
         """Letter of each relaxed node (equal to the letter of every node mapped onto it)."""
 
-    def _at_values(self, r: int, config: Config) -> list[int]:
-        """What may stand at the robot's spot in class r: NONE (free), OTHER, relevant j."""
-        if r >= self.n_loc_classes or not self.spot:
-            return [NONE]
-        _, cls, occ = config
-        k = self._slot[r]
-        used = sum(1 for c in cls if c == r) + (occ[k] if k >= 0 else 0)
-        out = [NONE] if used < self.capacity[r] else []
-        if self.irrelevant and (occ[k] > 0 if k >= 0 else used < self.capacity[r]):
-            out.append(OTHER)
-        return out + [j for j, c in enumerate(cls) if c == r]
+    def _allowed(self) -> np.ndarray:
+        """``allowed[k, r, c]``: config k, robot class r, at column c (see :meth:`_lay_out`).
+
+        What may stand at the robot's spot in class r: NONE if the counted
+        objects leave a spot free, OTHER (an occupant) if the class is
+        tracked with occupants or untracked with a spot not taken by a
+        relevant object, relevant j if it rests in r; at an area, or when
+        spots are not recorded, only NONE.
+        """
+        n_configs, n_rel = len(self.configs), len(self.relevant)
+        cls = np.asarray([c[1] for c in self.configs], dtype=np.int64).reshape(n_configs, n_rel)
+        occ = np.asarray([c[2] for c in self.configs], dtype=np.int64)
+        occ = occ.reshape(n_configs, len(self.tracked))
+        allowed = np.zeros((n_configs, self.n_robot, 2 + n_rel), dtype=bool)
+        for r in range(self.n_robot):
+            if r >= self.n_loc_classes or not self.spot:
+                allowed[:, r, 0] = True
+                continue
+            k = self._slot[r]
+            used = (cls == r).sum(axis=1) + (occ[:, k] if k >= 0 else 0)
+            free = used < self.capacity[r]
+            allowed[:, r, 0] = free
+            if self.irrelevant:
+                allowed[:, r, 1] = occ[:, k] > 0 if k >= 0 else free
+            allowed[:, r, 2:] = cls == r
+        return allowed
 
     def _internal_moves(self, lay, n_loc: int) -> list[bool]:
         """Per robot class: whether the robot moves between two of its locations directly."""
@@ -360,6 +380,11 @@ class RelaxedGraph:
     def successors(self, index: int) -> list[tuple[int, float]]:
         """Relaxed successors of a node index with their initial cost (for tests)."""
         return [(b, c) for a, b, c in self.edges if a == index]
+
+
+def _column(at: np.ndarray) -> np.ndarray:
+    """Column of an ``at`` value in :meth:`RelaxedGraph._allowed`: NONE 0, OTHER 1, j 2 + j."""
+    return np.where(at == NONE, 0, np.where(at == OTHER, 1, at + 2))
 
 
 def _with(values: tuple[int, ...], j: int, value: int) -> tuple[int, ...]:
