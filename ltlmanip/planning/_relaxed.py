@@ -153,9 +153,9 @@ class RelaxedGraph:
         """
         allowed = self._allowed()
         n_robot = allowed.shape[1]
-        ids = np.full(allowed.size, -1, dtype=np.int64)
-        ids[allowed.ravel()] = np.arange(int(allowed.sum()))
-        ids = ids.reshape(allowed.shape)
+        numbers = np.full(allowed.size, -1, dtype=np.int64)
+        numbers[allowed.ravel()] = np.arange(int(allowed.sum()))
+        ids = numbers.reshape(allowed.shape)
         ks, rs, cols = np.nonzero(allowed)  # in (k, r, c) order: the numbering's
         ats = np.where(cols == 0, NONE, np.where(cols == 1, OTHER, cols - 2))
         keys = zip(ks.tolist(), rs.tolist(), ats.tolist(), strict=True)
@@ -163,7 +163,7 @@ class RelaxedGraph:
         """(config, robot class, at) of each node."""
         self.index: dict[tuple[int, int, int], int] = {key: i for i, key in enumerate(self.keys)}
         """(config, robot class, at) -> node index."""
-        some = allowed.any(axis=0)  # (r, c) columns with a node at all
+        some = np.logical_or.reduce(allowed, axis=0)  # (r, c) columns with a node at all
         src: list[np.ndarray] = []
         dst: list[np.ndarray] = []
         for r in range(n_robot):
