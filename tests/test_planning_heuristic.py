@@ -153,3 +153,25 @@ def test_initial_labels_equal_the_heap_dijkstra_labels(monkeypatch):
                         seeds.append((0.0, qi * h.num_nodes + a))
             h._propagate(seeds)
             assert h.values == bfs
+
+
+def test_a_ban_that_leaves_every_relaxed_edge_finite_keeps_the_values():
+    """Banning one spot of a class of several keeps its relaxed grasp/place finite: no rebuild;
+    banning every spot raises it to inf and rebuilds; lifting the bans repairs exactly."""
+    scene = tiny_scene([["cus1"], [], [], []], [("snack", 2)])
+    dfa = Sequenced(("snack@cus1",))
+    graph = ABSTRACTIONS["manip"](scene, dfa.propositions)
+    h = ProductHeuristic(graph, dfa)
+    free = [loc for loc in graph.layout.location_names if loc not in ("T1",)]
+    weights = Weights(graph)
+    weights.ban_pair("snack", free[0])
+    before = h.values
+    h.sync(weights.overrides, weights.banned_ids)
+    assert h.values is before and h.values == reference_values(h)
+    for loc in free:
+        weights.ban_pair("snack", loc)
+    h.sync(weights.overrides, weights.banned_ids)
+    assert h.values is not before and h.values == reference_values(h)
+    assert any(c == math.inf for c in h.cost)
+    h.sync(weights.overrides, frozenset())  # a search with other weights: the bans lifted
+    assert h.values == reference_values(h) == before

@@ -136,22 +136,39 @@ class ProductHeuristic:
                     self.cost[e] = w
                     lowered.append(e)
         if bans != self.bans:
-            self._ban(bans)
-        elif lowered:
+            raised, freed = self._ban(bans)
+            if raised:  # bans raise distances: a repair cannot, so the values are built anew
+                self.values = self._initial_values()
+                return len(lowered)
+            lowered += freed
+        if lowered:
             self._repair(lowered)
         return len(lowered)
 
-    def _ban(self, bans: frozenset[int]) -> None:
-        """Costs from :attr:`base` with every fully banned grasp/place edge at inf; values anew."""
+    def _ban(self, bans: frozenset[int]) -> tuple[bool, list[int]]:
+        """Costs from :attr:`base` with every fully banned grasp/place edge at inf. Returns
+        whether an edge went to inf, and the edges that came back from inf (a ban lifted).
+
+        Most bans change no relaxed edge: a relaxed grasp or place stands for
+        every location of a class, and only when all of them are banned for
+        the object does its cost become inf. Then the values stay as they are.
+        """
         self.bans = bans
         lay, ids = self.abstraction.layout, self._pair_ids
+        raised, freed = False, []
         for k, key in enumerate(self.graph.edge_pairs):
             e = self.graph.n_moves + k
             pairs = ids.get(key)
             if pairs is None:
                 pairs = ids[key] = self.graph.pair_ids(key, lay)
-            self.cost[e] = math.inf if pairs <= bans else self.base[e]
-        self.values = self._initial_values()
+            cost = math.inf if pairs <= bans else self.base[e]
+            if cost != self.cost[e]:
+                if cost == math.inf:
+                    raised = True
+                else:
+                    freed.append(e)
+                self.cost[e] = cost
+        return raised, freed
 
     def _repair(self, lowered: list[int]) -> None:
         n, values, table = self.num_nodes, self.values, self._table
