@@ -112,9 +112,9 @@ class ProductHeuristic:
         limits: BuildLimits | None = None,
     ) -> int:
         """Lower relaxed costs to the overrides seen since the last call and apply new pair
-        bans (an edge all of whose grasps/places are banned gets cost inf; the values are
-        then recomputed, since bans raise distances, within ``limits``: the calling
-        search's). Returns the edges lowered."""
+        bans (an edge all of whose grasps/places are banned gets cost inf; if one does, the
+        values are recomputed, since bans raise distances, within ``limits``: the calling
+        search's). Returns the edges lowered (a lifted ban's included)."""
         if limits is not None:
             self.limits = limits
         lowered: list[int] = []
