@@ -25,6 +25,7 @@ never holds more than one SCC's edges.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -45,85 +46,103 @@ def relaxed_values(
     ``table[q, l]``: the DFA step on letter index l; ``accepting[q]``.
     ``check`` is called before each SCC (a deadline check may raise there).
     """
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import dijkstra
-
     n_states, n = len(table), len(node_letter)
     values = np.full((n_states, n), np.inf)
-    nodes = np.arange(n)
     finite = np.isfinite(cost)
     order = np.argsort(src[finite], kind="stable")  # by source, for the seeds' reduceat
-    src, dst, cost = src[finite][order], dst[finite][order], cost[finite][order]
-    dst_letter = node_letter[dst]
-    single = _SingleState(src, dst, n, csr_matrix)
+    edges = _Edges(src[finite][order], dst[finite][order], cost[finite][order], node_letter)
+    single = _SingleState(edges, n)
     for scc in _sccs_sinks_first(table):
         if check is not None:
             check()
-        if len(scc) == 1 and not accepting[scc[0]]:
-            q = scc[0]
-            values[q] = single.solve(q, cost, table[q][dst_letter], table[q][node_letter],
-                                     values, dijkstra)  # fmt: skip
-            continue
-        k = len(scc)
-        local = np.full(n_states, -1, dtype=np.int64)
-        local[scc] = np.arange(k)
-        super_node = k * n
-        seed = np.full(k * n, np.inf)
-        rows: list[np.ndarray] = []  # backward: row = target of a product edge
-        cols: list[np.ndarray] = []
-        data: list[np.ndarray] = []
-        for i, q in enumerate(scc):
-            if accepting[q]:
-                seed[i * n : (i + 1) * n] = 0.0
-                continue
-            for kind_src, kind_dst, kind_cost, letter in (
-                (src, dst, cost, dst_letter),  # relaxed edges
-                (nodes, nodes, np.zeros(n), node_letter),  # stutters
-            ):
-                nxt = table[q][letter]
-                if kind_src is nodes:
-                    moved = nxt != q  # a stutter that keeps q is a loop
-                    kind_src, kind_dst, kind_cost, nxt = (
-                        kind_src[moved], kind_dst[moved], kind_cost[moved], nxt[moved],
-                    )  # fmt: skip
-                to_local = local[nxt]
-                inside = to_local >= 0
-                out = ~inside
-                # leaving C: the target's value is final; seed the source with it
-                offer = kind_cost[out] + values[nxt[out], kind_dst[out]]
-                np.minimum.at(seed, i * n + kind_src[out], offer)
-                rows.append(to_local[inside] * n + kind_dst[inside])
-                cols.append(i * n + kind_src[inside])
-                data.append(kind_cost[inside])
-        seeded = np.flatnonzero(np.isfinite(seed))
-        if len(seeded) == 0:
-            continue  # nothing in C reaches acceptance
-        rows.append(np.full(len(seeded), super_node))
-        cols.append(seeded)
-        data.append(seed[seeded])
-        # Explicit zeros are edges to csgraph; (target, source) pairs are distinct (relaxed
-        # edges are, stutters join two DFA states), so nothing is summed.
-        matrix = csr_matrix(
-            (np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
-            shape=(super_node + 1, super_node + 1),
-        )
-        dist = dijkstra(matrix, directed=True, indices=super_node)
-        for i, q in enumerate(scc):
-            values[q] = dist[i * n : (i + 1) * n]
+        if len(scc) > 1:
+            _solve_scc(scc, edges, table, accepting, values)
+        elif accepting[scc[0]]:
+            values[scc[0]] = 0.0
+        else:
+            values[scc[0]] = single.solve(scc[0], table[scc[0]], values)
     return values
+
+
+@dataclass(frozen=True)
+class _Edges:
+    """The finite relaxed edges, sorted by source, with the letter index of each target."""
+
+    src: np.ndarray
+    dst: np.ndarray
+    cost: np.ndarray
+    node_letter: np.ndarray
+
+    @property
+    def dst_letter(self) -> np.ndarray:
+        return self.node_letter[self.dst]
+
+
+def _solve_scc(scc: list[int], edges: _Edges, table, accepting, values: np.ndarray) -> None:
+    """Write the values of an SCC of several DFA states: one Dijkstra over its product."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    n_states, n = values.shape
+    k = len(scc)
+    local = np.full(n_states, -1, dtype=np.int64)
+    local[scc] = np.arange(k)
+    super_node = k * n
+    seed = np.full(k * n, np.inf)
+    rows: list[np.ndarray] = []  # backward: row = target of a product edge
+    cols: list[np.ndarray] = []
+    data: list[np.ndarray] = []
+    dst_letter = edges.dst_letter
+    for i, q in enumerate(scc):
+        if accepting[q]:
+            seed[i * n : (i + 1) * n] = 0.0
+            continue
+        stutter_next = table[q][edges.node_letter]
+        moved = np.flatnonzero(stutter_next != q)  # a stutter that keeps q is a loop
+        stutters = (moved, moved, np.zeros(len(moved)), stutter_next[moved])
+        relaxed = (edges.src, edges.dst, edges.cost, table[q][dst_letter])
+        for kind_src, kind_dst, kind_cost, nxt in (relaxed, stutters):
+            to_local = local[nxt]
+            inside = to_local >= 0
+            out = ~inside
+            # leaving C: the target's value is final; seed the source with it
+            offer = kind_cost[out] + values[nxt[out], kind_dst[out]]
+            np.minimum.at(seed, i * n + kind_src[out], offer)
+            rows.append(to_local[inside] * n + kind_dst[inside])
+            cols.append(i * n + kind_src[inside])
+            data.append(kind_cost[inside])
+    seeded = np.flatnonzero(np.isfinite(seed))
+    if len(seeded) == 0:
+        return  # nothing in C reaches acceptance
+    rows.append(np.full(len(seeded), super_node))
+    cols.append(seeded)
+    data.append(seed[seeded])
+    # Explicit zeros are edges to csgraph; (target, source) pairs are distinct (relaxed
+    # edges are, stutters join two DFA states), so nothing is summed.
+    matrix = csr_matrix(
+        (np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(super_node + 1, super_node + 1),
+    )
+    dist = dijkstra(matrix, directed=True, indices=super_node)
+    for i, q in enumerate(scc):
+        values[q] = dist[i * n : (i + 1) * n]
 
 
 class _SingleState:
     """The SCCs of one DFA state (most of them): one fixed backward matrix of the relaxed edges
     plus a row from the extra source to every node, whose entries alone change per state."""
 
-    def __init__(self, src: np.ndarray, dst: np.ndarray, n: int, csr_matrix):
-        self.src, self.dst, self.n = src, dst, n
+    def __init__(self, edges: _Edges, n: int):
+        from scipy.sparse import csr_matrix
+
+        self.edges, self.n = edges, n
+        self.dst_letter = edges.dst_letter
+        src = edges.src
         change = np.flatnonzero(src[1:] != src[:-1]) + 1
         self.starts = np.concatenate([[0], change]) if len(src) else change
         """First edge of each source (edges are sorted by source)."""
         self.heads = src[self.starts]
-        rows = np.concatenate([dst, np.full(n, n)])
+        rows = np.concatenate([edges.dst, np.full(n, n)])
         cols = np.concatenate([src, np.arange(n)])
         slots = np.arange(1, len(rows) + 1, dtype=np.float64)  # 1-based: no zero is dropped
         self.matrix = csr_matrix((slots, (rows, cols)), shape=(n + 1, n + 1))
@@ -131,10 +150,15 @@ class _SingleState:
         """Edge (or extra-source entry) of each stored entry: (target, source) pairs are
         distinct, so the matrix stored every one of them once."""
 
-    def solve(self, q, cost, edge_next, stutter_next, values, dijkstra) -> np.ndarray:
-        """Values of non-accepting state q, given the values of every state it leads to."""
+    def solve(self, q: int, step: np.ndarray, values: np.ndarray) -> np.ndarray:
+        """Values of non-accepting state q (``step``: its DFA row), given the values of every
+        state it leads to."""
+        from scipy.sparse.csgraph import dijkstra
+
+        edge_next, stutter_next = step[self.dst_letter], step[self.edges.node_letter]
         inside = edge_next == q
-        offer = np.where(inside, np.inf, cost + values[edge_next, self.dst])
+        cost = self.edges.cost
+        offer = np.where(inside, np.inf, cost + values[edge_next, self.edges.dst])
         seed = np.full(self.n, np.inf)
         if len(self.starts):
             seed[self.heads] = np.minimum.reduceat(offer, self.starts)
