@@ -13,7 +13,7 @@ from ltlmanip.errors import PlanFileError
 from ltlmanip.geometry import Pose
 from ltlmanip.plan import load_plan
 from ltlmanip.robot import link_pose, load_robot
-from ltlmanip.scene import Box, Cylinder, Obstacle, load_scene
+from ltlmanip.scene import Box, Cylinder, Grasp, Obstacle, load_scene
 from ltlmanip.sim import PhysicsStatus, replay_plan
 
 
@@ -74,6 +74,26 @@ def test_an_object_held_at_the_end_ends_in_the_gripper(plans):
     can = next(o for o in report.objects if o.name == first[1].obj)
     assert can.location is None and can.error <= 0.01
     assert can.simulated[2] > scene.location(first[1].location).pose.xyz[2] + 0.05  # lifted
+
+
+@pytest.mark.slow
+def test_the_grasp_the_action_names_is_used_not_the_first(plans):
+    scene, plan = load_scene(PROBLEMS["serving"][0]), load_plan(plans["serving"])
+    first = plan.actions[:3]  # move to the can, grasp it, carry it away
+    can = scene.object(first[1].obj)
+    decoy = Grasp("decoy", Pose((0.0, 0.0, 0.08)) @ can.grasp)  # 8 cm off the planned one
+    two = dataclasses.replace(can, grasps=(decoy, Grasp("planned", can.grasp)))
+    objects = tuple(two if o is can else o for o in scene.objects)
+    named = tuple(
+        dataclasses.replace(a, grasp="planned") if a.obj == can.name else a for a in first
+    )
+    report = replay_plan(
+        dataclasses.replace(scene, objects=objects), dataclasses.replace(plan, actions=named)
+    )
+    assert report.ok, report.findings  # the first grasp would miss the can by 8 cm
+    assert not report.actions[1].missed
+    end = next(o for o in report.objects if o.name == can.name)
+    assert end.location is None and end.error <= 0.01  # planned in the gripper by "planned"
 
 
 def test_a_task_only_plan_is_refused(tmp_path):

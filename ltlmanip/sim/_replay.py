@@ -72,6 +72,7 @@ class _Replay:
         self.missed: set[int] = set()
         self.placements = {o.name: o.initial for o in scene.objects}
         self.held: str | None = None
+        self.held_grasp: np.ndarray | None = None  # T_object_gripper of ``held``
         first = plan.actions[0].trajectory if plan.actions else None
         self.q_last = np.asarray(first.positions[0] if first else robot.start, dtype=float)
         self._supports: dict[tuple[str, str], frozenset[str]] = {}
@@ -176,10 +177,7 @@ class _Replay:
             return None
         traj = action.trajectory
         assert traj is not None and action.obj is not None and action.location is not None
-        target = (
-            self.scene.location(action.location).pose.matrix()
-            @ self.scene.object(action.obj).grasp.matrix()
-        )
+        target = self.scene.location(action.location).pose.matrix() @ self.grasp_pose(action)
         T = link_poses_batch(self.robot, np.asarray(traj.positions, dtype=float))
         dist = np.linalg.norm(T[:, :3, 3] - target[:3, 3], axis=1)
         cos = (np.einsum("nij,ij->n", T[:, :3, :3], target[:3, :3]) - 1) / 2
@@ -202,9 +200,10 @@ class _Replay:
         """The contact moment of a grasp (weld, if the object is there) or a place (release)."""
         assert action.obj is not None and action.location is not None
         if action.kind == "grasp":
-            miss = self.grasp_miss(action.obj)
+            T_object_gripper = self.grasp_pose(action)
+            miss = self.grasp_miss(action.obj, T_object_gripper)
             if miss <= self.settings.grasp_tolerance:
-                self.grasp(action.obj)
+                self.grasp(action.obj, T_object_gripper)
             else:
                 self.missed.add(index)
                 self.findings.append(
@@ -216,16 +215,23 @@ class _Replay:
             self.release()
             self.placements[action.obj] = action.location
 
-    def grasp_miss(self, obj: str) -> float:
-        """Distance (m) between ``obj`` and where the grasp pose puts it relative to the gripper."""
+    def grasp_pose(self, action: PlanAction) -> np.ndarray:
+        """``T_object_gripper`` of the grasp ``action`` names (the object's first for None)."""
+        assert action.obj is not None
+        return self.scene.object(action.obj).grasp_named(action.grasp).pose.matrix()
+
+    def grasp_miss(self, obj: str, T_object_gripper: np.ndarray) -> float:
+        """Distance (m) between ``obj`` and where ``T_object_gripper`` puts it relative to the
+        gripper."""
         data, e = self.data, self.sim.ee_body
         T_world_ee = np.eye(4)
         T_world_ee[:3, :3], T_world_ee[:3, 3] = data.xmat[e].reshape(3, 3), data.xpos[e]
-        expected = T_world_ee @ np.linalg.inv(self.scene.object(obj).grasp.matrix())
+        expected = T_world_ee @ np.linalg.inv(T_object_gripper)
         return float(np.linalg.norm(data.xpos[self.sim.objects[obj].body] - expected[:3, 3]))
 
-    def grasp(self, obj: str) -> None:
-        """Weld ``obj`` to the end effector at their current relative pose."""
+    def grasp(self, obj: str, T_object_gripper: np.ndarray) -> None:
+        """Weld ``obj`` (held by ``T_object_gripper``) to the end effector at their current
+        relative pose."""
         mj, sim, data = self.mj, self.sim, self.data
         o = sim.objects[obj]
         e, b = sim.ee_body, o.body
@@ -240,7 +246,7 @@ class _Replay:
         eq[10] = 1.0
         data.eq_active[o.weld] = 1
         self.set_role(obj, "held")
-        self.held = obj
+        self.held, self.held_grasp = obj, T_object_gripper
         self.log.hold(obj)
 
     def release(self) -> None:
@@ -249,7 +255,7 @@ class _Replay:
         o = self.sim.objects[self.held]
         self.data.eq_active[o.weld] = 0
         self.set_role(self.held, "env")
-        self.held = None
+        self.held = self.held_grasp = None
         self.log.hold(None)
 
     def set_role(self, obj: str, role: str) -> None:
@@ -268,7 +274,10 @@ class _Replay:
         )
         for obj in self.scene.objects:
             if self.placements.get(obj.name) is None or obj.name == self.held:
-                planned, loc = ee @ np.linalg.inv(obj.grasp.matrix()), None
+                T_object_gripper = obj.grasp.matrix()
+                if obj.name == self.held and self.held_grasp is not None:
+                    T_object_gripper = self.held_grasp
+                planned, loc = ee @ np.linalg.inv(T_object_gripper), None
             else:
                 loc = self.placements[obj.name]
                 planned = self.scene.location(loc).pose.matrix()
