@@ -1,9 +1,10 @@
 """toppra adapter: the only module that imports toppra (and scipy's splines).
 
-:func:`topp_piece` times one rest-to-rest piece: TOPP-RA's time-optimal
-parameterisation of its blended path under the joint velocity and
-acceleration limits, then a quintic spline in time through the TOPP-RA
-samples, at rest (zero velocity and acceleration) at both ends.
+:class:`ToppRA` builds the joint velocity and acceleration constraints for one
+set of limits once, then times rest-to-rest pieces under them: TOPP-RA's
+time-optimal parameterisation of a piece's blended (or spline) path, then a
+quintic spline in time through the TOPP-RA samples, at rest (zero velocity and
+acceleration) at both ends.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ STRAIGHT_STEP = 0.05
 """Grid step on straight stretches away from the ends of a piece."""
 EASE_STEP = 0.02
 """Grid step on the straight stretches where a piece starts and stops."""
-GRID_POINTS = (40,)
+GRID_POINTS = 40
 """Least TOPP-RA grid points per piece."""
 
 
@@ -43,7 +44,7 @@ def _grid(path: BlendedPath | SplinePath) -> np.ndarray:
     """TOPP-RA grid: :data:`GRID_STEP` on blends, coarser on straight stretches (the
     optimal profile there is a constant-acceleration ramp or a cruise)."""
     if not path.elements:  # a spline: uniform
-        n = max(GRID_POINTS[0], math.ceil(path.length / GRID_STEP))
+        n = max(GRID_POINTS, math.ceil(path.length / GRID_STEP))
         return np.linspace(0.0, path.length, n + 1)
     parts = []
     for e in path.elements:
@@ -52,8 +53,8 @@ def _grid(path: BlendedPath | SplinePath) -> np.ndarray:
         n = max(2, math.ceil(e.length / step))
         parts.append(np.linspace(e.start, e.start + e.length, n + 1))
     grid = np.unique(np.concatenate(parts))
-    if len(grid) < GRID_POINTS[0]:
-        grid = np.unique(np.concatenate([grid, np.linspace(0.0, path.length, GRID_POINTS[0])]))
+    if len(grid) < GRID_POINTS:
+        grid = np.unique(np.concatenate([grid, np.linspace(0.0, path.length, GRID_POINTS)]))
     return grid
 
 
@@ -96,18 +97,14 @@ class ToppRA:
         ]
 
     def __call__(self, path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
+        """Time one rest-to-rest piece along ``path``.
+
+        Returns the points and the path parameter at each point. The path is at
+        rest at both ends (zero path speed), so the joint acceleration is zero
+        where the piece starts and stops, and so is the quintic's.
+        """
         assert limits == self.limits
         return _topp(path, self.constraints)
-
-
-def topp_piece(path: BlendedPath | SplinePath, limits: Limits) -> tuple[Points, np.ndarray]:
-    """Time one rest-to-rest piece along ``path``.
-
-    Returns the points and the path parameter at each point. The path is at
-    rest at both ends (zero path speed), so the joint acceleration is zero
-    where the piece starts and stops, and so is the quintic's.
-    """
-    return ToppRA(limits)(path, limits)
 
 
 def _topp(path: BlendedPath | SplinePath, constraints) -> tuple[Points, np.ndarray]:
