@@ -54,12 +54,14 @@ def test_not_cosafe_exits_2_with_explanation():
     assert "a finite plan cannot witness it" in result.output
 
 
-def test_syntax_error_exits_2_with_caret():
-    result = run("--formula", "F (a@x &")
+@pytest.mark.parametrize(("op", "column"), [("&", 9), ("&&", 10)])
+def test_syntax_error_exits_2_with_caret(op, column):
+    formula = f"F (a@x {op}"
+    result = run("--formula", formula)
     assert result.exit_code == 2
     lines = result.output.splitlines()
-    assert lines[0].startswith("error: --formula:1:9: expected a formula after '&'")
-    assert lines[1] == "  F (a@x &" and lines[2] == "  " + " " * 8 + "^"
+    assert lines[0].startswith(f"error: --formula:1:{column}: expected a formula after '{op}'")
+    assert lines[1] == "  " + formula and lines[2] == "  " + " " * (column - 1) + "^"
 
 
 @pytest.mark.parametrize("args", [[], ["x.ltl", "--formula", "F a@x"]])
@@ -131,11 +133,3 @@ def test_release_with_false_is_refused_like_globally():
     assert result.exit_code == 2
     assert "--formula:1:15: 'false R b@y' is not co-safe ('false R ψ' is 'G ψ'" in result.output
     assert "a finite plan cannot witness it" in result.output
-
-
-def test_spot_syntax_error_exits_2_with_caret():
-    result = run("--formula", "F (a@x &&")
-    assert result.exit_code == 2
-    lines = result.output.splitlines()
-    assert lines[0].startswith("error: --formula:1:10: expected a formula after '&&'")
-    assert lines[1] == "  F (a@x &&" and lines[2] == "  " + " " * 9 + "^"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from _ltl_errors import not_cosafe
 
 from ltlmanip.errors import NotCoSafeError
 from ltlmanip.ltl import (
@@ -61,16 +62,22 @@ def test_nnf(text, nnf):
         ("X (a@x & G b@x)", "'G b@x'", "hold forever"),
         ("a@x <-> F b@x", "'!F b@x'", "means 'G !φ'"),
         ("a@x R b@x", "'a@x R b@x'", "a release"),
-        ("false R a@x", "'false R a@x'", "'false R ψ' is 'G ψ'"),
+        ("false R a@x", "'false R a@x'", "'false R ψ' is 'G ψ': ψ must hold forever"),
         ("a@x W b@x", "'a@x W b@x'", "a weak until"),
-        ("!(a@x M b@x)", "'!(a@x M b@x)' (a negated subformula)", "weak until"),
+        ("!(a@x M b@x)", "'!(a@x M b@x)' (a negated subformula)", "'!φ W !ψ', a weak until"),
         ("F a@x xor F b@x", "'!F a@x'", "means 'G !φ'"),
+        # Spot's spellings
+        ("0 V a@x", "'false R a@x'", "'false R ψ' is 'G ψ'"),
+        ("F a@x & a@x W b@x", "'a@x W b@x'", "weak until"),
+        ("a@x W false", "'a@x W false'", "'φ W false' is 'G φ'"),
+        ("[] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
+        ("F GFa@x", "'G F a@x'", "'G φ' requires φ to hold forever"),
+        ("a@x ^ F b@x", "'!F b@x' (a negated subformula)", "means 'G !φ'"),
+        ("G[2..] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
     ],
 )
 def test_rejected_formulas_name_the_culprit(text, culprit, why):
-    with pytest.raises(NotCoSafeError) as info:
-        check_cosafe(parse(text), source="s.ltl")
-    message = str(info.value)
+    message = not_cosafe(text)
     assert message.startswith("s.ltl:1:")
     assert culprit in message and why in message
     assert "a finite plan cannot witness it" in message

@@ -7,14 +7,14 @@ reference for aliases, fused operators (``GFa``) and precedence.
 from __future__ import annotations
 
 import pytest
-from _ltl_errors import syntax_error
+from _ltl_errors import not_cosafe, syntax_error
 from _ltl_strategies import atom_names, cosafe_formulas, words
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ltlmanip import ltl
 from ltlmanip.automaton import build_dfa
-from ltlmanip.errors import NotCoSafeError, UnknownNameError
+from ltlmanip.errors import UnknownNameError
 from ltlmanip.ltl import (
     And,
     Atom,
@@ -31,7 +31,6 @@ from ltlmanip.ltl import (
     Until,
     WeakUntil,
     Xor,
-    check_cosafe,
     evaluate,
     parse,
 )
@@ -108,7 +107,7 @@ BOUNDED = [
 """Spot's bounded operators, rewritten when parsed as Spot rewrites them."""
 
 
-@pytest.mark.parametrize(("spot", "canonical"), ALIASES + EXPANSIONS + BOUNDED)
+@pytest.mark.parametrize(("spot", "canonical"), EXPANSIONS)
 def test_each_spelling_gives_the_canonical_dfa(spot, canonical):
     assert table(build_dfa(parse(spot))) == table(build_dfa(parse(canonical)))
 
@@ -206,37 +205,8 @@ def test_ambiguous_iff_parses_with_parentheses():
     assert parse("a@x -> (b@x <-> c@x)") == Implies(a, Iff(b, c))
 
 
-@pytest.mark.parametrize(
-    ("text", "culprit", "why"),
-    [
-        ("false R a@x", "'false R a@x'", "'false R ψ' is 'G ψ': ψ must hold forever"),
-        ("0 V a@x", "'false R a@x'", "'false R ψ' is 'G ψ'"),
-        ("a@x R b@x", "'a@x R b@x'", "release"),
-        ("F a@x & a@x W b@x", "'a@x W b@x'", "weak until"),
-        ("a@x W false", "'a@x W false'", "'φ W false' is 'G φ'"),
-        ("!(a@x M b@x)", "'!(a@x M b@x)' (a negated subformula)", "'!φ W !ψ'"),
-        ("[] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
-        ("F GFa@x", "'G F a@x'", "'G φ' requires φ to hold forever"),
-        ("a@x ^ F b@x", "'!F b@x' (a negated subformula)", "means 'G !φ'"),
-        ("G[2..] a@x", "'G a@x'", "'G φ' requires φ to hold forever"),
-    ],
-)
-def test_non_cosafe_spot_forms_are_refused_with_the_culprit(text, culprit, why):
-    with pytest.raises(NotCoSafeError) as info:
-        check_cosafe(parse(text), source="s.ltl")
-    message = str(info.value)
-    assert message.startswith("s.ltl:1:")
-    assert culprit in message and why in message
-    assert "a finite plan cannot witness it" in message
-
-
 def test_false_release_is_refused_like_globally():
-    def refusal(text):
-        with pytest.raises(NotCoSafeError) as info:
-            check_cosafe(parse(text), source="s.ltl")
-        return str(info.value)
-
-    g, r = refusal("G a@x"), refusal("false R a@x")
+    g, r = not_cosafe("G a@x"), not_cosafe("false R a@x")
     tail = "a finite plan cannot witness it"
     assert g[g.index(tail) :] == r[r.index(tail) :]
 

@@ -239,11 +239,11 @@ class _Scanner:
 
     def bracket_after(self, op: str) -> None:
         """Spot's ``X[!]`` (strong next, our X) and bounded ``X[n]``, ``F[n..m]``, ``G[n..m]``."""
-        rest = self.text[self.pos :]
-        if rest.lstrip().startswith("[]") or not _BRACKET.match(rest):
+        opening = _BRACKET.match(self.text, self.pos)
+        if opening is None or self.text.startswith("[]", opening.end() - 1):
             return
-        match = BRACKET.match(rest)
-        self.advance(len(rest) - len(rest.lstrip()))
+        match = BRACKET.match(self.text, self.pos)
+        self.advance(opening.end() - 1 - self.pos)
         if match is None:
             raise self.error(
                 f"after '{op}', '[' starts one of Spot's X[!], X[n], F[n..m], G[n..m] "
@@ -261,7 +261,7 @@ class _Scanner:
         last = self.out[-1]
         text = last.text + match.group(0).strip()
         self.out[-1] = Token(last.kind, text, last.line, last.column, bounds)
-        self.advance(match.end() - (len(rest) - len(rest.lstrip())))
+        self.advance(match.end() - self.pos)
 
     def not_a_word(self, word: str, line: int, col: int, peeled: str) -> SpecSyntaxError:
         read = (

@@ -6,6 +6,10 @@ from collections.abc import Iterable
 
 from ltlmanip.errors import UnknownNameError
 from ltlmanip.ltl._ast import Atom, Formula
+from ltlmanip.ltl._lexer import _BINARY_LETTERS, _UNARY_LETTERS
+
+_OPERATOR_LETTERS = set(_UNARY_LETTERS + _BINARY_LETTERS)
+"""Letters Spot's lexer can split off the front of a word as operators."""
 
 
 def check_names(
@@ -35,7 +39,7 @@ def _fused_hint(atom: Atom, objects: list[str]) -> str:
     ``G lass@T1``; ``Robot@T1`` right after an atom as ``R obot@T1``)."""
     for name in objects:
         head = name[: len(name) - len(atom.obj)]
-        if name.endswith(atom.obj) and head and set(head) <= set("FGXURVWM"):
+        if name.endswith(atom.obj) and head and set(head) <= _OPERATOR_LETTERS:
             fused = f"{name}@{atom.label}"
             spaced = f"{' '.join(head)} {atom.name}"
             return (

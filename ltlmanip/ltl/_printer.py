@@ -30,6 +30,7 @@ from ltlmanip.ltl._ast import (
     _Binary,
     _Unary,
 )
+from ltlmanip.ltl._lexer import _starts_unary
 
 # Binding strength, loosest first; unary operators and atoms bind tightest.
 LEVEL_IMPLIES, LEVEL_OR, LEVEL_XOR, LEVEL_AND, LEVEL_UNTIL, LEVEL_UNARY = range(1, 7)
@@ -52,9 +53,7 @@ UNARY: dict[type, str] = {Not: "!", Next: "X ", Finally: "F ", Globally: "G "}
 
 def atom_text(atom: Atom) -> str:
     """``obj@label``, quoted where Spot's lexer would read the object's first letter as F/G/X."""
-    obj = atom.obj
-    quote = obj[0] in "FGX" and not (len(obj) > 1 and obj[1].isdigit())
-    return f'"{atom.name}"' if quote else atom.name
+    return f'"{atom.name}"' if _starts_unary(atom.obj) else atom.name
 
 
 def to_text(formula: Formula, level: int = 0) -> str:
