@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from ltlmanip.plan import load_plan
 from ltlmanip.scene import load_scene
-from ltlmanip.sim import build_sim, replay_plan
+from ltlmanip.sim import replay_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -56,11 +56,9 @@ def main() -> None:
     build, replay, simulate, factor = [], [], [], []
     for _ in range(args.repeats):
         t = time.perf_counter()
-        build_sim(scene)
-        build.append(time.perf_counter() - t)
-        t = time.perf_counter()
         report = replay_plan(scene, plan)
         replay.append(time.perf_counter() - t)
+        build.append(report.build_time)
         simulate.append(report.simulate_time)
         factor.append(report.sim_time / report.simulate_time)
     validate = [*cli, "validate", args.scene, args.spec, plan_path]

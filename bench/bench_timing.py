@@ -79,11 +79,12 @@ def main() -> None:
         trajs = [a.trajectory for a in plan.actions if a.trajectory is not None]
         t = plan.totals
         ratios.append(t.timing_time / t.motion_time)
+        topp_s, check_s = SPENT.get("topp", 0.0), SPENT.get("check", 0.0)  # absent: never called
         print(
             f"{seed:>4} {t.motion_time:>10.2f} {t.timing_time:>10.2f} {ratios[-1]:>6.2f} "
             f"{sum(len(x.times) for x in trajs):>7} {sum(x.duration for x in trajs):>7.1f}"
-            f" {SPENT['topp']:>10.2f} {SPENT['check']:>10.2f}"
-            f" {t.timing_time - SPENT['topp'] - SPENT['check']:>7.2f}   (wall {wall:.1f} s)"
+            f" {topp_s:>10.2f} {check_s:>10.2f}"
+            f" {t.timing_time - topp_s - check_s:>7.2f}   (wall {wall:.1f} s)"
         )
     print(f"median Ttiming / Tmotion: {statistics.median(ratios):.2f}")
     print(f"import toppra in a fresh interpreter: {import_seconds():.2f} s")
