@@ -43,9 +43,7 @@ def bind_search(
 
     if name not in SEARCHES:
         raise UnknownNameError("search", name, SEARCHES)
-    options: dict[str, object] = {"max_memory": max_memory}
-    if name != "dijkstra":
-        options["context"] = SearchContext()
+    options: dict[str, object] = {"max_memory": max_memory, "context": SearchContext()}
     if weight is not None:
         if name != "wastar":
             raise InputError(f"--weight {weight:g} needs --search wastar (got --search {name})")

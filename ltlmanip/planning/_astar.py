@@ -28,13 +28,12 @@ from heapq import heappop, heappush
 from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
-from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.planning._budget import (
     CHECK_EVERY,
     DEFAULT_MAX_MEMORY,
     NO_LIMITS,
     BuildLimits,
-    check_memory,
+    check_search,
     problem_size,
 )
 from ltlmanip.planning._dijkstra import search_result
@@ -56,7 +55,6 @@ class SharedSearch:
     def __init__(
         self, abstraction: Abstraction, dfa: SteppableDfa, limits: BuildLimits = NO_LIMITS
     ):
-        t0 = perf_counter()
         self.abstraction = abstraction
         self.dfa = dfa
         self.product = Product(abstraction, dfa)
@@ -67,8 +65,6 @@ class SharedSearch:
         """Successor entries held in :attr:`successors` (for the memory budget)."""
         self.rows: list[int] = []
         """Product DFA-state id -> offset of its row in the heuristic's values."""
-        self.build_time = perf_counter() - t0
-        """Seconds spent building the heuristic (charged to the first search)."""
 
     def row(self, q: int) -> int:
         """Offset into ``heuristic.values`` of product DFA-state id ``q``."""
@@ -196,12 +192,9 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
             closed.add(pn)
         expanded += 1
         if expanded % CHECK_EVERY == 0:
-            if deadline is not None and perf_counter() > deadline:
-                raise PlanningTimeoutError(
-                    f"product search ran out of time after {len(best)} nodes generated"
-                )
-            size = problem_size(prod.abstraction, len(prod.states))
-            check_memory(name, size, max_memory, len(best), expanded, len(heap), shared.cached)
+            check_search(
+                name, prod, deadline, max_memory, len(best), expanded, len(heap), shared.cached
+            )
         u = pn >> Q_BITS
         succ = cache.get(u)
         if succ is None:

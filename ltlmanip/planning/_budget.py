@@ -78,15 +78,22 @@ def estimate(generated: int, heap: int, successors: int = 0) -> int:
     return generated * NODE_BYTES + heap * HEAP_BYTES + successors * SUCCESSOR_BYTES
 
 
-def check_memory(
-    name: str, problem: str, max_memory: float | None, generated: int, expanded: int,
-    heap: int, successors: int = 0,
+def check_search(
+    name: str, product, deadline: float | None, max_memory: float | None, generated: int,
+    expanded: int, heap: int, successors: int = 0,
 ) -> None:  # fmt: skip
-    """Raise :class:`SearchMemoryError` when the estimate is past ``max_memory`` bytes."""
+    """What a search checks every :data:`CHECK_EVERY` expansions: the deadline (raises
+    :class:`PlanningTimeoutError`), then the memory estimate against ``max_memory`` bytes
+    (raises :class:`SearchMemoryError` naming the problem's size)."""
+    if deadline is not None and perf_counter() > deadline:
+        raise PlanningTimeoutError(
+            f"product search ran out of time after {generated} nodes generated"
+        )
     if max_memory is None:
         return
     used = estimate(generated, heap, successors)
     if used > max_memory:
+        problem = problem_size(product.abstraction, len(product.states))
         raise SearchMemoryError(
             f"{name} search stopped at its memory budget of {format_bytes(max_memory)} "
             f"(--max-memory): about {format_bytes(used)} in use after {generated:,} product "

@@ -12,20 +12,15 @@ from heapq import heappop, heappush
 from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
-from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.planning._budget import (
     CHECK_EVERY,
     DEFAULT_MAX_MEMORY,
-    check_memory,
-    problem_size,
+    check_search,
 )
 from ltlmanip.planning._guide import Guide, actions_of
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus
 from ltlmanip.planning._weights import Weights
-
-_CHECK_EVERY = CHECK_EVERY
-"""Expansions between two looks at the clock and the memory budget."""
 
 
 def dijkstra(
@@ -73,13 +68,8 @@ def dijkstra(
             goal = pn
             break
         expanded += 1
-        if expanded % _CHECK_EVERY == 0:
-            if deadline is not None and perf_counter() > deadline:
-                raise PlanningTimeoutError(
-                    f"product search ran out of time after {len(best)} nodes generated"
-                )
-            size = problem_size(abstraction, len(prod.states))
-            check_memory("dijkstra", size, max_memory, len(best), expanded, len(heap))
+        if expanded % CHECK_EVERY == 0:
+            check_search("dijkstra", prod, deadline, max_memory, len(best), expanded, len(heap))
         u = pn >> Q_BITS
         for v, w in successors(u):
             if over:

@@ -76,6 +76,8 @@ class ProductHeuristic:
         """Current cost of each relaxed edge: :attr:`base`, or inf when all its pairs are banned."""
         self.bans: frozenset[int] = frozenset()
         """Banned pair ids the costs reflect."""
+        self._stale = False
+        """Whether the costs were raised since :attr:`values` were built."""
         self._pair_ids: dict[tuple[int, int], frozenset[int]] = {}
         self._edge: dict[int, int] | None = None
         """``a * num_nodes + b`` -> index of relaxed edge a -> b, built on the first override."""
@@ -137,11 +139,12 @@ class ProductHeuristic:
                     lowered.append(e)
         if bans != self.bans:
             raised, freed = self._ban(bans)
-            if raised:  # bans raise distances: a repair cannot, so the values are built anew
-                self.values = self._initial_values()
-                return len(lowered)
+            self._stale |= raised  # bans raise distances: a repair cannot, so build anew
             lowered += freed
-        if lowered:
+        if self._stale:  # still set if the last rebuild stopped at the deadline or budget
+            self.values = self._initial_values()
+            self._stale = False
+        elif lowered:
             self._repair(lowered)
         return len(lowered)
 

@@ -240,11 +240,6 @@ class RelaxedGraph:
         cost = [1.0] * self.n_moves + [0.0] * (len(self.src) - self.n_moves)
         return list(zip(self.src.tolist(), self.dst.tolist(), cost, strict=True))
 
-    def node(self, index: int) -> RelaxedNode:
-        """The relaxed node of an index."""
-        k, r, at = self.keys[index]
-        return (r, *self.configs[k], at)
-
     def index_of(self, node: RelaxedNode) -> int:
         """The index of a relaxed node (KeyError if unreachable)."""
         return self.index[(self.config_index[node[1:4]], node[0], node[4])]
@@ -309,9 +304,10 @@ class RelaxedGraph:
                 occ[slot[loc_index[where]]] += 1
         held = NONE if state.grasped is None else self._rel_index.get(state.grasped, OTHER)
         at = NONE
-        for i, where in enumerate(state.objects):
-            if where == state.ee and self.spot:
-                at = self._rel_index.get(self._names[i], OTHER)
+        if self.spot:
+            for i, where in enumerate(state.objects):
+                if where == state.ee:
+                    at = self._rel_index.get(self._names[i], OTHER)
         return (self._node_class[state.ee], held, classes, tuple(occ), at)
 
     # -- building -----------------------------------------------------------
@@ -376,10 +372,6 @@ class RelaxedGraph:
         else:
             out.append(((r, NONE, _with(cls, held, r), occ), (held, r)))
         return out
-
-    def successors(self, index: int) -> list[tuple[int, float]]:
-        """Relaxed successors of a node index with their initial cost (for tests)."""
-        return [(b, c) for a, b, c in self.edges if a == index]
 
 
 def _column(at: np.ndarray) -> np.ndarray:
