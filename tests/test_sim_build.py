@@ -14,7 +14,7 @@ from test_robot_urdf import write_mesh_robot
 
 from ltlmanip.errors import RobotError, SimUnavailableError
 from ltlmanip.geometry import Pose
-from ltlmanip.robot import link_pose, load_robot
+from ltlmanip.robot import link_pose, load_robot_spec
 from ltlmanip.scene import (
     Box,
     Location,
@@ -29,14 +29,7 @@ from ltlmanip.sim import GeomKind, build_sim
 
 
 def fk_model(robot: RobotSpec):
-    return load_robot(
-        robot.urdf,
-        ee_link=robot.ee_link,
-        joints=robot.joints,
-        T_world_base=robot.base.matrix(),
-        package_dirs=robot.package_dirs,
-        fixed_joints=robot.fixed_joints,
-    )
+    return load_robot_spec(robot)
 
 
 def tcp_agrees(scene: Scene, samples: int = 5) -> float:

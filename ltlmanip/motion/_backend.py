@@ -14,7 +14,7 @@ from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
 from ltlmanip.motion._preimage import compute_preimage
-from ltlmanip.robot import link_pose, load_robot, solve_ik
+from ltlmanip.robot import link_pose, load_robot_spec, solve_ik
 from ltlmanip.scene import RobotSpec, Scene
 from ltlmanip.synergy import (
     Config,
@@ -51,14 +51,7 @@ class OmplBackend:
             raise RobotError(f"{where}: the scene has no [robot]; motion planning needs one")
         self.scene, self.planner_name, self.seed = scene, planner, seed
         self.robot: RobotSpec = spec
-        self.model = load_robot(
-            spec.urdf,
-            ee_link=spec.ee_link,
-            joints=spec.joints,
-            T_world_base=spec.base.matrix(),
-            package_dirs=spec.package_dirs,
-            fixed_joints=spec.fixed_joints,
-        )
+        self.model = load_robot_spec(spec)
         m = self.model
         self.joint_names = m.joint_names
         self.velocity_limits = tuple(float(v) for v in m.velocity)

@@ -11,7 +11,13 @@ from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, 
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
-from ltlmanip.robot._urdf import UrdfOutline, load_robot, read_mesh, urdf_outline
+from ltlmanip.robot._urdf import (
+    UrdfOutline,
+    load_robot,
+    load_robot_spec,
+    read_mesh,
+    urdf_outline,
+)
 
 __all__ = [
     "BUNDLED_ROBOTS",
@@ -26,6 +32,7 @@ __all__ = [
     "link_pose",
     "link_poses_batch",
     "load_robot",
+    "load_robot_spec",
     "mesh_files",
     "read_mesh",
     "resolve_mesh",

@@ -7,12 +7,16 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ltlmanip.errors import RobotError, UnknownRobotPartError
 from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
+
+if TYPE_CHECKING:
+    from ltlmanip.scene import RobotSpec
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 
@@ -69,6 +73,19 @@ def load_robot(
             )
     builder = _Builder(robot, path, list(joints), fixed, [Path(p) for p in package_dirs])
     return builder.build(text, ee_link, np.eye(4) if T_world_base is None else T_world_base)
+
+
+def load_robot_spec(spec: RobotSpec) -> RobotModel:
+    """:func:`load_robot` for a scene's ``[robot]``: its URDF, end effector, planning joints,
+    base pose, package dirs and fixed joints."""
+    return load_robot(
+        spec.urdf,
+        ee_link=spec.ee_link,
+        joints=spec.joints,
+        T_world_base=spec.base.matrix(),
+        package_dirs=spec.package_dirs,
+        fixed_joints=spec.fixed_joints,
+    )
 
 
 @dataclass(frozen=True)

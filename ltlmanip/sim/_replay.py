@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from ltlmanip.plan import Plan, PlanAction, PlanStatus
-from ltlmanip.robot import link_poses_batch, load_robot
+from ltlmanip.robot import link_poses_batch, load_robot_spec
 from ltlmanip.scene import Scene
 from ltlmanip.sim._build import build_sim
 from ltlmanip.sim._contacts import Allowance, ContactLog, supports
@@ -58,14 +58,7 @@ class _Replay:
         self.build_time = build
         robot = scene.robot
         assert robot is not None
-        self.robot = load_robot(
-            robot.urdf,
-            ee_link=robot.ee_link,
-            joints=robot.joints,
-            T_world_base=robot.base.matrix(),
-            package_dirs=robot.package_dirs,
-            fixed_joints=robot.fixed_joints,
-        )
+        self.robot = load_robot_spec(robot)
         self.data = self.mj.MjData(sim.model)
         self.log = ContactLog(sim)
         self.findings: list[str] = []
