@@ -9,7 +9,7 @@ import pytest
 
 from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.errors import PlanningTimeoutError, SearchMemoryError
-from ltlmanip.planning import SearchContext, astar
+from ltlmanip.planning import SearchContext, Weights, astar
 from ltlmanip.planning._budget import VALUE_BYTES, BuildLimits
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._relaxed import RelaxedGraph
@@ -57,3 +57,18 @@ def test_astar_passes_its_deadline_and_budget_to_the_heuristic_it_builds(bar):
     assert "4 objects, 8 locations (manip abstraction)" in str(err.value)
     assert context.shared is None  # nothing half-built is kept for the next search
     assert astar(graph, dfa, context=context).guide is not None
+
+
+def test_a_rebuild_stopped_by_the_budget_is_redone_by_the_next_search(bar):
+    """drink1 banned at both cus2 spots: phi2 is unsatisfiable, which the rebuilt values show
+    at the start (one node). A rebuild that hit the budget must not leave the old values."""
+    graph, dfa = bar
+    context = SearchContext()
+    weights = Weights(graph)
+    assert astar(graph, dfa, weights, context=context).guide is not None
+    for spot in ("C2a", "C2b"):
+        weights.ban_pair("drink1", spot)
+    with pytest.raises(SearchMemoryError, match="relaxed product"):
+        astar(graph, dfa, weights, max_memory=100_000, context=context)
+    result = astar(graph, dfa, weights, context=context)
+    assert result.guide is None and result.stats.generated == 1
