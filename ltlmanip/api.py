@@ -23,6 +23,7 @@ from ltlmanip.plan import (
     Trajectory,
     letter_of,
 )
+from ltlmanip.planning import DEFAULT_MAX_MEMORY
 from ltlmanip.problem import Problem, first_guide, load_problem
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import (
@@ -60,7 +61,7 @@ class PlanOptions:
     """Compute only the first guide (no motion planning)."""
     weight: float | None = None
     """Bound of ``search='wastar'``: guides cost at most this x the minimum (default 2)."""
-    max_memory: float | None = 4 * 1024**3
+    max_memory: float | None = DEFAULT_MAX_MEMORY
     """Memory budget of each product search in bytes (None: no limit)."""
     loop: LoopConfig | None = None
     """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the

@@ -15,7 +15,7 @@ from pathlib import Path
 from ltlmanip.automaton import Dfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
-from ltlmanip.planning import SearchResult
+from ltlmanip.planning import DEFAULT_MAX_MEMORY, SearchResult
 from ltlmanip.scene import Scene
 
 
@@ -64,7 +64,7 @@ def first_guide(
     abstraction: str,
     search: str,
     weight: float | None = None,
-    max_memory: float | None = 4 * 1024**3,
+    max_memory: float | None = DEFAULT_MAX_MEMORY,
 ) -> SearchResult:
     """The first guide at initial weights, checked; UnsatisfiableError if none exists."""
     from ltlmanip.planning import plan_task

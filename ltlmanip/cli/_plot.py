@@ -23,17 +23,12 @@ def plot(plan_file: str, output: str, force: bool) -> None:
     Needs matplotlib: pip install 'ltlmanip[plot]'. Exit 2 if PLAN is
     unreadable or untimed, or OUTPUT exists without --force.
     """
-    from pathlib import Path
-
-    from ltlmanip.errors import InputError, OutputExistsError
+    from ltlmanip._output import check_output
+    from ltlmanip.errors import InputError
     from ltlmanip.plan import load_plan, plot_joints
 
-    path = Path(output)
-    if path.exists() and not force:
-        raise OutputExistsError(path)
+    path = check_output(output, force=force)
     if path.suffix.lower() not in (".png", ".svg", ".pdf"):
         raise InputError(f"{output}: unknown figure format {path.suffix!r}; use .png, .svg or .pdf")
-    if not path.parent.is_dir():
-        raise InputError(f"{output}: no such directory {str(path.parent)!r}")
     plan = load_plan(plan_file)
     click.echo(f"wrote {plot_joints(plan, path, source=plan_file)}", err=True)
