@@ -5,6 +5,7 @@
     python bench/bench_clutter.py --no-fd --no-dijkstra
     python bench/bench_clutter.py --no-lmcut --no-dijkstra --repeat 5   # the speed targets
     python bench/bench_clutter.py --loop --rows 12x40   # re-searches after weight changes
+    python bench/bench_clutter.py --parts --rows 8x20 12x40   # the heuristic's build, bans
 
 Scenes come from ``ltlmanip.scene._generate.clutter_scene``: serving phi4
 (can, snack, tipjar + m - 3 boxes) or the occupied bar phi2 (drink1, drink2,
@@ -159,6 +160,47 @@ def _median(runs: list[Run]) -> Run:
     return sorted(runs, key=lambda r: r.seconds)[len(runs) // 2]
 
 
+def bench_parts(task: str, m: int, n: int, tmp: Path) -> None:
+    """The heuristic's build in parts, in this process (scipy imported first), best of 3, and
+    the sync after banning the snack at one, then both, of cus3's spots (bar only)."""
+    import numpy as np
+    import scipy.sparse.csgraph  # noqa: F401  (its import is not a part of the build)
+
+    from ltlmanip.abstraction import ABSTRACTIONS
+    from ltlmanip.api import load_problem
+    from ltlmanip.planning import Weights
+    from ltlmanip.planning._heuristic import ProductHeuristic
+    from ltlmanip.planning._layers import relaxed_values
+    from ltlmanip.planning._relaxed import RelaxedGraph
+
+    scene = tmp / f"parts_{task}_{m}_{n}.toml"
+    scene.write_text(clutter_scene(m, n, task=task), encoding="utf-8")
+    problem = load_problem(scene, ROOT / "specs" / f"{SPECS[task]}.ltl")
+    for name in ("manip", "naive"):
+        graph = ABSTRACTIONS[name](problem.scene, tuple(problem.dfa.propositions))
+        h = ProductHeuristic(graph, problem.dfa)
+        args = (h.graph.src, h.graph.dst, np.asarray(h.cost), np.asarray(h._node_letter),
+                np.asarray(h._table), np.asarray(h._accepting))  # fmt: skip
+        relaxed = min(_seconds(RelaxedGraph, graph) for _ in range(3))
+        values = min(_seconds(relaxed_values, *args) for _ in range(3))
+        bans = ["-", "-"]
+        if task == "bar":
+            weights = Weights(graph)
+            spots = [loc.name for loc in problem.scene.locations if "cus3" in loc.labels]
+            for i, spot in enumerate(spots[:2]):
+                weights.ban_pair("snack", spot)
+                bans[i] = f"{_seconds(h.sync, weights.overrides, weights.banned_ids):.3f}"
+        print(f"| {task} | {m} / {n} | {name} | {h.num_nodes:,} x {len(h.states)} "
+              f"| {len(h.graph.src):,} | {relaxed:.3f} | {values:.3f} | {bans[0]} | {bans[1]} |",
+              flush=True)  # fmt: skip
+
+
+def _seconds(work, *args) -> float:
+    t0 = time.perf_counter()
+    work(*args)
+    return time.perf_counter() - t0
+
+
 def bench_loop(task: str, m: int, n: int, tmp: Path) -> None:
     """Searches as the synergy loop runs them: one context, weights changed in between."""
     import random
@@ -230,9 +272,21 @@ def main() -> None:
         help="rounds of our runs and FD lazy FF, interleaved; the median is shown",
     )
     ap.add_argument("--loop", action="store_true", help="only the in-loop re-search table")
+    ap.add_argument("--parts", action="store_true",
+                    help="only the heuristic's build in parts, and bans (in-process)")  # fmt: skip
     args = ap.parse_args()
     rows = [tuple(int(x) for x in r.split("x")) for r in args.rows]
     tasks = list(SPECS) if args.task == "both" else [args.task]
+    if args.parts:
+        print("\n## The heuristic's build in parts (seconds, best of 3) and the sync after a ban\n")
+        print("| task | m / n | abstraction | relaxed nodes x DFA states | relaxed edges "
+              "| relaxed graph | values | ban 1 of 2 cus3 spots | ban both |")  # fmt: skip
+        print("|---|---|---|---|---|---|---|---|---|")
+        with tempfile.TemporaryDirectory() as tmp:
+            for task in tasks:
+                for m, n in rows:
+                    bench_parts(task, m, n, Path(tmp))
+        return
     if args.loop:
         print("\n## Searches in the loop: one context, a weight change before each\n")
         print("| task | m / n | search | after | cost | |P| | seconds |")
@@ -255,7 +309,7 @@ def main() -> None:
             for m, n in rows:
                 runs = bench_row(task, m, n, args, Path(tmp))
                 ratio = "-"
-                if args.fd and runs["FD lazy FF"].seconds not in (math.inf, math.nan):
+                if args.fd and math.isfinite(runs["FD lazy FF"].seconds):
                     ratio = f"{runs['W=1.25'].seconds / runs['FD lazy FF'].seconds:.2f}"
                 cells = " | ".join(_cell(runs[c]) for c in cols)
                 print(f"| {task} | {m} / {n} | {cells} | {ratio} |", flush=True)
