@@ -13,7 +13,7 @@ from ltlmanip.planning._budget import DEFAULT_MAX_MEMORY, format_bytes, parse_by
 from ltlmanip.planning._checker import check_guide, letter_of
 from ltlmanip.planning._dijkstra import build_guide, dijkstra
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
-from ltlmanip.planning._heuristic import _dfa_states as dfa_states
+from ltlmanip.planning._heuristic import dfa_states
 from ltlmanip.planning._product import Q_BITS, Product
 from ltlmanip.planning._relaxed import RelaxedGraph
 from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus

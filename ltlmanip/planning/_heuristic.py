@@ -64,7 +64,7 @@ class ProductHeuristic:
         letters = sorted(set(node_letters))  # not np.unique: it imports numpy.ma (10 ms)
         letter_index = {letter: i for i, letter in enumerate(letters)}
         self._node_letter = [letter_index[letter] for letter in node_letters]
-        self.states, self._table = _dfa_states(dfa, letters)
+        self.states, self._table = dfa_states(dfa, letters)
         """DFA states reachable on the relaxed letters; ``_table[qi][li]`` is the step."""
         self.state_index: dict[int, int] = {q: i for i, q in enumerate(self.states)}
         self._accepting = [bool(dfa.is_accepting(q)) for q in self.states]
@@ -249,7 +249,7 @@ class ProductHeuristic:
         return values.ravel().tolist()
 
 
-def _dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[int], list[list[int]]]:
+def dfa_states(dfa: SteppableDfa, letters: list[int]) -> tuple[list[int], list[list[int]]]:
     """DFA states reachable from the initial one on ``letters``, and the step table."""
     states: list[int] = [dfa.initial]
     index = {dfa.initial: 0}
