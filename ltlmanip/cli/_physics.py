@@ -8,6 +8,7 @@ import click
 
 from ltlmanip.errors import PlanFileError
 from ltlmanip.plan import Plan, PlanStatus
+from ltlmanip.robot import RobotModel
 from ltlmanip.scene import Scene
 from ltlmanip.sim import PhysicsReport, replay_plan, require_mujoco
 
@@ -21,9 +22,12 @@ def check_physics_inputs(plan: Plan, plan_file: str) -> None:
         )
 
 
-def run_physics(scene: Scene, plan: Plan) -> list[str]:
-    """Replay ``plan``, print the report, return its findings (prefixed ``physics:``)."""
-    report = replay_plan(scene, plan)
+def run_physics(scene: Scene, plan: Plan, model: RobotModel | None = None) -> list[str]:
+    """Replay ``plan``, print the report, return its findings (prefixed ``physics:``).
+
+    ``model``: the scene robot's already-loaded model (the validator's), so the URDF is not
+    loaded a second time."""
+    report = replay_plan(scene, plan, model=model)
     click.echo(render_physics(report))
     return [f"physics: {f}" for f in report.findings]
 

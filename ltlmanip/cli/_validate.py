@@ -57,7 +57,9 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
     if physics:
         from ltlmanip.cli._physics import run_physics
 
-        findings += run_physics(problem.scene, plan)
+        # the backend's RobotModel is plain arrays, still valid after checker.close()
+        model = checker.model if checker is not None else None
+        findings += run_physics(problem.scene, plan, model)
     if findings:
         lines = "\n".join(f"  {f}" for f in findings)
         raise PlanInvalidError(f"{plan_file} is not a valid plan:\n{lines}")

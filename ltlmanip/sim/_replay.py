@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from ltlmanip.plan import Plan, PlanAction, PlanStatus
-from ltlmanip.robot import link_poses_batch, load_robot_spec
+from ltlmanip.robot import RobotModel, link_poses_batch, load_robot_spec
 from ltlmanip.scene import Scene
 from ltlmanip.sim._build import build_sim
 from ltlmanip.sim._contacts import Allowance, ContactLog, supports
@@ -31,9 +31,17 @@ from ltlmanip.sim._verdict import findings_of
 
 
 def replay_plan(
-    scene: Scene, plan: Plan, settings: SimSettings = DEFAULT_SETTINGS
+    scene: Scene,
+    plan: Plan,
+    settings: SimSettings = DEFAULT_SETTINGS,
+    *,
+    model: RobotModel | None = None,
 ) -> PhysicsReport:
     """Simulate ``plan`` in ``scene`` with MuJoCo and report tracking, contacts, object poses.
+
+    ``model`` is the scene robot's :class:`ltlmanip.robot.RobotModel` if the caller has
+    already loaded it (``load_robot_spec(scene.robot)``, e.g. a motion backend's); without it
+    the URDF is loaded here.
 
     Raises :class:`ltlmanip.errors.SimUnavailableError` without MuJoCo and
     :class:`ltlmanip.errors.PlanFileError` for a plan without trajectories.
@@ -48,17 +56,25 @@ def replay_plan(
     t0 = time.perf_counter()
     sim = build_sim(scene, settings)
     build_time = time.perf_counter() - t0
-    return _Replay(scene, plan, sim, settings, build_time).run()
+    return _Replay(scene, plan, sim, settings, build_time, model).run()
 
 
 class _Replay:
-    def __init__(self, scene: Scene, plan: Plan, sim: SimModel, settings: SimSettings, build):
+    def __init__(
+        self,
+        scene: Scene,
+        plan: Plan,
+        sim: SimModel,
+        settings: SimSettings,
+        build,
+        model: RobotModel | None = None,
+    ):
         self.mj = require_mujoco()
         self.scene, self.plan, self.sim, self.settings = scene, plan, sim, settings
         self.build_time = build
         robot = scene.robot
         assert robot is not None
-        self.robot = load_robot_spec(robot)
+        self.robot = model if model is not None else load_robot_spec(robot)
         self.data = self.mj.MjData(sim.model)
         self.log = ContactLog(sim)
         self.findings: list[str] = []
