@@ -12,11 +12,22 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from ltlmanip.cli._compare import full_rows
+from ltlmanip.batch import run_id
+from ltlmanip.cli._compare import _run_spec, full_rows
 from ltlmanip.cli.main import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 ARGS = [str(ROOT / "scenes" / "serving.toml"), str(ROOT / "specs" / "serving_phi4.ltl")]
+
+
+def test_compare_runs_have_the_run_id_a_manifest_gives_the_same_inputs():
+    scene, spec = ARGS
+    run = _run_spec(scene, spec, "naive", "astar", 3)
+    inputs = {"scene": scene, "spec": spec, "abstraction": "naive", "search": "astar"}
+    inputs |= {"planner": None, "seed": 3, "task_only": False}
+    inputs |= {"time_limit": None, "query_time": None}
+    assert run.run_id == run_id(inputs)
+    assert (run.sweep, run.kill_grace, run.write_plan) == ("compare", 0.0, False)
 
 
 def test_table_has_both_rows_with_the_same_action_counts():

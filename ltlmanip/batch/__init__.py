@@ -15,7 +15,13 @@ from ltlmanip.batch._check import (
 from ltlmanip.batch._engine_dask import DaskEngine
 from ltlmanip.batch._engine_local import LocalEngine
 from ltlmanip.batch._inputs import InputReader, RunInputs
-from ltlmanip.batch._manifest import Manifest, RunSpec, load_manifest, run_id
+from ltlmanip.batch._manifest import (
+    Manifest,
+    RunSpec,
+    load_manifest,
+    make_run,
+    run_id,
+)
 from ltlmanip.batch._plot import plot_scaling
 from ltlmanip.batch._process import WorkerProcess, execute
 from ltlmanip.batch._results import ResultsFile, read_rows, row_content
@@ -52,6 +58,7 @@ __all__ = [
     "execute",
     "load_baseline",
     "load_manifest",
+    "make_run",
     "plot_scaling",
     "read_rows",
     "row_content",

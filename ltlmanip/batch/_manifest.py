@@ -14,6 +14,7 @@ import os
 import tomllib
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from ltlmanip.api import PlanOptions
 from ltlmanip.errors import ManifestError, did_you_mean, list_names
@@ -196,25 +197,60 @@ def _expand(path, key, base, sweep, registries, *, default_name):
     for (scene, scene_abs), (spec, spec_abs), a, s, p, seed in itertools.product(
         scenes, specs, abstractions, search_names, planners, seeds
     ):
-        inputs = {
-            "scene": scene,
-            "spec": spec,
-            "abstraction": a,
-            "search": s,
-            "planner": p,
-            "seed": seed,
-            "task_only": task_only,
-            "time_limit": time_limit,
-            "query_time": query_time,
-        }
-        yield RunSpec(
-            run_id=run_id(inputs),
+        yield make_run(
             sweep=name,
+            scene=scene,
+            spec=spec,
             scene_path=scene_abs,
             spec_path=spec_abs,
+            abstraction=a,
+            search=s,
+            planner=p,
+            seed=seed,
+            task_only=task_only,
+            time_limit=time_limit,
+            query_time=query_time,
             kill_grace=grace,
-            **inputs,
         )
+
+
+def make_run(
+    *,
+    sweep: str,
+    scene: str,
+    spec: str,
+    scene_path: str,
+    spec_path: str,
+    abstraction: str,
+    search: str,
+    planner: str | None,
+    seed: int,
+    task_only: bool,
+    time_limit: float | None,
+    query_time: float | None,
+    kill_grace: float,
+) -> RunSpec:
+    """The :class:`RunSpec` of one run, its id the :func:`run_id` of its inputs
+    (everything but ``sweep``, the absolute paths and ``kill_grace``)."""
+    inputs: dict[str, Any] = {
+        "scene": scene,
+        "spec": spec,
+        "abstraction": abstraction,
+        "search": search,
+        "planner": planner,
+        "seed": seed,
+        "task_only": task_only,
+        "time_limit": time_limit,
+        "query_time": query_time,
+    }
+    return RunSpec(
+        run_id=run_id(inputs),
+        sweep=sweep,
+        scene_path=scene_path,
+        spec_path=spec_path,
+        kill_grace=kill_grace,
+        **inputs,
+    )
 
 
 def run_id(inputs: dict) -> str:

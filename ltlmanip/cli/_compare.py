@@ -212,26 +212,22 @@ PER_SEED = ("iterations", "generated", "motion_time", "path_length", "actions")
 def _run_spec(scene: str, spec: str, abstraction: str, search: str, seed: int):
     from pathlib import Path
 
-    from ltlmanip.batch import RunSpec, run_id
+    from ltlmanip.batch import make_run
 
-    inputs: dict[str, Any] = {
-        "scene": scene,
-        "spec": spec,
-        "abstraction": abstraction,
-        "search": search,
-        "planner": None,
-        "seed": seed,
-        "task_only": False,
-        "time_limit": None,
-        "query_time": None,
-    }
-    return RunSpec(
-        run_id=run_id(inputs),
+    return make_run(
         sweep="compare",
+        scene=scene,
+        spec=spec,
         scene_path=str(Path(scene).resolve()),
         spec_path=str(Path(spec).resolve()),
+        abstraction=abstraction,
+        search=search,
+        planner=None,
+        seed=seed,
+        task_only=False,
+        time_limit=None,
+        query_time=None,
         kill_grace=0.0,
-        **inputs,
     )
 
 
