@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ltlmanip.errors import RobotError
+from ltlmanip.geometry import Pose, matrix_from_pose
 from ltlmanip.scene import RobotSpec
 
 
@@ -80,20 +81,15 @@ def _joint_motion(mj, joint, value: float) -> np.ndarray:
 
 
 def _pose_matrix(pos, quat) -> np.ndarray:
-    w, x, y, z = (float(v) for v in quat)
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w / n, x / n, y / n, z / n
-    T = np.eye(4)
-    T[:3, :3] = [
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ]
-    T[:3, 3] = np.asarray(pos, dtype=float)
-    return T
+    """``T_parent_body`` of a spec body's ``pos`` and (w, x, y, z) ``quat``."""
+    x, y, z = (float(v) for v in pos)
+    qw, qx, qy, qz = (float(v) for v in quat)
+    return matrix_from_pose(Pose((x, y, z), (qw, qx, qy, qz)))
 
 
 def _quat(mj, R: np.ndarray) -> np.ndarray:
+    """MuJoCo's quaternion of ``R`` (kept rather than :func:`ltlmanip.geometry.pose_from_matrix`,
+    which differs in sign (it makes w >= 0) and in the last bit for some rotations)."""
     q = np.zeros(4)
     mj.mju_mat2Quat(q, np.ascontiguousarray(R).ravel())
     return q
