@@ -250,7 +250,7 @@ def render_full(rows: list[dict], fmt: str) -> str:
     if fmt == "json":
         return json.dumps(rows, indent=2)
     if fmt == "csv":
-        return _csv([{k: r[k] for k in FULL_COLUMNS} for r in rows], FULL_COLUMNS)
+        return _csv(rows, FULL_COLUMNS)
     head = (
         f"{'abstraction':<12}{'runs':>5}{'|P|':>10}{'iters':>7}{'Ttask (s)':>11}"
         f"{'Tmotion (s)':>13}{'wall (s)':>10}{'path (rad)':>12}{'actions':>9}"
@@ -267,7 +267,7 @@ def render_full(rows: list[dict], fmt: str) -> str:
 
 def _csv(rows: list[dict], columns: tuple[str, ...]) -> str:
     out = io.StringIO()
-    writer = csv.DictWriter(out, fieldnames=columns, lineterminator="\n")
+    writer = csv.DictWriter(out, fieldnames=columns, lineterminator="\n", extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
     return out.getvalue()
