@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from ltlmanip.collision import interpolate
 from ltlmanip.motion import build_backend
 from ltlmanip.scene import load_scene
-from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
+from ltlmanip.world import MotionQuery, MotionStatus, WorldState
 
 
 def rate(fn, items) -> float:

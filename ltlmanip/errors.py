@@ -189,7 +189,7 @@ class SearchMemoryError(LtlManipError):
 class NoPlanError(UnsatisfiableError):
     """The synergy loop proved that no plan exists: every guide left needs a banned move.
 
-    ``iterations`` (the loop's :class:`~ltlmanip.plan.IterationStats`) and
+    ``iterations`` (the loop's :class:`~ltlmanip.synergy.IterationStats`) and
     ``banned_pairs`` ((object, location) pairs without a controller) say how.
     """
 

@@ -8,7 +8,7 @@ from ltlmanip.collision import Allowance, CollisionWorld, checked_pairs, interpo
 from ltlmanip.geometry import Pose
 from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.scene import Box, Obstacle
-from ltlmanip.synergy import WorldState
+from ltlmanip.world import WorldState
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # gripper z pointing down
 

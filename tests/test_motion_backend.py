@@ -11,7 +11,7 @@ from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose
 from ltlmanip.motion import PLANNERS, build_backend
 from ltlmanip.scene import Box, Obstacle
-from ltlmanip.synergy import MotionQuery, MotionStatus, PreimageStatus, WorldState
+from ltlmanip.world import MotionQuery, MotionStatus, PreimageStatus, WorldState
 
 CLUTTER = (
     Obstacle("post1", Box((0.04, 0.04, 0.45)), Pose((0.52, -0.15, 0.225))),

@@ -11,7 +11,7 @@ from ltlmanip.errors import RobotError
 from ltlmanip.geometry import Pose
 from ltlmanip.motion import build_backend
 from ltlmanip.scene import Box, Location, LocationGraph, Obstacle, RobotSpec, Scene
-from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
+from ltlmanip.world import MotionQuery, MotionStatus, WorldState
 
 
 def test_mesh_robot_plans(tmp_path, monkeypatch):

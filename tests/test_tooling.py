@@ -103,3 +103,79 @@ def test_every_package_face_imports_first_in_a_fresh_interpreter():
     )
     assert proc.returncode == 0, proc.stderr
     assert int(proc.stdout) > 15
+
+
+LAYERS: dict[str, int] = {
+    # 0: shared by all
+    "errors": 0,
+    "geometry": 0,
+    "_output": 1,
+    # 1: plain data, formulas, output files
+    "ltl": 1,
+    "scene": 1,
+    "world": 1,
+    "trajectory": 1,
+    # 2-4: the pure core and the adapters it defines protocols for
+    "automaton": 2,
+    "abstraction": 2,
+    "robot": 2,
+    "planning": 3,
+    "collision": 3,
+    "synergy": 4,
+    "motion": 4,
+    "problem": 4,
+    "pddl": 4,
+    "plan": 5,
+    # 6-9: faces users meet
+    "api": 6,
+    "sim": 6,
+    "view": 6,
+    "batch": 7,
+    "cli": 8,
+    "__main__": 9,
+}
+"""Each top-level package or module of ltlmanip and its layer: imports only go down."""
+
+
+def _package_imports(path: Path) -> set[tuple[str, int]]:
+    """(package, line) of every ltlmanip package ``path`` imports, wherever the import is
+    (module level, inside a function, or under ``TYPE_CHECKING``)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = (
+                [node.module]
+                if node.module != "ltlmanip"
+                else [f"ltlmanip.{a.name}" for a in node.names]
+            )
+        else:
+            continue
+        for name in names:
+            parts = name.split(".")
+            if parts[0] == "ltlmanip" and len(parts) > 1 and parts[1] in LAYERS:
+                found.add((parts[1], node.lineno))
+    return found
+
+
+def test_packages_form_layers_without_import_cycles():
+    """STYLE.md 9: a package imports only packages of lower layers (so no cycle is possible);
+    every package has a layer."""
+    root = ROOT / "ltlmanip"
+    tops = {p.stem if p.is_file() else p.name for p in root.iterdir()}
+    tops -= {"__init__", "__pycache__", "robots"}  # the root face; byte code; URDF data
+    assert tops <= set(LAYERS), f"packages without a layer: {sorted(tops - set(LAYERS))}"
+    upward = []
+    for path in sorted(root.rglob("*.py")):
+        own = path.relative_to(root).parts[0].removesuffix(".py")
+        if own == "__init__":  # the root face: only ``__version__``
+            continue
+        for target, line in sorted(_package_imports(path)):
+            if target != own and LAYERS.get(target, 99) >= LAYERS[own]:
+                rel = path.relative_to(ROOT)
+                upward.append(
+                    f"{rel}:{line}: {own} (layer {LAYERS[own]}) imports {target} "
+                    f"(layer {LAYERS.get(target)})"
+                )
+    assert not upward, "imports that do not go down a layer:\n" + "\n".join(upward)

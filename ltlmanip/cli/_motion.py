@@ -54,7 +54,7 @@ def motion(scene_file, from_, to, held, planner, budget, seed, as_json) -> None:
     """
     from ltlmanip.motion import build_backend
     from ltlmanip.scene import load_scene
-    from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
+    from ltlmanip.world import MotionQuery, MotionStatus, WorldState
 
     scene = load_scene(scene_file)
     a, b = _endpoint(scene, from_, "--from"), _endpoint(scene, to, "--to")

@@ -10,7 +10,7 @@ import numpy as np
 from ltlmanip.collision._shapes import collide
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
 from ltlmanip.robot import frames, frames_batch
-from ltlmanip.synergy import WorldState
+from ltlmanip.world import WorldState
 
 DENSE_RESOLUTION = 0.002
 """Joint-space step (rad, or m for prismatic joints) of dense re-validation."""

@@ -18,7 +18,7 @@ from ltlmanip.collision._shapes import (
 )
 from ltlmanip.robot import RobotModel
 from ltlmanip.scene import Scene
-from ltlmanip.synergy import WorldState
+from ltlmanip.world import WorldState
 
 if TYPE_CHECKING:
     from ltlmanip.collision._checker import StateChecker

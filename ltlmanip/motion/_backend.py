@@ -16,7 +16,7 @@ from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, see
 from ltlmanip.motion._preimage import compute_preimage
 from ltlmanip.robot import link_pose, load_robot_spec, solve_ik
 from ltlmanip.scene import RobotSpec, Scene
-from ltlmanip.synergy import (
+from ltlmanip.world import (
     Config,
     MotionQuery,
     MotionResult,

@@ -22,7 +22,7 @@ import numpy as np
 
 from ltlmanip.collision import Allowance, CollisionWorld, interpolate
 from ltlmanip.robot import link_poses_batch, solve_ik
-from ltlmanip.synergy import Preimage, PreimageStatus, WorldState
+from ltlmanip.world import Preimage, PreimageStatus, WorldState
 
 BACK_LIFT = 0.02
 """Metres a ``retreat = "back"`` pre-image is raised too, so a held object clears its support."""

@@ -1,5 +1,6 @@
-"""Plans: data model, JSON format, independent validation."""
+"""Plans: data model, assembly from the loop's result, JSON format, independent validation."""
 
+from ltlmanip.plan._assemble import RunSettings, assemble_plan, replay_word, task_only_plan
 from ltlmanip.plan._export import (
     EXPORT_FORMATS,
     joint_trajectories,
@@ -12,7 +13,6 @@ from ltlmanip.plan._model import (
     PLAN_VERSION,
     READABLE_VERSIONS,
     ActionKind,
-    IterationStats,
     Plan,
     PlanAction,
     PlanStatus,
@@ -20,7 +20,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.plan._plot import plot_joints
-from ltlmanip.plan._validate import ValidationReport, letter_of, validate_plan
+from ltlmanip.plan._validate import ValidationReport, validate_plan
 
 __all__ = [
     "EXPORT_FORMATS",
@@ -28,19 +28,21 @@ __all__ = [
     "PLAN_VERSION",
     "READABLE_VERSIONS",
     "ActionKind",
-    "IterationStats",
     "Plan",
     "PlanAction",
     "PlanStatus",
+    "RunSettings",
     "Totals",
     "Trajectory",
     "ValidationReport",
+    "assemble_plan",
     "joint_trajectories",
-    "letter_of",
     "load_plan",
     "plan_from_dict",
     "plan_to_dict",
     "plot_joints",
+    "replay_word",
+    "task_only_plan",
     "timed_trajectories",
     "trajectory_csv",
     "validate_plan",

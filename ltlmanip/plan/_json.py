@@ -12,13 +12,13 @@ from ltlmanip.plan._model import (
     PLAN_FORMAT,
     PLAN_VERSION,
     READABLE_VERSIONS,
-    IterationStats,
     Plan,
     PlanAction,
     PlanStatus,
     Totals,
     Trajectory,
 )
+from ltlmanip.synergy import IterationStats
 
 
 def plan_to_dict(plan: Plan) -> dict:

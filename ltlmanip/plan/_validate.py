@@ -9,15 +9,14 @@ produces must be accepted by the DFA.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
-from ltlmanip.synergy import Config, MotionBackend, WorldState
 from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, dense
+from ltlmanip.world import Config, MotionBackend, World, WorldState
 
 START_TOLERANCE = 1e-6
 """Max joint gap (rad / m) between one trajectory's end and the next one's start."""
@@ -42,37 +41,20 @@ class ValidationReport:
     """The replayed word is accepted by the DFA."""
 
 
-def letter_of(scene: Scene, propositions: Sequence[str], placements: Mapping[str, str]) -> tuple:
-    """Sorted propositions (of ``propositions``) that hold with objects at ``placements``."""
-    true = scene.true_propositions(placements)
-    return tuple(p for p in sorted(propositions) if p in true)
-
-
 class _Replay:
     def __init__(self, scene: Scene, dfa, plan: Plan, checker: MotionBackend | None):
         self.scene, self.dfa, self.plan, self.checker = scene, dfa, plan, checker
         self.findings: list[str] = []
-        self.placements = {o.name: o.initial for o in scene.objects}
-        self.held: str | None = None
-        self.grasp: str | None = None
-        """Name of the grasp ``held`` is held by."""
+        self.world = World.initial((o.name, o.initial) for o in scene.objects)
+        """The replay's own world, stepped by each action (never read from the plan)."""
         self.q: Config | None = None if checker is None else tuple(checker.start_config)
         self.waypoints = 0
 
     def letter(self) -> tuple:
-        resting = {o: at for o, at in self.placements.items() if o != self.held}
-        return letter_of(self.scene, self.dfa.propositions, resting)
+        return self.world.letter(self.scene, self.dfa.propositions)
 
     def fail(self, where: str, what: str) -> None:
         self.findings.append(f"{where}: {what}")
-
-    def world(self, *, carrying: str | None = None, grasp: str | None = None) -> WorldState:
-        held = carrying or self.held
-        return WorldState(
-            tuple(sorted((o, loc) for o, loc in self.placements.items() if o != held)),
-            held,
-            (grasp or self.grasp) if held else None,
-        )
 
     def run(self) -> ValidationReport:
         letters = [self.letter()]
@@ -97,32 +79,30 @@ class _Replay:
                 f"the plan's DFA run {list(self.plan.dfa_run)} differs from the replay's {run}",
             )
         return ValidationReport(
-            not self.findings,
-            tuple(self.findings),
-            len(self.plan.actions),
-            self.waypoints,
-            accepted,
+            ok=not self.findings,
+            findings=tuple(self.findings),
+            actions=len(self.plan.actions),
+            waypoints=self.waypoints,
+            accepted=accepted,
         )
 
     def action(self, where: str, action: PlanAction) -> None:
-        resting = {o: at for o, at in self.placements.items() if o not in (self.held, action.obj)}
-        if action.placements and dict(action.placements) != resting:
+        world = self.world
+        resting = tuple(o for o in world.placements if o[0] != action.obj)
+        if action.placements and tuple(sorted(action.placements)) != resting:
             self.fail(where, "the plan's object placements differ from the replay's")
         if action.kind in ("grasp", "place"):
             self.manipulate(where, action)
-        elif action.kind == "move" and self.held is not None:
-            self.fail(where, f"moves with an empty gripper but {self.held!r} is held")
-        elif action.kind == "hold" and self.held != action.obj:
-            self.fail(where, f"holds {action.obj!r} but the gripper holds {self.held!r}")
-        elif action.kind == "hold" and action.grasp not in (None, self.grasp):
-            self.fail(where, f"holds by grasp {action.grasp!r} but grasped by {self.grasp!r}")
-        if action.kind in ("move", "hold"):
-            self.trajectory(where, action, self.world())
+            return
+        for problem in world.problems(action.kind, action.obj, None, grasp=action.grasp):
+            self.fail(where, problem)
+        self.trajectory(where, action, world.view())
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location
-        if obj not in self.placements:
-            self.fail(where, f"unknown object {obj!r}; objects: {', '.join(self.placements)}")
+        if obj is None or not self.world.knows(obj):
+            known = ", ".join(o.name for o in self.scene.objects)
+            self.fail(where, f"unknown object {obj!r}; objects: {known}")
             return
         if loc not in {location.name for location in self.scene.locations}:
             self.fail(where, f"unknown location {loc!r}")
@@ -132,29 +112,12 @@ class _Replay:
         if grasp not in grasps:
             self.fail(where, f"unknown grasp {grasp!r} of {obj!r}; its grasps: {', '.join(grasps)}")
             return
-        if action.kind == "grasp":
-            if self.held is not None:
-                self.fail(where, f"grasps {obj!r} while holding {self.held!r}")
-            if self.placements[obj] != loc:
-                self.fail(where, f"grasps {obj!r} at {loc!r} but it is at {self.placements[obj]!r}")
-            resting, carried = self.world(), self.world(carrying=obj, grasp=grasp)
-            self.trajectory(where, action, resting, contact=(obj, loc, grasp, resting, carried))
-            self.held, self.grasp = obj, grasp
-        else:
-            if self.held != obj:
-                self.fail(where, f"places {obj!r} but the gripper holds {self.held!r}")
-            elif grasp != self.grasp:
-                self.fail(
-                    where, f"places by grasp {grasp!r} but {obj!r} was grasped by {self.grasp!r}"
-                )
-            others = [o for o, at in self.placements.items() if at == loc and o != obj]
-            if others:
-                self.fail(where, f"places {obj!r} at {loc!r}, occupied by {others[0]!r}")
-            carried = self.world(carrying=obj, grasp=grasp)
-            self.placements[obj] = loc
-            self.held = self.grasp = None
-            resting = self.world()
-            self.trajectory(where, action, carried, contact=(obj, loc, grasp, carried, resting))
+        before = self.world
+        for problem in before.problems(action.kind, obj, loc, grasp=grasp):
+            self.fail(where, problem)
+        self.world = before.apply(action.kind, obj, loc, grasp=grasp)
+        contact = (obj, loc, grasp, before.view(), self.world.view())
+        self.trajectory(where, action, before.view(), contact=contact)
 
     def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
         traj = action.trajectory

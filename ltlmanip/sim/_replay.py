@@ -28,6 +28,7 @@ from ltlmanip.sim._report import ActionTrack, ObjectEnd, PhysicsReport, PhysicsS
 from ltlmanip.sim._require import require_mujoco
 from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
 from ltlmanip.sim._verdict import findings_of
+from ltlmanip.world import World
 
 
 def replay_plan(
@@ -79,8 +80,10 @@ class _Replay:
         self.log = ContactLog(sim)
         self.findings: list[str] = []
         self.missed: set[int] = set()
-        self.placements = {o.name: o.initial for o in scene.objects}
+        self.world = World.initial((o.name, o.initial) for o in scene.objects)
+        """Where the plan puts every object, stepped at each grasp's and place's contact."""
         self.held: str | None = None
+        """The object welded to the end effector (a missed grasp welds nothing)."""
         self.held_grasp: np.ndarray | None = None  # T_object_gripper of ``held``
         first = plan.actions[0].trajectory if plan.actions else None
         self.q_last = np.asarray(first.positions[0] if first else robot.start, dtype=float)
@@ -222,7 +225,7 @@ class _Replay:
                 )
         else:
             self.release()
-            self.placements[action.obj] = action.location
+        self.world = self.world.apply(action.kind, action.obj, action.location, grasp=action.grasp)
 
     def grasp_pose(self, action: PlanAction) -> np.ndarray:
         """``T_object_gripper`` of the grasp ``action`` names (the object's first for None)."""
@@ -281,14 +284,16 @@ class _Replay:
         floor = min(
             (data.geom_xpos[g, 2] - self.sim.model.geom_rbound[g] for g in geoms), default=0.0
         )
+        resting = self.world.resting
         for obj in self.scene.objects:
-            if self.placements.get(obj.name) is None or obj.name == self.held:
-                T_object_gripper = obj.grasp.matrix()
-                if obj.name == self.held and self.held_grasp is not None:
-                    T_object_gripper = self.held_grasp
-                planned, loc = ee @ np.linalg.inv(T_object_gripper), None
+            holding = self.world.holder(obj.name)
+            if obj.name == self.held and self.held_grasp is not None:
+                planned, loc = ee @ np.linalg.inv(self.held_grasp), None
+            elif holding is not None or obj.name not in resting:
+                T_object_gripper = obj.grasp_named(holding.grasp if holding else None).pose
+                planned, loc = ee @ np.linalg.inv(T_object_gripper.matrix()), None
             else:
-                loc = self.placements[obj.name]
+                loc = resting[obj.name]
                 planned = self.scene.location(loc).pose.matrix()
             body = self.sim.objects[obj.name].body
             pos = data.xpos[body].copy()

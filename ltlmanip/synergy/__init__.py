@@ -1,34 +1,27 @@
-"""The synergy loop between task planning (product search) and motion planning."""
+"""The synergy loop between task planning (product search) and motion planning.
 
-from ltlmanip.synergy._protocols import (
-    Config,
-    MotionBackend,
-    MotionQuery,
-    MotionResult,
-    MotionStatus,
-    Preimage,
-    PreimageStatus,
-    WorldState,
+The world state and the motion backend's protocol it plans with live below it,
+in :mod:`ltlmanip.world`.
+"""
+
+from ltlmanip.synergy._loop import (
+    LoopConfig,
+    LoopResult,
+    LoopStatus,
+    SolvedAction,
+    SolvedSegment,
+    SynergyLoop,
 )
-
-# isort: split
-# After the protocols: plan (imported by the loop) imports them back from this face.
-from ltlmanip.synergy._loop import LoopConfig, LoopResult, LoopStatus, SolvedSegment, SynergyLoop
 from ltlmanip.synergy._segments import world_of
+from ltlmanip.synergy._stats import IterationStats
 
 __all__ = [
-    "Config",
+    "IterationStats",
     "LoopConfig",
     "LoopResult",
     "LoopStatus",
-    "MotionBackend",
-    "MotionQuery",
-    "MotionResult",
-    "MotionStatus",
-    "Preimage",
-    "PreimageStatus",
+    "SolvedAction",
     "SolvedSegment",
     "SynergyLoop",
-    "WorldState",
     "world_of",
 ]

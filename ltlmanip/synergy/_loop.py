@@ -15,9 +15,10 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from ltlmanip.errors import PlanningTimeoutError
-from ltlmanip.plan import IterationStats
 from ltlmanip.planning import SearchResult
-from ltlmanip.synergy._protocols import (
+from ltlmanip.synergy._segments import GuideAction, Segment, cut_guide
+from ltlmanip.synergy._stats import IterationStats
+from ltlmanip.world import (
     Config,
     MotionBackend,
     MotionQuery,
@@ -25,7 +26,6 @@ from ltlmanip.synergy._protocols import (
     Preimage,
     PreimageStatus,
 )
-from ltlmanip.synergy._segments import GuideAction, Segment, cut_guide
 
 log = logging.getLogger(__name__)
 
@@ -184,7 +184,12 @@ class SynergyLoop:
             n_seg = sum(isinstance(x, Segment) for x in cut)
             self.progress(
                 Progress(
-                    len(iterations) + 1, guide.cost, 0, n_seg, self._elapsed(), "searching motions"
+                    iteration=len(iterations) + 1,
+                    guide_cost=guide.cost,
+                    solved=0,
+                    total=n_seg,
+                    elapsed=self._elapsed(),
+                    message="searching motions",
                 )
             )
             items, done = self._solve(cut, it, len(iterations) + 1, guide.cost, n_seg)
@@ -218,14 +223,14 @@ class SynergyLoop:
                 )
                 break
         return LoopResult(
-            status,
-            tuple(items),
-            guide,
-            tuple(iterations),
-            tuple(self.diagnostics),
-            task_time,
-            motion_time,
-            frozenset(self.weights.banned_pairs),
+            status=status,
+            items=tuple(items),
+            guide=guide,
+            iterations=tuple(iterations),
+            diagnostics=tuple(self.diagnostics),
+            task_time=task_time,
+            motion_time=motion_time,
+            banned_pairs=frozenset(self.weights.banned_pairs),
         )
 
     def _solve(self, cut, it: _Iteration, iteration: int, cost: float, n_seg: int):
@@ -248,12 +253,12 @@ class SynergyLoop:
             solved += 1
             self.progress(
                 Progress(
-                    iteration,
-                    cost,
-                    solved,
-                    n_seg,
-                    self._elapsed(),
-                    f"segment {solved}/{n_seg} solved",
+                    iteration=iteration,
+                    guide_cost=cost,
+                    solved=solved,
+                    total=n_seg,
+                    elapsed=self._elapsed(),
+                    message=f"segment {solved}/{n_seg} solved",
                 )
             )
         return out, True

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ltlmanip.abstraction import GRIPPER, AbstractState
-from ltlmanip.synergy._protocols import WorldState
+from ltlmanip.world import WorldState
 
 Transition = tuple[int, int]
 
@@ -56,10 +56,14 @@ def classify(names: Sequence[str], s: AbstractState, t: AbstractState) -> GuideA
     """The grasp/place between two consecutive states (position and transition left 0)."""
     if s.grasped is None and t.grasped is not None:
         i = names.index(t.grasped)
-        return GuideAction("grasp", t.grasped, s.objects[i], (0, 0), 0)
+        return GuideAction(
+            kind="grasp", obj=t.grasped, location=s.objects[i], transition=(0, 0), position=0
+        )
     if s.grasped is not None and t.grasped is None:
         i = names.index(s.grasped)
-        return GuideAction("place", s.grasped, t.objects[i], (0, 0), 0)
+        return GuideAction(
+            kind="place", obj=s.grasped, location=t.objects[i], transition=(0, 0), position=0
+        )
     return None
 
 
@@ -91,7 +95,13 @@ def cut_guide(
                 run_world = world_of(names, states[k - 1])
             run.append(transition)
             continue
-        action = GuideAction(found.kind, found.obj, found.location, transition, k)
+        action = GuideAction(
+            kind=found.kind,
+            obj=found.obj,
+            location=found.location,
+            transition=transition,
+            position=k,
+        )
         world = run_world if run else world_of(names, states[k - 1])
         items.append(Segment(tuple(run), before, action, world))
         items.append(action)

@@ -1,6 +1,6 @@
-"""What the synergy loop needs from the continuous side, as plain data and Protocols.
+"""What the synergy loop and the validator need from the continuous side: data and a Protocol.
 
-The loop (pure core) never imports OMPL, FCL or yourdfpy: it talks to a
+Neither (both pure) imports OMPL, FCL or yourdfpy: they talk to a
 :class:`MotionBackend`, which :mod:`ltlmanip.motion` implements with them.
 """
 
@@ -11,21 +11,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from ltlmanip.geometry import Pose
-
-Config = tuple[float, ...]
-"""A configuration over the planning joints (radians / metres)."""
-
-
-@dataclass(frozen=True)
-class WorldState:
-    """Where the manipulable objects are during one motion."""
-
-    placements: tuple[tuple[str, str], ...]
-    """(object, location) of every object resting at a location, sorted by object name."""
-    held: str | None
-    """Object attached to the end effector (with its grasp transform), or None."""
-    grasp: str | None = None
-    """Name of the grasp ``held`` is held by (None: the object's first grasp)."""
+from ltlmanip.world._state import Config, WorldState
 
 
 class PreimageStatus(enum.Enum):

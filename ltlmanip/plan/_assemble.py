@@ -1,0 +1,231 @@
+"""From what the synergy loop (or the first search) found to a :class:`Plan`.
+
+The world is stepped through the actions with :meth:`ltlmanip.world.World.apply`,
+the one rule that the validator and the physics replay use too.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+from ltlmanip.plan._model import ActionKind, Plan, PlanAction, PlanStatus, Totals
+from ltlmanip.plan._timer import MotionTimer
+from ltlmanip.synergy import IterationStats, LoopConfig, LoopResult, LoopStatus, SolvedSegment
+from ltlmanip.world import MotionBackend, World
+
+if TYPE_CHECKING:
+    from ltlmanip.planning import SearchResult
+    from ltlmanip.problem import Problem
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """The options of one run as resolved against the scene's ``[planner]`` (``plan.options``)."""
+
+    abstraction: str
+    """Abstraction registry name."""
+    search: str
+    """Product-search registry name."""
+    planner: str
+    """OMPL geometric planner name."""
+    seed: int
+    """Seed of the motion planner's random number generator."""
+    query_time: float
+    """Seconds per motion-query attempt."""
+    time_limit: float
+    """Global time limit in seconds."""
+    task_only: bool
+    """Only the first guide was computed."""
+    switches: LoopConfig | None = None
+    """The loop's switches when the caller gave them (recorded only then)."""
+
+    def options(self, limits: dict | None = None) -> dict:
+        """``plan.options``: these settings, then the ``limits`` every trajectory respects."""
+        out: dict[str, object] = {
+            "abstraction": self.abstraction,
+            "search": self.search,
+            "planner": self.planner,
+            "seed": self.seed,
+            "query_time": self.query_time,
+            "time_limit": self.time_limit,
+            "task_only": self.task_only,
+        }
+        if self.switches is not None:
+            s = self.switches
+            out.update(cache=s.cache, resume=s.resume, learn=s.learn, grasps=s.grasps)
+        if limits is not None:
+            out["limits"] = limits
+        return out
+
+
+def task_only_plan(
+    problem: Problem, result: SearchResult, settings: RunSettings, t0: float
+) -> Plan:
+    """The first guide as a plan without trajectories."""
+    from ltlmanip.synergy import world_of
+
+    guide, stats = result.guide, result.stats
+    assert guide is not None
+    iteration = IterationStats(
+        iteration=1,
+        guide_cost=guide.cost,
+        generated=stats.generated,
+        expanded=stats.expanded,
+        task_time=stats.time,
+        motion_time=0.0,
+        segments=0,
+        tried=0,
+        solved=0,
+        timed_out=0,
+        cached=0,
+        infeasible=0,
+    )
+    names = tuple(o.name for o in problem.scene.objects)
+    actions = tuple(
+        PlanAction(
+            kind=a.kind,
+            obj=a.obj,
+            location=a.location,
+            source=a.source,
+            trajectory=None,
+            placements=world_of(names, guide.states[a.start]).placements,
+        )
+        for a in guide.actions
+    )
+    word, run = replay_word(problem, actions)
+    totals = Totals(
+        dfa_size=problem.dfa.size,
+        generated=stats.generated,
+        task_time=stats.time,
+        motion_time=0.0,
+        iterations=1,
+        wall_time=time.perf_counter() - t0,
+    )
+    return Plan(
+        status=PlanStatus.TASK_ONLY,
+        inputs=problem.inputs,
+        options=settings.options(),
+        actions=actions,
+        word=word,
+        dfa_run=run,
+        iterations=(iteration,),
+        totals=totals,
+    )
+
+
+def assemble_plan(
+    problem: Problem,
+    backend: MotionBackend,
+    result: LoopResult,
+    settings: RunSettings,
+    t0: float,
+) -> Plan:
+    """Turn the loop's result into a timed :class:`Plan` (NoPlanError when there is none)."""
+    if result.status is LoopStatus.NO_PLAN:
+        raise _no_plan(problem, result)
+    scene = problem.scene
+    names = tuple(backend.joint_names)
+    timer = MotionTimer(scene, backend)
+    world = World.initial((o.name, o.initial) for o in scene.objects)
+    actions = []
+    for item in result.items:
+        if isinstance(item, SolvedSegment):
+            actions.append(_motion(item, world, names, timer))
+            continue
+        a = item.action
+        after = world.apply(a.kind, a.obj, a.location, grasp=item.grasp)
+        trajectory = timer.controller(names, item.path, a, world.view(), after.view())
+        kind: ActionKind = "grasp" if a.kind == "grasp" else "place"
+        actions.append(
+            PlanAction(
+                kind=kind,
+                obj=a.obj,
+                location=a.location,
+                source=None,
+                trajectory=trajectory,
+                placements=tuple(o for o in world.placements if o[0] != a.obj),
+                grasp=item.grasp,
+            )
+        )
+        world = after
+    word, run = replay_word(problem, actions)
+    status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
+    totals = Totals(
+        dfa_size=problem.dfa.size,
+        generated=sum(it.generated for it in result.iterations),
+        task_time=result.task_time,
+        motion_time=result.motion_time,
+        iterations=len(result.iterations),
+        wall_time=time.perf_counter() - t0,
+        timing_time=timer.seconds,
+    )
+    diagnostics = result.diagnostics
+    if timer.corners:
+        diagnostics += (
+            f"smoothing would have left the free space near {timer.corners} waypoint(s): "
+            "the robot stops there and follows the validated polyline",
+        )
+    return Plan(
+        status=status,
+        inputs=problem.inputs,
+        options=settings.options(timer.limits_record()),
+        actions=tuple(actions),
+        word=word,
+        dfa_run=run,
+        iterations=result.iterations,
+        totals=totals,
+        diagnostics=diagnostics,
+    )
+
+
+def _motion(item: SolvedSegment, world: World, names, timer: MotionTimer) -> PlanAction:
+    """A move or hold of the plan: the segment's path timed in the world it was planned in."""
+    seg = item.segment
+    held = world.holding()
+    grasp = held.grasp if seg.held and held is not None else None
+    kind: ActionKind = "hold" if seg.held else "move"
+    return PlanAction(
+        kind=kind,
+        obj=seg.held,
+        location=seg.after.location,
+        source=None if seg.before is None else seg.before.location,
+        # the world the loop planned this segment in: a held object by its chosen grasp
+        trajectory=timer.segment(names, item.path, replace(seg.world, grasp=grasp)),
+        placements=seg.world.placements,
+        grasp=grasp,
+    )
+
+
+def _no_plan(problem: Problem, result: LoopResult):
+    from ltlmanip.errors import NoPlanError
+
+    reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
+    banned = tuple(sorted(result.banned_pairs))
+    pairs = ", ".join(f"({o}, {loc})" for o, loc in banned)
+    found = f" ({len(banned)} (object, location) pairs banned: {pairs})" if banned else ""
+    return NoPlanError(
+        f"{problem.inputs['spec']}: no plan exists after {len(result.iterations)} "
+        f"iterations{found}: {reasons}",
+        iterations=result.iterations,
+        banned_pairs=banned,
+    )
+
+
+def replay_word(
+    problem: Problem, actions: Sequence[PlanAction]
+) -> tuple[tuple[tuple[str, ...], ...], tuple[int, ...]]:
+    """The word (a letter at the start and after each action) and the DFA's run on it."""
+    scene, dfa = problem.scene, problem.dfa
+    world = World.initial((o.name, o.initial) for o in scene.objects)
+    letters = [world.letter(scene, dfa.propositions)]
+    for act in actions:
+        world = world.apply(act.kind, act.obj, act.location, grasp=act.grasp)
+        letters.append(world.letter(scene, dfa.propositions))
+    run, z = [], dfa.initial
+    for letter in letters:
+        z = dfa.step(z, letter)
+        run.append(z)
+    return tuple(letters), tuple(run)
