@@ -120,7 +120,7 @@ def plan_problem(
             max_memory=options.max_memory,
         )
         return task_only_plan(problem, result, settings, t0)
-    from ltlmanip.plan import assemble_plan
+    from ltlmanip.plan import MotionTimer, assemble_plan
     from ltlmanip.synergy import LoopConfig, SynergyLoop
 
     abstraction = ABSTRACTIONS[options.abstraction](problem.scene, tuple(problem.dfa.propositions))
@@ -132,6 +132,8 @@ def plan_problem(
     try:
         backend.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
         budgets = {"query_time": settings.query_time, "time_limit": settings.time_limit}
+        # the loop times each segment it solves, so the plan's trajectories pass validation
+        timer = MotionTimer(problem.scene, backend)
         loop = SynergyLoop(
             abstraction,
             problem.dfa,
@@ -140,8 +142,9 @@ def plan_problem(
             backend,
             replace(options.loop or LoopConfig(), **budgets),
             progress=progress,
+            accept=timer.accept,
         )
-        return assemble_plan(problem, backend, loop.run(), settings, t0)
+        return assemble_plan(problem, timer, loop.run(), settings, t0)
     finally:
         if owned:
             backend.close()

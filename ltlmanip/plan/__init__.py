@@ -20,6 +20,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.plan._plot import plot_joints
+from ltlmanip.plan._timer import MotionTimer
 from ltlmanip.plan._validate import ValidationReport, validate_plan
 
 __all__ = [
@@ -28,6 +29,7 @@ __all__ = [
     "PLAN_VERSION",
     "READABLE_VERSIONS",
     "ActionKind",
+    "MotionTimer",
     "Plan",
     "PlanAction",
     "PlanStatus",

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 from ltlmanip.plan._model import ActionKind, Plan, PlanAction, PlanStatus, Totals
 from ltlmanip.plan._timer import MotionTimer
 from ltlmanip.synergy import IterationStats, LoopConfig, LoopResult, LoopStatus, SolvedSegment
-from ltlmanip.world import MotionBackend, World
+from ltlmanip.world import World
 
 if TYPE_CHECKING:
     from ltlmanip.planning import SearchResult
@@ -118,26 +118,25 @@ def task_only_plan(
 
 def assemble_plan(
     problem: Problem,
-    backend: MotionBackend,
+    timer: MotionTimer,
     result: LoopResult,
     settings: RunSettings,
     t0: float,
 ) -> Plan:
-    """Turn the loop's result into a timed :class:`Plan` (NoPlanError when there is none)."""
+    """Turn the loop's result into a :class:`Plan` timed by ``timer`` (the one the loop
+    checked its segments with; NoPlanError when there is no plan)."""
     if result.status is LoopStatus.NO_PLAN:
         raise _no_plan(problem, result)
     scene = problem.scene
-    names = tuple(backend.joint_names)
-    timer = MotionTimer(scene, backend)
     world = World.initial((o.name, o.initial) for o in scene.objects)
     actions = []
     for item in result.items:
         if isinstance(item, SolvedSegment):
-            actions.append(_motion(item, world, names, timer))
+            actions.append(_motion(item, world, timer))
             continue
         a = item.action
         after = world.apply(a.kind, a.obj, a.location, grasp=item.grasp)
-        trajectory = timer.controller(names, item.path, a, world.view(), after.view())
+        trajectory = timer.controller(item.path, a, world.view(), after.view())
         kind: ActionKind = "grasp" if a.kind == "grasp" else "place"
         actions.append(
             PlanAction(
@@ -181,7 +180,7 @@ def assemble_plan(
     )
 
 
-def _motion(item: SolvedSegment, world: World, names, timer: MotionTimer) -> PlanAction:
+def _motion(item: SolvedSegment, world: World, timer: MotionTimer) -> PlanAction:
     """A move or hold of the plan: the segment's path timed in the world it was planned in."""
     seg = item.segment
     held = world.holding()
@@ -193,7 +192,7 @@ def _motion(item: SolvedSegment, world: World, names, timer: MotionTimer) -> Pla
         location=seg.after.location,
         source=None if seg.before is None else seg.before.location,
         # the world the loop planned this segment in: a held object by its chosen grasp
-        trajectory=timer.segment(names, item.path, replace(seg.world, grasp=grasp)),
+        trajectory=timer.segment(item.path, replace(seg.world, grasp=grasp)),
         placements=seg.world.placements,
         grasp=grasp,
     )

@@ -1,7 +1,9 @@
 """Timing a plan's motions: each path becomes a timed trajectory under the scene's limits.
 
 Every timed trajectory is re-checked densely in the world it was planned in,
-through the motion backend; a grasp/place stops at its contact waypoint.
+through the motion backend; a grasp/place stops at its contact waypoint. The
+synergy loop times each segment as it solves it (:meth:`MotionTimer.accept`),
+so a path whose timed trajectory would fail validation is planned again.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from typing import TYPE_CHECKING
 
 from ltlmanip.plan._model import Trajectory
 from ltlmanip.scene import Scene
-from ltlmanip.world import MotionBackend, WorldState
+from ltlmanip.world import Config, MotionBackend, WorldState
 
 if TYPE_CHECKING:
     from ltlmanip.trajectory import PieceMemo
@@ -26,6 +28,7 @@ class MotionTimer:
         robot = scene.robot
         assert robot is not None
         self.backend = backend
+        self.names = tuple(backend.joint_names)
         self.robot = robot
         self.limits = Limits.scaled(
             backend.velocity_limits,
@@ -39,6 +42,8 @@ class MotionTimer:
         """Wall time spent timing and re-checking (s)."""
         self.corners = 0
         """Waypoints where smoothing fell back to a stop."""
+        self._segments: dict[tuple, tuple[Trajectory, str | None]] = {}
+        """(path, world) -> its timed trajectory and why it fails the dense check (or None)."""
 
     def limits_record(self) -> dict:
         """What every trajectory respects (``plan.options.limits``): URDF/scene limits and
@@ -53,26 +58,52 @@ class MotionTimer:
             "acceleration_scale": robot.acceleration_scale,
         }
 
-    def segment(self, names, path, world: WorldState) -> Trajectory:
-        from ltlmanip.trajectory import Part
+    def accept(self, path: tuple[Config, ...], world: WorldState) -> str | None:
+        """Time a segment's ``path`` now; why its timed trajectory fails the validator's
+        dense check in ``world``, or None when it passes (the synergy loop's path check).
 
+        Timing checks only what smoothing moved off the validated polyline; this
+        checks every sample the validator will, so that no plan is written that
+        its own validation rejects. The trajectory is kept for :meth:`segment`.
+        """
+        return self._segment(path, world)[1]
+
+    def segment(self, path: tuple[Config, ...], world: WorldState) -> Trajectory:
+        """The timed trajectory of a move or hold (timed once, by :meth:`accept` or now)."""
         if not path:  # an unsolved segment of a partial plan
-            return Trajectory(joint_names=names, positions=(), times=())
-        # the loop checked every edge of this path densely in this world
-        return self._time(names, [Part(tuple(path), self._check(world), validated=True)])
+            return Trajectory(joint_names=self.names, positions=(), times=())
+        return self._segment(path, world)[0]
 
-    def controller(self, names, path, action, before: WorldState, after: WorldState):
+    def _segment(self, path, world: WorldState) -> tuple[Trajectory, str | None]:
+        from ltlmanip.trajectory import Part, Points, dense
+
+        key = (tuple(path), world)
+        if key not in self._segments:
+            # the loop checked every edge of this path densely in this world
+            traj = self._time([Part(tuple(path), self._check(world), validated=True)])
+            t0 = time.perf_counter()
+            samples = dense(
+                Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
+            )
+            bad = self.backend.first_invalid(samples.q, world)
+            why = None
+            if bad is not None:
+                reason = self.backend.check_path((tuple(samples.q[bad]),), world)
+                why = f"timed sample {bad} of {len(samples)} collides: {reason}"
+            self.seconds += time.perf_counter() - t0
+            self._segments[key] = (traj, why)
+        return self._segments[key]
+
+    def controller(self, path, action, before: WorldState, after: WorldState) -> Trajectory:
         """Grasp/place: stop at the contact (the middle waypoint); touches as validated.
 
         The approach was checked with the manipulated object alone, so all of it is re-checked.
         """
-
         c = len(path) // 2
         grasp = action.kind == "grasp"
         first, second = _allowance(grasp, action), _allowance(not grasp, action)
         return self._time(
-            names,
-            [self._part(path[: c + 1], before, first), self._part(path[c:], after, second)],
+            [self._part(path[: c + 1], before, first), self._part(path[c:], after, second)]
         )
 
     def _part(self, waypoints, world: WorldState, allowance: dict):
@@ -85,7 +116,7 @@ class MotionTimer:
     def _check(self, world: WorldState, **allowance):
         return lambda Q: self.backend.first_invalid(Q, world, **allowance)
 
-    def _time(self, names, parts) -> Trajectory:
+    def _time(self, parts) -> Trajectory:
         from ltlmanip.trajectory import time_motion
 
         t0 = time.perf_counter()
@@ -98,7 +129,7 @@ class MotionTimer:
         self.corners += timed.corners
         p = timed.points
         return Trajectory(
-            joint_names=names,
+            joint_names=self.names,
             positions=tuple(map(tuple, p.q.tolist())),
             times=tuple(p.t.tolist()),
             velocities=tuple(map(tuple, p.v.tolist())),

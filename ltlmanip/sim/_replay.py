@@ -81,7 +81,8 @@ class _Replay:
         self.findings: list[str] = []
         self.missed: set[int] = set()
         self.world = World.initial((o.name, o.initial) for o in scene.objects)
-        """Where the plan puts every object, stepped at each grasp's and place's contact."""
+        """Where every object should be, stepped at each grasp's and place's contact (a
+        missed grasp takes nothing)."""
         self.held: str | None = None
         """The object welded to the end effector (a missed grasp welds nothing)."""
         self.held_grasp: np.ndarray | None = None  # T_object_gripper of ``held``
@@ -223,6 +224,7 @@ class _Replay:
                     f"gripper would hold it (> {self.settings.grasp_tolerance * 1000:.1f} mm): "
                     "not grasped"
                 )
+                return  # the replay's world follows the simulation: nothing was taken
         else:
             self.release()
         self.world = self.world.apply(action.kind, action.obj, action.location, grasp=action.grasp)

@@ -25,6 +25,7 @@ from ltlmanip.world import (
     MotionStatus,
     Preimage,
     PreimageStatus,
+    WorldState,
 )
 
 log = logging.getLogger(__name__)
@@ -124,6 +125,10 @@ class _Iteration:
 
 SearchFn = Callable[..., SearchResult]
 
+PathCheck = Callable[[tuple[Config, ...], WorldState], "str | None"]
+"""Why a solved segment's path cannot go into the plan (None: it can): the plan's timing,
+which must not write a trajectory its own validation rejects."""
+
 
 class SynergyLoop:
     """One run of the loop; ``run()`` returns a :class:`LoopResult`."""
@@ -138,6 +143,7 @@ class SynergyLoop:
         config: LoopConfig,
         *,
         progress: Callable[[Progress], None] | None = None,
+        accept: PathCheck | None = None,
     ):
         self.abstraction = abstraction
         self.dfa = dfa
@@ -146,6 +152,9 @@ class SynergyLoop:
         self.backend = backend
         self.config = config
         self.progress = progress or (lambda p: None)
+        self.accept = accept or (lambda path, world: None)
+        self._rejected: set[tuple] = set()
+        """Queries whose solved path ``accept`` refused: planned afresh when asked again."""
         self.cache: dict[tuple, tuple[Config, ...]] = {}
         self.diagnostics: list[str] = []
         self._pair_reasons: dict[tuple[str, str], str] = {}
@@ -388,11 +397,17 @@ class SynergyLoop:
         if budget <= 0:
             return None
         it.tried += 1
-        result = self.backend.plan(
-            query, budget, resume=self.config.resume, reuse=self.config.cache
-        )
+        reuse = self.config.cache and query.key not in self._rejected
+        result = self.backend.plan(query, budget, resume=self.config.resume, reuse=reuse)
         label = _describe(seg)
         n = len(seg.transitions)
+        refused = None
+        if result.status is MotionStatus.SOLVED:
+            t0 = time.perf_counter()
+            refused = self.accept(result.path, world)
+            it.motion_time -= time.perf_counter() - t0  # timing's seconds: the plan's timing_time
+        if refused is not None:
+            return self._refused(seg, query, refused, result.time, it)
         if result.status is MotionStatus.SOLVED:
             it.solved += 1
             self.cache[query.key] = result.path
@@ -412,6 +427,20 @@ class SynergyLoop:
         log.info("%s timed out after %.2f s (%.2f s in all)", label, result.time, result.total_time)
         _change(it, label, result.status.value, result.time, n, extra)
         return None
+
+    def _refused(self, seg: Segment, query: MotionQuery, why: str, spent: float, it: _Iteration):
+        """A solved path the plan's timing refused: re-planned afresh, and dearer meanwhile."""
+        self._rejected.add(query.key)
+        it.timed_out += 1
+        extra = self.config.penalty * spent / self.config.query_time
+        for u, v in (*seg.transitions, seg.after.transition):
+            self.weights.add(u, v, extra)
+        label = _describe(seg)
+        log.info("%s: path refused by timing: %s", label, why)
+        _change(it, label, "refused", spent, len(seg.transitions), extra)
+        note = f"{label}: a solved path was planned again: {why}"
+        if note not in self.diagnostics:
+            self.diagnostics.append(note)
 
 
 def _change(it: _Iteration, segment: str, status: str, spent: float, n: int, weight) -> None:
