@@ -131,7 +131,6 @@ def plan_problem(
         backend = open_backend(problem, options)
     try:
         backend.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
-        budgets = {"query_time": settings.query_time, "time_limit": settings.time_limit}
         # the loop times each segment it solves, so the plan's trajectories pass validation
         timer = MotionTimer(problem.scene, backend)
         loop = SynergyLoop(
@@ -140,7 +139,11 @@ def plan_problem(
             search,
             Weights(abstraction),
             backend,
-            replace(options.loop or LoopConfig(), **budgets),
+            replace(
+                options.loop or LoopConfig(),
+                query_time=settings.query_time,
+                time_limit=settings.time_limit,
+            ),
             progress=progress,
             accept=timer.accept,
         )
