@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import os
 
 import numpy as np
 import pytest
@@ -11,15 +12,24 @@ from PIL import Image
 from ltlmanip.view._screenshot import BrowserMissingError, BrowserPage, find_chromium
 
 SIZE = (960, 600)
+REQUIRE = "LTLMANIP_REQUIRE_BROWSER"
+"""Set to ``1`` (as ``.ci/run`` does after installing Chromium) to fail, not skip, without it."""
+
+
+def require_chromium() -> None:
+    """Skip the test when no Chromium is on PATH; fail it instead when ``$REQUIRE`` is ``1``."""
+    try:
+        find_chromium()
+    except BrowserMissingError as err:
+        if os.environ.get(REQUIRE) == "1":
+            pytest.fail(f"browser test, and {REQUIRE}=1: {err}")
+        pytest.skip(f"browser test: {err} (set {REQUIRE}=1 to fail instead)")
 
 
 @pytest.fixture
 def page():
-    """A headless Chromium page; fails (never skips) when Chromium is missing."""
-    try:
-        find_chromium()
-    except BrowserMissingError as err:
-        pytest.fail(f"browser tests need Chromium: {err}")
+    """A headless Chromium page (see :func:`require_chromium` for a missing Chromium)."""
+    require_chromium()
     with BrowserPage(size=SIZE, timeout=180.0) as p:
         yield p
 
