@@ -2,7 +2,8 @@
 
 Only :mod:`ltlmanip.cli` turns these into messages and exit codes; library
 code raises them and never prints or exits. Each error carries the exit code
-the CLI uses for it (documented in ``docs/exit-codes.md``).
+the CLI uses for it, one of :data:`EXIT_CODES` (``ltlmanip --help``, the README
+and ``docs/exit-codes.md`` say the same; ``tests/test_cli_main.py`` holds them to it).
 """
 
 from __future__ import annotations
@@ -18,7 +19,28 @@ EXIT_NO_PLAN = 3
 EXIT_TIMEOUT = 4
 EXIT_INVALID_PLAN = 5
 EXIT_BATCH_FAILED = 6
+EXIT_MEMORY = 7
+EXIT_CLUSTER_LOST = 8
 EXIT_INTERRUPTED = 130
+
+EXIT_CODES: dict[int, str] = {
+    EXIT_OK: "ok",
+    EXIT_INTERNAL: "internal error",
+    EXIT_BAD_INPUT: "bad input",
+    EXIT_NO_PLAN: "no plan exists",
+    EXIT_TIMEOUT: "timed out",
+    EXIT_INVALID_PLAN: "invalid plan",
+    EXIT_BATCH_FAILED: "batch failed",
+    EXIT_MEMORY: "search memory budget reached",
+    EXIT_CLUSTER_LOST: "Dask cluster lost",
+    EXIT_INTERRUPTED: "interrupted",
+}
+"""Every exit code of ``ltlmanip`` -> what it means, in a few words."""
+
+
+def exit_code_summary() -> str:
+    """``'0 ok, 1 internal error, ..., 130 interrupted'``: the table in one line."""
+    return ", ".join(f"{code} {meaning}" for code, meaning in EXIT_CODES.items())
 
 
 def did_you_mean(name: str, choices: Iterable[str]) -> str:
@@ -79,14 +101,18 @@ class UnknownNameError(InputError):
         )
 
 
-class SceneError(InputError):
-    """A scene file is malformed or inconsistent; names the file and key path."""
+class FileKeyError(InputError):
+    """An input file is wrong at one key path; the message starts ``FILE: KEY:``."""
 
     def __init__(self, path: Path | str, key: str, message: str):
         self.path = str(path)
         self.key = key
         where = f"{path}: {key}" if key else f"{path}"
         super().__init__(f"{where}: {message}")
+
+
+class SceneError(FileKeyError):
+    """A scene file is malformed or inconsistent; names the file and key path."""
 
 
 class RobotError(InputError):
@@ -110,14 +136,8 @@ class OutputExistsError(InputError):
         super().__init__(f"{path} exists; pass --force to overwrite it{hint}")
 
 
-class ManifestError(InputError):
+class ManifestError(FileKeyError):
     """A batch manifest is malformed; names the file and the key path."""
-
-    def __init__(self, path: Path | str, key: str, message: str):
-        self.path = str(path)
-        self.key = key
-        where = f"{path}: {key}" if key else f"{path}"
-        super().__init__(f"{where}: {message}")
 
 
 class BatchFailedError(LtlManipError):
@@ -149,9 +169,6 @@ class TimingError(LtlManipError):
     timed trajectory (a bug or a numerical corner case: report it)."""
 
 
-EXIT_CLUSTER_LOST = 8
-
-
 class ClusterError(LtlManipError):
     """The Dask cluster failed a batch: its scheduler went away, or a task failed on a worker
     outside its run. The rows already received are kept; rerunning finishes the rest."""
@@ -175,9 +192,6 @@ class OutputDirectoryError(InputError):
     def __init__(self, path: Path | str):
         self.path = str(path)
         super().__init__(f"{path}: directory {Path(path).parent} does not exist; create it first")
-
-
-EXIT_MEMORY = 7
 
 
 class SearchMemoryError(LtlManipError):

@@ -17,26 +17,45 @@ from ltlmanip.cli.main import COMMANDS, cli
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _codes() -> set[int]:
-    return {value for name, value in vars(errors).items() if name.startswith("EXIT_")}
+def _exit_constants() -> set[int]:
+    """The values of every ``EXIT_*`` integer constant in ``ltlmanip.errors``."""
+    return {
+        value
+        for name, value in vars(errors).items()
+        if name.startswith("EXIT_") and isinstance(value, int)
+    }
 
 
-def test_help_names_every_exit_code_once() -> None:
+def test_the_exit_code_table_holds_every_exit_constant() -> None:
+    assert set(errors.EXIT_CODES) == _exit_constants()
+    assert errors.exit_code_summary().startswith("0 ok, 1 internal error, 2 bad input, ")
+    codes = {cls.exit_code for cls in _error_classes(errors.LtlManipError)}
+    assert codes <= set(errors.EXIT_CODES), codes - set(errors.EXIT_CODES)
+
+
+def _error_classes(base: type) -> list[type]:
+    return [base, *(c for sub in base.__subclasses__() for c in _error_classes(sub))]
+
+
+def test_help_names_every_exit_code_as_the_table_does() -> None:
     out = CliRunner().invoke(cli, ["--help"]).output
     text = " ".join(out.split())
     line = text[text.index("Exit codes:") : text.index("Options:")]
-    assert {int(n) for n in re.findall(r"\b(\d+) [a-zA-Z]", line)} == _codes()
-    assert "7 search memory budget reached" in line
-    assert "8 Dask cluster lost" in line
+    assert f"Exit codes: {errors.exit_code_summary()} (docs/exit-codes.md)." in line
 
 
-def test_exit_code_table_and_readme_agree_with_errors() -> None:
-    table = (ROOT / "docs" / "exit-codes.md").read_text()
-    assert {int(n) for n in re.findall(r"^\| *(\d+) *\|", table, re.M)} == _codes()
+def test_readme_sentence_names_every_exit_code_as_the_table_does() -> None:
     readme = " ".join((ROOT / "README.md").read_text().split())
     sentence = readme[readme.index("exits with a documented code") :][:400]
-    named = {int(n) for n in re.findall(r"\b(\d+) [a-zA-Z]", sentence)}
-    assert named == _codes()
+    assert f"code: {errors.exit_code_summary()} (" in sentence
+
+
+def test_docs_table_has_one_row_per_exit_code_with_the_table_s_words() -> None:
+    table = (ROOT / "docs" / "exit-codes.md").read_text()
+    rows = dict(re.findall(r"^\| *(\d+) *\| \*\*([^*]+)\*\*", table, re.M))
+    assert {int(code): words for code, words in rows.items()} == errors.EXIT_CODES
+    numbered = re.findall(r"^\| *(\d+) *\|", table, re.M)
+    assert len(numbered) == len(errors.EXIT_CODES), numbered
 
 
 def test_help_lists_every_command_without_importing_any() -> None:

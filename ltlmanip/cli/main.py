@@ -16,7 +16,7 @@ import sys
 import click
 
 from ltlmanip import __version__
-from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError
+from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "batch": ("ltlmanip.cli._batch:batch", "Run a manifest of benchmark sweeps (docs/batch.md)."),
@@ -72,15 +72,17 @@ class LazyGroup(click.Group):
             ctx.exit(err.exit_code)
 
 
-@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+HELP = (
+    "Plan robot manipulation for tasks written in co-safe LTL.\n\n"
+    f"Exit codes: {exit_code_summary()} (docs/exit-codes.md)."
+)
+"""The group's ``--help`` text; its exit codes come from :data:`ltlmanip.errors.EXIT_CODES`."""
+
+
+@click.group(cls=LazyGroup, help=HELP, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="ltlmanip")
 def cli() -> None:
-    """Plan robot manipulation for tasks written in co-safe LTL.
-
-    Exit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan exists,
-    4 timed out, 5 plan failed validation, 6 batch failed, 7 search memory
-    budget reached, 8 Dask cluster lost, 130 interrupted (docs/exit-codes.md).
-    """
+    """The ``ltlmanip`` group (its help is :data:`HELP`)."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
 
 
