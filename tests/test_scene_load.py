@@ -155,7 +155,7 @@ BAD = [
         "size = [0.1, 0.1, 0.1]",
         "size = [0.1, -0.1, 0.1]",
         SceneError,
-        ["obstacles[0].geometry.size", "must be > 0"],
+        ["obstacles[0].geometry.size", "box edge lengths must be in (0, 100] m", "-0.1"],
     ),
     ("not TOML", 'name = "mini"', "name = = mini", SceneError, ["not valid TOML"]),
 ]
@@ -359,3 +359,136 @@ def test_bad_grasp_list_gets_a_clear_error(tmp_path, text, key, message):
     shown = str(err.value)
     assert str(path.resolve()) in shown and key in shown, shown
     assert message in shown, shown
+
+
+# -- numbers: finite, and sizes an arm can have ----------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        (
+            "[0.8, 0, 0.05]",
+            "[0.8, nan, 0.05]",
+            "obstacles[0].pose.xyz[1]: must be a finite number, got float nan",
+        ),
+        (
+            "[0.8, 0, 0.05]",
+            "[0.8, 0, -inf]",
+            "obstacles[0].pose.xyz[2]: must be a finite number, got float -inf",
+        ),
+        (
+            "[0.8, 0, 0.05]",
+            '[0.8, "0", 0.05]',
+            "obstacles[0].pose.xyz[1]: must be a finite number, got str '0'",
+        ),
+        (
+            "quat = [2, 0, 0, 0]",
+            "quat = [inf, 0, 0, 0]",
+            "obstacles[0].pose.quat[0]: must be a finite number, got float inf",
+        ),
+        (
+            "rpy = [0, 0, 1.5707963]",
+            "rpy = [0, nan, 1.5707963]",
+            "locations[1].pose.rpy[1]: must be a finite number",
+        ),
+        (
+            "radius = 0.03",
+            "radius = inf",
+            "objects[0].geometry.radius: must be a finite number, got float inf",
+        ),
+        (
+            "length = 0.12",
+            "length = nan",
+            "objects[0].geometry.length: must be a finite number, got float nan",
+        ),
+        (
+            "[0.8, 0, 0.05]",
+            "[0.8, 1e9, 0.05]",
+            "obstacles[0].pose.xyz[1]: must be in [-100, 100] m, got 1e+09",
+        ),
+        (
+            "[0.1, 0.1, 0.1]",
+            "[0.1, 1e200, 0.1]",
+            "obstacles[0].geometry.size: box edge lengths must be in (0, 100] m",
+        ),
+        (
+            "radius = 0.03",
+            "radius = 1e308",
+            "objects[0].geometry.radius: must be in (0, 100] m, got 1e+308",
+        ),
+        (
+            'initial = "T1"',
+            'initial = "T1"\ngrasp = { xyz = [0, 0, 1e300] }',
+            "objects[0].grasp.xyz[2]: must be in [-100, 100] m",
+        ),
+        (
+            'initial = "T1"',
+            'initial = "T1"\ngrasp = { matrix = [[1, 0, 0, 0], [0, 1, 0, 0], '
+            "[0, 0, 1, nan], [0, 0, 0, 1]] }",
+            "objects[0].grasp.matrix[2][3]: must be a finite number, got float nan",
+        ),
+        (
+            'initial = "T1"',
+            'initial = "T1"\ngrasp = { matrix = [[1, 0, 0, 1e6], [0, 1, 0, 0], '
+            "[0, 0, 1, 0], [0, 0, 0, 1]] }",
+            "objects[0].grasp.matrix[0][3]: must be in [-100, 100] m, got 1e+06",
+        ),
+    ],
+)
+def test_non_finite_and_huge_numbers_name_the_entry(tmp_path, old, new, message):
+    assert old in GOOD
+    path = write(tmp_path, GOOD.replace(old, new, 1))
+    with pytest.raises(SceneError) as err:
+        load_scene(path)
+    assert f"{path.resolve()}: {message}" in str(err.value), str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ("approach = 1e308", "robot.approach: must be in (0, 2] m, got 1e+308"),
+        ("approach = 2.5", "robot.approach: must be in (0, 2] m, got 2.5"),
+        ("approach = inf", "robot.approach: must be a finite number, got float inf"),
+        ("approach = 10" + "0" * 400, "robot.approach: must be a finite number, got int 1000"),
+        ("start = [0, nan]", "robot.start[1]: must be a finite number, got float nan"),
+        ("fixed_joints = { f = -inf }", "robot.fixed_joints.f: must be a finite number"),
+        ("acceleration_limits = [3, inf]", "robot.acceleration_limits[1]: must be a finite number"),
+        ("velocity_scale = nan", "robot.velocity_scale: must be a finite number, got float nan"),
+        ("base = { xyz = [0, 0, 1e5] }", "robot.base.xyz[2]: must be in [-100, 100] m, got 100000"),
+    ],
+)
+def test_robot_numbers_are_finite_and_sizes_an_arm_has(tmp_path, extra, message):
+    path = write(tmp_path, GOOD + ROBOT + extra + "\n")
+    with pytest.raises(SceneError) as err:
+        load_scene(path, check_files=False)
+    assert f"{path.resolve()}: {message}" in str(err.value), str(err.value)
+
+
+def test_approach_up_to_the_bound_is_accepted(tmp_path):
+    robot = load_scene(write(tmp_path, GOOD + ROBOT + "approach = 2\n"), check_files=False).robot
+    assert robot.approach == 2.0
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[planner]\nresolution = 2\n", "planner.resolution: must be in (0, 1], got 2"),
+        ("[planner]\nquery_time = nan\n", "planner.query_time: must be a finite number"),
+        (
+            "[graph]\narea_positions = { I = [0, inf, 0] }\n",
+            "graph.area_positions.I[1]: must be a finite number, got float inf",
+        ),
+        (
+            '[[obstacles]]\nname = "m"\npose = {}\n'
+            'geometry = { type = "mesh", path = "m.stl", scale = [0.001, 0, 1] }\n',
+            "obstacles[1].geometry.scale: scale factors must be in (0, 1000], "
+            "got [0.001, 0.0, 1.0]",
+        ),
+    ],
+)
+def test_planner_graph_and_mesh_numbers(tmp_path, text, message):
+    path = write(tmp_path, GOOD + "\n" + text)
+    with pytest.raises(SceneError) as err:
+        load_scene(path, check_files=False)
+    assert f"{path.resolve()}: {message}" in str(err.value), str(err.value)

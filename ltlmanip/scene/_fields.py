@@ -16,6 +16,16 @@ from ltlmanip.geometry import Pose, pose_from_matrix, quat_from_rpy
 
 _MISSING = object()
 
+MAX_COORDINATE = 100.0
+"""Largest |x|, |y| or |z| (m) of a position in a scene (a pose's ``xyz``, an area position):
+a manipulation scene fits in a 200 m cube around the world origin."""
+
+MAX_SIZE = 100.0
+"""Largest edge length, radius or cylinder length (m) of an obstacle's or object's shape."""
+
+MAX_MESH_SCALE = 1000.0
+"""Largest factor of a mesh's ``scale`` (a mesh in kilometres is no manipulation scene's)."""
+
 
 class Table:
     """A TOML table being read: ``file``, its key path, and the keys still unread."""
@@ -49,28 +59,48 @@ class Table:
             raise self.error(name, f"must be a non-empty string, got {_kind(value)}")
         return value
 
-    def number(self, name: str, default=_MISSING, *, positive: bool = False) -> float:
-        value = self.raw(name, default)
-        if (
-            isinstance(value, bool)
-            or not isinstance(value, int | float)
-            or not math.isfinite(value)
-        ):
-            raise self.error(name, f"must be a finite number, got {_kind(value)}")
+    def number(
+        self,
+        name: str,
+        default=_MISSING,
+        *,
+        positive: bool = False,
+        at_most: float | None = None,
+        unit: str = "",
+    ) -> float:
+        """A finite number; ``positive``: > 0; ``at_most``: the largest allowed value."""
+        value = self._finite(name, self.raw(name, default))
         if positive and value <= 0:
-            raise self.error(name, f"must be > 0, got {value}")
-        return float(value)
+            raise self.error(name, f"must be > 0, got {value:g}")
+        if at_most is not None and value > at_most:
+            allowed = f"in (0, {at_most:g}]" if positive else f"at most {at_most:g}"
+            raise self.error(name, f"must be {allowed}{unit}, got {value:g}")
+        return value
 
-    def vector(self, name: str, length: int | None, default=_MISSING) -> tuple[float, ...]:
+    def vector(
+        self, name: str, length: int | None, default=_MISSING, *, bound: float | None = None
+    ) -> tuple[float, ...]:
+        """A list of finite numbers (``length`` of them); ``bound``: each within +-bound m."""
         value = self.raw(name, default)
-        ok = isinstance(value, list) and all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-            for v in value
-        )
-        if not ok or (length is not None and len(value) != length):
+        if not isinstance(value, list) or (length is not None and len(value) != length):
             size = f"{length} numbers" if length is not None else "numbers"
             raise self.error(name, f"must be a list of {size}, got {_kind(value)}")
-        return tuple(float(v) for v in value)
+        numbers = tuple(self._finite(f"{name}[{i}]", v) for i, v in enumerate(value))
+        for i, v in enumerate(numbers):
+            if bound is not None and abs(v) > bound:
+                raise self.error(f"{name}[{i}]", f"must be in [{-bound:g}, {bound:g}] m, got {v:g}")
+        return numbers
+
+    def _finite(self, name: str, value: object) -> float:
+        """``value`` as a float, or a SceneError naming ``name`` if it is no finite number."""
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            try:
+                number = float(value)
+            except OverflowError:  # an integer beyond any float
+                number = math.inf
+            if math.isfinite(number):
+                return number
+        raise self.error(name, f"must be a finite number, got {_kind(value)}")
 
     def strings(self, name: str, default=_MISSING) -> tuple[str, ...]:
         value = self.raw(name, default)
@@ -114,7 +144,7 @@ class Table:
                 if self.has(other):
                     raise self.error(other, "give either matrix or xyz/rpy/quat, not both")
             return self.matrix("matrix")
-        xyz = self.vector("xyz", 3, [0.0, 0.0, 0.0])
+        xyz = self.vector("xyz", 3, [0.0, 0.0, 0.0], bound=MAX_COORDINATE)
         if self.has("rpy") and self.has("quat"):
             raise self.error("quat", "give either rpy or quat, not both")
         if self.has("quat"):
@@ -137,14 +167,20 @@ class Table:
             and len(rows) == 4
             and all(isinstance(r, list) and len(r) == 4 for r in rows)
         )
-        numbers = shaped and all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-            for r in rows
-            for v in r
-        )
-        if not numbers:
+        if not shaped:
             raise self.error(name, f"must be 4 rows of 4 numbers (a 4x4 matrix), got {_kind(rows)}")
-        m = np.array(rows, dtype=float)
+        m = np.array(
+            [
+                [self._finite(f"{name}[{i}][{j}]", v) for j, v in enumerate(r)]
+                for i, r in enumerate(rows)
+            ]
+        )
+        for i in range(3):
+            if abs(m[i, 3]) > MAX_COORDINATE:
+                raise self.error(
+                    f"{name}[{i}][3]",
+                    f"must be in [{-MAX_COORDINATE:g}, {MAX_COORDINATE:g}] m, got {m[i, 3]:g}",
+                )
         why = _not_rigid(m)
         if why:
             raise self.error(

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_names
 from ltlmanip.geometry import Pose
-from ltlmanip.scene._fields import Table
+from ltlmanip.scene._fields import MAX_COORDINATE, MAX_MESH_SCALE, MAX_SIZE, Table
 from ltlmanip.scene._model import (
     RETREATS,
     SINGLE_GRASP,
@@ -32,6 +32,9 @@ from ltlmanip.scene._model import (
 )
 
 GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
+
+MAX_APPROACH = 2.0
+"""Largest ``robot.approach`` (m): no arm backs off a grasp by more than a few metres."""
 
 
 def load_scene(path: str | Path, *, check_files: bool = True) -> Scene:
@@ -119,7 +122,7 @@ def _robot(t: Table, check_files: bool) -> RobotSpec:
         ee_link=t.string("ee_link"),
         joints=joints,
         start=start,
-        approach=t.number("approach", 0.08, positive=True),
+        approach=t.number("approach", 0.08, positive=True, at_most=MAX_APPROACH, unit=" m"),
         package_dirs=dirs,
         fixed_joints=fixed_values,
         **_limits(t, joints),
@@ -154,7 +157,7 @@ def _planner(t: Table) -> PlannerSettings:
         planner=t.string("planner", d.planner),
         query_time=t.number("query_time", d.query_time, positive=True),
         time_limit=t.number("time_limit", d.time_limit, positive=True),
-        resolution=t.number("resolution", d.resolution, positive=True),
+        resolution=t.number("resolution", d.resolution, positive=True, at_most=1.0),
     )
     t.done()
     return settings
@@ -165,15 +168,21 @@ def _geometry(t: Table, check_files: bool) -> Geometry:
     kind = g.string("type")
     if kind == "box":
         size = g.vector("size", 3)
-        if min(size) <= 0:
-            raise g.error("size", f"box edge lengths must be > 0, got {list(size)}")
+        if min(size) <= 0 or max(size) > MAX_SIZE:
+            raise g.error(
+                "size", f"box edge lengths must be in (0, {MAX_SIZE:g}] m, got {list(size)}"
+            )
         geom: Geometry = Box(size)  # type: ignore[arg-type]
     elif kind == "cylinder":
-        geom = Cylinder(g.number("radius", positive=True), g.number("length", positive=True))
+        geom = Cylinder(_length(g, "radius"), _length(g, "length"))
     elif kind == "sphere":
-        geom = Sphere(g.number("radius", positive=True))
+        geom = Sphere(_length(g, "radius"))
     elif kind == "mesh":
         scale = g.vector("scale", 3, [1.0, 1.0, 1.0])
+        if min(scale) <= 0 or max(scale) > MAX_MESH_SCALE:
+            raise g.error(
+                "scale", f"scale factors must be in (0, {MAX_MESH_SCALE:g}], got {list(scale)}"
+            )
         geom = Mesh(_file(g, "path", check_files), scale)  # type: ignore[arg-type]
     else:
         raise g.error(
@@ -183,6 +192,11 @@ def _geometry(t: Table, check_files: bool) -> Geometry:
         )
     g.done()
     return geom
+
+
+def _length(t: Table, name: str) -> float:
+    """A shape's radius or length (m): in (0, MAX_SIZE]."""
+    return t.number(name, positive=True, at_most=MAX_SIZE, unit=" m")
 
 
 def _obstacle(t: Table, check_files: bool) -> Obstacle:
@@ -321,7 +335,7 @@ def _graph(t: Table, locations: tuple[Location, ...]) -> tuple[LocationGraph, st
     if start not in nodes:
         raise UnknownNameError("graph node", start, nodes, where=f"{t.file}: {t.path('start')}")
     positions_t = t.table("area_positions", {})
-    positions = {a: positions_t.vector(a, 3) for a in list(positions_t.data)}
+    positions = {a: positions_t.vector(a, 3, bound=MAX_COORDINATE) for a in list(positions_t.data)}
     for a in positions:
         if a not in areas:
             raise UnknownNameError("area", a, areas, where=f"{t.file}: {t.path('area_positions')}")
