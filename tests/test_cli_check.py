@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from click.testing import CliRunner
@@ -49,3 +50,96 @@ def test_spec_with_unknown_label(tmp_path):
     spec.write_text("F can@trsh\n")
     result = CliRunner().invoke(cli, ["check", str(ROOT / "scenes" / "serving.toml"), str(spec)])
     assert result.exit_code == EXIT_BAD_INPUT and "trash" in result.output
+
+
+SERVING = ROOT / "scenes" / "serving.toml"
+PANDA = ROOT / "scenes" / "robots" / "panda.urdf"
+
+
+def _serving(tmp_path: Path, *, urdf: Path = PANDA, edit=lambda text: text) -> Path:
+    """serving.toml in ``tmp_path`` with its URDF at ``urdf``, after ``edit`` of its text."""
+    text = SERVING.read_text().replace('"robots/panda.urdf"', f'"{urdf}"')
+    path = tmp_path / "scene.toml"
+    path.write_text(edit(text))
+    return path
+
+
+def _without_obstacle(name: str):
+    def edit(text: str) -> str:
+        head, *blocks = text.split("[[obstacles]]")
+        kept = [b for b in blocks if f'name = "{name}"' not in b]
+        assert len(kept) == len(blocks) - 1, f"no obstacle {name!r}"
+        return "[[obstacles]]".join([head, *kept])
+
+    return edit
+
+
+def test_the_robot_is_loaded_and_a_bundled_scene_has_no_warning():
+    result = CliRunner().invoke(cli, ["check", str(SERVING)])
+    assert result.exit_code == 0, result.output
+    assert "robot model panda: 17 collision shapes (0 meshes) on 11 links" in result.stdout
+    assert "start within the joint limits and collision-free" in result.stdout
+    assert result.stderr == ""
+
+
+def test_an_object_as_wide_as_the_open_gripper_is_a_warning(tmp_path):
+    # the open Panda hand's finger pads are 80 mm apart: a tip jar of radius 40 mm fills it
+    scene = _serving(tmp_path, edit=lambda t: t.replace("radius = 0.035", "radius = 0.04"))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == 0, result.output
+    assert result.stderr.splitlines() == [
+        "warning: object 'tipjar', grasp 'grasp': the open gripper's panda_leftfinger touches "
+        "it (keep 3 mm): the object is as wide as the open gripper, so in the physics replay "
+        "the fingers press on it and carry it off; make it narrower or open the gripper wider"
+    ]
+    assert "reachable manip abstraction" in result.stdout  # the summary is all there
+
+
+def test_a_gap_under_the_clearance_is_a_warning_with_its_size(tmp_path):
+    scene = _serving(tmp_path, edit=lambda t: t.replace("radius = 0.035", "radius = 0.0385"))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == 0, result.output
+    (line,) = result.stderr.splitlines()
+    # the two fingers are equally near, to rounding
+    assert re.search(
+        r"grasp 'grasp': the open gripper's panda_(left|right)finger is only 1.5 mm", line
+    )
+
+
+def test_objects_resting_on_nothing_are_warnings(tmp_path):
+    scene = _serving(tmp_path, edit=_without_obstacle("table"))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == 0, result.output
+    warned = result.stderr.splitlines()
+    for obj, loc in [("can", "T4"), ("snack", "T5"), ("tipjar", "T6")]:
+        assert (
+            f"warning: object {obj!r} at {loc!r} rests on nothing: no obstacle is within 2 mm "
+            "of it there, so in the physics replay it falls; put a table or another obstacle "
+            "under it"
+        ) in warned
+    for loc in ["T1", "T2", "T3"]:
+        assert any(line.startswith(f"warning: location {loc!r} is on nothing") for line in warned)
+    assert len(warned) == 6, warned
+
+
+def test_a_robot_error_plan_would_raise_is_exit_2(tmp_path):
+    scene = _serving(tmp_path, edit=lambda t: t.replace("start = [0, ", "start = [9, "))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == EXIT_BAD_INPUT, result.output
+    assert "robot.start: panda_joint1 = 9.0 is outside its limits" in result.stderr
+
+
+def test_a_urdf_that_is_not_utf8_is_exit_2_in_check_and_plan(tmp_path):
+    urdf = tmp_path / "panda.urdf"
+    urdf.write_bytes(PANDA.read_bytes().replace(b'name="panda"', b'name="p\xe9nda"', 1))
+    scene = _serving(tmp_path, urdf=urdf)
+    spec = ROOT / "specs" / "serving_phi4.ltl"
+    line = PANDA.read_bytes().split(b'name="panda"', 1)[0].count(b"\n") + 1
+    message = f"error: {urdf}: not a URDF: byte 0xe9 on line {line} (offset "
+    out = tmp_path / "plan.json"
+    for args in (["check", str(scene)], ["plan", str(scene), str(spec), "-o", str(out)]):
+        result = CliRunner().invoke(cli, args)
+        assert result.exit_code == EXIT_BAD_INPUT, result.output
+        assert message in result.stderr and "is not UTF-8 text" in result.stderr, result.stderr
+        assert "internal error" not in result.output
+    assert not out.exists()

@@ -8,7 +8,7 @@ import trimesh
 from _motion_scene import JOINTS, PANDA
 
 from ltlmanip.errors import RobotError
-from ltlmanip.robot import link_pose, load_robot
+from ltlmanip.robot import link_pose, load_robot, urdf_outline
 
 MESH_URDF = """<?xml version="1.0"?>
 <robot name="meshbot">
@@ -65,6 +65,24 @@ def test_malformed_file(tmp_path):
     bad.write_text("<robot><link name='a'>")
     with pytest.raises(RobotError, match="cannot parse URDF"):
         load_robot(bad, ee_link="a", joints=())
+
+
+@pytest.mark.parametrize(
+    ("data", "where"),
+    [
+        (b"\x89PNG\r\n\x1a\n\x00\x00", "byte 0x89 on line 1 (offset 0)"),
+        (b'<?xml version="1.0"?>\n<robot name="caf\xe9"/>\n', "byte 0xe9 on line 2 (offset 38)"),
+    ],
+    ids=["binary file", "latin-1 text"],
+)
+def test_a_file_that_is_not_utf8_text_is_a_robot_error(tmp_path, data, where):
+    bad = tmp_path / "bad.urdf"
+    bad.write_bytes(data)
+    message = f"{bad}: not a URDF: {where} is not UTF-8 text; a URDF is an XML file in UTF-8"
+    for load in (lambda: load_robot(bad, ee_link="a", joints=()), lambda: urdf_outline(bad)):
+        with pytest.raises(RobotError) as err:
+            load()
+        assert str(err.value) == message
 
 
 def test_unknown_ee_link():

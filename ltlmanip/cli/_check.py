@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import click
 
+GRIPPER_CLEARANCE = 0.003
+"""Least gap (m) the open gripper should leave around an object it holds; closer, and the
+physics replay's fingers press on the object (``docs/physics.md``)."""
+
 
 @click.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
@@ -12,7 +16,10 @@ def check(scene: str, spec: str | None) -> None:
     """Validate SCENE (and SPEC against it) and print a summary.
 
     Lists objects, locations with labels, the location graph, |Aφ| of the
-    spec and the reachable size of each abstraction.
+    spec and the reachable size of each abstraction. A scene with a robot has
+    it loaded as ``plan`` loads it (URDF, meshes, start configuration), so a
+    robot error shows here too (exit 2). Warns, on stderr without failing,
+    about objects as wide as the open gripper and objects resting on nothing.
     """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.scene import load_scene
@@ -20,6 +27,14 @@ def check(scene: str, spec: str | None) -> None:
     loaded = load_scene(scene)
     for line in scene_summary(loaded):
         click.echo(line)
+    warnings: list[str] = []
+    if loaded.robot is not None:
+        from ltlmanip.motion import build_backend
+
+        with build_backend(loaded, planner=loaded.planner.planner) as backend:
+            backend.acceleration_limits  # noqa: B018 - raises RobotError as plan's timing would
+            click.echo(robot_summary(backend.model))
+            warnings = physics_warnings(loaded, backend.world)
     if spec is not None:
         from ltlmanip.problem import load_problem
 
@@ -30,6 +45,64 @@ def check(scene: str, spec: str | None) -> None:
         click.echo(f"  |Aφ| = {dfa.size} DFA states (minimal, rejecting sink not counted)")
     for name, cls in sorted(ABSTRACTIONS.items()):
         click.echo(f"reachable {name} abstraction: about {cls.reachable_size(loaded):,} nodes")
+    for warning in warnings:
+        click.echo(f"warning: {warning}", err=True)
+
+
+def robot_summary(model) -> str:
+    """One line on the loaded robot model."""
+    meshes = sum(s.kind == "mesh" for s in model.shapes)
+    links = len({s.link for s in model.shapes})
+    return (
+        f"robot model {model.name}: {len(model.shapes)} collision shapes ({meshes} meshes) "
+        f"on {links} links; start within the joint limits and collision-free"
+    )
+
+
+def physics_warnings(scene, world) -> list[str]:
+    """What plans fine but fails in the physics replay: objects as wide as the open gripper,
+    objects resting on nothing (``world`` a :class:`~ltlmanip.collision.CollisionWorld`).
+
+    An object rests on an obstacle within the replay's ``support_gap`` of it, as the replay
+    decides what supports an object at a location."""
+    from ltlmanip.collision import gripper_clearance, support_clearance
+    from ltlmanip.sim import SimSettings
+
+    out = []
+    for obj in scene.objects:
+        for grasp in obj.grasps:
+            gap, link = gripper_clearance(world, obj.name, grasp.name)
+            if gap < GRIPPER_CLEARANCE:
+                near = "touches it" if gap == 0 else f"is only {gap * 1000:.1f} mm from it"
+                out.append(
+                    f"object {obj.name!r}, grasp {grasp.name!r}: the open gripper's "
+                    f"{link} {near} (keep {GRIPPER_CLEARANCE * 1000:g} mm): the object is as "
+                    "wide as the open gripper, so in the physics replay the fingers press on "
+                    "it and carry it off; make it narrower or open the gripper wider"
+                )
+    gap = SimSettings().support_gap
+
+    def on_nothing(obj: str, location: str) -> bool:
+        return not support_clearance(world, obj, location) <= gap
+
+    for obj in scene.objects:
+        if on_nothing(obj.name, obj.initial):
+            out.append(
+                f"object {obj.name!r} at {obj.initial!r} rests on nothing: no obstacle is "
+                f"within {gap * 1000:g} mm of it there, so in the physics replay it falls; "
+                "put a table or another obstacle under it"
+            )
+    occupied = {obj.initial for obj in scene.objects}
+    for loc in scene.locations:
+        if loc.name in occupied or not scene.objects:
+            continue
+        if all(on_nothing(obj.name, loc.name) for obj in scene.objects):
+            out.append(
+                f"location {loc.name!r} is on nothing: no obstacle is within {gap * 1000:g} mm "
+                "of an object placed there, so in the physics replay it falls; put a table or "
+                "another obstacle under it"
+            )
+    return out
 
 
 def scene_summary(scene) -> list[str]:

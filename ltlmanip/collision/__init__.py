@@ -1,6 +1,7 @@
 """Collision checking with python-fcl (the only package that imports it)."""
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, interpolate
+from ltlmanip.collision._clearance import gripper_clearance, support_clearance
 from ltlmanip.collision._self import checked_pairs
 from ltlmanip.collision._world import Allowance, CollisionWorld
 
@@ -10,5 +11,7 @@ __all__ = [
     "CollisionWorld",
     "StateChecker",
     "checked_pairs",
+    "gripper_clearance",
     "interpolate",
+    "support_clearance",
 ]

@@ -39,9 +39,7 @@ def load_robot(
     import yourdfpy
 
     path = Path(urdf)
-    if not path.is_file():
-        raise RobotError(f"{path}: URDF file not found")
-    text = path.read_text()
+    text = _urdf_text(path)
     try:
         robot = yourdfpy.URDF.load(
             str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
@@ -107,8 +105,7 @@ def urdf_outline(urdf: Path | str) -> UrdfOutline:
     import yourdfpy
 
     path = Path(urdf)
-    if not path.is_file():
-        raise RobotError(f"{path}: URDF file not found")
+    _urdf_text(path)
     try:
         robot = yourdfpy.URDF.load(
             str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
@@ -134,6 +131,22 @@ def urdf_outline(urdf: Path | str) -> UrdfOutline:
         raise RobotError(f"{path}: no movable joint to plan with")
     start = tuple(round((lo + hi) / 2, 4) for lo, hi, _ in map(_limits, joints))
     return UrdfOutline(tuple(j.name for j in joints), tip, start)
+
+
+def _urdf_text(path: Path) -> str:
+    """The URDF at ``path`` as text; RobotError if it is missing, unreadable or not UTF-8."""
+    if not path.is_file():
+        raise RobotError(f"{path}: URDF file not found")
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise RobotError(f"{path}: cannot read URDF: {err.strerror or err}") from None
+    except UnicodeDecodeError as err:
+        line = err.object[: err.start].count(b"\n") + 1
+        raise RobotError(
+            f"{path}: not a URDF: byte {err.object[err.start]:#04x} on line {line} "
+            f"(offset {err.start}) is not UTF-8 text; a URDF is an XML file in UTF-8"
+        ) from None
 
 
 def _limits(joint) -> tuple[float, float, float]:
