@@ -49,7 +49,8 @@ LAZY_FF = "lazy_greedy([ff()], preferred=[ff()])"
 USER_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 """The environment of the timed processes, as on a user's machine: Python may cache byte code.
 (With PYTHONDONTWRITEBYTECODE set, as in some sandboxes, an editable install recompiles its
-~50 modules in every process: +80 ms a run. FD's files were compiled by pip.)"""
+modules in every process, which adds to every run: docs/benchmarks.md. FD's files were
+compiled by pip.)"""
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ def write_output(path: str | Path, text: str, *, force: bool = False) -> Path:
     path = Path(path)
     if path.exists() and not force:
         raise OutputExistsError(path)
-    import tempfile  # 4 ms of start-up (shutil, random): only when a file is written
+    import tempfile  # start-up cost (shutil, random): paid only when a file is written
 
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:

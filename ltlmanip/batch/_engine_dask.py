@@ -133,7 +133,7 @@ class _Submission:
         self.users = {sha: 0 for sha in self.files}
         runs = {}
         for spec, inputs in staged:
-            run = _Run(spec, inputs, f"ltlmanip-run-{spec.run_id}-{inputs.digest}")
+            run = _Run(spec=spec, inputs=inputs, key=f"ltlmanip-run-{spec.run_id}-{inputs.digest}")
             for _, sha in inputs.files:
                 self.users[sha] += 1
             future = self._submit(run)

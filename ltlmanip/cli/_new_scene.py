@@ -64,7 +64,9 @@ def new_scene(path: str, robot: str, n_locations: int, n_objects: int, force: bo
         outline = urdf_outline(urdf)
         parent = scene_path.parent.resolve()
         ref = Path(os.path.relpath(urdf.resolve(), parent)).as_posix()
-        starter = StarterRobot(ref, outline.joints, outline.start, ee_link=outline.ee_link)
+        starter = StarterRobot(
+            urdf=ref, joints=outline.joints, start=outline.start, ee_link=outline.ee_link
+        )
     text = starter_scene(scene_path.stem, starter, n_locations=n_locations, n_objects=n_objects)
     spec = starter_spec(scene_path.name, n_objects)
     # Refuse before writing anything: every output is checked first.

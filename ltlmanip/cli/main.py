@@ -59,7 +59,7 @@ class LazyGroup(click.Group):
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         """The command list from :data:`COMMANDS`, without importing the commands (some
-        import OMPL, viser or Dask: 0.7 s for ``ltlmanip --help``)."""
+        import OMPL, viser or Dask, which ``ltlmanip --help`` has no use for)."""
         with formatter.section("Commands"):
             formatter.write_dl([(name, COMMANDS[name][1]) for name in self.list_commands(ctx)])
 

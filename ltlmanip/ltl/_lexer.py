@@ -155,7 +155,7 @@ class _Scanner:
         while True:
             self.skip_blank()
             if self.pos >= len(self.text):
-                self.out.append(Token("end", "", self.line, self.col))
+                self.out.append(Token(kind="end", text="", line=self.line, column=self.col))
                 return self.out
             self.token()
 
@@ -188,7 +188,7 @@ class _Scanner:
         raise self.error("unclosed comment: '/*' without a matching '*/'", line, col)
 
     def emit(self, kind: str, text: str, line: int, col: int) -> None:
-        self.out.append(Token(kind, text, line, col))
+        self.out.append(Token(kind=kind, text=text, line=line, column=col))
 
     def token(self) -> None:
         line, col = self.line, self.col
@@ -260,7 +260,9 @@ class _Scanner:
             raise self.error(bounds, self.line, self.col)
         last = self.out[-1]
         text = last.text + match.group(0).strip()
-        self.out[-1] = Token(last.kind, text, last.line, last.column, bounds)
+        self.out[-1] = Token(
+            kind=last.kind, text=text, line=last.line, column=last.column, bounds=bounds
+        )
         self.advance(match.end() - self.pos)
 
     def not_a_word(self, word: str, line: int, col: int, peeled: str) -> SpecSyntaxError:

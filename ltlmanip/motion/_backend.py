@@ -115,7 +115,15 @@ class OmplBackend:
             if ok is not None:
                 return ok
             reason = "; ".join(p.reason for p in tried)
-            return Preimage(obj, location, PreimageStatus.INFEASIBLE, None, None, (), reason)
+            return Preimage(
+                obj=obj,
+                location=location,
+                status=PreimageStatus.INFEASIBLE,
+                config=None,
+                contact=None,
+                approach=(),
+                reason=reason,
+            )
         if grasp not in grasps:
             raise UnknownNameError("grasp", grasp, grasps, where=f"object {obj!r}")
         key = (obj, location, grasp)
@@ -144,12 +152,12 @@ class OmplBackend:
         for what, q in (("start", query.start), ("goal", query.goal)):
             if not checker.valid(q):
                 return MotionResult(
-                    MotionStatus.INVALID,
-                    (),
-                    0.0,
-                    0.0,
-                    0,
-                    f"{what} configuration invalid: {checker.explain(q)}",
+                    status=MotionStatus.INVALID,
+                    path=(),
+                    time=0.0,
+                    total_time=0.0,
+                    tree_size=0,
+                    message=f"{what} configuration invalid: {checker.explain(q)}",
                 )
         oq = self._queries.get(key)
         extra = 0.0  # seconds of this call outside OMPL's solve()
@@ -158,7 +166,14 @@ class OmplBackend:
             shortcut = self._shortcut(checker, query)
             extra = time.perf_counter() - t0
             if shortcut is not None:
-                result = MotionResult(MotionStatus.SOLVED, shortcut, extra, extra, 0, "shortcut")
+                result = MotionResult(
+                    status=MotionStatus.SOLVED,
+                    path=shortcut,
+                    time=extra,
+                    total_time=extra,
+                    tree_size=0,
+                    message="shortcut",
+                )
                 self._solved[key] = result
                 return result
             oq = self._query(checker, query.start, query.goal, self.planner_name)
@@ -169,12 +184,12 @@ class OmplBackend:
             if not resume:  # the next attempt at this query starts from an empty tree
                 self._queries.pop(key).close()
             return MotionResult(
-                MotionStatus.TIMEOUT,
-                (),
-                out.time + extra,
-                oq.total_time,
-                out.tree_size,
-                f"no path within {budget:g} s",
+                status=MotionStatus.TIMEOUT,
+                path=(),
+                time=out.time + extra,
+                total_time=oq.total_time,
+                tree_size=out.tree_size,
+                message=f"no path within {budget:g} s",
             )
         path, repair_time, why = self._repair(checker, out.path)
         extra += repair_time
@@ -183,15 +198,19 @@ class OmplBackend:
             if not resume:
                 self._queries.pop(key).close()
             return MotionResult(
-                MotionStatus.TIMEOUT,
-                (),
-                out.time + extra,
-                oq.total_time,
-                out.tree_size,
-                f"path failed dense re-validation: {why}",
+                status=MotionStatus.TIMEOUT,
+                path=(),
+                time=out.time + extra,
+                total_time=oq.total_time,
+                tree_size=out.tree_size,
+                message=f"path failed dense re-validation: {why}",
             )
         result = MotionResult(
-            MotionStatus.SOLVED, path, out.time + extra, oq.total_time, out.tree_size
+            status=MotionStatus.SOLVED,
+            path=path,
+            time=out.time + extra,
+            total_time=oq.total_time,
+            tree_size=out.tree_size,
         )
         self._solved[key] = result
         self._queries.pop(key).close()

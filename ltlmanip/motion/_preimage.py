@@ -39,7 +39,14 @@ MAX_JOINT_JUMP = 0.25
 def _fail(obj: str, loc: str, grasp: str, reason: str, *, named: bool) -> Preimage:
     where = f"{obj} at {loc} (grasp {grasp})" if named else f"{obj} at {loc}"
     return Preimage(
-        obj, loc, PreimageStatus.INFEASIBLE, None, None, (), f"{where}: {reason}", grasp
+        obj=obj,
+        location=loc,
+        status=PreimageStatus.INFEASIBLE,
+        config=None,
+        contact=None,
+        approach=(),
+        reason=f"{where}: {reason}",
+        grasp=grasp,
     )
 
 
@@ -93,7 +100,15 @@ def compute_preimage(
         if bad:
             last = f"approach in collision: {bad}"
             continue
-        return Preimage(obj, loc, PreimageStatus.OK, path[0], path[-1], path, grasp=g.name)
+        return Preimage(
+            obj=obj,
+            location=loc,
+            status=PreimageStatus.OK,
+            config=path[0],
+            contact=path[-1],
+            approach=path,
+            grasp=g.name,
+        )
     return _fail(obj, loc, g.name, last, named=named)
 
 

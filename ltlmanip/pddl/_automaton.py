@@ -49,9 +49,9 @@ def dfa_table(abstraction, dfa) -> DfaTable:
             if not live[s] and any(live[t] for t in row):
                 live[s] = changed = True
     return DfaTable(
-        tuple(states),
-        tuple(letters),
-        tuple(tuple(r) for r in table),
-        tuple(accepting),
-        tuple(not x for x in live),
+        states=tuple(states),
+        letters=tuple(letters),
+        step=tuple(tuple(r) for r in table),
+        accepting=tuple(accepting),
+        dead=tuple(not x for x in live),
     )

@@ -46,8 +46,12 @@ class StarterRobot:
 def bundled_robot(name: str, urdf: str) -> StarterRobot:
     """The bundled ``panda`` or ``panda_rail`` with its URDF at ``urdf``."""
     if name == "panda_rail":
-        return StarterRobot(urdf, ("rail_joint", *PANDA_JOINTS), (0.0, *PANDA_START), bundled=name)
-    return StarterRobot(urdf, tuple(PANDA_JOINTS), tuple(PANDA_START), bundled=name)
+        return StarterRobot(
+            urdf=urdf, joints=("rail_joint", *PANDA_JOINTS), start=(0.0, *PANDA_START), bundled=name
+        )
+    return StarterRobot(
+        urdf=urdf, joints=tuple(PANDA_JOINTS), start=tuple(PANDA_START), bundled=name
+    )
 
 
 def _check_sizes(n_locations: int, n_objects: int) -> None:

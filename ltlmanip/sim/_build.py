@@ -182,11 +182,11 @@ def _index(mj, model, scene: Scene, robot: RobotSpec, kinds: dict, labels: dict)
         body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, f"object:{obj.name}")
         geoms = tuple(int(g) for g in np.flatnonzero(model.geom_bodyid == body))
         objects[obj.name] = SimObject(
-            obj.name,
-            body,
-            int(model.jnt_qposadr[jid(f"object:{obj.name}")]),
-            geoms,
-            mj.mj_name2id(model, mj.mjtObj.mjOBJ_EQUALITY, f"weld:{obj.name}"),
+            name=obj.name,
+            body=body,
+            qpos=int(model.jnt_qposadr[jid(f"object:{obj.name}")]),
+            geoms=geoms,
+            weld=mj.mj_name2id(model, mj.mjtObj.mjOBJ_EQUALITY, f"weld:{obj.name}"),
         )
     obstacle_geoms = {
         ob.name: tuple(

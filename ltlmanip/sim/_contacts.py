@@ -89,7 +89,10 @@ class ContactLog:
 
     def contacts(self) -> tuple[Contact, ...]:
         items = sorted(self.open.items(), key=lambda kv: (kv[1][0], kv[0]))
-        return tuple(Contact(k[0], k[1], k[2], v[0], v[1], v[2]) for k, v in items)
+        return tuple(
+            Contact(action=k[0], first=k[1], second=k[2], start=v[0], end=v[1], depth=v[2])
+            for k, v in items
+        )
 
 
 def supports(mj, sim: SimModel, obj: str, pose, gap: float) -> frozenset[str]:

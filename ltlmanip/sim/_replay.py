@@ -160,15 +160,15 @@ class _Replay:
             )
         self.q_last = Q[-1]
         return ActionTrack(
-            index,
-            action.kind,
-            action.obj,
-            action.location,
-            start,
-            duration,
-            float(np.linalg.norm(tcp - X, axis=1).max()),
-            len(self.log.open) - before,
-            index in self.missed,
+            index=index,
+            kind=action.kind,
+            obj=action.obj,
+            location=action.location,
+            start=start,
+            duration=duration,
+            max_error=float(np.linalg.norm(tcp - X, axis=1).max()),
+            contacts=len(self.log.open) - before,
+            missed=index in self.missed,
         )
 
     def settle(self, last: int) -> None:
@@ -296,13 +296,13 @@ class _Replay:
             tilt = math.acos(max(-1.0, min(1.0, float(z @ planned[:3, 2]))))
             out.append(
                 ObjectEnd(
-                    obj.name,
-                    loc,
-                    _xyz(planned[:3, 3]),
-                    _xyz(pos),
-                    float(np.linalg.norm(pos - planned[:3, 3])),
-                    tilt,
-                    bool(pos[2] < floor),
+                    name=obj.name,
+                    location=loc,
+                    planned=_xyz(planned[:3, 3]),
+                    simulated=_xyz(pos),
+                    error=float(np.linalg.norm(pos - planned[:3, 3])),
+                    tilt=tilt,
+                    fell=bool(pos[2] < floor),
                 )
             )
         return tuple(out)
@@ -313,17 +313,17 @@ class _Replay:
         findings = [*self.findings, *findings_of(st, tracks, contacts, objects)]
         status = PhysicsStatus.FAILED if findings else PhysicsStatus.PASSED
         return PhysicsReport(
-            status,
-            tracks,
-            contacts,
-            objects,
-            tuple(findings),
-            st,
-            float(self.data.time),
-            round(self.data.time / st.timestep),
-            self.build_time,
-            simulate_time,
-            f"MuJoCo {self.mj.__version__}",
+            status=status,
+            actions=tracks,
+            contacts=contacts,
+            objects=objects,
+            findings=tuple(findings),
+            settings=st,
+            sim_time=float(self.data.time),
+            steps=round(self.data.time / st.timestep),
+            build_time=self.build_time,
+            simulate_time=simulate_time,
+            engine=f"MuJoCo {self.mj.__version__}",
         )
 
 

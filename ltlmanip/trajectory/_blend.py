@@ -82,7 +82,9 @@ class BlendedPath:
             ease = ("in" if j == 0 else "") + ("out" if j == m - 2 else "")
             ease = "both" if ease == "inout" else ease
             span = 1.5 * straight if ease in ("in", "out") else straight
-            elements.append(Element(s, span, np.stack([a, b]), j, ease))
+            elements.append(
+                Element(start=s, length=span, control=np.stack([a, b]), edge=j, ease=ease)
+            )
             s += span
             c = j + 1
             if c < m - 1 and reach[c] > 0:
@@ -97,7 +99,7 @@ class BlendedPath:
                         W[c] + ell * y2,
                     ]
                 )
-                elements.append(Element(s, 2.5 * ell, P, -1 - c))
+                elements.append(Element(start=s, length=2.5 * ell, control=P, edge=-1 - c))
                 s += 2.5 * ell
         return cls(W, tuple(elements))
 

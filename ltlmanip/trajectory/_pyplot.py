@@ -2,8 +2,9 @@
 
 ``toppra.algorithm.algorithm`` runs ``import matplotlib.pyplot as plt`` at
 import time (and ``toppra.parametrizer`` tries to), only for plotting
-helpers that ltlmanip never calls; importing matplotlib and pyplot is
-about 0.3 s of every planning process (and of every run of a batch).
+helpers that ltlmanip never calls; importing matplotlib and pyplot would
+add to the start-up of every planning process (and of every run of a batch;
+the cost is in ``docs/benchmarks.md``).
 While toppra is imported, :func:`deferred_pyplot` puts stand-ins for
 ``matplotlib`` and ``matplotlib.pyplot`` in ``sys.modules``; toppra keeps
 the stand-in as its ``plt``, and the first attribute read from it imports

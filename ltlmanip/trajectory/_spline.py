@@ -16,7 +16,7 @@ class SplinePath:
     """Clamped cubic spline through ``waypoints`` (shape (m >= 2, n_joints))."""
 
     def __init__(self, waypoints: np.ndarray):
-        # scipy.interpolate costs ~0.3 s to import: paid by the first spline,
+        # scipy.interpolate is slow to import (docs/benchmarks.md): paid by the first spline,
         # not by every command that imports the trajectory package (plan
         # --task-only, check, dfa never build one).
         from scipy.interpolate import CubicSpline

@@ -22,7 +22,7 @@ from ltlmanip.trajectory._pyplot import deferred_pyplot
 from ltlmanip.trajectory._quintic import Points
 from ltlmanip.trajectory._spline import SplinePath
 
-with deferred_pyplot():  # toppra imports pyplot for plots we never draw: 0.3 s a process
+with deferred_pyplot():  # toppra imports pyplot for plots we never draw (docs/benchmarks.md)
     import toppra
     import toppra.algorithm
     import toppra.constraint

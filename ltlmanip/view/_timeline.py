@@ -82,7 +82,14 @@ class Timeline:
         self._grasps.append(grasp)
         self._starts = [s.start for s in self._spans]
         self.plan_duration = t
-        self._final = _Span(t, FINAL_DWELL, np.zeros(1), q[None, :], held, _sorted(resting))
+        self._final = _Span(
+            start=t,
+            duration=FINAL_DWELL,
+            times=np.zeros(1),
+            configs=q[None, :],
+            held=held,
+            resting=_sorted(resting),
+        )
         self.duration = t + (FINAL_DWELL if self.actions else 0.0)
 
     def action_start(self, index: int) -> float:
@@ -100,14 +107,14 @@ class Timeline:
         config = _interpolate(span.times, span.configs, time - span.start)
         state, letter = self._logic(index)
         return Moment(
-            time,
-            index,
-            tuple(float(v) for v in config),
-            span.held,
-            span.resting,
-            state,
-            letter,
-            self._grasps[index] if span.held else None,
+            time=time,
+            action=index,
+            config=tuple(float(v) for v in config),
+            held=span.held,
+            resting=span.resting,
+            dfa_state=state,
+            letter=letter,
+            grasp=self._grasps[index] if span.held else None,
         )
 
     def sample_times(self, fps: float) -> list[float]:
@@ -161,7 +168,14 @@ def _span(action, t, q_prev, joints, resting, held):
     duration = max(float(times[-1]) - float(times[0]), MIN_ACTION_TIME)
     times = times - times[0]
     held_during, resting_during = _objects_during(action, resting, held)
-    span = _Span(t, duration, times, configs, held_during, _sorted(resting_during))
+    span = _Span(
+        start=t,
+        duration=duration,
+        times=times,
+        configs=configs,
+        held=held_during,
+        resting=_sorted(resting_during),
+    )
     after = dict(resting_during)
     held_after = held_during
     if action.kind == "grasp" and action.obj is not None:
