@@ -79,6 +79,7 @@ def test_the_robot_is_loaded_and_a_bundled_scene_has_no_warning():
     assert result.exit_code == 0, result.output
     assert "robot model panda: 17 collision shapes (0 meshes) on 11 links" in result.stdout
     assert "start within the joint limits and collision-free" in result.stdout
+    assert "  acceleration limits: 15, 7.5, 10, 12.5, 15, 20, 20 (rad/s² or m/s²)" in result.stdout
     assert result.stderr == ""
 
 
@@ -143,3 +144,34 @@ def test_a_urdf_that_is_not_utf8_is_exit_2_in_check_and_plan(tmp_path):
         assert message in result.stderr and "is not UTF-8 text" in result.stderr, result.stderr
         assert "internal error" not in result.output
     assert not out.exists()
+
+
+STICK = """<?xml version="1.0"?>
+<robot name="stick">
+  <link name="base"/>
+  <link name="arm"><collision><origin xyz="0 0 0.5"/>
+    <geometry><box size="0.02 0.02 0.1"/></geometry></collision></link>
+  <link name="tcp"/>
+  <joint name="elbow" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="tip" type="fixed"><parent link="arm"/><child link="tcp"/>
+    <origin xyz="0 0 0.6"/></joint>
+</robot>
+"""
+
+
+def test_a_joint_without_an_acceleration_limit_is_exit_2_as_in_plan(tmp_path):
+    urdf = tmp_path / "stick.urdf"
+    urdf.write_text(STICK)
+
+    def stick(text: str) -> str:
+        robot = text[text.index("[robot]") : text.index("[planner]")]
+        new = f'[robot]\nurdf = "{urdf}"\nee_link = "tcp"\njoints = ["elbow"]\nstart = [0]\n\n'
+        return text.replace(robot, new)
+
+    result = CliRunner().invoke(cli, ["check", str(_serving(tmp_path, edit=stick))])
+    assert result.exit_code == EXIT_BAD_INPUT, result.output
+    assert (
+        "robot.acceleration_limits: not given, and there is no default for joint(s) elbow"
+        in result.stderr
+    )

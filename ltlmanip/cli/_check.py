@@ -32,8 +32,9 @@ def check(scene: str, spec: str | None) -> None:
         from ltlmanip.motion import build_backend
 
         with build_backend(loaded, planner=loaded.planner.planner) as backend:
-            backend.acceleration_limits  # noqa: B018 - raises RobotError as plan's timing would
-            click.echo(robot_summary(backend.model))
+            # RobotError when a joint has no acceleration limit, as plan's timing would raise
+            accelerations = backend.acceleration_limits
+            click.echo(robot_summary(backend.model, accelerations))
             warnings = physics_warnings(loaded, backend.world)
     if spec is not None:
         from ltlmanip.problem import load_problem
@@ -49,13 +50,14 @@ def check(scene: str, spec: str | None) -> None:
         click.echo(f"warning: {warning}", err=True)
 
 
-def robot_summary(model) -> str:
-    """One line on the loaded robot model."""
+def robot_summary(model, accelerations: tuple[float, ...]) -> str:
+    """Two lines on the loaded robot model and its acceleration limits."""
     meshes = sum(s.kind == "mesh" for s in model.shapes)
     links = len({s.link for s in model.shapes})
     return (
         f"robot model {model.name}: {len(model.shapes)} collision shapes ({meshes} meshes) "
-        f"on {links} links; start within the joint limits and collision-free"
+        f"on {links} links; start within the joint limits and collision-free\n"
+        f"  acceleration limits: {', '.join(f'{a:g}' for a in accelerations)} (rad/s² or m/s²)"
     )
 
 
