@@ -6,7 +6,6 @@ import pytest
 from _tiny_scene import tiny_scene
 
 from ltlmanip import ltl
-from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.automaton import build_dfa
 from ltlmanip.errors import OutputExistsError, UnknownNameError
 from ltlmanip.pddl import export_pddl, parse_plan_cost, write_pddl
@@ -49,7 +48,7 @@ def test_reads_into_dead_states_are_left_out():
     task = export_pddl(SCENE, dfa, abstraction="manip")
     assert task.domain.count("(:action read-") < 3 * 4  # fewer than all (state, letter) pairs
     assert "(:action accept-s" in task.domain
-    table = dfa_table(ABSTRACTIONS["manip"](SCENE, tuple(dfa.propositions)), dfa)
+    table = dfa_table(SCENE, dfa)
     dead = [s for s, is_dead in enumerate(table.dead) if is_dead]
     reads = task.domain.split("(:action read-")[1:]
     assert dead and reads

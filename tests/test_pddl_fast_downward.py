@@ -48,8 +48,9 @@ def test_bundled(scene_name, spec, abstraction):
 
 @pytest.mark.parametrize("seed", [3, 6, 7, 11, 26, 32])  # 6, 26, 32 use X
 def test_random_problems_with_any_operator(seed):
-    scene, dfa = random_problem(seed)
+    scene, lazy = random_problem(seed)
+    dfa = build_dfa(lazy.formula)  # the export needs the minimal DFA's guards
     for abstraction in ("manip", "naive"):
         run = run_fast_downward(export_pddl(scene, dfa, abstraction=abstraction), search=BLIND)
-        ours = _ours(scene, dfa, abstraction)
+        ours = _ours(scene, lazy, abstraction)
         assert (run.cost if run.cost is not None else float("inf")) == ours, abstraction

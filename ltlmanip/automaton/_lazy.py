@@ -17,6 +17,8 @@ class LazyDfa(MemoStepping):
 
     def __init__(self, formula: ltl.Formula, *, source: str = "<formula>"):
         nnf = ltl.check_cosafe(formula, source=source)
+        self.formula: ltl.Formula = nnf
+        """The formula in negation normal form (state 0's residual)."""
         self.propositions: tuple[str, ...] = tuple(sorted(ltl.atoms(formula)))
         """Sorted propositions; bit i of a letter mask is ``propositions[i]``."""
         self._terms = Terms(self.propositions)

@@ -4,15 +4,16 @@ One PDDL action per abstraction transition, costing its initial weight (1
 per move or hold step, 0 for grasps and places), so an optimal PDDL plan
 costs what an optimal guide costs. The DFA is compiled into the domain:
 0-ary predicates ``(aut-sN)`` hold the automaton state, and zero-cost
-``read-sN-K`` actions step it on the current letter. World actions need
-``(ready)``; those that may change the DFA state delete it and add
-``(sync)``, after which only a read action (testing the letter through
-``(lab ?obj ?label)`` facts kept by grasps and places) applies. When the DFA
-is stutter-invariant on the scene's letters (reading a letter twice equals
-reading it once: true of every spec without ``X``) only grasps and places
-change the letter and need a read; otherwise every action does. Reads into
-states that can never accept are left out, and ``accept-sN`` actions reach
-the goal ``(done)``. See ``docs/search.md``.
+``read-sN-K`` actions step it: one per cube K of state N's guards, testing
+the cube's literals through ``(lab ?obj ?label)`` facts kept by grasps and
+places (so the export is linear in the DFA's cubes, never in the letters).
+World actions need ``(ready)``; those that may change the DFA state delete
+it and add ``(sync)``, after which only a read action applies. When the DFA
+is stutter-invariant (reading a letter twice equals reading it once: true
+of every spec without ``X``) only grasps and places change the letter and
+need a read; otherwise every action does. Reads into states that can never
+accept are left out, and ``accept-sN`` actions reach the goal ``(done)``.
+See ``docs/search.md`` and :mod:`._automaton`.
 """
 
 from __future__ import annotations
@@ -43,8 +44,7 @@ def export_pddl(scene: Scene, dfa, *, abstraction: str = "manip") -> PddlTask:
 
     if abstraction not in ABSTRACTIONS:
         raise UnknownNameError("abstraction", abstraction, ABSTRACTIONS)
-    graph = ABSTRACTIONS[abstraction](scene, tuple(dfa.propositions))
-    table = dfa_table(graph, dfa)
+    table = dfa_table(scene, dfa)
     return _Writer(scene, dfa, table, abstraction).task()
 
 
@@ -176,14 +176,11 @@ class _Writer:
                     f"  (:action accept-s{s}\n    :parameters ()\n"
                     f"    :precondition (and (ready) (aut-s{s}))\n    :effect (done))"
                 )
-            for i, letter in enumerate(t.letters):
-                nxt = t.step[s][i]
+            for i, (pos, neg, nxt) in enumerate(t.reads[s]):
                 if t.dead[nxt]:
                     continue
-                test = [
-                    f"(lab {o} {b})" if letter >> k & 1 else f"(not (lab {o} {b}))"
-                    for k, (o, b) in enumerate(lits)
-                ]
+                test = [f"(lab {o} {b})" for k, (o, b) in enumerate(lits) if pos >> k & 1]
+                test += [f"(not (lab {o} {b}))" for k, (o, b) in enumerate(lits) if neg >> k & 1]
                 eff = ["(not (sync))", "(ready)"]
                 if nxt != s:
                     eff += [f"(not (aut-s{s}))", f"(aut-s{nxt})"]
