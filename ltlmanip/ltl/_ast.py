@@ -4,6 +4,11 @@ Binary operators are binary nodes (``a & b & c`` is ``And(And(a, b), c)``),
 so printing and re-parsing gives back the same tree. Every node may carry the
 ``span`` (line, column) where the parser found it; spans never take part in
 equality or hashing.
+
+Nothing here recurses in Python: equality, hashing, :meth:`Formula.walk` and
+:func:`postorder` use explicit stacks (a hash is computed once per node and
+cached), so a formula nested tens of thousands deep, as programs write them,
+is handled like a small one.
 """
 
 from __future__ import annotations
@@ -28,28 +33,75 @@ class Formula:
         """Direct subformulas, left to right."""
         return ()
 
+    def _key(self) -> tuple:
+        """The node's own fields that take part in equality (not its children)."""
+        return ()
+
     def walk(self) -> Iterator[Formula]:
-        """This node and all its subformulas, pre-order."""
-        yield self
-        for child in self.children():
-            yield from child.walk()
+        """This node and all its subformulas, pre-order (a shared subformula once per use)."""
+        stack: list[Formula] = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children()))
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(other) is not type(self):
+            return NotImplemented
+        assert isinstance(other, Formula)
+        if hash(self) != hash(other):
+            return False
+        stack: list[tuple[Formula, Formula]] = [(self, other)]
+        while stack:
+            a, b = stack.pop()
+            if a is b:
+                continue
+            if type(a) is not type(b) or a._key() != b._key():
+                return False
+            stack.extend(zip(a.children(), b.children(), strict=True))
+        return True
+
+    def __hash__(self) -> int:
+        found = self.__dict__.get("_hash")
+        if found is not None:
+            return found
+        stack: list[Formula] = [self]
+        while stack:
+            node = stack[-1]
+            if "_hash" in node.__dict__:
+                stack.pop()
+                continue
+            todo = [c for c in node.children() if "_hash" not in c.__dict__]
+            if todo:
+                stack.extend(todo)
+                continue
+            stack.pop()
+            parts = tuple(c.__dict__["_hash"] for c in node.children())
+            object.__setattr__(node, "_hash", hash((type(node).__name__, node._key(), parts)))
+        return self.__dict__["_hash"]
+
+    def __getstate__(self) -> dict:
+        # the cached hash depends on the process's string hashing: never pickle it
+        return {k: v for k, v in self.__dict__.items() if k != "_hash"}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TrueF(Formula):
     """The constant ``true``."""
 
     span: Span = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FalseF(Formula):
     """The constant ``false``."""
 
     span: Span = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Atom(Formula):
     """The proposition ``obj@label``: object ``obj`` rests at a location labelled ``label``."""
 
@@ -62,8 +114,11 @@ class Atom(Formula):
         """The proposition as written: ``obj@label``."""
         return f"{self.obj}@{self.label}"
 
+    def _key(self) -> tuple:
+        return (self.obj, self.label)
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, eq=False)
 class _Unary(Formula):
     operand: Formula
     span: Span = field(default=None, compare=False, repr=False)
@@ -72,27 +127,27 @@ class _Unary(Formula):
         return (self.operand,)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Not(_Unary):
     """``!φ``."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Next(_Unary):
     """``X φ`` (strong next: there is a next letter and φ holds from it)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Finally(_Unary):
     """``F φ``: φ holds at some point from now on."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Globally(_Unary):
     """``G φ``: φ holds forever (never co-safe unless negated)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Binary(Formula):
     left: Formula
     right: Formula
@@ -102,37 +157,37 @@ class _Binary(Formula):
         return (self.left, self.right)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class And(_Binary):
     """``φ & ψ``."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Or(_Binary):
     """``φ | ψ``."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Implies(_Binary):
     """``φ -> ψ``."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Iff(_Binary):
     """``φ <-> ψ``."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Xor(_Binary):
     """``φ xor ψ`` (also ``^``): exactly one of φ and ψ holds."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Until(_Binary):
     """``φ U ψ``: ψ holds at some point and φ holds at every point before."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StrongRelease(_Binary):
     """``φ M ψ``: φ holds at some point and ψ at every point up to and including it.
 
@@ -140,18 +195,35 @@ class StrongRelease(_Binary):
     """
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Release(_Binary):
     """``φ R ψ`` (also ``V``): ψ holds up to and including the first point where φ
     holds, or forever if φ never does (``!(!φ U !ψ)``; co-safe only when negated)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WeakUntil(_Binary):
     """``φ W ψ``: φ holds until ψ does, or forever (``(φ U ψ) | G φ``; co-safe only
     when negated)."""
 
 
+def postorder(formula: Formula) -> list[Formula]:
+    """Every distinct node (by identity) of ``formula``, each after its children, left to
+    right; a subformula shared by several parents (as the NNF of ``<->`` shares) once."""
+    out: list[Formula] = []
+    seen: set[int] = set()
+    stack: list[tuple[Formula, bool]] = [(formula, False)]
+    while stack:
+        node, done = stack.pop()
+        if done:
+            out.append(node)
+        elif id(node) not in seen:
+            seen.add(id(node))
+            stack.append((node, True))
+            stack.extend((c, False) for c in reversed(node.children()))
+    return out
+
+
 def atoms(formula: Formula) -> frozenset[str]:
     """The propositions (``obj@label`` names) occurring in ``formula``."""
-    return frozenset(node.name for node in formula.walk() if isinstance(node, Atom))
+    return frozenset(node.name for node in postorder(formula) if isinstance(node, Atom))

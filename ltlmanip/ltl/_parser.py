@@ -1,4 +1,4 @@
-"""Recursive-descent parser of the spec language.
+"""Parser of the spec language (operator precedence on explicit stacks).
 
 Precedence and associativity are Spot's, loosest first: ``->`` and ``<->``
 (one level, right-assoc), ``|`` (left), ``xor`` (left), ``&`` (left), ``U``
@@ -56,6 +56,7 @@ _LEVELS: tuple[tuple[frozenset[str], bool], ...] = (
     (frozenset({"U", "R", "W", "M"}), True),
 )
 """Binary operator kinds and right-associativity, loosest first; index = level."""
+_LEVEL_OF = {kind: level for level, (kinds, _) in enumerate(_LEVELS) for kind in kinds}
 
 
 class _Parser:
@@ -74,46 +75,105 @@ class _Parser:
         )
 
     def parse(self) -> Formula:
+        """Operator precedence on explicit stacks (no Python recursion, any nesting depth):
+        ``operands`` holds finished subformulas, ``ops`` pending operators and open
+        parentheses; a pending operator is applied once one binding looser follows."""
         if self.tok.kind == "end":
             raise self.error("empty spec: expected a formula", self.tok)
-        formula = self.binary(0)
-        if self.tok.kind == ")":
-            raise self.error("unmatched ')'", self.tok)
-        if self.tok.kind != "end":
-            raise self.error(
-                f"unexpected {self.describe(self.tok)} after a complete formula "
-                "(missing operator between two formulas?)",
-                self.tok,
-            )
-        return formula
+        operands: list[Formula] = []
+        ops: list[Token] = []
+        groups: list[Token] = []
+        """Open '(' tokens, innermost last."""
+        implies: list[Token | None] = [None]
+        """Per open group (the whole text first): the last '->' of its loosest chain."""
+        while True:
+            self.operand(operands, ops, groups, implies)
+            tok = self.tok
+            while tok.kind == ")" and groups:
+                self.reduce(operands, ops, -1)
+                ops.pop()
+                groups.pop()
+                implies.pop()
+                self.take()
+                tok = self.tok
+            if tok.kind in _BINARY:
+                level = _LEVEL_OF[tok.kind]
+                if level == 0:
+                    if tok.kind == "<->" and implies[-1] is not None:
+                        raise self.ambiguous_iff(implies[-1], tok)
+                    if tok.kind == "->":
+                        implies[-1] = tok
+                self.reduce(operands, ops, level)
+                ops.append(self.take())
+                continue
+            if groups:
+                opened = groups[-1]
+                raise self.error(
+                    f"expected ')' to close the '(' at line {opened.line}, column "
+                    f"{opened.column}, found {self.describe(tok)}",
+                    tok,
+                )
+            if tok.kind == ")":
+                raise self.error("unmatched ')'", tok)
+            if tok.kind != "end":
+                raise self.error(
+                    f"unexpected {self.describe(tok)} after a complete formula "
+                    "(missing operator between two formulas?)",
+                    tok,
+                )
+            self.reduce(operands, ops, -1)
+            return operands[0]
 
-    def binary(self, level: int) -> Formula:
-        if level == len(_LEVELS):
-            return self.unary()
-        ops, right_assoc = _LEVELS[level]
-        left = self.binary(level + 1)
-        if right_assoc:
-            return self.right_chain(left, level)
-        while self.tok.kind in ops:
-            tok = self.take()
-            right = self.binary(level + 1)
-            left = _BINARY[tok.kind](left, right, span=(tok.line, tok.column))
-        return left
+    def operand(
+        self,
+        operands: list[Formula],
+        ops: list[Token],
+        groups: list[Token],
+        implies: list[Token | None],
+    ) -> None:
+        """Read prefix operators and '(' up to an atom or constant, which goes on ``operands``."""
+        while True:
+            tok = self.tok
+            if tok.kind in _UNARY:
+                ops.append(self.take())
+            elif tok.kind == "(":
+                ops.append(self.take())
+                groups.append(tok)
+                implies.append(None)
+            elif tok.kind == "atom":
+                self.take()
+                obj, label = tok.text.split("@")
+                operands.append(Atom(obj, label, span=(tok.line, tok.column)))
+                return
+            elif tok.kind in ("true", "false"):
+                self.take()
+                span = (tok.line, tok.column)
+                operands.append(TrueF(span=span) if tok.kind == "true" else FalseF(span=span))
+                return
+            else:
+                raise self.error(self.expected_formula(), tok)
 
-    def right_chain(self, first: Formula, level: int) -> Formula:
-        """``x0 op x1 op … xn`` grouped to the right, as Spot groups it."""
-        operands: list[Formula] = [first]
-        operators: list[Token] = []
-        while self.tok.kind in _LEVELS[level][0]:
-            tok = self.take()
-            if tok.kind == "<->" and any(op.kind == "->" for op in operators):
-                raise self.ambiguous_iff(operators[-1], tok)
-            operators.append(tok)
-            operands.append(self.binary(level + 1))
-        out = operands[-1]
-        for tok, left in zip(reversed(operators), reversed(operands[:-1]), strict=True):
-            out = _BINARY[tok.kind](left, out, span=(tok.line, tok.column))
-        return out
+    @staticmethod
+    def reduce(operands: list[Formula], ops: list[Token], level: int) -> None:
+        """Apply the pending operators that bind tighter than a binary operator of
+        ``level`` arriving next (-1: all of them, up to the innermost open '(')."""
+        while ops and ops[-1].kind != "(":
+            tok = ops[-1]
+            span = (tok.line, tok.column)
+            if tok.kind in _UNARY:  # prefix operators bind tightest
+                ops.pop()
+                operand = operands.pop()
+                if tok.bounds is not None:
+                    operands.append(expand_bounded(tok.kind, tok.bounds, operand, span))
+                else:
+                    operands.append(_UNARY[tok.kind](operand, span=span))
+                continue
+            own = _LEVEL_OF[tok.kind]
+            if own < level or (own == level and _LEVELS[level][1]):
+                return  # binds looser, or the same level grouped to the right
+            ops.pop()
+            right = operands.pop()
+            operands.append(_BINARY[tok.kind](operands.pop(), right, span=span))
 
     def ambiguous_iff(self, implies: Token, iff: Token) -> SpecSyntaxError:
         return self.error(
@@ -122,39 +182,6 @@ class _Parser:
             "ltlmanip read '(a -> b) <-> c'; write the one you mean",
             iff,
         )
-
-    def unary(self) -> Formula:
-        tok = self.tok
-        if tok.kind in _UNARY:
-            self.take()
-            span = (tok.line, tok.column)
-            if tok.bounds is not None:
-                return expand_bounded(tok.kind, tok.bounds, self.unary(), span)
-            return _UNARY[tok.kind](self.unary(), span=span)
-        return self.primary()
-
-    def primary(self) -> Formula:
-        tok = self.tok
-        span = (tok.line, tok.column)
-        if tok.kind == "atom":
-            self.take()
-            obj, label = tok.text.split("@")
-            return Atom(obj, label, span=span)
-        if tok.kind in ("true", "false"):
-            self.take()
-            return TrueF(span=span) if tok.kind == "true" else FalseF(span=span)
-        if tok.kind == "(":
-            self.take()
-            inner = self.binary(0)
-            if self.tok.kind != ")":
-                raise self.error(
-                    f"expected ')' to close the '(' at line {tok.line}, column {tok.column}, "
-                    f"found {self.describe(self.tok)}",
-                    self.tok,
-                )
-            self.take()
-            return inner
-        raise self.error(self.expected_formula(), tok)
 
     def expected_formula(self) -> str:
         tok, prev = self.tok, self.tokens[self.i - 1] if self.i else None

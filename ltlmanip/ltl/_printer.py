@@ -57,22 +57,40 @@ def atom_text(atom: Atom) -> str:
 
 
 def to_text(formula: Formula, level: int = 0) -> str:
-    """The formula as spec-language text; parenthesised if it binds looser than ``level``."""
-    if isinstance(formula, Atom):
-        return atom_text(formula)
-    if isinstance(formula, TrueF):
-        return "true"
-    if isinstance(formula, FalseF):
-        return "false"
-    kind = type(formula)
-    if isinstance(formula, _Unary) and kind in UNARY:
-        return UNARY[kind] + to_text(formula.operand, LEVEL_UNARY)
-    if isinstance(formula, _Binary) and kind in BINARY:
-        op, own, right_assoc = BINARY[kind]
-        left = to_text(formula.left, own + 1 if right_assoc else own)
-        # 'a -> b <-> c' does not parse (ambiguous): an iff right of an implies is bracketed.
-        iff_under_implies = kind is Implies and isinstance(formula.right, Iff)
-        right = to_text(formula.right, own + 1 if not right_assoc or iff_under_implies else own)
-        text = f"{left} {op} {right}"
-        return f"({text})" if own < level else text
-    raise TypeError(f"not a formula node: {formula!r}")
+    """The formula as spec-language text; parenthesised if it binds looser than ``level``.
+
+    Written with an explicit stack of pieces still to print (text, or a node and the
+    level its context needs), so nesting depth is not limited by Python's recursion.
+    """
+    out: list[str] = []
+    stack: list[str | tuple[Formula, int]] = [(formula, level)]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            out.append(item)
+            continue
+        node, need = item
+        if isinstance(node, Atom):
+            out.append(atom_text(node))
+        elif isinstance(node, TrueF):
+            out.append("true")
+        elif isinstance(node, FalseF):
+            out.append("false")
+        elif isinstance(node, _Unary) and type(node) in UNARY:
+            stack.append((node.operand, LEVEL_UNARY))
+            out.append(UNARY[type(node)])
+        elif isinstance(node, _Binary) and type(node) in BINARY:
+            kind = type(node)
+            op, own, right_assoc = BINARY[kind]
+            # 'a -> b <-> c' does not parse (ambiguous): an iff right of an implies is bracketed.
+            iff_under_implies = kind is Implies and isinstance(node.right, Iff)
+            right = own + 1 if not right_assoc or iff_under_implies else own
+            bracket = own < need
+            if bracket:
+                stack.append(")")
+            stack += [(node.right, right), f" {op} ", (node.left, own + 1 if right_assoc else own)]
+            if bracket:
+                out.append("(")
+        else:
+            raise TypeError(f"not a formula node: {node!r}")
+    return "".join(out)
