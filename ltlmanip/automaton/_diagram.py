@@ -50,18 +50,27 @@ class Diagrams:
         return leaf_value(node)
 
     def relabel(self, root: int, f: Callable[[int], int], memo: dict[int, int]) -> int:
-        """The diagram with every leaf value ``v`` replaced by ``f(v)`` (reduced again)."""
+        """The diagram with every leaf value ``v`` replaced by ``f(v)`` (reduced again).
+
+        A node's children have smaller indices, so the nodes not in ``memo`` are
+        relabelled in increasing index order, without recursion."""
         if root < 0:
             return leaf(f(leaf_value(root)))
-        hit = memo.get(root)
-        if hit is None:
-            hit = self.node(
-                self.var[root],
-                self.relabel(self.low[root], f, memo),
-                self.relabel(self.high[root], f, memo),
-            )
-            memo[root] = hit
-        return hit
+        if root in memo:
+            return memo[root]
+        todo, stack = {root}, [root]
+        while stack:
+            n = stack.pop()
+            for c in (self.low[n], self.high[n]):
+                if c >= 0 and c not in memo and c not in todo:
+                    todo.add(c)
+                    stack.append(c)
+        for n in sorted(todo):
+            lo, hi = self.low[n], self.high[n]
+            lo = leaf(f(leaf_value(lo))) if lo < 0 else memo[lo]
+            hi = leaf(f(leaf_value(hi))) if hi < 0 else memo[hi]
+            memo[n] = self.node(self.var[n], lo, hi)
+        return memo[root]
 
     def leaves(self, root: int) -> list[int]:
         """Leaf values of ``root``, in low-before-high order, each once."""

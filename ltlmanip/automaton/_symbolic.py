@@ -28,18 +28,28 @@ class SymbolicStep:
         """The diagram of ``letter -> uid of progress(state, letter)``."""
         return self._split(self.stepper.expand(state))
 
-    def _split(self, e: Term) -> int:
-        hit = self._memo.get(e.uid)
-        if hit is not None:
-            return hit
-        if e.cur == 0:
-            residual = self.stepper.terms.dnf(self.stepper.unwrap(e))
-            self.residuals[residual.uid] = residual
-            out = leaf(residual.uid)
-        else:
+    def _split(self, root: Term) -> int:
+        """Shannon expansion of ``root`` on an explicit stack (lowest variable first)."""
+        memo, stepper = self._memo, self.stepper
+        stack = [root]
+        while stack:
+            e = stack[-1]
+            if e.uid in memo:
+                stack.pop()
+                continue
+            if e.cur == 0:
+                residual = stepper.terms.dnf(stepper.unwrap(e))
+                self.residuals[residual.uid] = residual
+                memo[e.uid] = leaf(residual.uid)
+                stack.pop()
+                continue
             var = (e.cur & -e.cur).bit_length() - 1
-            low = self._split(self.stepper.restrict(e, var, False))
-            high = self._split(self.stepper.restrict(e, var, True))
-            out = self.diagrams.node(var, low, high)
-        self._memo[e.uid] = out
-        return out
+            low = stepper.restrict(e, var, False)
+            high = stepper.restrict(e, var, True)
+            todo = [x for x in (high, low) if x.uid not in memo]
+            if todo:
+                stack += todo
+                continue
+            stack.pop()
+            memo[e.uid] = self.diagrams.node(var, memo[low.uid], memo[high.uid])
+        return memo[root.uid]

@@ -9,10 +9,15 @@ a residual that holds on the empty rest of a word is always the term ``true``:
 ``p & !p`` is ``false``; ``F true = true``, ``F F φ = F φ``, ``X false =
 false``, ``φ U true = true``, ``false U ψ = ψ``, ``true U ψ = F ψ``.
 (``p | !p`` is *not* ``true``: it still needs a letter.)
+
+Children are made before their parents, so they have smaller uids: every
+transform here visits the subterms it needs in uid order (:func:`subterms`)
+instead of recursing, and nesting depth is not limited by Python's stack.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from ltlmanip import ltl
@@ -34,6 +39,19 @@ class Term:
     """Bit mask of propositions in literals not under a temporal operator."""
 
 
+def subterms(root: Term, into: Callable[[Term], Iterable[Term]]) -> list[Term]:
+    """``root`` and the terms reachable from it through ``into`` (a term's children still
+    to compute), each once, in uid order: children before their parents."""
+    seen = {root.uid: root}
+    stack = [root]
+    while stack:
+        for c in into(stack.pop()):
+            if c.uid not in seen:
+                seen[c.uid] = c
+                stack.append(c)
+    return [seen[k] for k in sorted(seen)]
+
+
 class Terms:
     """A hash-consing table of terms over fixed propositions (bit i = ``props[i]``)."""
 
@@ -44,6 +62,8 @@ class Terms:
         self.true = self._make(TRUE, ())
         self.false = self._make(FALSE, ())
         self._dnf: dict[int, Term] = {}
+        self._formulas: dict[int, ltl.Formula] = {}
+        self._order: dict[int, str] = {}
 
     def _make(self, kind: int, args: tuple, cur: int = 0) -> Term:
         key = (kind, args)
@@ -119,24 +139,45 @@ class Terms:
         return hit
 
     def _clauses(self, t: Term) -> list[frozenset[Term]]:
-        if t.kind == TRUE:
-            return [frozenset()]
-        if t.kind == FALSE:
-            return []
-        if t.kind == OR:
-            return _minimal([c for child in t.args for c in self._clauses(child)])
-        if t.kind == AND:
-            clauses: list[frozenset[Term]] = [frozenset()]
-            for child in t.args:
-                child_clauses = self._clauses(child)
-                clauses = _minimal(
-                    [a | b for a in clauses for b in child_clauses if not self._clash(a | b)]
-                )
-            return clauses
-        return [frozenset((t,))]
+        """The clauses of ``t``'s DNF, built bottom-up over its junctions."""
+        clauses: dict[int, list[frozenset[Term]]] = {}
+
+        def into(u: Term) -> tuple[Term, ...]:
+            return u.args if u.kind in (AND, OR) else ()
+
+        for u in subterms(t, into):
+            if u.kind == TRUE:
+                out: list[frozenset[Term]] = [frozenset()]
+            elif u.kind == FALSE:
+                out = []
+            elif u.kind == OR:
+                out = _minimal([c for child in u.args for c in clauses[child.uid]])
+            elif u.kind == AND:
+                base = frozenset(c for c in u.args if c.kind != OR)
+                out = [] if self._clash(base) else [base]
+                for child in u.args:
+                    if child.kind == OR:
+                        out = _minimal(
+                            [
+                                a | b
+                                for a in out
+                                for b in clauses[child.uid]
+                                if not self._clash(a | b)
+                            ]
+                        )
+            else:
+                out = [frozenset((u,))]
+            clauses[u.uid] = out
+        return clauses[t.uid]
 
     def from_nnf(self, f: ltl.Formula) -> Term:
         """The term of a co-safe NNF formula (as :func:`ltlmanip.ltl.check_cosafe` returns)."""
+        done: dict[int, Term] = {}
+        for node in ltl.postorder(f):
+            done[id(node)] = self._from_node(node, [done[id(c)] for c in node.children()])
+        return done[id(f)]
+
+    def _from_node(self, f: ltl.Formula, parts: list[Term]) -> Term:
         if isinstance(f, ltl.TrueF):
             return self.true
         if isinstance(f, ltl.FalseF):
@@ -146,22 +187,35 @@ class Terms:
         if isinstance(f, ltl.Not) and isinstance(f.operand, ltl.Atom):
             return self.lit(self.index[f.operand.name], False)
         if isinstance(f, ltl.And):
-            return self.conj((self.from_nnf(f.left), self.from_nnf(f.right)))
+            return self.conj(parts)
         if isinstance(f, ltl.Or):
-            return self.disj((self.from_nnf(f.left), self.from_nnf(f.right)))
+            return self.disj(parts)
         if isinstance(f, ltl.Next):
-            return self.next(self.from_nnf(f.operand))
+            return self.next(parts[0])
         if isinstance(f, ltl.Finally):
-            return self.eventually(self.from_nnf(f.operand))
+            return self.eventually(parts[0])
         if isinstance(f, ltl.Until):
-            return self.until(self.from_nnf(f.left), self.from_nnf(f.right))
+            return self.until(parts[0], parts[1])
         if isinstance(f, ltl.StrongRelease):  # φ M ψ = ψ U (φ & ψ); ψ is one shared term
-            left, right = self.from_nnf(f.left), self.from_nnf(f.right)
+            left, right = parts
             return self.until(right, self.conj((left, right)))
         raise TypeError(f"not a co-safe NNF formula: {f}")
 
     def to_formula(self, t: Term) -> ltl.Formula:
-        """The term as a spec-language formula (children of &, | in text order)."""
+        """The term as a spec-language formula (children of &, |: literals first, each
+        kind in text order)."""
+        done = self._formulas
+
+        def into(u: Term) -> tuple[Term, ...]:
+            return u.args if u.kind in (NEXT, EVENTUALLY, UNTIL, AND, OR) else ()
+
+        for u in subterms(t, lambda u: [c for c in into(u) if c.uid not in done]):
+            if u.uid not in done:
+                done[u.uid] = self._to_node(u)
+        return done[t.uid]
+
+    def _to_node(self, t: Term) -> ltl.Formula:
+        done = self._formulas
         if t.kind == TRUE:
             return ltl.TrueF()
         if t.kind == FALSE:
@@ -172,23 +226,28 @@ class Terms:
             return atom if t.args[1] else ltl.Not(atom)
         if t.kind in (NEXT, EVENTUALLY):
             unary = ltl.Next if t.kind == NEXT else ltl.Finally
-            return unary(self.to_formula(t.args[0]))
+            return unary(done[t.args[0].uid])
         if t.kind == UNTIL:
-            return ltl.Until(self.to_formula(t.args[0]), self.to_formula(t.args[1]))
+            return ltl.Until(done[t.args[0].uid], done[t.args[1].uid])
         op = ltl.And if t.kind == AND else ltl.Or
-        parts = sorted((self.to_formula(c) for c in t.args), key=_text_order)
+        lits = [c for c in t.args if c.kind == LIT]
+        rest = [c for c in t.args if c.kind != LIT]
+        if len(lits) > 1:
+            lits.sort(key=self._text)
+        if len(rest) > 1:  # the text of a temporal part is only made to break a tie
+            rest.sort(key=self._text)
+        parts = [done[c.uid] for c in lits + rest]
         out = parts[0]
         for p in parts[1:]:
             out = op(out, p)
         return out
 
-
-def _text_order(f: ltl.Formula) -> tuple[bool, str]:
-    """Literals before temporal subformulas, then alphabetical."""
-    literal = isinstance(f, ltl.Atom) or (
-        isinstance(f, ltl.Not) and isinstance(f.operand, ltl.Atom)
-    )
-    return (not literal, str(f))
+    def _text(self, t: Term) -> str:
+        """The text of a term made by :meth:`to_formula` (each made once)."""
+        found = self._order.get(t.uid)
+        if found is None:
+            found = self._order[t.uid] = str(self._formulas[t.uid])
+        return found
 
 
 def _minimal(clauses: list[frozenset[Term]]) -> list[frozenset[Term]]:

@@ -1,7 +1,7 @@
 """The spec language: co-safe LTL over atoms ``obj@label``.
 
 Parse (:func:`parse`, :func:`parse_file`), check (:func:`check_cosafe`,
-:func:`check_names`), inspect (:func:`atoms`) and evaluate on finite words
+:func:`check_names`), inspect (:func:`atoms`, :func:`postorder`) and evaluate on finite words
 (:func:`evaluate`). ``str(formula)`` prints text that parses back to it.
 """
 
@@ -24,6 +24,7 @@ from ltlmanip.ltl._ast import (
     WeakUntil,
     Xor,
     atoms,
+    postorder,
 )
 from ltlmanip.ltl._names import check_names
 from ltlmanip.ltl._nnf import check_cosafe
@@ -54,4 +55,5 @@ __all__ = [
     "evaluate",
     "parse",
     "parse_file",
+    "postorder",
 ]
