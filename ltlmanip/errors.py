@@ -197,3 +197,18 @@ class NoPlanError(UnsatisfiableError):
         super().__init__(message)
         self.iterations = iterations
         self.banned_pairs = banned_pairs
+
+
+class DfaTooLargeError(SearchMemoryError):
+    """Building a minimal DFA passed its size budget (``ltlmanip dfa --max-size``).
+
+    Exit 7 like the searches' memory budget: the spec is valid, the automaton is
+    only too large to build whole (``plan`` then steps it lazily instead).
+    """
+
+    def __init__(self, message: str, *, size: int, budget: int):
+        super().__init__(message)
+        self.size = size
+        """Size reached when the build stopped (states + diagram nodes, or + guard cubes)."""
+        self.budget = budget
+        """The budget it passed."""

@@ -12,7 +12,7 @@ import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ltlmanip.automaton import Dfa
+from ltlmanip.automaton import Dfa, LazyDfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
 from ltlmanip.planning import DEFAULT_MAX_MEMORY, SearchResult
@@ -26,8 +26,9 @@ class Problem:
     scene: Scene
     formula: Formula
     """The parsed, co-safe formula (negation normal form)."""
-    dfa: Dfa
-    """The minimal DFA of the formula."""
+    dfa: Dfa | LazyDfa
+    """The minimal DFA of the formula, or, when that passes :data:`LAZY_ABOVE`, the
+    lazy progression automaton (same language, states built as the search visits them)."""
     inputs: dict
     """Paths and SHA-256 of the scene and spec files, and the formula text."""
 
@@ -36,8 +37,38 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
-    """Load and check a scene and a spec: names in the spec must exist in the scene."""
+LAZY_ABOVE = 20_000
+"""Size budget (states plus guard cubes, as :func:`ltlmanip.automaton.build_dfa` counts it)
+up to which a problem's minimal DFA is built; past it the product steps a ``LazyDfa``. The
+build stops after work proportional to this budget, so trying costs little: ``F a1 & … &
+F ak`` is built up to k = 8 and stepped lazily from k = 9 (2^k minimal states)."""
+
+
+def problem_dfa(
+    formula: Formula, *, source: str, lazy_above: int | None = LAZY_ABOVE
+) -> Dfa | LazyDfa:
+    """The minimal DFA of ``formula`` if it fits ``lazy_above``, else a :class:`LazyDfa`."""
+    import logging
+
+    from ltlmanip.automaton import build_dfa
+    from ltlmanip.errors import DfaTooLargeError
+
+    try:
+        return build_dfa(formula, source=source, max_size=lazy_above)
+    except DfaTooLargeError as err:
+        logging.getLogger(__name__).info("%s: stepping the DFA lazily (%s)", source, err)
+        return LazyDfa(formula, source=source)
+
+
+def load_problem(
+    scene_path: str | Path, spec_path: str | Path, *, minimal: bool = False
+) -> Problem:
+    """Load and check a scene and a spec: names in the spec must exist in the scene.
+
+    The DFA is chosen by :func:`problem_dfa`; with ``minimal`` it is always the
+    minimal one, within :data:`ltlmanip.automaton.DEFAULT_MAX_SIZE` (past it
+    :class:`~ltlmanip.errors.DfaTooLargeError`, exit 7), as ``export-pddl`` needs.
+    """
     from ltlmanip.automaton import build_dfa
     from ltlmanip.ltl import check_cosafe, check_names, parse_file
     from ltlmanip.scene import load_scene
@@ -47,7 +78,8 @@ def load_problem(scene_path: str | Path, spec_path: str | Path) -> Problem:
     formula = parse_file(spec_path)
     check_names(formula, [o.name for o in scene.objects], scene.labels, source=str(spec_path))
     formula = check_cosafe(formula)
-    dfa = build_dfa(formula)
+    source = str(spec_path)
+    dfa = build_dfa(formula, source=source) if minimal else problem_dfa(formula, source=source)
     inputs = {
         "scene": str(scene_path),
         "scene_sha256": _sha256(scene_path),

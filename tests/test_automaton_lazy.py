@@ -11,9 +11,10 @@ from ltlmanip.ltl import parse
 
 def test_discovers_states_on_demand():
     lazy = LazyDfa(parse("F a@x & F b@x"))
-    assert lazy.num_states == 1 and lazy.state_label(lazy.initial) == "F a@x & F b@x"
+    assert lazy.size == 1 and lazy.state_label(lazy.initial) == "F a@x & F b@x"
+    assert lazy.state_label(lazy.rejecting) == "false" and lazy.num_states == 2
     s = lazy.step(lazy.initial, ["a@x"])
-    assert lazy.num_states == 2 and lazy.state_label(s) == "F b@x"
+    assert lazy.size == 2 and lazy.state_label(s) == "F b@x"
     assert lazy.step_mask(lazy.initial, 0b01) == s  # memo
     t = lazy.step_mask(s, 0b10)
     assert lazy.is_accepting(t) and not lazy.is_rejecting(t)
@@ -23,7 +24,8 @@ def test_discovers_states_on_demand():
 def test_rejecting():
     lazy = LazyDfa(parse("X a@x"))
     s = lazy.step_mask(lazy.step_mask(lazy.initial, 0), 0)
-    assert lazy.is_rejecting(s) and not lazy.is_accepting(s)
+    assert lazy.is_rejecting(s) and not lazy.is_accepting(s) and s == lazy.rejecting
+    assert LazyDfa(parse("false")).rejecting == 0
 
 
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -12,27 +12,73 @@ from ltlmanip.automaton._symbolic import SymbolicStep
 from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
 
 
-def build_dfa(formula: ltl.Formula, *, source: str = "<formula>") -> Dfa:
+DEFAULT_MAX_SIZE = 100_000
+"""Default size budget of :func:`build_dfa`: states plus guard cubes (the conjunctions of
+the transitions' guards, one line each in ``ltlmanip dfa``'s listing)."""
+WORK_PER_SIZE = 4
+"""While exploring, the build stops once states plus work units (decision-diagram expansion
+steps, each weighted by the width of the formula it splits) pass this many times the
+budget: before the cubes can be counted, the work is what grows."""
+
+
+def build_dfa(
+    formula: ltl.Formula, *, source: str = "<formula>", max_size: int | None = DEFAULT_MAX_SIZE
+) -> Dfa:
     """The minimal DFA of a co-safe formula (raises NotCoSafeError otherwise).
 
     States are the residuals reachable by progression (canonically simplified),
     explored symbolically; the result is minimised and numbered breadth-first
     from the initial state, following each state's transitions letter-order.
+
+    ``max_size`` (None: no limit) bounds the result's states plus guard
+    cubes; while exploring, states plus the work units spent on their
+    transition diagrams may reach :data:`WORK_PER_SIZE` times it. Past either, :class:`~ltlmanip.errors.DfaTooLargeError` is
+    raised, after work proportional to the budget, not to the automaton.
     """
     nnf = ltl.check_cosafe(formula, source=source)
     props = tuple(sorted(ltl.atoms(formula)))
     terms, diagrams = Terms(props), Diagrams()
-    states, functions = _explore(terms, diagrams, terms.dnf(terms.from_nnf(nnf)))
+    budget = _Budget(max_size, source, len(props))
+    states, functions = _explore(terms, diagrams, terms.dnf(terms.from_nnf(nnf)), budget)
     blocks = coarsest_partition(diagrams, functions, [t.kind == TRUE for t in states])
-    return _quotient(terms, diagrams, states, functions, blocks)
+    return _quotient(terms, diagrams, states, functions, blocks, budget)
 
 
-def _explore(terms: Terms, diagrams: Diagrams, initial: Term) -> tuple[list[Term], list[int]]:
+class _Budget:
+    def __init__(self, limit: int | None, source: str, props: int):
+        self.limit, self.source, self.props = limit, source, props
+
+    def check(self, size: int, what: str, scale: int = 1) -> None:
+        if self.limit is not None and size > self.limit * scale:
+            from ltlmanip.errors import DfaTooLargeError
+
+            scale_text = f" ({scale} x, while exploring)" if scale > 1 else ""
+            raise DfaTooLargeError(
+                f"{self.source}: the minimal DFA is too large to build: {what} passed the "
+                f"size budget{scale_text} of {self.limit:,} (over {self.props} propositions; a conjunction "
+                "of k eventualities F a1 & … & F ak has 2^k states). Raise it with "
+                "--max-size (ltlmanip dfa), or plan the spec as it is: plan steps such a "
+                "DFA lazily, building only the states its search visits",
+                size=size,
+                budget=self.limit,
+            )
+
+
+def _explore(
+    terms: Terms, diagrams: Diagrams, initial: Term, budget: _Budget
+) -> tuple[list[Term], list[int]]:
     """Reachable residuals (breadth-first) and their diagrams over state numbers."""
-    symbolic = SymbolicStep(terms, diagrams)
     states, number, on_uids = [initial], {initial.uid: 0}, []
+
+    def check() -> None:
+        work = symbolic.work
+        what = f"{len(states):,} states and {work:,} work units"
+        budget.check(len(states) + work, what, WORK_PER_SIZE)
+
+    symbolic = SymbolicStep(terms, diagrams, check)
     i = 0
     while i < len(states):
+        check()
         function = symbolic.transitions(states[i])
         on_uids.append(function)
         for uid in diagrams.leaves(function):
@@ -45,7 +91,12 @@ def _explore(terms: Terms, diagrams: Diagrams, initial: Term) -> tuple[list[Term
 
 
 def _quotient(
-    terms: Terms, diagrams: Diagrams, states: list[Term], functions: list[int], blocks: list[int]
+    terms: Terms,
+    diagrams: Diagrams,
+    states: list[Term],
+    functions: list[int],
+    blocks: list[int],
+    budget: _Budget,
 ) -> Dfa:
     members: dict[int, list[int]] = defaultdict(list)
     for s, b in enumerate(blocks):
@@ -63,6 +114,8 @@ def _quotient(
                 order.append(nxt)
     memo = {}
     final = [diagrams.relabel(on_blocks[b], new_id.__getitem__, memo) for b in order]
+    cubes = len(order) + sum(diagrams.path_counts(final))
+    budget.check(cubes, f"{len(order):,} states with {cubes - len(order):,} guard cubes")
     labels, accepting, rejecting = [], set(), None
     for s, b in enumerate(order):
         kinds = {states[m].kind for m in members[b]}

@@ -72,6 +72,22 @@ class Diagrams:
             memo[n] = self.node(self.var[n], lo, hi)
         return memo[root]
 
+    def path_counts(self, roots: list[int]) -> list[int]:
+        """Root-to-leaf paths of each root (what :meth:`paths` would yield), counted
+        without enumerating them."""
+        todo: set[int] = set()
+        stack = [r for r in roots if r >= 0]
+        while stack:
+            n = stack.pop()
+            if n not in todo:
+                todo.add(n)
+                stack += [c for c in (self.low[n], self.high[n]) if c >= 0]
+        count: dict[int, int] = {}
+        for n in sorted(todo):
+            lo, hi = self.low[n], self.high[n]
+            count[n] = (1 if lo < 0 else count[lo]) + (1 if hi < 0 else count[hi])
+        return [1 if r < 0 else count[r] for r in roots]
+
     def leaves(self, root: int) -> list[int]:
         """Leaf values of ``root``, in low-before-high order, each once."""
         out: dict[int, None] = {}

@@ -11,8 +11,14 @@ from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
 class LazyDfa(MemoStepping):
     """The (unminimised) progression automaton of a co-safe formula, built on demand.
 
-    States are numbered as they are discovered; state 0 is the formula itself.
-    Same language as :func:`~ltlmanip.automaton.build_dfa`, same stepping interface.
+    States are numbered as they are discovered; state 0 is the formula itself
+    and the residual ``false`` is numbered next, as :attr:`rejecting`. Same
+    language as :func:`~ltlmanip.automaton.build_dfa`, same stepping interface;
+    each step costs one progression of the state's residual, so a formula
+    whose minimal DFA is exponential (``F a1 & … & F ak``) costs only the
+    states a run or a search visits. Progression does not see every dead
+    residual (``X X p & X X !p`` is dead but not ``false``): such a state
+    simply never accepts.
     """
 
     def __init__(self, formula: ltl.Formula, *, source: str = "<formula>"):
@@ -28,6 +34,8 @@ class LazyDfa(MemoStepping):
         self._rows: list[dict[int, int]] = []
         self.initial: int = self._state(self._terms.dnf(self._terms.from_nnf(nnf)))
         """The initial state (nothing read yet)."""
+        self.rejecting: int = self._state(self._terms.false)
+        """The state of the residual ``false`` (the initial one if the formula is false)."""
 
     def _state(self, term: Term) -> int:
         found = self._number.get(term.uid)
@@ -39,8 +47,14 @@ class LazyDfa(MemoStepping):
 
     @property
     def num_states(self) -> int:
-        """States discovered so far."""
+        """States discovered so far (the rejecting one included)."""
         return len(self._states)
+
+    @property
+    def size(self) -> int:
+        """States discovered so far, without the rejecting one: not minimised, so not
+        |Aφ|; what a search that stepped this automaton touched."""
+        return len(self._states) - 1
 
     def state_label(self, state: int) -> str:
         """The residual formula of ``state``."""

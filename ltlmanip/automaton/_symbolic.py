@@ -9,15 +9,28 @@ of ``F a1 & … & F ak`` over ``n`` propositions costs ``2^k`` leaves, not ``2^n
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from ltlmanip.automaton._diagram import Diagrams, leaf
 from ltlmanip.automaton._progress import Stepper
 from ltlmanip.automaton._terms import Term, Terms
 
 
+CHECK_EVERY = 4096
+"""Expansion steps between two calls of the size-budget check."""
+
+
 class SymbolicStep:
     """Builds transition diagrams (leaves = residual uids) and remembers the residuals."""
 
-    def __init__(self, terms: Terms, diagrams: Diagrams):
+    def __init__(
+        self, terms: Terms, diagrams: Diagrams, check: Callable[[], None] = lambda: None
+    ):
+        self.check = check
+        """Called every :data:`CHECK_EVERY` expansion steps (the builder's size budget)."""
+        self.work = 0
+        """Expansion steps so far, each weighted by the width (children + 1) of the term
+        split: a measure of the time and memory the diagrams cost."""
         self.stepper = Stepper(terms)
         self.diagrams = diagrams
         self.residuals: dict[int, Term] = {}
@@ -32,8 +45,13 @@ class SymbolicStep:
         """Shannon expansion of ``root`` on an explicit stack (lowest variable first)."""
         memo, stepper = self._memo, self.stepper
         stack = [root]
+        steps = 0
         while stack:
+            steps += 1
+            if steps % CHECK_EVERY == 0:
+                self.check()
             e = stack[-1]
+            self.work += 1 + len(e.args)
             if e.uid in memo:
                 stack.pop()
                 continue

@@ -21,13 +21,17 @@ def check(scene: str, spec: str | None) -> None:
     for line in scene_summary(loaded):
         click.echo(line)
     if spec is not None:
+        from ltlmanip.automaton import LazyDfa
         from ltlmanip.problem import load_problem
 
         problem = load_problem(scene, spec)
         dfa = problem.dfa
         click.echo(f"spec {spec}: {problem.formula}")
         click.echo(f"  propositions: {', '.join(dfa.propositions) or '(none)'}")
-        click.echo(f"  |Aφ| = {dfa.size} DFA states (minimal, rejecting sink not counted)")
+        if isinstance(dfa, LazyDfa):
+            click.echo("  |Aφ|: not built, past the size budget; plan steps the DFA lazily")
+        else:
+            click.echo(f"  |Aφ| = {dfa.size} DFA states (minimal, rejecting sink not counted)")
     for name, cls in sorted(ABSTRACTIONS.items()):
         click.echo(f"reachable {name} abstraction: about {cls.reachable_size(loaded):,} nodes")
 

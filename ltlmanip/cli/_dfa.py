@@ -8,6 +8,7 @@ from typing import Literal
 
 import click
 
+from ltlmanip.automaton import DEFAULT_MAX_SIZE
 from ltlmanip.errors import InputError
 
 FORMATS = ("text", "json", "dot")
@@ -29,11 +30,21 @@ FORMATS = ("text", "json", "dot")
     show_default=True,
     help="text: table; json: the documented document (docs/spec-language.md); dot: Graphviz.",
 )
+@click.option(
+    "--max-size",
+    type=click.IntRange(min=1),
+    default=DEFAULT_MAX_SIZE,
+    show_default=True,
+    help="Size budget: states plus guard cubes (one per line of the transition listing). "
+    "Past it (or past 4x it in exploration work) the command stops with exit 7 instead of "
+    "building for minutes; `plan` steps such a DFA lazily.",
+)
 def dfa(
     spec: Path | None,
     formula_text: str | None,
     scene: Path | None,
     fmt: Literal["text", "json", "dot"],
+    max_size: int,
 ) -> None:
     """Build the minimal DFA of the co-safe LTL formula in SPEC (or --formula)."""
     from ltlmanip.automaton import build_dfa
@@ -52,7 +63,7 @@ def dfa(
 
         world = load_scene(scene, check_files=False)
         check_names(formula, [o.name for o in world.objects], world.labels, source=source)
-    automaton = build_dfa(formula, source=source)
+    automaton = build_dfa(formula, source=source, max_size=max_size)
     if fmt == "json":
         click.echo(json.dumps(automaton.to_json(), indent=2))
     elif fmt == "dot":

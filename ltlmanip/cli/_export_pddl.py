@@ -35,7 +35,7 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
     from ltlmanip.pddl import export_pddl, write_pddl
     from ltlmanip.problem import load_problem
 
-    problem = load_problem(scene, spec)
+    problem = load_problem(scene, spec, minimal=True)
     task = export_pddl(problem.scene, problem.dfa, abstraction=abstraction)
     domain, prob = write_pddl(task, out_dir, force=force)
     reads = "after grasps and places" if task.stutter_invariant else "after every action"
