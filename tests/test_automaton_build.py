@@ -131,3 +131,29 @@ def test_exhaustive_small_words_for_required_formulas():
         for n in range(5):
             for word in product(letters, repeat=n):
                 assert dfa.accepts(word) == evaluate(formula, list(word)), (text, word)
+
+
+def test_deep_and_wide_formulas_build_without_recursion():
+    from ltlmanip.ltl import parse as parse_text
+
+    deep = build_dfa(parse_text("F(" * 10_000 + "a@x" + ")" * 10_000))
+    wide = build_dfa(parse_text(" & ".join(["F a@x"] * 10_000)))
+    assert deep.size == wide.size == 2 and deep.accepts([[], ["a@x"]])
+    literals = build_dfa(parse_text(" & ".join(f"a{i}@x" for i in range(300))))
+    assert literals.size == 2 and literals.accepts([[f"a{i}@x" for i in range(300)]])
+    assert not literals.accepts([[f"a{i}@x" for i in range(299)]])
+
+
+def test_size_budget_stops_early():
+    import time
+
+    from ltlmanip.errors import DfaTooLargeError
+    from ltlmanip.ltl import parse as parse_text
+
+    spec = parse_text(" & ".join(f"F o{i}@b{i}" for i in range(1, 31)))  # 2^30 states
+    t0 = time.perf_counter()
+    with pytest.raises(DfaTooLargeError, match="size budget") as err:
+        build_dfa(spec, max_size=10_000)
+    assert time.perf_counter() - t0 < 10  # proportional to the budget, not to 2^30
+    assert err.value.exit_code == 7 and err.value.budget == 10_000
+    assert build_dfa(parse_text("F a@x & F b@x"), max_size=13).size == 4

@@ -49,3 +49,38 @@ def test_runs_track_the_minimal_dfa(case):
                 assert dfa.is_rejecting(q)
             # a residual has one language, so one minimal-DFA state
             assert image.setdefault(r, q) == q
+
+
+def test_a_problem_steps_a_large_dfa_lazily():
+    """F o1@b1 & … & F o16@b16 has 2^16 minimal states: the problem does not build them."""
+    import random
+
+    from ltlmanip.ltl import evaluate
+    from ltlmanip.problem import problem_dfa
+
+    k = 16
+    formula = parse(" & ".join(f"F o{i}@b{i}" for i in range(1, k + 1)))
+    dfa = problem_dfa(formula, source="each.ltl")
+    assert isinstance(dfa, LazyDfa)
+    rng = random.Random(0)
+    for _ in range(50):
+        word = [
+            frozenset(f"o{i}@b{i}" for i in range(1, k + 1) if rng.random() < 0.1)
+            for _ in range(rng.randint(0, 30))
+        ]
+        assert dfa.accepts(word) == evaluate(formula, word)
+    assert dfa.size < 2**k  # only the visited residuals
+    small = problem_dfa(parse("F o1@b1 & F o2@b2"), source="two.ltl")
+    assert not isinstance(small, LazyDfa) and small.size == 4
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(formula_and_words())
+def test_direct_evaluation_agrees_with_the_lazy_run(case):
+    """What validation without a DFA relies on: evaluate(φ, w) iff the lazy run accepts."""
+    from ltlmanip.ltl import evaluate
+
+    _, formula, words = case
+    lazy = LazyDfa(formula)
+    for word in words:
+        assert lazy.accepts(word) == evaluate(formula, word)

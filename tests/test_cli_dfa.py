@@ -133,3 +133,41 @@ def test_release_with_false_is_refused_like_globally():
     assert result.exit_code == 2
     assert "--formula:1:15: 'false R b@y' is not co-safe ('false R ψ' is 'G ψ'" in result.output
     assert "a finite plan cannot witness it" in result.output
+
+
+DEEP = "F(" * 10_000 + "can@trash" + ")" * 10_000
+WIDE = " & ".join(["F can@trash"] * 10_000)
+
+
+@pytest.mark.parametrize("text", [DEEP, WIDE, "(" * 10_000 + "can@trash" + ")" * 10_000])
+def test_specs_generated_by_programs_do_not_hit_the_recursion_limit(tmp_path, text):
+    """Nesting 10,000 deep and 10,000 conjuncts, through the real CLI (subprocess)."""
+    spec = tmp_path / "big.ltl"
+    spec.write_text(text + "\n")
+    for argv in (["dfa", str(spec)], ["check", str(ROOT / "scenes/serving.toml"), str(spec)]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "ltlmanip.cli.main", *argv],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert proc.returncode == 0, proc.stderr
+        assert "2 (|Aφ|" in proc.stdout or "|Aφ| = 2 DFA states" in proc.stdout
+
+
+def test_deep_chain_of_distinct_eventualities():
+    text = "F(" + " & F(".join(f"a{i}@x" for i in range(1, 31)) + ")" * 30
+    result = run("--formula", text)
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("states: 31 (|Aφ|")
+
+
+def test_size_budget_stops_with_the_memory_exit_code():
+    spec = " & ".join(f"F o{i}@b{i}" for i in range(1, 17))  # 2^16 minimal states
+    result = run("--formula", spec)
+    assert result.exit_code == 7
+    assert "size budget" in result.output and "--max-size" in result.output
+    assert "Traceback" not in result.output
+    small = run("--formula", "F a@x & F b@x", "--max-size", "10")
+    assert small.exit_code == 7 and "4 states with 9 guard cubes" in small.output
+    assert run("--formula", "F a@x & F b@x", "--max-size", "13").exit_code == 0

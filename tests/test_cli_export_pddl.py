@@ -32,3 +32,39 @@ def test_bad_spec_names_the_problem(tmp_path):
     result = CliRunner().invoke(cli, ["export-pddl", SCENE, str(spec), "-o", str(tmp_path)])
     assert result.exit_code == 2 and "drink1" in result.output
     assert not (tmp_path / "domain.pddl").exists()
+
+
+def test_rearrangement_k30_is_linear_in_what_it_writes(tmp_path):
+    """k = 30 named objects: 2^30 letters, but one read per guard cube (issue 20)."""
+    import time
+
+    from _rearrangement import final_spec, ordered_spec, rearrangement_scene
+
+    from ltlmanip.automaton import build_dfa
+    from ltlmanip.ltl import parse
+    from ltlmanip.pddl import export_pddl
+    from ltlmanip.scene import load_scene
+
+    (tmp_path / "k30.toml").write_text(rearrangement_scene(30))
+    scene = load_scene(tmp_path / "k30.toml")
+    for spec, states in ((final_spec(30), 2), (ordered_spec(30), 31)):
+        dfa = build_dfa(parse(spec))
+        t0 = time.perf_counter()
+        task = export_pddl(scene, dfa)
+        assert time.perf_counter() - t0 < 2.0
+        assert task.stutter_invariant and f"(aut-s{states - 1})" in task.domain
+        reads = task.domain.count("(:action read-")
+        assert reads <= sum(len(t.guard) for t in dfa.transitions)
+    (tmp_path / "final.ltl").write_text(final_spec(30))
+    result = CliRunner().invoke(
+        cli,
+        [
+            "export-pddl",
+            str(tmp_path / "k30.toml"),
+            str(tmp_path / "final.ltl"),
+            "-o",
+            str(tmp_path / "out"),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "out" / "domain.pddl").stat().st_size < 100_000

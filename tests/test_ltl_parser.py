@@ -115,3 +115,22 @@ def test_parse_file(tmp_path):
 def test_parse_file_missing(tmp_path):
     with pytest.raises(InputError, match="spec file not found"):
         parse_file(tmp_path / "nope.ltl")
+
+
+def test_deep_and_wide_formulas_parse_print_compare_and_hash():
+    """No Python recursion anywhere: 10,000 nested operators or parentheses, 10,000 conjuncts."""
+    from ltlmanip import ltl
+
+    deep = parse("F(" * 10_000 + "a@x" + ")" * 10_000)
+    node, depth = deep, 0
+    while isinstance(node, ltl.Finally):
+        node, depth = node.operand, depth + 1
+    assert depth == 10_000 and node == ltl.Atom("a", "x")
+    assert parse(str(deep)) == deep and hash(parse(str(deep))) == hash(deep)
+    assert parse("(" * 10_000 + "a@x" + ")" * 10_000) == ltl.Atom("a", "x")
+    wide = parse(" & ".join(f"F a{i}@x" for i in range(10_000)))
+    assert isinstance(wide, ltl.And) and len(ltl.atoms(wide)) == 10_000
+    assert parse(str(wide)) == wide and wide != parse(str(wide).replace("a9999", "b"))
+    assert ltl.check_cosafe(parse("!" * 10_001 + "a@x")) == ltl.Not(ltl.Atom("a", "x"))
+    negated = ltl.check_cosafe(ltl.Not(ltl.Globally(ltl.Not(deep))))
+    assert negated == ltl.Finally(deep)

@@ -6,10 +6,11 @@ from pathlib import Path
 
 import pytest
 from _random_problems import random_problem
+from _rearrangement import eventually_spec, final_spec, ordered_spec, rearrangement_scene
 
 from ltlmanip.abstraction import ABSTRACTIONS
 from ltlmanip.automaton import build_dfa
-from ltlmanip.ltl import parse_file
+from ltlmanip.ltl import parse, parse_file
 from ltlmanip.pddl import export_pddl
 from ltlmanip.pddl._downward import BLIND, LMCUT, find_fast_downward, run_fast_downward
 from ltlmanip.planning import astar
@@ -54,3 +55,14 @@ def test_random_problems_with_any_operator(seed):
         run = run_fast_downward(export_pddl(scene, dfa, abstraction=abstraction), search=BLIND)
         ours = _ours(scene, lazy, abstraction)
         assert (run.cost if run.cost is not None else float("inf")) == ours, abstraction
+
+
+@pytest.mark.parametrize("form", [final_spec, eventually_spec, ordered_spec])
+def test_rearrangement_family(tmp_path, form):
+    """k = 4 objects each on another's bin: FD's optimum on the cube-read export is ours."""
+    path = tmp_path / "rearrange.toml"
+    path.write_text(rearrangement_scene(4))
+    scene = load_scene(path)
+    dfa = build_dfa(parse(form(4)))
+    run = run_fast_downward(export_pddl(scene, dfa), search=LMCUT)
+    assert run.cost == _ours(scene, dfa, "manip") == 19

@@ -64,6 +64,10 @@ class _Budget:
             )
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n:,} {noun}" + ("" if n == 1 else "s")
+
+
 def _explore(
     terms: Terms, diagrams: Diagrams, initial: Term, budget: _Budget
 ) -> tuple[list[Term], list[int]]:
@@ -72,7 +76,7 @@ def _explore(
 
     def check() -> None:
         work = symbolic.work
-        what = f"{len(states):,} states and {work:,} work units"
+        what = f"{_count(len(states), 'state')} and {work:,} work units"
         budget.check(len(states) + work, what, WORK_PER_SIZE)
 
     symbolic = SymbolicStep(terms, diagrams, check)
@@ -115,7 +119,8 @@ def _quotient(
     memo = {}
     final = [diagrams.relabel(on_blocks[b], new_id.__getitem__, memo) for b in order]
     cubes = len(order) + sum(diagrams.path_counts(final))
-    budget.check(cubes, f"{len(order):,} states with {cubes - len(order):,} guard cubes")
+    what = f"{_count(len(order), 'state')} with {_count(cubes - len(order), 'guard cube')}"
+    budget.check(cubes, what)
     labels, accepting, rejecting = [], set(), None
     for s, b in enumerate(order):
         kinds = {states[m].kind for m in members[b]}

@@ -23,9 +23,7 @@ CHECK_EVERY = 4096
 class SymbolicStep:
     """Builds transition diagrams (leaves = residual uids) and remembers the residuals."""
 
-    def __init__(
-        self, terms: Terms, diagrams: Diagrams, check: Callable[[], None] = lambda: None
-    ):
+    def __init__(self, terms: Terms, diagrams: Diagrams, check: Callable[[], None] = lambda: None):
         self.check = check
         """Called every :data:`CHECK_EVERY` expansion steps (the builder's size budget)."""
         self.work = 0
