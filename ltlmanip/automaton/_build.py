@@ -11,7 +11,6 @@ from ltlmanip.automaton._minimise import coarsest_partition
 from ltlmanip.automaton._symbolic import SymbolicStep
 from ltlmanip.automaton._terms import FALSE, TRUE, Term, Terms
 
-
 DEFAULT_MAX_SIZE = 100_000
 """Default size budget of :func:`build_dfa`: states plus guard cubes (the conjunctions of
 the transitions' guards, one line each in ``ltlmanip dfa``'s listing)."""
@@ -32,8 +31,9 @@ def build_dfa(
 
     ``max_size`` (None: no limit) bounds the result's states plus guard
     cubes; while exploring, states plus the work units spent on their
-    transition diagrams may reach :data:`WORK_PER_SIZE` times it. Past either, :class:`~ltlmanip.errors.DfaTooLargeError` is
-    raised, after work proportional to the budget, not to the automaton.
+    transition diagrams may reach :data:`WORK_PER_SIZE` times it. Past either,
+    :class:`~ltlmanip.errors.DfaTooLargeError` is raised, after work
+    proportional to the budget, not to the automaton.
     """
     nnf = ltl.check_cosafe(formula, source=source)
     props = tuple(sorted(ltl.atoms(formula)))
@@ -55,8 +55,8 @@ class _Budget:
             scale_text = f" ({scale} x, while exploring)" if scale > 1 else ""
             raise DfaTooLargeError(
                 f"{self.source}: the minimal DFA is too large to build: {what} passed the "
-                f"size budget{scale_text} of {self.limit:,} (over {self.props} propositions; a conjunction "
-                "of k eventualities F a1 & … & F ak has 2^k states). Raise it with "
+                f"size budget{scale_text} of {self.limit:,} (over {self.props} propositions; "
+                "a conjunction of k eventualities F a1 & … & F ak has 2^k states). Raise it with "
                 "--max-size (ltlmanip dfa), or plan the spec as it is: plan steps such a "
                 "DFA lazily, building only the states its search visits",
                 size=size,

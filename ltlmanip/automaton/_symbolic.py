@@ -15,7 +15,6 @@ from ltlmanip.automaton._diagram import Diagrams, leaf
 from ltlmanip.automaton._progress import Stepper
 from ltlmanip.automaton._terms import Term, Terms
 
-
 CHECK_EVERY = 4096
 """Expansion steps between two calls of the size-budget check."""
 
