@@ -9,7 +9,7 @@ import pytest
 from _tiny_scene import tiny_scene
 
 from ltlmanip.abstraction import GRIPPER, AbstractState, Action, ManipulationAbstraction
-from ltlmanip.planning._checker import _check_consistent, _manip_step, letter_of
+from ltlmanip.planning._checker import _check_consistent, _manip_step, letter_mask
 
 
 def reachable(graph) -> dict[int, list[tuple[int, float]]]:
@@ -54,7 +54,7 @@ def test_every_reachable_node_is_consistent_and_every_edge_follows_the_rules():
         a = graph.decode(u)
         _check_consistent(scene, a, 0)
         assert graph.encode(a) == u
-        assert graph.letter(u) == letter_of(scene, a, props)
+        assert graph.letter(u) == letter_mask(scene, a, props)
         for v, w in succ:
             b = graph.decode(v)
             assert _manip_step(scene, a, b) == "", (a, b)

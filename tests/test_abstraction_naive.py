@@ -9,7 +9,7 @@ from _tiny_scene import tiny_scene
 from test_abstraction_manipulation import reachable
 
 from ltlmanip.abstraction import ABSTRACTIONS, GRIPPER, AbstractState, NaiveAbstraction
-from ltlmanip.planning._checker import _check_consistent, _naive_step, letter_of
+from ltlmanip.planning._checker import _check_consistent, _naive_step, letter_mask
 
 
 @pytest.mark.parametrize(("n", "m"), [(3, 1), (3, 2), (4, 3), (5, 2), (6, 3)])
@@ -33,7 +33,7 @@ def test_every_reachable_node_is_consistent_and_every_edge_follows_the_rules():
         a = graph.decode(u)
         _check_consistent(scene, a, 0)
         assert graph.encode(a) == u and a.action is None
-        assert graph.letter(u) == letter_of(scene, a, props)
+        assert graph.letter(u) == letter_mask(scene, a, props)
         for v, w in succ:
             b = graph.decode(v)
             assert _naive_step(scene, a, b) == ""

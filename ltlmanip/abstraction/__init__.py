@@ -6,7 +6,13 @@
 
 from ltlmanip.abstraction._manipulation import ManipulationAbstraction
 from ltlmanip.abstraction._naive import NaiveAbstraction
-from ltlmanip.abstraction._protocol import GRIPPER, Abstraction, AbstractState, Action
+from ltlmanip.abstraction._protocol import (
+    GRIPPER,
+    Abstraction,
+    AbstractState,
+    Action,
+    Moves,
+)
 
 ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] = {
     "manip": ManipulationAbstraction,
@@ -21,5 +27,6 @@ __all__ = [
     "Abstraction",
     "Action",
     "ManipulationAbstraction",
+    "Moves",
     "NaiveAbstraction",
 ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from ltlmanip.abstraction._layout import arrangements, bits_for
 from ltlmanip.abstraction._packed import PackedNodes
-from ltlmanip.abstraction._protocol import AbstractState, Action
+from ltlmanip.abstraction._protocol import AbstractState, Action, Moves
 from ltlmanip.scene import Scene
 
 MOVE, GRASP, HOLD, PLACE = 0, 1, 2, 3
@@ -22,6 +22,7 @@ class ManipulationAbstraction(PackedNodes):
     """Nodes (object locations, ee, grasped, action); moves along the location graph."""
 
     name = "manip"
+    moves = Moves.GRAPH
 
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
         super().__init__(scene, propositions)

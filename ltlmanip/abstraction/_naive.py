@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from ltlmanip.abstraction._layout import arrangements, bits_for
 from ltlmanip.abstraction._packed import PackedNodes
-from ltlmanip.abstraction._protocol import AbstractState
+from ltlmanip.abstraction._protocol import AbstractState, Moves
 from ltlmanip.scene import Scene
 
 
@@ -20,6 +20,7 @@ class NaiveAbstraction(PackedNodes):
     """Nodes (object locations, robot location, grasped); moves between any two locations."""
 
     name = "naive"
+    moves = Moves.COMPLETE
 
     def __init__(self, scene: Scene, propositions: tuple[str, ...]):
         super().__init__(scene, propositions)

@@ -3,8 +3,11 @@
 An abstraction is an implicit graph: nodes are ints (packed however the
 abstraction likes), generated on demand from a start node. The product search
 only ever calls :meth:`Abstraction.start`, :meth:`Abstraction.successors` and
-:meth:`Abstraction.letter`; the synergy layer calls :meth:`Abstraction.decode`
-to turn guide nodes back into world states.
+:meth:`Abstraction.letter` (or reads the letter with one shift,
+:attr:`Abstraction.letter_shift`); the synergy layer calls
+:meth:`Abstraction.decode` to turn guide nodes back into world states. The
+heuristics read :attr:`Abstraction.moves` to relax the robot's moves the way
+the abstraction makes them.
 """
 
 from __future__ import annotations
@@ -28,6 +31,17 @@ class Action(enum.Enum):
     HOLD = "hold"
     PLACE = "place"
     MOVE = "move"
+
+
+class Moves(enum.Enum):
+    """How an abstraction moves the robot: what a relaxation of it must keep."""
+
+    GRAPH = "graph"
+    """Along the edges of the location graph (locations and intermediate areas), weight 1
+    each: the manipulation abstraction."""
+    COMPLETE = "complete"
+    """From any location (or the start area, never re-entered) to any other location, weight
+    1: the naive abstraction."""
 
 
 @dataclass(frozen=True)
@@ -55,6 +69,12 @@ class Abstraction(Protocol):
     """Objects in the order of :attr:`AbstractState.objects`."""
     layout: Layout
     """Indices of the scene's objects, locations and graph nodes."""
+    moves: Moves
+    """How the robot moves between graph nodes (the relaxed graph of A*'s heuristic copies
+    it)."""
+    letter_shift: int
+    """Letter layout: a node's letter is ``node >> letter_shift`` (the bits below hold the
+    rest of the node), so the searches read it without a call."""
 
     def start(self) -> int:
         """The start node."""
@@ -65,7 +85,8 @@ class Abstraction(Protocol):
         ...
 
     def letter(self, node: int) -> int:
-        """Bit mask over :attr:`propositions` of the propositions that hold at ``node``."""
+        """Bit mask over :attr:`propositions` of the propositions that hold at ``node``
+        (equal to ``node >> letter_shift``)."""
         ...
 
     def pair_of(self, u: int, v: int) -> int:

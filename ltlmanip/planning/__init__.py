@@ -10,13 +10,13 @@ from collections.abc import Callable
 
 from ltlmanip.planning._astar import WASTAR_WEIGHT, SearchContext, astar, wastar
 from ltlmanip.planning._budget import DEFAULT_MAX_MEMORY, format_bytes, parse_bytes
-from ltlmanip.planning._checker import check_guide, letter_of
-from ltlmanip.planning._dijkstra import build_guide, dijkstra
+from ltlmanip.planning._checker import check_guide, letter_mask
+from ltlmanip.planning._dijkstra import dijkstra
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
 from ltlmanip.planning._heuristic import dfa_states
 from ltlmanip.planning._product import Q_BITS, Product
 from ltlmanip.planning._relaxed import RelaxedGraph
-from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus
+from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus, build_guide
 from ltlmanip.planning._task import plan_task
 from ltlmanip.planning._weights import Weights
 
@@ -75,7 +75,7 @@ __all__ = [
     "dfa_states",
     "dijkstra",
     "format_bytes",
-    "letter_of",
+    "letter_mask",
     "parse_bytes",
     "plan_task",
     "wastar",

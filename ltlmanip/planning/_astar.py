@@ -36,17 +36,14 @@ from ltlmanip.planning._budget import (
     check_search,
     problem_size,
 )
-from ltlmanip.planning._dijkstra import search_result
+from ltlmanip.planning._expand import Successor, product_edges
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
-from ltlmanip.planning._result import SearchResult
+from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
 
 WASTAR_WEIGHT = 2.0
 """Default heuristic weight of ``wastar``: guides cost at most 2x the minimum."""
-
-Successor = tuple[int, float, int, int, int]
-"""(successor, initial weight, letter, relaxed node, pair id or -1)."""
 
 
 class SharedSearch:
@@ -75,8 +72,8 @@ class SharedSearch:
 
     def expand(self, u: int) -> list[Successor]:
         abstraction, alpha = self.abstraction, self.heuristic.alpha
-        letter, pair_of = abstraction.letter, abstraction.pair_of
-        out = [(v, w, letter(v), alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)]
+        shift, pair_of = abstraction.letter_shift, abstraction.pair_of
+        out = [(v, w, v >> shift, alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)]
         self.successors[u] = out
         self.cached += len(out)
         return out
@@ -167,7 +164,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
     prod = shared.product
     values = shared.heuristic.values
     cache, expand, row = shared.successors, shared.expand, shared.row
-    steps, step, accepting, dead = prod.steps, prod.step, prod.accepting, prod.dead
+    accepting = prod.accepting
     inf = math.inf
     reopen = wh == 1.0  # with consistent h, A* never finds a cheaper path to a closed node
 
@@ -179,6 +176,8 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
     heap = [(wh * h0, h0, 0, start, 0.0)] if h0 < inf else []
     counter = 1
     expanded = 0
+    # pn: product node (u << Q_BITS) | q, cost: its g; pv, nc: a successor and its g;
+    # a: the successor's relaxed node, q2: its DFA state id, h: its heuristic value
     while heap:
         _, _, _, pn, cost = heappop(heap)
         if cost > best[pn]:
@@ -199,19 +198,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
         succ = cache.get(u)
         if succ is None:
             succ = expand(u)
-        for v, w, letter, a, pair in succ:
-            if over:
-                w = over.get((u, v), w)
-                if w == inf:
-                    continue
-            if bans and pair in bans:
-                continue
-            q2 = steps.get((letter << Q_BITS) | q)
-            if q2 is None:
-                q2 = step(q, letter)
-            if dead[q2]:
-                continue
-            pv = (v << Q_BITS) | q2
+        for pv, w, a, q2 in product_edges(prod, u, q, succ, over, bans):
             nc = cost + w
             old = best.get(pv)
             if old is None or nc < old:

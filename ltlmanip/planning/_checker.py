@@ -46,7 +46,7 @@ def check_guide(scene: Scene, dfa: SteppableDfa, guide: Guide, *, abstraction: s
     _check_actions(scene, guide)
 
 
-def letter_of(scene: Scene, state: AbstractState, propositions: Sequence[str]) -> int:
+def letter_mask(scene: Scene, state: AbstractState, propositions: Sequence[str]) -> int:
     """Bit mask of the propositions ``obj@label`` true in ``state``."""
     labels = {loc.name: loc.labels for loc in scene.locations}
     true = {
@@ -148,7 +148,7 @@ def _check_word(scene: Scene, dfa: SteppableDfa, guide: Guide) -> None:
         _fail("nodes, letters and DFA states differ in length")
     q = dfa.initial
     for k, state in enumerate(guide.states):
-        letter = letter_of(scene, state, dfa.propositions)
+        letter = letter_mask(scene, state, dfa.propositions)
         if letter != guide.letters[k]:
             _fail(f"node {k}: letter {guide.letters[k]:#b} but the scene gives {letter:#b}")
         q = dfa.step_mask(q, letter)

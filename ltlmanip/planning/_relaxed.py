@@ -37,10 +37,11 @@ longer than a concrete one (see ``docs/search.md``).
 from __future__ import annotations
 
 from collections import deque
+from typing import NamedTuple
 
 import numpy as np
 
-from ltlmanip.abstraction import GRIPPER, AbstractState
+from ltlmanip.abstraction import GRIPPER, AbstractState, Moves
 from ltlmanip.planning._budget import (
     CHECK_EVERY,
     NO_LIMITS,
@@ -61,6 +62,24 @@ Config = tuple[int, tuple[int, ...], tuple[int, ...]]
 """A relaxed node without its robot class."""
 
 
+class Manipulation(NamedTuple):
+    """One relaxed grasp or place: from (config, robot class, at) to (config_after, robot
+    class, at_after)."""
+
+    config: int
+    """Index of the config before."""
+    robot: int
+    """Robot class (a location class: grasps and places happen at locations)."""
+    at: int
+    """What stands at the robot's spot before: NONE, OTHER or a relevant index."""
+    config_after: int
+    """Index of the config after."""
+    at_after: int
+    """What stands at the robot's spot after."""
+    moved: tuple[int, int]
+    """(held, class) moved: a relevant index or OTHER, and the class it leaves or enters."""
+
+
 class RelaxedGraph:
     """The relaxed graph reachable from the image of the abstraction's start.
 
@@ -75,7 +94,7 @@ class RelaxedGraph:
         self.limits = limits
         """Deadline and memory budget of the build (checked every few thousand configs)."""
         lay = abstraction.layout
-        self.manip = abstraction.name == "manip"
+        self.along_graph = abstraction.moves is Moves.GRAPH
         """Whether moves follow the location graph (else: any location to any other)."""
         n_loc = len(lay.location_names)
         masks = lay.masks
@@ -120,7 +139,7 @@ class RelaxedGraph:
         self._loc_index = dict(zip(lay.location_names, self.loc_class, strict=True))
         self._names = lay.object_names
         self._node_class = dict(zip(lay.node_names, self._robot_class, strict=False))
-        if not self.manip and lay.start_node >= n_loc:
+        if not self.along_graph and lay.start_node >= n_loc:
             self._node_class[lay.node_names[lay.start_node]] = self.n_loc_classes
         self.spot = bool(self.tracked)
         """Whether nodes record what stands at the robot's spot: only when there are blockers
@@ -133,8 +152,8 @@ class RelaxedGraph:
         """What the nodes hold besides the robot: (held, classes, occupants)."""
         self.config_index: dict[Config, int] = {}
         self._config_letters: list[int] = []
-        self._manips: list[tuple[int, int, int, int, int, tuple[int, int]]] = []
-        """(config, robot class, at before, config after, at after, (held, class))."""
+        self._manips: list[Manipulation] = []
+        """Every relaxed grasp and place found while building."""
         start = self.alpha_state(abstraction.decode(abstraction.start()))
         self._build(start[1:4])
         self._lay_out()
@@ -178,10 +197,11 @@ class RelaxedGraph:
         moves = sum(len(x) for x in src)
         self.n_moves = moves
         """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
-        self.edge_pairs: list[tuple[int, int]] = [m[5] for m in self._manips]
+        self.edge_pairs: list[tuple[int, int]] = [m.moved for m in self._manips]
         """Per grasp/place edge (after the moves): the (held, class) it moves."""
         if self._manips:
             k, r, at, k2, at2 = np.asarray([m[:5] for m in self._manips], dtype=np.int64).T
+            # columns: config, robot, at, config_after, at_after (Manipulation's first five)
             src.append(ids[k, r, _column(at)])
             dst.append(ids[k2, r, _column(at2)])
         self.src = np.concatenate(src) if src else np.zeros(0, dtype=np.int64)
@@ -224,7 +244,7 @@ class RelaxedGraph:
     def _internal_moves(self, lay, n_loc: int) -> list[bool]:
         """Per robot class: whether the robot moves between two of its locations directly."""
         out = [False] * self.n_robot
-        if self.spot and not self.manip:  # naive: any location to any other
+        if self.spot and not self.along_graph:  # naive: any location to any other
             for c in range(self.n_loc_classes):
                 out[c] = self.capacity[c] > 1
         elif self.spot:
@@ -260,7 +280,7 @@ class RelaxedGraph:
         return tuple(out)
 
     def _adjacency(self, lay, n_loc: int) -> tuple[tuple[int, ...], ...]:
-        if self.manip:
+        if self.along_graph:
             size = len(lay.node_names) - n_loc + self.n_loc_classes
             adj: list[set[int]] = [set() for _ in range(size)]
             for a, nbs in enumerate(lay.neighbours):
@@ -343,11 +363,11 @@ class RelaxedGraph:
                 for target, key in self._manipulations((r, held, cls, occ)):
                     k2 = add(target[1:4], queue)
                     if not self.spot:
-                        manips.append((k, r, NONE, k2, NONE, key))
+                        manips.append(Manipulation(k, r, NONE, k2, NONE, key))
                     elif held == NONE:  # grasp: the spot held the object, then is free
-                        manips.append((k, r, key[0], k2, NONE, key))
+                        manips.append(Manipulation(k, r, key[0], k2, NONE, key))
                     else:  # place: the spot was free, then holds it
-                        manips.append((k, r, NONE, k2, key[0], key))
+                        manips.append(Manipulation(k, r, NONE, k2, key[0], key))
 
     def _manipulations(self, node) -> list[tuple[tuple, tuple[int, int]]]:
         """Grasps and places from (r, held, classes, occupants), with the (held, class) moved."""

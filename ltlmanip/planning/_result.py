@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
-from ltlmanip.planning._guide import Guide
+from ltlmanip.planning._guide import Guide, actions_of
+from ltlmanip.planning._product import Q_BITS, Q_MASK, Product
 
 
 class SearchStatus(enum.Enum):
@@ -46,3 +48,42 @@ class SearchResult:
     @property
     def found(self) -> bool:
         return self.status is SearchStatus.FOUND
+
+
+def search_result(
+    name: str,
+    prod: Product,
+    goal: int,
+    best: dict[int, float],
+    parent: dict[int, int],
+    expanded: int,
+    elapsed: float,
+) -> SearchResult:
+    """The result of a product search that stopped at ``goal`` (-1: none found)."""
+    abstraction = prod.abstraction.name
+    if goal < 0:
+        stats = SearchStats(len(best), expanded, elapsed, math.inf)
+        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction)
+    guide = build_guide(prod, parent, goal, best[goal])
+    stats = SearchStats(len(best), expanded, elapsed, best[goal])
+    return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction)
+
+
+def build_guide(prod: Product, parent: dict[int, int], goal: int, cost: float) -> Guide:
+    """Walk parent links back from ``goal`` and decode the path (shared by every search)."""
+    path = [goal]
+    while path[-1] in parent:
+        path.append(parent[path[-1]])
+    path.reverse()
+    abstraction = prod.abstraction
+    nodes = tuple(p >> Q_BITS for p in path)
+    states = tuple(abstraction.decode(u) for u in nodes)
+    return Guide(
+        product_nodes=tuple(path),
+        nodes=nodes,
+        states=states,
+        dfa_states=tuple(prod.states[p & Q_MASK] for p in path),
+        letters=tuple(abstraction.letter(u) for u in nodes),
+        cost=cost,
+        actions=actions_of(states),
+    )
