@@ -1,7 +1,7 @@
 """A hand-built DFA for tests of the search: 'eventually each of these propositions'.
 
 Same stepping interface as ``ltlmanip.automaton.Dfa`` (``propositions``,
-``initial``, ``is_accepting``, ``step_mask``, ``rejecting``, ``size``), written
+``initial``, ``is_accepting``, ``is_rejecting``, ``step_mask``, ``rejecting``, ``size``), written
 out by hand so search tests do not depend on the LTL translation.
 """
 
@@ -31,6 +31,9 @@ class EventuallyAll:
     def is_accepting(self, state: int) -> bool:
         return state == (1 << len(self.propositions)) - 1
 
+    def is_rejecting(self, state: int) -> bool:
+        return False
+
     def step_mask(self, state: int, mask: int) -> int:
         return state | mask
 
@@ -51,6 +54,9 @@ class Sequenced:
     def is_accepting(self, state: int) -> bool:
         return state == len(self.propositions)
 
+    def is_rejecting(self, state: int) -> bool:
+        return False
+
     def step_mask(self, state: int, mask: int) -> int:
         while state < len(self.propositions) and mask >> state & 1:
             state += 1
@@ -69,6 +75,9 @@ class Never:
 
     def is_accepting(self, state: int) -> bool:
         return state == 1
+
+    def is_rejecting(self, state: int) -> bool:
+        return False
 
     def step_mask(self, state: int, mask: int) -> int:
         full = (1 << len(self.propositions)) - 1

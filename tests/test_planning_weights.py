@@ -59,7 +59,7 @@ def test_every_search_avoids_a_banned_pair(abstraction):
     assert ref.stats.cost >= first.cost
     for name, search in SEARCHES.items():
         got = search(graph, dfa, weights, context=SearchContext())
-        bound = 2.0 if name == "wastar" else 1.0
+        bound = {"wastar": 2.0, "gbfs": math.inf}.get(name, 1.0)  # gbfs: satisficing
         assert ref.stats.cost <= got.stats.cost <= bound * ref.stats.cost, name
         assert pair not in _pairs(got.guide), name
         assert weights.path_cost(got.guide.nodes) == pytest.approx(got.guide.cost)

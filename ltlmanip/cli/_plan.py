@@ -47,8 +47,9 @@ DEFAULT_SEARCH = "astar"
     type=click.Choice(sorted(SEARCHES)),
     default=DEFAULT_SEARCH,
     show_default=True,
-    help="Product search: astar (exact, fastest), dijkstra (the thesis' reference), "
-    "wastar (bounded: cost <= --weight x the minimum).",
+    help="Product search: astar (exact; the default), wastar (bounded: cost <= --weight x "
+    "the minimum, fewer nodes), gbfs (satisficing: fastest on specs that name many objects, "
+    "cost not minimal, a proven lower bound printed), dijkstra (the thesis' reference).",
 )
 @click.option(
     "--weight",
@@ -265,7 +266,9 @@ def task_only_lines(
     lines.append(
         f"guide: {len(guide.actions)} actions, cost {stats.cost:g}; |P| = {stats.generated} "
         f"generated, {stats.expanded} expanded in {stats.time * 1000:.1f} ms "
-        f"({abstraction}, {_search_name(search, options.get('weight'))}); checked"
+        f"({abstraction}, {_search_name(search, options.get('weight'))}"
+        + (f", minimum >= {stats.lower_bound:g}" if stats.lower_bound is not None else "")
+        + "); checked"
     )
     return lines
 

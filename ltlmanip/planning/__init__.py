@@ -12,6 +12,7 @@ from ltlmanip.planning._astar import WASTAR_WEIGHT, SearchContext, astar, wastar
 from ltlmanip.planning._budget import DEFAULT_MAX_MEMORY, format_bytes, parse_bytes
 from ltlmanip.planning._checker import check_guide, letter_mask
 from ltlmanip.planning._dijkstra import dijkstra
+from ltlmanip.planning._greedy import gbfs
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
 from ltlmanip.planning._heuristic import dfa_states
 from ltlmanip.planning._product import Q_BITS, Product
@@ -24,6 +25,7 @@ SEARCHES: dict[str, Callable[..., SearchResult]] = {
     "dijkstra": dijkstra,
     "astar": astar,
     "wastar": wastar,
+    "gbfs": gbfs,
 }
 """Search registry name -> search function."""
 
@@ -75,6 +77,7 @@ __all__ = [
     "dfa_states",
     "dijkstra",
     "format_bytes",
+    "gbfs",
     "letter_mask",
     "parse_bytes",
     "plan_task",

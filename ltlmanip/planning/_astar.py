@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from heapq import heappop, heappush
 from time import perf_counter
+from typing import Literal
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import (
@@ -38,24 +39,63 @@ from ltlmanip.planning._budget import (
 )
 from ltlmanip.planning._expand import Successor, product_edges
 from ltlmanip.planning._heuristic import ProductHeuristic
+from ltlmanip.planning._objects import ObjectModel
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
 
 WASTAR_WEIGHT = 2.0
 """Default heuristic weight of ``wastar``: guides cost at most 2x the minimum."""
+RELAXED_CONFIGS = 5_000
+"""Bound on (label classes + 1) ** named objects, the relaxed product's configs at most, up
+to which A* uses the relaxed product (:class:`ProductHeuristic`); past it, or for a DFA
+without guards, the per-object bound (:class:`ObjectModel`), whose size does not grow with
+the arrangements. Below it the relaxed product is small and at least as tight."""
+
+
+def relaxed_configs(abstraction: Abstraction) -> int:
+    """(label classes + 1) ** named objects: at least the relaxed graph's configs."""
+    lay = abstraction.layout
+    named = [i for i, row in enumerate(lay.masks) if any(row)]
+    classes = {tuple(lay.masks[i][loc] for i in named) for loc in range(len(lay.location_names))}
+    return (len(classes) + 1) ** len(named)
+
+
+HeuristicChoice = Literal["auto", "relaxed", "objects"]
+"""Which heuristic A* uses: chosen by size (:func:`use_objects`), or one forced (tests)."""
+
+
+def use_objects(abstraction: Abstraction, dfa: SteppableDfa, choice: HeuristicChoice) -> bool:
+    """Whether A* takes the per-object bound: forced, or (``auto``) a large relaxed product
+    and a DFA whose guards are known (the minimal ``Dfa``)."""
+    from ltlmanip.automaton import Dfa
+
+    if choice != "auto":
+        return choice == "objects"
+    return isinstance(dfa, Dfa) and relaxed_configs(abstraction) > RELAXED_CONFIGS
 
 
 class SharedSearch:
     """What the searches of one (abstraction, DFA) pair share across calls."""
 
     def __init__(
-        self, abstraction: Abstraction, dfa: SteppableDfa, limits: BuildLimits = NO_LIMITS
+        self,
+        abstraction: Abstraction,
+        dfa: SteppableDfa,
+        limits: BuildLimits = NO_LIMITS,
+        choice: HeuristicChoice = "auto",
     ):
         self.abstraction = abstraction
         self.dfa = dfa
         self.product = Product(abstraction, dfa)
-        self.heuristic = ProductHeuristic(abstraction, dfa, limits)
+        self.objects: ObjectModel | None = None
+        """The per-object bound, when chosen (:func:`use_objects`), else None."""
+        self.heuristic: ProductHeuristic | None = None
+        """The relaxed product, when chosen, else None."""
+        if use_objects(abstraction, dfa, choice):
+            self.objects = ObjectModel(abstraction, dfa)  # type: ignore[arg-type]
+        else:
+            self.heuristic = ProductHeuristic(abstraction, dfa, limits)
         self.successors: dict[int, list[Successor]] = {}
         """Expanded abstraction node -> its successors."""
         self.cached = 0
@@ -66,14 +106,21 @@ class SharedSearch:
     def row(self, q: int) -> int:
         """Offset into ``heuristic.values`` of product DFA-state id ``q``."""
         rows, h = self.rows, self.heuristic
+        assert h is not None
         while len(rows) <= q:
             rows.append(h.state_index[self.product.states[len(rows)]] * h.num_nodes)
         return rows[q]
 
     def expand(self, u: int) -> list[Successor]:
-        abstraction, alpha = self.abstraction, self.heuristic.alpha
+        abstraction = self.abstraction
         shift, pair_of = abstraction.letter_shift, abstraction.pair_of
-        out = [(v, w, v >> shift, alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)]
+        if self.heuristic is None:
+            out = [(v, w, v >> shift, 0, pair_of(u, v)) for v, w in abstraction.successors(u)]
+        else:
+            alpha = self.heuristic.alpha
+            out = [
+                (v, w, v >> shift, alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)
+            ]
         self.successors[u] = out
         self.cached += len(out)
         return out
@@ -87,9 +134,12 @@ class SearchContext:
     the run that created the context.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, heuristic: HeuristicChoice = "auto") -> None:
+        self.heuristic = heuristic
+        """A*'s heuristic: ``auto`` chooses by size; ``relaxed``/``objects`` force one."""
         self.shared: SharedSearch | None = None
         """The reused state, None until the first search."""
+        self._objects: tuple[ObjectModel, Product] | None = None
         self.searches = 0
         """Searches run with this context."""
 
@@ -100,8 +150,15 @@ class SearchContext:
         ``limits``: the first search's deadline and memory budget)."""
         shared = self.shared
         if shared is None or shared.abstraction is not abstraction or shared.dfa is not dfa:
-            shared = self.shared = SharedSearch(abstraction, dfa, limits)
+            shared = self.shared = SharedSearch(abstraction, dfa, limits, self.heuristic)
         return shared
+
+    def objects(self, abstraction: Abstraction, dfa) -> tuple[ObjectModel, Product]:
+        """The per-object model and product of this pair (greedy search), built on first use."""
+        found = self._objects
+        if found is None or found[0].abstraction is not abstraction or found[0].dfa is not dfa:
+            found = self._objects = (ObjectModel(abstraction, dfa), Product(abstraction, dfa))
+        return found
 
 
 def astar(
@@ -131,7 +188,10 @@ def astar(
     shared = ctx.get(abstraction, dfa, limits)
     over = weights.overrides if weights is not None else {}
     bans = weights.banned_ids if weights is not None else frozenset()
-    shared.heuristic.sync(over, bans, limits)
+    if shared.heuristic is not None:
+        shared.heuristic.sync(over, bans, limits)
+    elif shared.objects is not None:
+        shared.objects.sync(over)  # bans and raised weights keep it a lower bound
     name = "astar" if weight == 1.0 else "wastar"
     goal, best, parent, expanded = _run(shared, over, bans, weight, deadline, max_memory, name)
     ctx.searches += 1
@@ -162,14 +222,20 @@ def wastar(
 
 def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name: str):
     prod = shared.product
-    values = shared.heuristic.values
     cache, expand, row = shared.successors, shared.expand, shared.row
-    accepting = prod.accepting
+    accepting, states = prod.accepting, prod.states
     inf = math.inf
     reopen = wh == 1.0  # with consistent h, A* never finds a cheaper path to a closed node
 
     start = prod.start()
-    h0 = values[row(start & Q_MASK) + shared.heuristic.alpha(start >> Q_BITS)]
+    if shared.heuristic is not None:
+        values = shared.heuristic.values
+        bound = None
+        h0 = values[row(start & Q_MASK) + shared.heuristic.alpha(start >> Q_BITS)]
+    else:
+        assert shared.objects is not None
+        values, bound = [], shared.objects.bound
+        h0 = bound(start >> Q_BITS, states[start & Q_MASK])
     best = {start: 0.0}
     parent: dict[int, int] = {}
     closed: set[int] = set()
@@ -205,7 +271,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
                 if not reopen and pv in closed:
                     continue
                 best[pv] = nc
-                h = values[row(q2) + a]
+                h = values[row(q2) + a] if bound is None else bound(pv >> Q_BITS, states[q2])
                 if h == inf:
                     continue
                 parent[pv] = pn

@@ -29,6 +29,10 @@ class SteppableDfa(Protocol):
 
     def is_accepting(self, state: int) -> bool: ...
 
+    def is_rejecting(self, state: int) -> bool:
+        """Whether ``state`` is the rejecting sink (no continuation is ever accepted)."""
+        ...
+
     def step_mask(self, state: int, mask: int) -> int: ...
 
 
@@ -52,7 +56,6 @@ class Product:
         self.steps: dict[int, int] = {}
         """``(letter << Q_BITS) | q`` -> id of δ(q, letter)."""
         self._ids: dict[int, int] = {}
-        self._rejecting = getattr(dfa, "rejecting", None)
 
     def state_id(self, state: int) -> int:
         """The id of a DFA state, assigning the next one on first sight."""
@@ -61,7 +64,7 @@ class Product:
             q = self._ids[state] = len(self.states)
             self.states.append(state)
             self.accepting.append(bool(self.dfa.is_accepting(state)))
-            self.dead.append(self._rejecting is not None and state == self._rejecting)
+            self.dead.append(bool(self.dfa.is_rejecting(state)))
         return q
 
     def step(self, q: int, letter: int) -> int:

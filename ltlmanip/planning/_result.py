@@ -30,6 +30,10 @@ class SearchStats:
     """Seconds of wall time in the search."""
     cost: float
     """Cost of the guide (``math.inf`` when none exists)."""
+    lower_bound: float | None = None
+    """A proven lower bound on the minimum cost (satisficing searches: the admissible
+    per-object bound at the start), None when the search proves none beyond its own
+    optimality (exact searches) or its weight (bounded ones)."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,7 @@ def search_result(
     parent: dict[int, int],
     expanded: int,
     elapsed: float,
+    lower_bound: float | None = None,
 ) -> SearchResult:
     """The result of a product search that stopped at ``goal`` (-1: none found)."""
     abstraction = prod.abstraction.name
@@ -65,7 +70,7 @@ def search_result(
         stats = SearchStats(len(best), expanded, elapsed, math.inf)
         return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction)
     guide = build_guide(prod, parent, goal, best[goal])
-    stats = SearchStats(len(best), expanded, elapsed, best[goal])
+    stats = SearchStats(len(best), expanded, elapsed, best[goal], lower_bound)
     return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction)
 
 

@@ -1,0 +1,361 @@
+"""Heuristics polynomial in the named objects: per-object costs of the DFA's guard cubes.
+
+A proposition ``obj@label`` depends on one object only, so a guard cube
+(conjunction of literals) splits into one :class:`Need` per object it
+mentions: the locations whose letter bits satisfy the cube on that object's
+bits, and whether being held (no bits) does. Whether a world satisfies a
+cube, and what it costs to make it, is then a sum over objects, each a
+distance in the robot's move graph: nothing here grows with the number of
+arrangements.
+
+:class:`ObjectModel` holds those needs, the move graph's all-pairs
+distances under the current weights, and the DFA's cubes, and gives two
+heuristics of a product node (abstraction node u, DFA state q):
+
+- :meth:`ObjectModel.bound`: admissible and consistent under the synergy
+  loop's weights (0, positive, inf, pair bans; proof in ``docs/search.md``).
+  Every accepted run ends on a letter satisfying a cube c of a transition
+  into an accepting state, from a state reachable from q; the cost of
+  reaching a world that satisfies c is at least the hold moves that carry
+  each unsatisfied object to its nearest satisfying location, plus the
+  empty moves between grasps of different objects (each at least the
+  distance between two distinct locations). The minimum over those cubes.
+- :meth:`ObjectModel.estimate`: inadmissible, for greedy search. The
+  cheapest next cube out of q (each unsatisfied object costs an approach
+  and its carry) plus a DFA-level cost-to-go from the cube's target state,
+  computed once from the start world.
+
+Both need the DFA's guards (:class:`GuardedDfa`: the minimal ``Dfa`` has
+them as ``transitions``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from heapq import heappop, heappush
+from typing import Protocol
+
+import numpy as np
+
+from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
+
+INF = math.inf
+
+
+class _Cube(Protocol):
+    @property
+    def pos(self) -> frozenset[str]: ...
+    @property
+    def neg(self) -> frozenset[str]: ...
+
+
+class _Transition(Protocol):
+    @property
+    def src(self) -> int: ...
+    @property
+    def dst(self) -> int: ...
+    @property
+    def guard(self) -> Sequence[_Cube]: ...
+
+
+class GuardedDfa(Protocol):
+    """A DFA whose guards are known: what :class:`ObjectModel` reads (``automaton.Dfa``)."""
+
+    @property
+    def propositions(self) -> tuple[str, ...]: ...
+    @property
+    def initial(self) -> int: ...
+    @property
+    def transitions(self) -> Sequence[_Transition]: ...
+    def is_accepting(self, state: int) -> bool: ...
+    def is_rejecting(self, state: int) -> bool: ...
+
+
+@dataclass(frozen=True)
+class Need:
+    """What one cube asks of one object."""
+
+    obj: int
+    """Object index (scene order)."""
+    spots: frozenset[int]
+    """Location indices where the object's letter bits satisfy the cube."""
+    held_ok: bool
+    """Whether the object satisfies the cube while held (the cube has no positive literal
+    on it)."""
+
+
+Needs = tuple[Need, ...]
+"""A cube as the needs of the objects it mentions (a cube on no object: ``()``, true)."""
+
+
+class ObjectModel:
+    """Needs, move distances and DFA cubes of one (abstraction, DFA) pair."""
+
+    def __init__(self, abstraction: Abstraction, dfa: GuardedDfa):
+        self.abstraction = abstraction
+        self.dfa = dfa
+        lay = abstraction.layout
+        self._node = {name: i for i, name in enumerate(lay.node_names)}
+        self._loc = {name: i for i, name in enumerate(lay.location_names)}
+        self._grasped = {name: i for i, name in enumerate(lay.object_names)}
+        self.n_loc = n = len(lay.location_names)
+        owner = {name: i for i, name in enumerate(lay.object_names)}
+        self._bits = [0] * len(lay.object_names)
+        """Letter bits of each object's propositions."""
+        for b, prop in enumerate(abstraction.propositions):
+            self._bits[owner[prop.partition("@")[0]]] |= 1 << b
+        self._masks = lay.masks
+        size = len(lay.node_names)
+        self._cost = np.full((size, size), INF)
+        """Lowest weight seen of a move between two graph nodes (1, or an override below)."""
+        np.fill_diagonal(self._cost, 0.0)
+        if abstraction.moves is Moves.GRAPH:
+            for a, nbs in enumerate(lay.neighbours):
+                self._cost[a, list(nbs)] = 1.0
+        else:  # any location (or the start area) to any other location
+            self._cost[:, :n] = 1.0
+            np.fill_diagonal(self._cost, 0.0)
+        self._seen: dict[tuple[int, int], float] = {}
+        self._distances()
+        self._need_memo: dict[tuple[int, int, int], Need | None] = {}
+        self._carry: dict[Need, list[float]] = {}
+        self.cubes: dict[int, list[tuple[Needs, int]]] = {}
+        """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
+        for t in dfa.transitions:
+            for cube in t.guard:
+                needs = self._needs(cube)
+                if needs is not None:
+                    self.cubes.setdefault(t.src, []).append((needs, t.dst))
+        self._paths: tuple[list, list] | None = None
+        """Bottleneck carries and leaves per DFA state (:meth:`_bottlenecks`), on first use."""
+        self._row: dict[int, int] = {}
+        self._togo = self._cost_to_go()
+
+    # -- weights ------------------------------------------------------------
+
+    def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
+        """Lower move costs to the overrides below them (a solved segment's 0); returns
+        whether the distances changed. Raised weights, inf and bans keep the lower costs."""
+        lowered = False
+        decode = self.abstraction.decode
+        for key, w in overrides.items():
+            if self._seen.get(key) == w:
+                continue
+            self._seen[key] = w
+            a, b = decode(key[0]), decode(key[1])
+            if a.ee == b.ee or a.objects != b.objects:  # not a move
+                continue
+            i, j = self._node[a.ee], self._node[b.ee]
+            if w < self._cost[i, j]:
+                self._cost[i, j] = w
+                lowered = True
+        if lowered:
+            self._distances()
+            self._carry.clear()
+            self._paths = None
+        return lowered
+
+    def _distances(self) -> None:
+        d = self._cost.copy()
+        for k in range(len(d)):  # Floyd-Warshall, one numpy row operation per node
+            np.minimum(d, d[:, k, None] + d[None, k, :], out=d)
+        self._d = d.tolist()
+        """``_d[a][b]``: cheapest moves from graph node a to b under the current weights."""
+        n = self.n_loc
+        off = d[:n, :n] + np.diag(np.full(n, INF))
+        self.step = float(off.min()) if n > 1 else INF
+        """Least cost between two distinct locations: the least approach to another object."""
+
+    # -- cubes --------------------------------------------------------------
+
+    def _needs(self, cube: _Cube) -> Needs | None:
+        """The cube as per-object needs; None if some object can satisfy it nowhere."""
+        index = {p: i for i, p in enumerate(self.dfa.propositions)}
+        pos = sum(1 << index[p] for p in cube.pos)
+        neg = sum(1 << index[p] for p in cube.neg)
+        out = []
+        for i, bits in enumerate(self._bits):
+            p, q = pos & bits, neg & bits
+            if not p and not q:
+                continue
+            key = (i, p, q)
+            if key not in self._need_memo:
+                spots = frozenset(
+                    loc for loc, m in enumerate(self._masks[i]) if m & p == p and not m & q
+                )
+                ok = not p
+                self._need_memo[key] = Need(i, spots, ok) if spots or ok else None
+            need = self._need_memo[key]
+            if need is None:
+                return None
+            out.append(need)
+        return tuple(out)
+
+    def carry(self, need: Need) -> list[float]:
+        """Per graph node: the cheapest moves from there to a location of ``need``."""
+        found = self._carry.get(need)
+        if found is None:
+            d, spots = self._d, sorted(need.spots)
+            found = self._carry[need] = [min((row[s] for s in spots), default=INF) for row in d]
+        return found
+
+    # -- the world of a node ------------------------------------------------
+
+    def world(self, node: int) -> tuple[int, bool, list[int]]:
+        """(end-effector graph node, whether something is held, location index of each
+        object or -1 when held) of an abstraction node."""
+        s = self.abstraction.decode(node)
+        loc = self._loc
+        locs = [-1 if w == GRIPPER else loc[w] for w in s.objects]
+        return self._node[s.ee], s.grasped is not None, locs
+
+    # -- the two heuristics -------------------------------------------------
+
+    def bound(self, node: int, state: int) -> float:
+        """Admissible, consistent h of product node (abstraction node, DFA state)."""
+        if self.dfa.is_accepting(state):
+            return 0.0
+        if self._paths is None:
+            self._paths = self._bottlenecks()
+        row = self._row.get(state)
+        if row is None:
+            return INF
+        carry_at, waits_at = self._paths
+        carries, waits = carry_at[row], waits_at[row]
+        ee, held, locs = self.world(node)
+        n = self.n_loc
+        carry = 0.0
+        waiting = 0  # objects that must be grasped at least once
+        near = INF  # moves from the end effector to the nearest of them
+        row_d = self._d[ee]
+        for i, loc in enumerate(locs):
+            if loc < 0:
+                carry += carries[i][n + ee]
+            else:
+                carry += carries[i][loc]
+                if waits[i][loc]:
+                    waiting += 1
+                    near = min(near, row_d[loc])
+        if carry == INF or not waiting:
+            return carry
+        step = self.step if self.step < INF else 0.0
+        if held:  # place first, then reach each waiting object from another location
+            return carry + waiting * step
+        return carry + (waiting - 1) * step + min(step, near)
+
+    def _bottlenecks(self) -> tuple[list, list]:
+        """Per reachable DFA state, object and position: the least, over DFA paths to
+        acceptance, of the largest carry any cube on the path asks of the object from there
+        (and whether every path asks it to leave a resting location).
+
+        Positions: resting at location l (index l), held at graph node e (``n_loc + e``).
+        Every cube on an accepted run holds at its time, so the object visits each cube's
+        spots: its hold moves are at least the largest of those carries on the run's path.
+        """
+        n, size = self.n_loc, len(self._d)
+        m = len(self._bits)
+        states = [self.dfa.initial]
+        index = {self.dfa.initial: 0}
+        edges: list[tuple[int, int, Needs]] = []
+        i = 0
+        while i < len(states):
+            for needs, dst in self.cubes.get(states[i], ()):
+                if dst == states[i] or self.dfa.is_rejecting(dst):
+                    continue
+                if dst not in index:
+                    index[dst] = len(states)
+                    states.append(dst)
+                edges.append((i, index[dst], needs))
+            i += 1
+        width = n + size
+        carry = np.full((len(states), m, width), INF)
+        waits = np.full((len(states), m, n), INF)
+        for q, j in index.items():
+            if self.dfa.is_accepting(q):
+                carry[j] = 0.0
+                waits[j] = 0.0
+        asks = [self._asks(needs, m, width) for _, _, needs in edges]
+        for _ in range(len(states)):  # bottleneck Bellman-Ford: at most one pass per state
+            changed = False
+            for (src, dst, _), (c, w) in zip(edges, asks, strict=True):
+                cc = np.maximum(c, carry[dst])
+                ww = np.maximum(w, waits[dst])
+                if (cc < carry[src]).any() or (ww < waits[src]).any():
+                    np.minimum(carry[src], cc, out=carry[src])
+                    np.minimum(waits[src], ww, out=waits[src])
+                    changed = True
+            if not changed:
+                break
+        self._row = index
+        return carry.tolist(), (waits >= 1.0).tolist()
+
+    def _asks(self, needs: Needs, m: int, width: int) -> tuple[np.ndarray, np.ndarray]:
+        """What one cube asks: carry per (object, position), leave per (object, location)."""
+        n = self.n_loc
+        carry = np.zeros((m, width))
+        leave = np.zeros((m, n))
+        for need in needs:
+            if not need.held_ok:
+                to = self.carry(need)
+                carry[need.obj, :n] = to[:n]
+                carry[need.obj, n:] = to
+            leave[need.obj] = [0.0 if loc in need.spots else 1.0 for loc in range(n)]
+        return carry, leave
+
+    def estimate(self, node: int, state: int) -> float:
+        """Inadmissible h for greedy search: the cheapest next cube, then the DFA's cost-to-go."""
+        if self.dfa.is_accepting(state):
+            return 0.0
+        ee, held, locs = self.world(node)
+        best = INF
+        togo = self._togo
+        for needs, dst in self.cubes.get(state, ()):
+            rest = togo.get(dst, INF)
+            if dst != state and rest < best:
+                best = min(best, self._effort(needs, ee, held, locs) + rest)
+        return best
+
+    def _effort(self, needs: Needs, ee: int, held: bool, locs: list[int]) -> float:
+        """Approach and carry of each unsatisfied object (the nearest approached from here)."""
+        step = self.step if self.step < INF else 1.0
+        total = 0.0
+        near = INF
+        row = self._d[ee]
+        for need in needs:
+            loc = locs[need.obj]
+            if loc < 0:
+                if not need.held_ok:
+                    total += self.carry(need)[ee]
+            elif loc not in need.spots:
+                total += step + (0.0 if need.held_ok else self.carry(need)[loc])
+                near = min(near, row[loc])
+        if not held and near < INF:
+            total -= step - min(step, near)
+        return total
+
+    def _cost_to_go(self) -> dict[int, float]:
+        """DFA state -> cheapest sum of cube efforts to acceptance, each from the start world
+        (a backward Dijkstra over the DFA's transitions)."""
+        ee, held, locs = self.world(self.abstraction.start())
+        into: dict[int, list[tuple[float, int]]] = {}
+        states = {self.dfa.initial}
+        for src, cubes in self.cubes.items():
+            states.add(src)
+            for needs, dst in cubes:
+                states.add(dst)
+                if dst != src:
+                    into.setdefault(dst, []).append((self._effort(needs, ee, held, locs), src))
+        togo = {q: 0.0 for q in states if self.dfa.is_accepting(q)}
+        heap = [(0.0, q) for q in togo]
+        while heap:
+            d, q = heappop(heap)
+            if d > togo.get(q, INF):
+                continue
+            for c, src in into.get(q, ()):
+                nd = d + c
+                if nd < togo.get(src, INF):
+                    togo[src] = nd
+                    heappush(heap, (nd, src))
+        return togo
