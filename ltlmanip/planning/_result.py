@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
-from ltlmanip.planning._guide import Guide
+from ltlmanip.planning._guide import Guide, actions_of
+from ltlmanip.planning._product import Q_BITS, Q_MASK, Product
 
 
 class SearchStatus(enum.Enum):
@@ -28,6 +30,10 @@ class SearchStats:
     """Seconds of wall time in the search."""
     cost: float
     """Cost of the guide (``math.inf`` when none exists)."""
+    lower_bound: float | None = None
+    """A proven lower bound on the minimum cost (satisficing searches: the admissible
+    per-object bound at the start), None when the search proves none beyond its own
+    optimality (exact searches) or its weight (bounded ones)."""
 
 
 @dataclass(frozen=True)
@@ -46,3 +52,43 @@ class SearchResult:
     @property
     def found(self) -> bool:
         return self.status is SearchStatus.FOUND
+
+
+def search_result(
+    name: str,
+    prod: Product,
+    goal: int,
+    best: dict[int, float],
+    parent: dict[int, int],
+    expanded: int,
+    elapsed: float,
+    lower_bound: float | None = None,
+) -> SearchResult:
+    """The result of a product search that stopped at ``goal`` (-1: none found)."""
+    abstraction = prod.abstraction.name
+    if goal < 0:
+        stats = SearchStats(len(best), expanded, elapsed, math.inf)
+        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction)
+    guide = build_guide(prod, parent, goal, best[goal])
+    stats = SearchStats(len(best), expanded, elapsed, best[goal], lower_bound)
+    return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction)
+
+
+def build_guide(prod: Product, parent: dict[int, int], goal: int, cost: float) -> Guide:
+    """Walk parent links back from ``goal`` and decode the path (shared by every search)."""
+    path = [goal]
+    while path[-1] in parent:
+        path.append(parent[path[-1]])
+    path.reverse()
+    abstraction = prod.abstraction
+    nodes = tuple(p >> Q_BITS for p in path)
+    states = tuple(abstraction.decode(u) for u in nodes)
+    return Guide(
+        product_nodes=tuple(path),
+        nodes=nodes,
+        states=states,
+        dfa_states=tuple(prod.states[p & Q_MASK] for p in path),
+        letters=tuple(abstraction.letter(u) for u in nodes),
+        cost=cost,
+        actions=actions_of(states),
+    )
