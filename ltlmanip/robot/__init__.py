@@ -1,4 +1,4 @@
-"""Robot models: URDF loaded once into plain arrays, numpy FK, IK.
+"""Robot models: URDF loaded once into plain arrays; compiled FK, Jacobians and IK.
 
 yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf` (and
 :mod:`ltlmanip.robot._files`, which lists the files a URDF load opens), and
@@ -7,7 +7,15 @@ only while loading.
 
 from ltlmanip.robot._bundled import BUNDLED_ROBOTS, bundled_urdf
 from ltlmanip.robot._files import mesh_files, urdf_files
-from ltlmanip.robot._fk import all_link_poses, frames, frames_batch, link_pose, link_poses_batch
+from ltlmanip.robot._fk import (
+    all_link_poses,
+    frames,
+    frames_batch,
+    jacobian,
+    jacobians_batch,
+    link_pose,
+    link_poses_batch,
+)
 from ltlmanip.robot._ik import IkResult, solve_ik
 from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
@@ -29,6 +37,8 @@ __all__ = [
     "bundled_urdf",
     "frames",
     "frames_batch",
+    "jacobian",
+    "jacobians_batch",
     "link_pose",
     "link_poses_batch",
     "load_robot",

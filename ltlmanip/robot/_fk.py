@@ -1,64 +1,69 @@
-"""Vectorised forward kinematics over a :class:`RobotModel` (numpy only)."""
+"""Forward kinematics and Jacobians over a :class:`RobotModel`, by the compiled kernels.
+
+Scalar and batched calls run the same kernel, so a batch equals its rows
+computed one at a time.
+"""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from ltlmanip.robot import _kernels as K
 from ltlmanip.robot._model import RobotModel
 
 
-def _joint_transforms(model: RobotModel, Q: np.ndarray) -> np.ndarray:
-    """Per-frame joint transforms ``T_parent_frame`` for a batch. Shape: (batch, n_frames, 4, 4)."""
-    v = model.multiplier * Q[:, model.qindex] + model.offset
-    f1 = np.where(model.prismatic, v, np.sin(v))
-    f2 = np.where(model.prismatic, 0.0, 1.0 - np.cos(v))
-    A = model.A
-    return A[:, 0] + f1[:, :, None, None] * A[:, 1] + f2[:, :, None, None] * A[:, 2]
+def _config(model: RobotModel, q) -> np.ndarray:
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    if q.shape != (model.n_joints,):
+        raise ValueError(f"expected {model.n_joints} joint values, got shape {q.shape}")
+    return q
+
+
+def _batch(model: RobotModel, Q) -> np.ndarray:
+    Q = np.ascontiguousarray(np.atleast_2d(np.asarray(Q, dtype=np.float64)))
+    if Q.ndim != 2 or Q.shape[1] != model.n_joints:
+        raise ValueError(f"expected a batch of {model.n_joints} joint values, got {Q.shape}")
+    return Q
 
 
 def frames(model: RobotModel, q) -> np.ndarray:
     """``T_world_frame`` of every moving frame for one configuration. Shape: (n_frames, 4, 4)."""
-    q = np.asarray(q, dtype=float)
-    coef = np.ones((len(model.A), 1, 3))
-    for k, (i, m, o, p) in enumerate(model.fk_table, start=1):
-        v = m * q[i] + o
-        if p:
-            coef[k, 0, 1], coef[k, 0, 2] = v, 0.0
-        else:
-            coef[k, 0, 1], coef[k, 0, 2] = math.sin(v), 1.0 - math.cos(v)
-    T = (coef @ model.A.reshape(-1, 3, 16)).reshape(-1, 4, 4)
-    T[0] = model.T_world_base
-    dot = np.dot
-    for k, pk in enumerate(model.parent[1:].tolist(), start=1):
-        T[k] = dot(T[pk], T[k])
+    kin = model.kin
+    T = np.empty((kin[0].shape[0], 4, 4))
+    K.fk_into(_config(model, q), *kin[:7], T)
     return T
 
 
 def frames_batch(model: RobotModel, Q) -> np.ndarray:
     """``T_world_frame`` for a batch of configurations. Shape: (batch, n_frames, 4, 4)."""
-    Q = np.atleast_2d(np.asarray(Q, dtype=float))
-    T = _joint_transforms(model, Q)
-    T[:, 0] = model.T_world_base
-    for k in range(1, T.shape[1]):
-        T[:, k] = T[:, model.parent[k]] @ T[:, k]
-    return T
+    return K.fk_batch(_batch(model, Q), *model.kin[:7])
 
 
 def link_pose(model: RobotModel, q, link: str | None = None) -> np.ndarray:
     """``T_world_link`` for one configuration (default: the end effector). Shape: (4, 4)."""
-    frame, T_frame_link = model.link_frame[link or model.ee_link]
-    return frames(model, np.asarray(q, dtype=float))[frame] @ T_frame_link
+    return link_poses_batch(model, _config(model, q)[None], link)[0]
 
 
 def link_poses_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
     """``T_world_link`` for a batch. Shape: (batch, 4, 4)."""
-    frame, T_frame_link = model.link_frame[link or model.ee_link]
-    return frames_batch(model, Q)[:, frame] @ T_frame_link
+    return K.link_poses(_batch(model, Q), *model.kin[:7], *model.link_target(link))
+
+
+def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
+    """Geometric Jacobian of ``link`` (default: the end effector) in the world frame.
+
+    Rows 0-2: velocity of the link origin; rows 3-5: angular velocity.
+    Shape: (6, n_joints).
+    """
+    return jacobians_batch(model, _config(model, q)[None], link)[0]
+
+
+def jacobians_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
+    """:func:`jacobian` for a batch. Shape: (batch, 6, n_joints)."""
+    return K.jacobians(_batch(model, Q), *model.kin, *model.link_target(link))
 
 
 def all_link_poses(model: RobotModel, q) -> dict[str, np.ndarray]:
     """``T_world_link`` of every link for one configuration."""
-    F = frames(model, np.asarray(q, dtype=float))
+    F = frames(model, q)
     return {name: F[f] @ T for name, (f, T) in model.link_frame.items()}

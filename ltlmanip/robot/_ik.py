@@ -1,4 +1,5 @@
-"""Inverse kinematics: bounded least squares over our FK, several seeds, nearest to a reference."""
+"""Inverse kinematics: compiled damped least squares within the joint limits, several seeds,
+nearest to a reference."""
 
 from __future__ import annotations
 
@@ -7,9 +8,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
-from ltlmanip.robot._fk import frames
+from ltlmanip.robot._kernels import ik_solve
 from ltlmanip.robot._model import RobotModel
 
 POS_TOL = 1e-4
@@ -17,7 +17,9 @@ POS_TOL = 1e-4
 ROT_TOL = 1e-3
 """Rotation error (rad) below which a solution is accepted."""
 W_ROT = 0.3
-"""Weight (m) of the rotation-matrix residual against the position residual."""
+"""Weight (m per rad) of the rotation error against the position error in the descent."""
+MAX_ITER = 100
+"""Damped least squares iterations per seed before it is given up."""
 
 
 class IkStatus(enum.Enum):
@@ -63,15 +65,6 @@ def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:
     return angle * v / (2.0 * s)
 
 
-def _chain(model: RobotModel, frame: int) -> list[int]:
-    """Moving frames from ``frame`` back to the base (excluding frame 0)."""
-    out = []
-    while frame > 0:
-        out.append(frame)
-        frame = int(model.parent[frame])
-    return out
-
-
 def solve_ik(
     model: RobotModel,
     T_world_target: np.ndarray,
@@ -85,101 +78,65 @@ def solve_ik(
 ) -> IkResult:
     """Configuration putting ``link`` (default: the EE) at ``T_world_target``.
 
-    Tries the reference first, then random seeds within the joint limits;
+    Tries the reference first, then random seeds within the joint limits
+    (drawn only when the earlier ones did not give ``enough`` solutions);
     among converged solutions that ``accept`` allows (stopping after
     ``enough`` of them), returns the one closest to ``reference``
-    (joint-space Euclidean distance).
+    (joint-space Euclidean distance). Each seed runs a damped least squares
+    (Levenberg-Marquardt) descent projected onto the joint limits, compiled.
     """
-    frame, T_fl = model.link_frame[link or model.ee_link]
-    p_t, R_t = T_world_target[:3, 3], T_world_target[:3, :3]
+    frame, T_fl = model.link_target(link)
+    T_t = np.ascontiguousarray(T_world_target, dtype=np.float64)
     lo, hi = model.lower, model.upper
     ref = np.clip(np.asarray(reference, dtype=float), lo, hi)
-
-    def residual(q):
-        T = frames(model, q)[frame] @ T_fl
-        return np.concatenate([T[:3, 3] - p_t, W_ROT * (T[:3, :3] - R_t).ravel()])
-
-    def errors(q) -> tuple[float, float]:
-        T = frames(model, q)[frame] @ T_fl
-        return (
-            float(np.linalg.norm(T[:3, 3] - p_t)),
-            float(np.linalg.norm(rotation_error(R_t, T[:3, :3]))),
-        )
-
-    chain = np.asarray(_chain(model, frame), dtype=int)
-    cols = np.asarray([model.qindex[k] for k in chain], dtype=int)
-    mult = np.asarray([model.multiplier[k] for k in chain], dtype=float)
-    prism = np.asarray([bool(model.prismatic[k]) for k in chain])
-    axes = np.asarray([model.axis[k] for k in chain], dtype=float)
-
-    def jacobian(q):
-        """d residual / dq, all joints at once. Shape: (12, n_joints)."""
-        F = frames(model, q)
-        T = F[frame] @ T_fl
-        p, R = T[:3, 3], T[:3, :3]
-        A = np.einsum("kij,kj->ki", F[chain, :3, :3], axes)  # world joint axes
-        lin = np.where(prism[:, None], A, np.cross(A, p - F[chain, :3, 3]))
-        rot = np.cross(A[:, None, :], R.T[None, :, :]).transpose(0, 2, 1).reshape(-1, 9)
-        rot[prism] = 0.0
-        block = np.concatenate([lin, W_ROT * rot], axis=1) * mult[:, None]  # (k, 12)
-        J = np.zeros((12, model.n_joints))
-        np.add.at(J.T, cols, block)
-        return J
-
+    kin = model.kin
     rng = np.random.default_rng(rng_seed)
-    starts = [ref] + [rng.uniform(lo, hi) for _ in range(seeds - 1)]
-    found: list[np.ndarray] = []
+    found: list[tuple[np.ndarray, float, float]] = []
     best = (np.inf, np.inf)
     rejected = 0
-    for q0 in starts:
+    tried = 0
+    for k in range(seeds):
         if len(found) >= enough:
             break
-        sol = least_squares(
-            residual,
-            np.clip(q0, lo + 1e-9, hi - 1e-9),
-            jac=jacobian,
-            bounds=(lo, hi),
-            xtol=1e-12,
-            ftol=1e-12,
-            gtol=1e-12,
-            max_nfev=50,
+        q0 = ref if k == 0 else rng.uniform(lo, hi)
+        tried += 1
+        q, perr, rerr, _ = ik_solve(
+            q0, lo, hi, T_t, *kin, frame, T_fl, POS_TOL, ROT_TOL, W_ROT, MAX_ITER
         )
-        perr, rerr = errors(sol.x)
         if perr + rerr < sum(best):
             best = (perr, rerr)
         if perr > POS_TOL or rerr > ROT_TOL:
             continue
-        if any(np.allclose(sol.x, f, atol=1e-3) for f in found):
+        if any(np.allclose(q, f, atol=1e-3) for f, _, _ in found):
             continue
-        if accept is not None and not accept(sol.x):
+        if accept is not None and not accept(q):
             rejected += 1
             continue
-        found.append(sol.x)
+        found.append((q, perr, rerr))
     if not found:
         if rejected:
             return IkResult(
-                IkStatus.REJECTED,
-                None,
-                *best,
-                0,
-                f"all {rejected} IK solutions found are in collision",
+                status=IkStatus.REJECTED,
+                config=None,
+                position_error=best[0],
+                rotation_error=best[1],
+                reason=f"all {rejected} IK solutions found are in collision",
             )
         return IkResult(
-            IkStatus.UNREACHABLE,
-            None,
-            *best,
-            0,
-            f"no IK solution within joint limits from {len(starts)} seeds "
+            status=IkStatus.UNREACHABLE,
+            config=None,
+            position_error=best[0],
+            rotation_error=best[1],
+            reason=f"no IK solution within joint limits from {tried} seeds "
             f"(closest: {best[0] * 1000:.1f} mm, {best[1]:.3f} rad off)",
         )
-    found.sort(key=lambda f: float(np.linalg.norm(f - ref)))
-    q = found[0]
-    perr, rerr = errors(q)
+    found.sort(key=lambda f: float(np.linalg.norm(f[0] - ref)))
+    q, perr, rerr = found[0]
     return IkResult(
-        IkStatus.OK,
-        tuple(float(v) for v in q),
-        perr,
-        rerr,
-        len(found),
-        candidates=tuple(tuple(float(v) for v in f) for f in found),
+        status=IkStatus.OK,
+        config=tuple(float(v) for v in q),
+        position_error=perr,
+        rotation_error=rerr,
+        solutions=len(found),
+        candidates=tuple(tuple(float(v) for v in f) for f, _, _ in found),
     )

@@ -105,6 +105,38 @@ class RobotModel:
         return table
 
     @property
+    def kin(self) -> tuple[np.ndarray, ...]:
+        """(parent, qindex, multiplier, offset, prismatic, A, T_world_base, axis) as contiguous
+        int64/float64/bool arrays: the argument order of the compiled kernels."""
+        kin = self.__dict__.get("_kin")
+        if kin is None:
+            kin = (
+                np.ascontiguousarray(self.parent, dtype=np.int64),
+                np.ascontiguousarray(self.qindex, dtype=np.int64),
+                np.ascontiguousarray(self.multiplier, dtype=np.float64),
+                np.ascontiguousarray(self.offset, dtype=np.float64),
+                np.ascontiguousarray(self.prismatic, dtype=np.bool_),
+                np.ascontiguousarray(self.A, dtype=np.float64),
+                np.ascontiguousarray(self.T_world_base, dtype=np.float64),
+                np.ascontiguousarray(self.axis, dtype=np.float64),
+            )
+            object.__setattr__(self, "_kin", kin)
+        return kin
+
+    def link_target(self, link: str | None = None) -> tuple[int, np.ndarray]:
+        """(moving frame, contiguous ``T_frame_link``) of ``link`` (default: the end effector)."""
+        cache = self.__dict__.get("_targets")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_targets", cache)
+        name = link or self.ee_link
+        out = cache.get(name)
+        if out is None:
+            frame, T = self.link_frame[name]
+            out = cache[name] = (int(frame), np.ascontiguousarray(T, dtype=np.float64))
+        return out
+
+    @property
     def n_joints(self) -> int:
         return len(self.joint_names)
 

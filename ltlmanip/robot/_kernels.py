@@ -1,0 +1,283 @@
+"""Compiled kinematics kernels (numba, cached on disk): FK, Jacobians and damped least squares IK.
+
+Everything here works on the plain arrays of a :class:`RobotModel` (see
+:mod:`ltlmanip.robot._model` for the frame formula) so the kernels never see a
+Python object. Callers go through :mod:`ltlmanip.robot._fk` and
+:mod:`ltlmanip.robot._ik`, which pass the arrays in :func:`kin_arrays` order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_JIT = {"cache": True, "nogil": True}
+
+
+@numba.njit(**_JIT)
+def fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T):
+    """``T_world_frame`` of every moving frame of one configuration, written into ``T``."""
+    n = parent.shape[0]
+    T[0] = T_base
+    for k in range(1, n):
+        v = mult[k] * q[qindex[k]] + offset[k]
+        if prism[k]:
+            f1, f2 = v, 0.0
+        else:
+            f1, f2 = math.sin(v), 1.0 - math.cos(v)
+        P = T[parent[k]]
+        for i in range(3):
+            for j in range(4):
+                s = 0.0
+                for m in range(4):
+                    s += P[i, m] * (A[k, 0, m, j] + f1 * A[k, 1, m, j] + f2 * A[k, 2, m, j])
+                T[k, i, j] = s
+        T[k, 3, 0] = 0.0
+        T[k, 3, 1] = 0.0
+        T[k, 3, 2] = 0.0
+        T[k, 3, 3] = 1.0
+
+
+@numba.njit(**_JIT)
+def fk_batch(Q, parent, qindex, mult, offset, prism, A, T_base):
+    """:func:`fk_into` over a batch. Shape: (batch, n_frames, 4, 4)."""
+    out = np.empty((Q.shape[0], parent.shape[0], 4, 4))
+    for b in range(Q.shape[0]):
+        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, out[b])
+    return out
+
+
+@numba.njit(**_JIT)
+def _link_pose(T, frame, T_fl, out):
+    """``out = T[frame] @ T_fl`` (4x4)."""
+    for i in range(4):
+        for j in range(4):
+            s = 0.0
+            for m in range(4):
+                s += T[frame, i, m] * T_fl[m, j]
+            out[i, j] = s
+
+
+@numba.njit(**_JIT)
+def link_poses(Q, parent, qindex, mult, offset, prism, A, T_base, frame, T_fl):
+    """``T_world_link`` of one link for a batch. Shape: (batch, 4, 4)."""
+    T = np.empty((parent.shape[0], 4, 4))
+    out = np.empty((Q.shape[0], 4, 4))
+    for b in range(Q.shape[0]):
+        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, T)
+        _link_pose(T, frame, T_fl, out[b])
+    return out
+
+
+@numba.njit(**_JIT)
+def _jacobian_into(T, p, parent, qindex, mult, prism, axis, frame, J):
+    """Geometric Jacobian (rows: linear velocity of ``p``, angular velocity; world frame)."""
+    J[:, :] = 0.0
+    k = frame
+    while k > 0:
+        a0 = T[k, 0, 0] * axis[k, 0] + T[k, 0, 1] * axis[k, 1] + T[k, 0, 2] * axis[k, 2]
+        a1 = T[k, 1, 0] * axis[k, 0] + T[k, 1, 1] * axis[k, 1] + T[k, 1, 2] * axis[k, 2]
+        a2 = T[k, 2, 0] * axis[k, 0] + T[k, 2, 1] * axis[k, 1] + T[k, 2, 2] * axis[k, 2]
+        c = qindex[k]
+        m = mult[k]
+        if prism[k]:
+            J[0, c] += m * a0
+            J[1, c] += m * a1
+            J[2, c] += m * a2
+        else:
+            r0, r1, r2 = p[0] - T[k, 0, 3], p[1] - T[k, 1, 3], p[2] - T[k, 2, 3]
+            J[0, c] += m * (a1 * r2 - a2 * r1)
+            J[1, c] += m * (a2 * r0 - a0 * r2)
+            J[2, c] += m * (a0 * r1 - a1 * r0)
+            J[3, c] += m * a0
+            J[4, c] += m * a1
+            J[5, c] += m * a2
+        k = parent[k]
+
+
+@numba.njit(**_JIT)
+def jacobians(Q, parent, qindex, mult, offset, prism, A, T_base, axis, frame, T_fl):
+    """Geometric Jacobians of one link for a batch. Shape: (batch, 6, n_joints)."""
+    n = Q.shape[1]
+    T = np.empty((parent.shape[0], 4, 4))
+    L = np.empty((4, 4))
+    out = np.empty((Q.shape[0], 6, n))
+    for b in range(Q.shape[0]):
+        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, T)
+        _link_pose(T, frame, T_fl, L)
+        _jacobian_into(T, L[:3, 3], parent, qindex, mult, prism, axis, frame, out[b])
+    return out
+
+
+@numba.njit(**_JIT)
+def rotvec(R_target, R, out):
+    """Rotation vector ``w`` (world frame) with ``exp(w) R = R_target``; returns its angle."""
+    E = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            E[i, j] = R_target[i, 0] * R[j, 0] + R_target[i, 1] * R[j, 1] + R_target[i, 2] * R[j, 2]
+    cos = 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)
+    cos = min(1.0, max(-1.0, cos))
+    angle = math.acos(cos)
+    v0, v1, v2 = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]
+    s = math.sin(angle)
+    if s > 1e-6:
+        f = angle / (2.0 * s)
+        out[0], out[1], out[2] = f * v0, f * v1, f * v2
+    elif cos > 0.0:
+        out[0], out[1], out[2] = 0.5 * v0, 0.5 * v1, 0.5 * v2
+    else:  # angle near pi: axis from the symmetric part
+        i = 0
+        for d in range(1, 3):
+            if E[d, d] > E[i, i]:
+                i = d
+        nrm = 0.0
+        for d in range(3):
+            out[d] = E[d, i] + (1.0 if d == i else 0.0)
+            nrm += out[d] * out[d]
+        nrm = math.sqrt(nrm)
+        for d in range(3):
+            out[d] *= angle / nrm
+        # choose the sign that agrees with the (small) antisymmetric part
+        if out[0] * v0 + out[1] * v1 + out[2] * v2 < 0.0:
+            for d in range(3):
+                out[d] = -out[d]
+    return angle
+
+
+@numba.njit(**_JIT)
+def _pose_error(T, frame, T_fl, T_target, L, e):
+    """Fill ``e`` with (position error, rotation vector) of the link; return (|ep|, angle)."""
+    _link_pose(T, frame, T_fl, L)
+    for i in range(3):
+        e[i] = T_target[i, 3] - L[i, 3]
+    angle = rotvec(T_target[:3, :3], L[:3, :3], e[3:])
+    return math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), angle
+
+
+@numba.njit(**_JIT)
+def _solve_spd(H, g, x):
+    """``x = H^-1 g`` for a symmetric positive definite ``H`` (Cholesky, in place on H)."""
+    n = H.shape[0]
+    for j in range(n):
+        s = H[j, j]
+        for k in range(j):
+            s -= H[j, k] * H[j, k]
+        if s <= 0.0:
+            s = 1e-300
+        d = math.sqrt(s)
+        H[j, j] = d
+        for i in range(j + 1, n):
+            t = H[i, j]
+            for k in range(j):
+                t -= H[i, k] * H[j, k]
+            H[i, j] = t / d
+    for i in range(n):
+        t = g[i]
+        for k in range(i):
+            t -= H[i, k] * x[k]
+        x[i] = t / H[i, i]
+    for i in range(n - 1, -1, -1):
+        t = x[i]
+        for k in range(i + 1, n):
+            t -= H[k, i] * x[k]
+        x[i] = t / H[i, i]
+
+
+@numba.njit(**_JIT)
+def ik_solve(
+    q0,
+    lo,
+    hi,
+    T_target,
+    parent,
+    qindex,
+    mult,
+    offset,
+    prism,
+    A,
+    T_base,
+    axis,
+    frame,
+    T_fl,
+    pos_tol,
+    rot_tol,
+    w_rot,
+    max_iter,
+):
+    """Levenberg-Marquardt on the pose error from ``q0``, projected onto the joint limits.
+
+    A joint at a limit whose step points outward is frozen for that step, so
+    the others take up the motion. Returns (q, position error, rotation
+    error, iterations).
+    """
+    n = q0.shape[0]
+    q = np.empty(n)
+    for i in range(n):
+        q[i] = min(hi[i], max(lo[i], q0[i]))
+    T = np.empty((parent.shape[0], 4, 4))
+    L = np.empty((4, 4))
+    e = np.empty(6)
+    e_new = np.empty(6)
+    J = np.empty((6, n))
+    H = np.empty((n, n))
+    Hc = np.empty((n, n))
+    g = np.empty(n)
+    dq = np.empty(n)
+    q_new = np.empty(n)
+    w = np.array([1.0, 1.0, 1.0, w_rot, w_rot, w_rot])
+    fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T)
+    perr, rerr = _pose_error(T, frame, T_fl, T_target, L, e)
+    cost = 0.0
+    for r in range(6):
+        cost += w[r] * w[r] * e[r] * e[r]
+    lam = 1e-3
+    it = 0
+    while it < max_iter and (perr > pos_tol or rerr > rot_tol):
+        it += 1
+        _jacobian_into(T, L[:3, 3], parent, qindex, mult, prism, axis, frame, J)
+        for i in range(n):
+            s = 0.0
+            for r in range(6):
+                s += J[r, i] * w[r] * w[r] * e[r]
+            g[i] = s
+        for i in range(n):  # freeze joints pushed against their limits
+            if (q[i] <= lo[i] and g[i] < 0.0) or (q[i] >= hi[i] and g[i] > 0.0):
+                for r in range(6):
+                    J[r, i] = 0.0
+                g[i] = 0.0
+        for i in range(n):
+            for j in range(i + 1):
+                s = 0.0
+                for r in range(6):
+                    s += J[r, i] * w[r] * w[r] * J[r, j]
+                H[i, j] = s
+                H[j, i] = s
+        improved = False
+        for _ in range(8):
+            Hc[:, :] = H
+            for i in range(n):
+                Hc[i, i] += lam * (1.0 + H[i, i])
+            _solve_spd(Hc, g, dq)
+            for i in range(n):
+                q_new[i] = min(hi[i], max(lo[i], q[i] + dq[i]))
+            fk_into(q_new, parent, qindex, mult, offset, prism, A, T_base, T)
+            pn, rn = _pose_error(T, frame, T_fl, T_target, L, e_new)
+            c = 0.0
+            for r in range(6):
+                c += w[r] * w[r] * e_new[r] * e_new[r]
+            if c < cost:
+                q[:] = q_new
+                e[:] = e_new
+                cost, perr, rerr = c, pn, rn
+                lam = max(lam * 0.2, 1e-9)
+                improved = True
+                break
+            lam *= 10.0
+        if not improved:
+            break
+    fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T)
+    perr, rerr = _pose_error(T, frame, T_fl, T_target, L, e)
+    return q, perr, rerr, it
