@@ -1,12 +1,15 @@
-"""IK reaches its target within 1 mm / 0.01 rad, for a unit case and every bundled pair."""
+"""IK reaches its target within tolerance and the joint limits: a unit case, random reachable
+targets on four robots, and every bundled pair."""
 
 import numpy as np
 import pytest
+from _kin_robots import ROBOTS, kin_robot
 from _motion_scene import JOINTS, PANDA, ROOT, START
 
 from ltlmanip.motion import build_backend
 from ltlmanip.robot import link_pose, load_robot, solve_ik
-from ltlmanip.robot._ik import IkStatus, rotation_error
+from ltlmanip.robot._ik import POS_TOL, ROT_TOL, IkStatus, rotation_error
+from ltlmanip.robot._kernels import rotvec
 from ltlmanip.scene import load_scene
 from ltlmanip.scene._generate_hard import hard_scenes
 
@@ -79,3 +82,68 @@ def test_every_bundled_pair_has_preimage(path):
                 T[2, 3] += scene.robot.approach
                 perr, rerr = pose_error(model, p.config, T)
                 assert perr < 1e-3 and rerr < 1e-2, (obj.name, loc.name)
+
+
+def rodrigues(w) -> np.ndarray:
+    angle = float(np.linalg.norm(w))
+    if angle == 0.0:
+        return np.eye(3)
+    k = np.asarray(w) / angle
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-9, 0.3, 2.0, np.pi - 1e-4, np.pi - 1e-8, np.pi])
+def test_rotation_vector_of_the_descent_recovers_the_rotation(angle):
+    rng = np.random.default_rng(int(angle * 1e3))
+    for _ in range(20):
+        R = rodrigues(rng.normal(size=3))
+        axis = rng.normal(size=3)
+        R_t = rodrigues(angle * axis / np.linalg.norm(axis)) @ R
+        w = np.empty(3)
+        got = rotvec(R_t, R, w)
+        assert got == pytest.approx(angle, abs=1e-7)
+        assert np.abs(rodrigues(w) @ R - R_t).max() < 1e-7
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_ik_solutions_meet_their_pose_and_the_joint_limits(name, tmp_path):
+    """Targets are poses of random configurations, so each has a solution within limits."""
+    model = kin_robot(name, tmp_path)
+    rng = np.random.default_rng(4)
+    solved = 0
+    for _ in range(40):
+        T = link_pose(model, rng.uniform(model.lower, model.upper))
+        ref = rng.uniform(model.lower, model.upper)
+        r = solve_ik(model, T, reference=ref, rng_seed=int(rng.integers(1000)))
+        if r.status is not IkStatus.OK:
+            assert r.config is None and r.position_error + r.rotation_error > 0
+            continue
+        solved += 1
+        for q in r.candidates:
+            assert model.within_limits(q, tol=0.0)
+            perr, rerr = pose_error(model, q, T)
+            assert perr <= POS_TOL and rerr <= ROT_TOL
+        assert r.config == r.candidates[0]
+        assert (r.position_error, r.rotation_error) == pytest.approx(
+            pose_error(model, r.config, T), abs=1e-12
+        )
+        dists = [np.linalg.norm(np.subtract(c, ref)) for c in r.candidates]
+        assert dists == sorted(dists)
+    assert solved >= 38, solved
+
+
+def test_ik_stops_at_enough_solutions_and_draws_seeds_only_when_needed():
+    model = load_robot(PANDA, ee_link="panda_tcp", joints=JOINTS)
+    T = link_pose(model, START)
+    calls = []
+
+    def accept(q):
+        calls.append(q)
+        return True
+
+    r = solve_ik(model, T, reference=START, seeds=16, enough=1, accept=accept)
+    assert r.solutions == 1 and len(calls) == 1  # the reference itself: no restart
+    assert np.allclose(r.config, START, atol=1e-6)
+    r = solve_ik(model, T, reference=START, seeds=16, enough=3)
+    assert r.solutions == 3

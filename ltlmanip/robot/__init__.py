@@ -1,8 +1,9 @@
 """Robot models: URDF loaded once into plain arrays; compiled FK, Jacobians and IK.
 
-yourdfpy and trimesh are imported only by :mod:`ltlmanip.robot._urdf` (and
-:mod:`ltlmanip.robot._files`, which lists the files a URDF load opens), and
-only while loading.
+A URDF is parsed with the standard library (:mod:`ltlmanip.robot._urdf_xml`);
+trimesh is imported only to read a mesh, and yourdfpy only by
+:mod:`ltlmanip.robot._files` (which lists the files a URDF load opens). numba
+compiles the kinematics kernels once and caches them beside the sources.
 """
 
 from ltlmanip.robot._bundled import BUNDLED_ROBOTS, bundled_urdf

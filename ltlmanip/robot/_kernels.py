@@ -119,31 +119,29 @@ def rotvec(R_target, R, out):
         for j in range(3):
             E[i, j] = R_target[i, 0] * R[j, 0] + R_target[i, 1] * R[j, 1] + R_target[i, 2] * R[j, 2]
     cos = 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)
-    cos = min(1.0, max(-1.0, cos))
-    angle = math.acos(cos)
     v0, v1, v2 = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]
-    s = math.sin(angle)
+    s = 0.5 * math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)  # sin(angle), accurate near 0 and pi
+    angle = math.atan2(s, cos)
     if s > 1e-6:
         f = angle / (2.0 * s)
         out[0], out[1], out[2] = f * v0, f * v1, f * v2
     elif cos > 0.0:
         out[0], out[1], out[2] = 0.5 * v0, 0.5 * v1, 0.5 * v2
-    else:  # angle near pi: axis from the symmetric part
+    else:  # angle near pi: sym(E) = cos I + (1 - cos) k k^T gives the axis k
+        c = min(cos, 0.0)
         i = 0
         for d in range(1, 3):
             if E[d, d] > E[i, i]:
                 i = d
         nrm = 0.0
         for d in range(3):
-            out[d] = E[d, i] + (1.0 if d == i else 0.0)
+            out[d] = 0.5 * (E[d, i] + E[i, d]) - (c if d == i else 0.0)
             nrm += out[d] * out[d]
         nrm = math.sqrt(nrm)
+        if out[0] * v0 + out[1] * v1 + out[2] * v2 < 0.0:  # the sign of the small sin(angle) k
+            nrm = -nrm
         for d in range(3):
             out[d] *= angle / nrm
-        # choose the sign that agrees with the (small) antisymmetric part
-        if out[0] * v0 + out[1] * v1 + out[2] * v2 < 0.0:
-            for d in range(3):
-                out[d] = -out[d]
     return angle
 
 

@@ -1,4 +1,4 @@
-"""URDF -> :class:`RobotModel`: the only module that imports yourdfpy (and trimesh for meshes)."""
+"""URDF -> :class:`RobotModel`: parsed by :mod:`ltlmanip.robot._urdf_xml`; trimesh reads meshes."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ import numpy as np
 from ltlmanip.errors import RobotError, UnknownRobotPartError
 from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
+from ltlmanip.robot._urdf_xml import parse_urdf
 
 if TYPE_CHECKING:
     from ltlmanip.scene import RobotSpec
@@ -36,17 +37,13 @@ def load_robot(
     end-effector link or joint, a non-movable planning joint, or a mesh that
     cannot be found.
     """
-    import yourdfpy
-
     path = Path(urdf)
     if not path.is_file():
         raise RobotError(f"{path}: URDF file not found")
     text = path.read_text()
     try:
-        robot = yourdfpy.URDF.load(
-            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
-        )
-    except Exception as err:  # yourdfpy/lxml raise many kinds
+        robot = parse_urdf(path)
+    except Exception as err:  # the XML parser and float() raise many kinds
         raise RobotError(f"{path}: cannot parse URDF: {err}") from err
     links = robot.link_map
     if ee_link not in links:
@@ -104,16 +101,12 @@ class UrdfOutline:
 
 def urdf_outline(urdf: Path | str) -> UrdfOutline:
     """Guess the planning joints, gripper link and a start of the URDF at ``urdf``."""
-    import yourdfpy
-
     path = Path(urdf)
     if not path.is_file():
         raise RobotError(f"{path}: URDF file not found")
     try:
-        robot = yourdfpy.URDF.load(
-            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
-        )
-    except Exception as err:  # yourdfpy/lxml raise many kinds
+        robot = parse_urdf(path)
+    except Exception as err:  # the XML parser and float() raise many kinds
         raise RobotError(f"{path}: cannot parse URDF: {err}") from err
     above = {j.child: j for j in robot.joint_map.values()}
     leaves = [n for n in robot.link_map if all(j.parent != n for j in robot.joint_map.values())]
