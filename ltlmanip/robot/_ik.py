@@ -20,6 +20,8 @@ W_ROT = 0.3
 """Weight (m per rad) of the rotation error against the position error in the descent."""
 MAX_ITER = 100
 """Damped least squares iterations per seed before it is given up."""
+SAME = 1e-3
+"""Two solutions closer than this in every joint (rad or m) count as one."""
 
 
 class IkStatus(enum.Enum):
@@ -88,7 +90,7 @@ def solve_ik(
     frame, T_fl = model.link_target(link)
     T_t = np.ascontiguousarray(T_world_target, dtype=np.float64)
     lo, hi = model.lower, model.upper
-    ref = np.clip(np.asarray(reference, dtype=float), lo, hi)
+    ref = np.minimum(np.maximum(np.asarray(reference, dtype=float), lo), hi)
     kin = model.kin
     rng = np.random.default_rng(rng_seed)
     found: list[tuple[np.ndarray, float, float]] = []
@@ -107,7 +109,7 @@ def solve_ik(
             best = (perr, rerr)
         if perr > POS_TOL or rerr > ROT_TOL:
             continue
-        if any(np.allclose(q, f, atol=1e-3) for f, _, _ in found):
+        if any(float(np.abs(q - f).max()) <= SAME for f, _, _ in found):
             continue
         if accept is not None and not accept(q):
             rejected += 1

@@ -13,10 +13,13 @@ import math
 import numba
 import numpy as np
 
-_JIT = {"cache": True, "nogil": True}
+STALL_ITERS = 6
+"""The IK descent stops when its cost fell less than :data:`STALL_RATIO` over this many steps."""
+STALL_RATIO = 0.9
+"""See :data:`STALL_ITERS`; a converging descent shrinks its cost far faster."""
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T):
     """``T_world_frame`` of every moving frame of one configuration, written into ``T``."""
     n = parent.shape[0]
@@ -40,7 +43,7 @@ def fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T):
         T[k, 3, 3] = 1.0
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def fk_batch(Q, parent, qindex, mult, offset, prism, A, T_base):
     """:func:`fk_into` over a batch. Shape: (batch, n_frames, 4, 4)."""
     out = np.empty((Q.shape[0], parent.shape[0], 4, 4))
@@ -49,7 +52,7 @@ def fk_batch(Q, parent, qindex, mult, offset, prism, A, T_base):
     return out
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def _link_pose(T, frame, T_fl, out):
     """``out = T[frame] @ T_fl`` (4x4)."""
     for i in range(4):
@@ -60,7 +63,7 @@ def _link_pose(T, frame, T_fl, out):
             out[i, j] = s
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def link_poses(Q, parent, qindex, mult, offset, prism, A, T_base, frame, T_fl):
     """``T_world_link`` of one link for a batch. Shape: (batch, 4, 4)."""
     T = np.empty((parent.shape[0], 4, 4))
@@ -71,7 +74,7 @@ def link_poses(Q, parent, qindex, mult, offset, prism, A, T_base, frame, T_fl):
     return out
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def _jacobian_into(T, p, parent, qindex, mult, prism, axis, frame, J):
     """Geometric Jacobian (rows: linear velocity of ``p``, angular velocity; world frame)."""
     J[:, :] = 0.0
@@ -97,7 +100,7 @@ def _jacobian_into(T, p, parent, qindex, mult, prism, axis, frame, J):
         k = parent[k]
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def jacobians(Q, parent, qindex, mult, offset, prism, A, T_base, axis, frame, T_fl):
     """Geometric Jacobians of one link for a batch. Shape: (batch, 6, n_joints)."""
     n = Q.shape[1]
@@ -111,7 +114,7 @@ def jacobians(Q, parent, qindex, mult, offset, prism, A, T_base, axis, frame, T_
     return out
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def rotvec(R_target, R, out):
     """Rotation vector ``w`` (world frame) with ``exp(w) R = R_target``; returns its angle."""
     E = np.empty((3, 3))
@@ -145,7 +148,7 @@ def rotvec(R_target, R, out):
     return angle
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def _pose_error(T, frame, T_fl, T_target, L, e):
     """Fill ``e`` with (position error, rotation vector) of the link; return (|ep|, angle)."""
     _link_pose(T, frame, T_fl, L)
@@ -155,7 +158,7 @@ def _pose_error(T, frame, T_fl, T_target, L, e):
     return math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), angle
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def _solve_spd(H, g, x):
     """``x = H^-1 g`` for a symmetric positive definite ``H`` (Cholesky, in place on H)."""
     n = H.shape[0]
@@ -184,7 +187,7 @@ def _solve_spd(H, g, x):
         x[i] = t / H[i, i]
 
 
-@numba.njit(**_JIT)
+@numba.njit(cache=True, nogil=True)
 def ik_solve(
     q0,
     lo,
@@ -208,7 +211,8 @@ def ik_solve(
     """Levenberg-Marquardt on the pose error from ``q0``, projected onto the joint limits.
 
     A joint at a limit whose step points outward is frozen for that step, so
-    the others take up the motion. Returns (q, position error, rotation
+    the others take up the motion. The descent gives up after ``max_iter``
+    steps, or when it stalls (see :data:`STALL_ITERS`). Returns (q, position error, rotation
     error, iterations).
     """
     n = q0.shape[0]
@@ -233,7 +237,11 @@ def ik_solve(
         cost += w[r] * w[r] * e[r] * e[r]
     lam = 1e-3
     it = 0
+    window = np.full(STALL_ITERS, np.inf)  # cost of the last iterations, a ring
     while it < max_iter and (perr > pos_tol or rerr > rot_tol):
+        if cost > STALL_RATIO * window[it % STALL_ITERS]:
+            break  # a local minimum away from the target: the caller restarts elsewhere
+        window[it % STALL_ITERS] = cost
         it += 1
         _jacobian_into(T, L[:3, 3], parent, qindex, mult, prism, axis, frame, J)
         for i in range(n):

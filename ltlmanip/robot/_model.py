@@ -12,6 +12,10 @@ import numpy as np
 
 SHAPE_KINDS = ("box", "cylinder", "sphere", "mesh")
 
+_A = np.ndarray
+KinArrays = tuple[_A, _A, _A, _A, _A, _A, _A, _A]
+"""What :attr:`RobotModel.kin` returns: eight arrays, the compiled kernels' arguments."""
+
 
 @dataclass(frozen=True, eq=False)
 class LinkShape:
@@ -105,7 +109,7 @@ class RobotModel:
         return table
 
     @property
-    def kin(self) -> tuple[np.ndarray, ...]:
+    def kin(self) -> KinArrays:
         """(parent, qindex, multiplier, offset, prismatic, A, T_world_base, axis) as contiguous
         int64/float64/bool arrays: the argument order of the compiled kernels."""
         kin = self.__dict__.get("_kin")
