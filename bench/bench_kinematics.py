@@ -15,6 +15,8 @@ modules over today's :class:`RobotModel`). Rows:
   target once): one seed from the robot's start (``seeds=1``), and the
   pre-images' own call (``seeds=16, enough=4``, no collision filter);
   median milliseconds per call and targets solved;
+- pinocchio (``--pin-site`` or installed): FK and Jacobians per second from
+  Python, and its documented CLIK loop on the Panda's targets;
 - the bundled scenes' pre-images themselves (``OmplBackend.preimage`` of every
   object, location and grasp, with collision checks), with either IK plugged
   in: how many are feasible, and the CPU time of computing them all.
@@ -45,9 +47,11 @@ from ltlmanip.robot import (  # noqa: E402
     frames_batch,
     jacobian,
     jacobians_batch,
+    link_pose,
     load_robot_spec,
     solve_ik,
 )
+from ltlmanip.robot._ik import POS_TOL, ROT_TOL, rotation_error  # noqa: E402
 from ltlmanip.scene import load_scene  # noqa: E402
 
 PANDA_SCENE = ROOT / "scenes" / "serving.toml"
@@ -124,15 +128,20 @@ def batch_rate(fn, Q, repeats: int = 3) -> float:
     return len(Q) / best
 
 
-def bundled_targets() -> list[tuple[str, object, np.ndarray, tuple]]:
-    """(scene name, model, target, reference) of every distinct pre-image target."""
-    out, seen, models = [], set(), {}
+def robot_key(r) -> tuple:
+    return (r.urdf, r.base, r.joints, tuple(sorted(r.fixed_joints.items())))
+
+
+def bundled_targets(models: dict) -> list[tuple[str, object, np.ndarray, tuple]]:
+    """(scene name, model, target, reference) of every distinct pre-image target; ``models``
+    (by :func:`robot_key`) is filled with the robots loaded."""
+    out, seen = [], set()
     for path in sorted((ROOT / "scenes").glob("*.toml")):
         scene = load_scene(path)
         r = scene.robot
         if r is None:
             continue
-        key = (r.urdf, r.base, r.joints, tuple(sorted(r.fixed_joints.items())))
+        key = robot_key(r)
         if key not in models:
             models[key] = load_robot_spec(r)
         for obj in scene.objects:
@@ -188,17 +197,19 @@ def preimages(solver) -> tuple[int, int, float]:
     return ok, n, cpu
 
 
-def pinocchio_rates(model_spec, Q) -> tuple[float, float] | None:
-    """pinocchio FK and frame-Jacobian calls per CPU second from Python, or None."""
+def pinocchio_rows(spec, model, Q, targets) -> tuple[float, float, float, int] | None:
+    """pinocchio driven from Python: FK/s, frame Jacobians/s, and its classic CLIK example
+    (DLS on the SE(3) log, 1000 steps at most) from the start on ``targets``: median CPU ms
+    and how many it solved (checked with our FK to our tolerances). None if not installed."""
     try:
         import pinocchio as pin
     except ImportError:
         return None
-    pm = pin.buildModelFromUrdf(str(model_spec.urdf))
+    pm = pin.buildModelFromUrdf(str(spec.urdf))
     data = pm.createData()
-    fid = pm.getFrameId(model_spec.ee_link)
-    nq = pm.nq
-    Qp = [np.r_[q, np.zeros(nq - len(q))] for q in Q]
+    fid = pm.getFrameId(spec.ee_link)
+    extra = [spec.fixed_joints.get(pm.names[i], 0.0) for i in range(model.n_joints + 1, pm.njoints)]
+    Qp = [np.r_[q, extra] for q in Q]
 
     def fk(q):
         pin.forwardKinematics(pm, data, q)
@@ -207,7 +218,46 @@ def pinocchio_rates(model_spec, Q) -> tuple[float, float] | None:
     def jac(q):
         pin.computeFrameJacobian(pm, data, q, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
 
-    return per_second(fk, Qp), per_second(jac, Qp)
+    fk_rate, jac_rate = per_second(fk, Qp), per_second(jac, Qp)
+    n = model.n_joints
+    lo, hi = np.r_[model.lower, extra], np.r_[model.upper, extra]
+
+    def clik(T, q0) -> np.ndarray | None:
+        goal = pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
+        q = np.r_[q0, extra]
+        for _ in range(1000):
+            fk(q)
+            iMd = data.oMf[fid].actInv(goal)
+            err = pin.log(iMd).vector
+            if np.linalg.norm(err[:3]) < POS_TOL and np.linalg.norm(err[3:]) < ROT_TOL:
+                return q[:n]
+            J = pin.computeFrameJacobian(pm, data, q, fid)
+            J = -pin.Jlog6(iMd.inverse()) @ J
+            J[:, n:] = 0.0
+            v = -J.T @ np.linalg.solve(J @ J.T + 1e-12 * np.eye(6), err)
+            q = np.clip(pin.integrate(pm, q, 0.1 * v), lo, hi)
+        return None
+
+    times, ok = [], 0
+    for _, m, T, ref in targets:
+        if m is not model:
+            continue
+        t = time.process_time()
+        q = clik(T, np.asarray(ref, dtype=float))
+        times.append(time.process_time() - t)
+        if q is not None:
+            A = link_pose(model, q)
+            ok += bool(
+                np.linalg.norm(A[:3, 3] - T[:3, 3]) <= 2 * POS_TOL
+                and np.linalg.norm(rotation_error(T[:3, :3], A[:3, :3])) <= 2 * ROT_TOL
+            )
+    return fk_rate, jac_rate, 1000 * statistics.median(times), ok
+
+
+def pin_version() -> str:
+    import pinocchio as pin
+
+    return pin.__version__
 
 
 def main() -> None:
@@ -215,7 +265,12 @@ def main() -> None:
     ap.add_argument("--baseline", default="5c2056c", help="git revision of the landed code")
     ap.add_argument("--configs", type=int, default=20000)
     ap.add_argument("--no-preimages", action="store_true", help="skip the pre-image rows")
+    ap.add_argument("--pin-site", help="a directory pinocchio was pip-installed into (--target)")
     args = ap.parse_args()
+    if args.pin_site:
+        import site
+
+        site.addsitedir(args.pin_site)
 
     old_fk, old_ik = baseline_modules(args.baseline)
     spec = load_scene(PANDA_SCENE).robot
@@ -258,7 +313,7 @@ def main() -> None:
         per_second(old_jac, few),
         "/s",
     )
-    targets = bundled_targets()
+    targets = bundled_targets({robot_key(spec): model})
     n = len(targets)
     for label, kw in (("seeds=1", {"seeds": 1}), ("seeds=16, enough=4", {"seeds": 16})):
         new_ms, new_ok = ik_row(solve_ik, targets, **kw)
@@ -270,7 +325,9 @@ def main() -> None:
         old_ok, _, old_cpu = preimages(old_ik.solve_ik)
         row("pre-images of the bundled scenes, CPU", new_cpu, old_cpu, "s", "{:.2f}")
         rows.append(("pre-images feasible", f"{new_ok}/{pairs}", f"{old_ok}/{pairs}", ""))
-    pin_rates = pinocchio_rates(spec, few)
+    panda_targets = [t for t in targets if t[1] is model]
+    ours_ms, ours_ok = ik_row(solve_ik, panda_targets, seeds=1)
+    pin_rows = pinocchio_rows(spec, model, few, panda_targets)
 
     load = os.getloadavg()[0]
     print(
@@ -281,13 +338,18 @@ def main() -> None:
     print(f"{'':<{w[0]}}  {'ours':>{w[1]}}  {args.baseline:>{w[2]}}  {'ratio':>{w[3]}}")
     for r in rows:
         print(f"{r[0]:<{w[0]}}  {r[1]:>{w[1]}}  {r[2]:>{w[2]}}  {r[3]:>{w[3]}}")
-    if pin_rates is None:
-        print("\npinocchio: not installed (pip install pin) - no comparison row")
+    if pin_rows is None:
+        print("\npinocchio: not installed (pip install pin; or --pin-site DIR) - no comparison")
     else:
-        fk_new = rows[0][1]
+        fk_rate, jac_rate, pin_ms, pin_ok = pin_rows
+        k = len(panda_targets)
         print(
-            f"\npinocchio from Python, one configuration: FK {pin_rates[0]:,.0f}/s,"
-            f" frame Jacobian {pin_rates[1]:,.0f}/s (ours, same run: FK {fk_new})"
+            f"\npinocchio {pin_version()} from Python, one configuration at a time:"
+            f" FK {fk_rate:,.0f}/s (ours {rows[0][1]}),"
+            f" frame Jacobian {jac_rate:,.0f}/s (ours {rows[2][1]});"
+            f"\n  its CLIK example from the start on the {k} Panda targets: median"
+            f" {pin_ms:.3f} ms, {pin_ok}/{k} solved (ours, seeds=1: {ours_ms:.3f} ms,"
+            f" {ours_ok}/{k}; {pin_ms / ours_ms:.1f}x)"
         )
 
 
