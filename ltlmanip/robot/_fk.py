@@ -1,15 +1,29 @@
 """Forward kinematics and Jacobians over a :class:`RobotModel`, by the compiled kernels.
 
 Scalar and batched calls run the same kernel, so a batch equals its rows
-computed one at a time.
+computed one at a time. numba is imported at the first call, not with the
+package (loading a URDF or resolving a mesh does not need it).
 """
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 
-from ltlmanip.robot import _kernels as K
 from ltlmanip.robot._model import RobotModel
+
+_loaded: types.ModuleType | None = None
+
+
+def kernels() -> types.ModuleType:
+    """:mod:`ltlmanip.robot._kernels`, imported (with numba) on first use."""
+    global _loaded
+    if _loaded is None:
+        from ltlmanip.robot import _kernels
+
+        _loaded = _kernels
+    return _loaded
 
 
 def _config(model: RobotModel, q) -> np.ndarray:
@@ -30,13 +44,13 @@ def frames(model: RobotModel, q) -> np.ndarray:
     """``T_world_frame`` of every moving frame for one configuration. Shape: (n_frames, 4, 4)."""
     kin = model.kin
     T = np.empty((kin[0].shape[0], 4, 4))
-    K.fk_into(_config(model, q), *kin[:7], T)
+    kernels().fk_into(_config(model, q), *kin[:7], T)
     return T
 
 
 def frames_batch(model: RobotModel, Q) -> np.ndarray:
     """``T_world_frame`` for a batch of configurations. Shape: (batch, n_frames, 4, 4)."""
-    return K.fk_batch(_batch(model, Q), *model.kin[:7])
+    return kernels().fk_batch(_batch(model, Q), *model.kin[:7])
 
 
 def link_pose(model: RobotModel, q, link: str | None = None) -> np.ndarray:
@@ -46,7 +60,7 @@ def link_pose(model: RobotModel, q, link: str | None = None) -> np.ndarray:
 
 def link_poses_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
     """``T_world_link`` for a batch. Shape: (batch, 4, 4)."""
-    return K.link_poses(_batch(model, Q), *model.kin[:7], *model.link_target(link))
+    return kernels().link_poses(_batch(model, Q), *model.kin[:7], *model.link_target(link))
 
 
 def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
@@ -60,7 +74,7 @@ def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
 
 def jacobians_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
     """:func:`jacobian` for a batch. Shape: (batch, 6, n_joints)."""
-    return K.jacobians(_batch(model, Q), *model.kin, *model.link_target(link))
+    return kernels().jacobians(_batch(model, Q), *model.kin, *model.link_target(link))
 
 
 def all_link_poses(model: RobotModel, q) -> dict[str, np.ndarray]:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ltlmanip.robot._kernels import ik_solve
+from ltlmanip.robot._fk import kernels
 from ltlmanip.robot._model import RobotModel
 
 POS_TOL = 1e-4
@@ -92,6 +92,7 @@ def solve_ik(
     lo, hi = model.lower, model.upper
     ref = np.minimum(np.maximum(np.asarray(reference, dtype=float), lo), hi)
     kin = model.kin
+    ik_solve = kernels().ik_solve
     rng = np.random.default_rng(rng_seed)
     found: list[tuple[np.ndarray, float, float]] = []
     best = (np.inf, np.inf)
