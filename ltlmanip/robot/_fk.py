@@ -28,7 +28,7 @@ def kernels() -> types.ModuleType:
 
 def _config(model: RobotModel, q) -> np.ndarray:
     q = np.ascontiguousarray(q, dtype=np.float64)
-    if q.shape != (model.n_joints,):
+    if q.shape != (len(model.lower),):
         raise ValueError(f"expected {model.n_joints} joint values, got shape {q.shape}")
     return q
 
@@ -44,23 +44,23 @@ def frames(model: RobotModel, q) -> np.ndarray:
     """``T_world_frame`` of every moving frame for one configuration. Shape: (n_frames, 4, 4)."""
     kin = model.kin
     T = np.empty((kin[0].shape[0], 4, 4))
-    kernels().fk_into(_config(model, q), *kin[:7], T)
+    kernels().fk_into(_config(model, q), *kin, T)
     return T
 
 
 def frames_batch(model: RobotModel, Q) -> np.ndarray:
     """``T_world_frame`` for a batch of configurations. Shape: (batch, n_frames, 4, 4)."""
-    return kernels().fk_batch(_batch(model, Q), *model.kin[:7])
+    return kernels().fk_batch(_batch(model, Q), *model.kin)
 
 
 def link_pose(model: RobotModel, q, link: str | None = None) -> np.ndarray:
     """``T_world_link`` for one configuration (default: the end effector). Shape: (4, 4)."""
-    return link_poses_batch(model, _config(model, q)[None], link)[0]
+    return kernels().link_poses(_config(model, q)[None], *model.kin, *model.link_target(link))[0]
 
 
 def link_poses_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
     """``T_world_link`` for a batch. Shape: (batch, 4, 4)."""
-    return kernels().link_poses(_batch(model, Q), *model.kin[:7], *model.link_target(link))
+    return kernels().link_poses(_batch(model, Q), *model.kin, *model.link_target(link))
 
 
 def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
@@ -69,7 +69,7 @@ def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
     Rows 0-2: velocity of the link origin; rows 3-5: angular velocity.
     Shape: (6, n_joints).
     """
-    return jacobians_batch(model, _config(model, q)[None], link)[0]
+    return kernels().jacobians(_config(model, q)[None], *model.kin, *model.link_target(link))[0]
 
 
 def jacobians_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:

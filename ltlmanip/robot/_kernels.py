@@ -1,9 +1,10 @@
 """Compiled kinematics kernels (numba, cached on disk): FK, Jacobians and damped least squares IK.
 
-Everything here works on the plain arrays of a :class:`RobotModel` (see
-:mod:`ltlmanip.robot._model` for the frame formula) so the kernels never see a
-Python object. Callers go through :mod:`ltlmanip.robot._fk` and
-:mod:`ltlmanip.robot._ik`, which pass the arrays in :func:`kin_arrays` order.
+Everything here works on the arrays of :attr:`RobotModel.kin` (``meta``,
+``coef``, ``A``; see there and :mod:`ltlmanip.robot._model` for the frame
+formula), so the kernels never see a Python object and a call passes few
+arguments (numba's dispatch costs per argument). Callers go through
+:mod:`ltlmanip.robot._fk` and :mod:`ltlmanip.robot._ik`.
 """
 
 from __future__ import annotations
@@ -20,17 +21,17 @@ STALL_RATIO = 0.9
 
 
 @numba.njit(cache=True, nogil=True)
-def fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T):
+def fk_into(q, meta, coef, A, T):
     """``T_world_frame`` of every moving frame of one configuration, written into ``T``."""
-    n = parent.shape[0]
-    T[0] = T_base
+    n = meta.shape[0]
+    T[0] = A[0, 0]
     for k in range(1, n):
-        v = mult[k] * q[qindex[k]] + offset[k]
-        if prism[k]:
+        v = coef[k, 0] * q[meta[k, 1]] + coef[k, 1]
+        if meta[k, 2]:
             f1, f2 = v, 0.0
         else:
             f1, f2 = math.sin(v), 1.0 - math.cos(v)
-        P = T[parent[k]]
+        P = T[meta[k, 0]]
         for i in range(3):
             for j in range(4):
                 s = 0.0
@@ -44,11 +45,11 @@ def fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T):
 
 
 @numba.njit(cache=True, nogil=True)
-def fk_batch(Q, parent, qindex, mult, offset, prism, A, T_base):
+def fk_batch(Q, meta, coef, A):
     """:func:`fk_into` over a batch. Shape: (batch, n_frames, 4, 4)."""
-    out = np.empty((Q.shape[0], parent.shape[0], 4, 4))
+    out = np.empty((Q.shape[0], meta.shape[0], 4, 4))
     for b in range(Q.shape[0]):
-        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, out[b])
+        fk_into(Q[b], meta, coef, A, out[b])
     return out
 
 
@@ -64,28 +65,29 @@ def _link_pose(T, frame, T_fl, out):
 
 
 @numba.njit(cache=True, nogil=True)
-def link_poses(Q, parent, qindex, mult, offset, prism, A, T_base, frame, T_fl):
+def link_poses(Q, meta, coef, A, frame, T_fl):
     """``T_world_link`` of one link for a batch. Shape: (batch, 4, 4)."""
-    T = np.empty((parent.shape[0], 4, 4))
+    T = np.empty((meta.shape[0], 4, 4))
     out = np.empty((Q.shape[0], 4, 4))
     for b in range(Q.shape[0]):
-        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, T)
+        fk_into(Q[b], meta, coef, A, T)
         _link_pose(T, frame, T_fl, out[b])
     return out
 
 
 @numba.njit(cache=True, nogil=True)
-def _jacobian_into(T, p, parent, qindex, mult, prism, axis, frame, J):
+def _jacobian_into(T, p, meta, coef, frame, J):
     """Geometric Jacobian (rows: linear velocity of ``p``, angular velocity; world frame)."""
     J[:, :] = 0.0
     k = frame
     while k > 0:
-        a0 = T[k, 0, 0] * axis[k, 0] + T[k, 0, 1] * axis[k, 1] + T[k, 0, 2] * axis[k, 2]
-        a1 = T[k, 1, 0] * axis[k, 0] + T[k, 1, 1] * axis[k, 1] + T[k, 1, 2] * axis[k, 2]
-        a2 = T[k, 2, 0] * axis[k, 0] + T[k, 2, 1] * axis[k, 1] + T[k, 2, 2] * axis[k, 2]
-        c = qindex[k]
-        m = mult[k]
-        if prism[k]:
+        x, y, z = coef[k, 2], coef[k, 3], coef[k, 4]
+        a0 = T[k, 0, 0] * x + T[k, 0, 1] * y + T[k, 0, 2] * z
+        a1 = T[k, 1, 0] * x + T[k, 1, 1] * y + T[k, 1, 2] * z
+        a2 = T[k, 2, 0] * x + T[k, 2, 1] * y + T[k, 2, 2] * z
+        c = meta[k, 1]
+        m = coef[k, 0]
+        if meta[k, 2]:
             J[0, c] += m * a0
             J[1, c] += m * a1
             J[2, c] += m * a2
@@ -97,20 +99,20 @@ def _jacobian_into(T, p, parent, qindex, mult, prism, axis, frame, J):
             J[3, c] += m * a0
             J[4, c] += m * a1
             J[5, c] += m * a2
-        k = parent[k]
+        k = meta[k, 0]
 
 
 @numba.njit(cache=True, nogil=True)
-def jacobians(Q, parent, qindex, mult, offset, prism, A, T_base, axis, frame, T_fl):
+def jacobians(Q, meta, coef, A, frame, T_fl):
     """Geometric Jacobians of one link for a batch. Shape: (batch, 6, n_joints)."""
     n = Q.shape[1]
-    T = np.empty((parent.shape[0], 4, 4))
+    T = np.empty((meta.shape[0], 4, 4))
     L = np.empty((4, 4))
     out = np.empty((Q.shape[0], 6, n))
     for b in range(Q.shape[0]):
-        fk_into(Q[b], parent, qindex, mult, offset, prism, A, T_base, T)
+        fk_into(Q[b], meta, coef, A, T)
         _link_pose(T, frame, T_fl, L)
-        _jacobian_into(T, L[:3, 3], parent, qindex, mult, prism, axis, frame, out[b])
+        _jacobian_into(T, L[:3, 3], meta, coef, frame, out[b])
     return out
 
 
@@ -193,14 +195,9 @@ def ik_solve(
     lo,
     hi,
     T_target,
-    parent,
-    qindex,
-    mult,
-    offset,
-    prism,
+    meta,
+    coef,
     A,
-    T_base,
-    axis,
     frame,
     T_fl,
     pos_tol,
@@ -219,7 +216,7 @@ def ik_solve(
     q = np.empty(n)
     for i in range(n):
         q[i] = min(hi[i], max(lo[i], q0[i]))
-    T = np.empty((parent.shape[0], 4, 4))
+    T = np.empty((meta.shape[0], 4, 4))
     L = np.empty((4, 4))
     e = np.empty(6)
     e_new = np.empty(6)
@@ -230,7 +227,7 @@ def ik_solve(
     dq = np.empty(n)
     q_new = np.empty(n)
     w = np.array([1.0, 1.0, 1.0, w_rot, w_rot, w_rot])
-    fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T)
+    fk_into(q, meta, coef, A, T)
     perr, rerr = _pose_error(T, frame, T_fl, T_target, L, e)
     cost = 0.0
     for r in range(6):
@@ -243,7 +240,7 @@ def ik_solve(
             break  # a local minimum away from the target: the caller restarts elsewhere
         window[it % STALL_ITERS] = cost
         it += 1
-        _jacobian_into(T, L[:3, 3], parent, qindex, mult, prism, axis, frame, J)
+        _jacobian_into(T, L[:3, 3], meta, coef, frame, J)
         for i in range(n):
             s = 0.0
             for r in range(6):
@@ -269,7 +266,7 @@ def ik_solve(
             _solve_spd(Hc, g, dq)
             for i in range(n):
                 q_new[i] = min(hi[i], max(lo[i], q[i] + dq[i]))
-            fk_into(q_new, parent, qindex, mult, offset, prism, A, T_base, T)
+            fk_into(q_new, meta, coef, A, T)
             pn, rn = _pose_error(T, frame, T_fl, T_target, L, e_new)
             c = 0.0
             for r in range(6):
@@ -284,6 +281,6 @@ def ik_solve(
             lam *= 10.0
         if not improved:
             break
-    fk_into(q, parent, qindex, mult, offset, prism, A, T_base, T)
+    fk_into(q, meta, coef, A, T)
     perr, rerr = _pose_error(T, frame, T_fl, T_target, L, e)
     return q, perr, rerr, it

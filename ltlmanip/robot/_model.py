@@ -12,9 +12,8 @@ import numpy as np
 
 SHAPE_KINDS = ("box", "cylinder", "sphere", "mesh")
 
-_A = np.ndarray
-KinArrays = tuple[_A, _A, _A, _A, _A, _A, _A, _A]
-"""What :attr:`RobotModel.kin` returns: eight arrays, the compiled kernels' arguments."""
+KinArrays = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""What :attr:`RobotModel.kin` returns: the compiled kernels' (meta, coef, A)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,20 +109,20 @@ class RobotModel:
 
     @property
     def kin(self) -> KinArrays:
-        """(parent, qindex, multiplier, offset, prismatic, A, T_world_base, axis) as contiguous
-        int64/float64/bool arrays: the argument order of the compiled kernels."""
+        """The chain packed for the compiled kernels: ``(meta, coef, A)``.
+
+        ``meta`` (int64, (n_frames, 3)): parent, qindex, prismatic (0/1);
+        ``coef`` (float64, (n_frames, 5)): multiplier, offset, axis x, y, z;
+        ``A`` (float64, (n_frames, 3, 4, 4)): :attr:`A` with ``A[0, 0]`` set to
+        :attr:`T_world_base` (frame 0 has no joint).
+        """
         kin = self.__dict__.get("_kin")
         if kin is None:
-            kin = (
-                np.ascontiguousarray(self.parent, dtype=np.int64),
-                np.ascontiguousarray(self.qindex, dtype=np.int64),
-                np.ascontiguousarray(self.multiplier, dtype=np.float64),
-                np.ascontiguousarray(self.offset, dtype=np.float64),
-                np.ascontiguousarray(self.prismatic, dtype=np.bool_),
-                np.ascontiguousarray(self.A, dtype=np.float64),
-                np.ascontiguousarray(self.T_world_base, dtype=np.float64),
-                np.ascontiguousarray(self.axis, dtype=np.float64),
-            )
+            meta = np.stack([self.parent, self.qindex, self.prismatic], axis=1).astype(np.int64)
+            coef = np.column_stack([self.multiplier, self.offset, self.axis]).astype(np.float64)
+            A = np.array(self.A, dtype=np.float64, order="C")
+            A[0, 0] = self.T_world_base
+            kin = (np.ascontiguousarray(meta), np.ascontiguousarray(coef), A)
             object.__setattr__(self, "_kin", kin)
         return kin
 
