@@ -90,24 +90,6 @@ class RobotModel:
     """URDF parent link of every link (root: None); used for adjacency."""
 
     @property
-    def fk_table(self) -> list[tuple[int, float, float, bool]]:
-        """(qindex, multiplier, offset, prismatic) of frames 1.. as Python scalars (fast FK)."""
-        table = self.__dict__.get("_fk_table")
-        if table is None:
-            table = [
-                (int(i), float(m), float(o), bool(p))
-                for i, m, o, p in zip(
-                    self.qindex[1:],
-                    self.multiplier[1:],
-                    self.offset[1:],
-                    self.prismatic[1:],
-                    strict=True,
-                )
-            ]
-            object.__setattr__(self, "_fk_table", table)
-        return table
-
-    @property
     def kin(self) -> KinArrays:
         """The chain packed for the compiled kernels: ``(meta, coef, A)``.
 
