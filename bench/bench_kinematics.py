@@ -72,13 +72,39 @@ def baseline_modules(rev: str) -> tuple[types.ModuleType, types.ModuleType]:
         exec(compile(src, mod.__file__, "exec"), mod.__dict__)
         return mod
 
-    fk = load("_baseline_fk", "ltlmanip/robot/_fk.py")
+    fk = load(
+        "_baseline_fk",
+        "ltlmanip/robot/_fk.py",
+        ("model.fk_table", "_fk_table(model)"),  # a RobotModel property then, gone since
+    )
+    fk._fk_table = _fk_table
     ik = load(
         "_baseline_ik",
         "ltlmanip/robot/_ik.py",
         ("from ltlmanip.robot._fk import frames", "from _baseline_fk import frames"),
     )
     return fk, ik
+
+
+_TABLES: dict[int, list] = {}
+
+
+def _fk_table(model) -> list[tuple[int, float, float, bool]]:
+    """The baseline's ``RobotModel.fk_table``: (qindex, multiplier, offset, prismatic) of
+    frames 1.. as Python scalars."""
+    table = _TABLES.get(id(model))
+    if table is None:
+        table = _TABLES[id(model)] = [
+            (int(i), float(m), float(o), bool(p))
+            for i, m, o, p in zip(
+                model.qindex[1:],
+                model.multiplier[1:],
+                model.offset[1:],
+                model.prismatic[1:],
+                strict=True,
+            )
+        ]
+    return table
 
 
 def baseline_jacobian(fk, model):
