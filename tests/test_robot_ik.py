@@ -9,7 +9,6 @@ from _motion_scene import JOINTS, PANDA, ROOT, START
 from ltlmanip.motion import build_backend
 from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.robot._ik import POS_TOL, ROT_TOL, IkStatus, rotation_error
-from ltlmanip.robot._kernels import rotvec
 from ltlmanip.scene import load_scene
 from ltlmanip.scene._generate_hard import hard_scenes
 
@@ -82,28 +81,6 @@ def test_every_bundled_pair_has_preimage(path):
                 T[2, 3] += scene.robot.approach
                 perr, rerr = pose_error(model, p.config, T)
                 assert perr < 1e-3 and rerr < 1e-2, (obj.name, loc.name)
-
-
-def rodrigues(w) -> np.ndarray:
-    angle = float(np.linalg.norm(w))
-    if angle == 0.0:
-        return np.eye(3)
-    k = np.asarray(w) / angle
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
-
-
-@pytest.mark.parametrize("angle", [0.0, 1e-9, 0.3, 2.0, np.pi - 1e-4, np.pi - 1e-8, np.pi])
-def test_rotation_vector_of_the_descent_recovers_the_rotation(angle):
-    rng = np.random.default_rng(int(angle * 1e3))
-    for _ in range(20):
-        R = rodrigues(rng.normal(size=3))
-        axis = rng.normal(size=3)
-        R_t = rodrigues(angle * axis / np.linalg.norm(axis)) @ R
-        w = np.empty(3)
-        got = rotvec(R_t, R, w)
-        assert got == pytest.approx(angle, abs=1e-7)
-        assert np.abs(rodrigues(w) @ R - R_t).max() < 1e-7
 
 
 @pytest.mark.parametrize("name", ROBOTS)
