@@ -95,7 +95,7 @@ def test_malformed_urdf_is_a_robot_error(case, tmp_path):
         load_robot(bad, ee_link="a", joints=())
 
 
-def test_loading_the_bundled_robot_imports_neither_yourdfpy_nor_trimesh():
+def test_the_bundled_robot_loads_without_yourdfpy_trimesh_or_scipy_optimize():
     import subprocess
     import sys
 
@@ -103,8 +103,9 @@ def test_loading_the_bundled_robot_imports_neither_yourdfpy_nor_trimesh():
         "import sys; from ltlmanip.robot import load_robot, link_pose;"
         f"m = load_robot({str(PANDA)!r}, ee_link='panda_tcp',"
         " joints=[f'panda_joint{i}' for i in range(1, 8)]);"
+        "print('numba' in sys.modules);"
         "link_pose(m, [0.0] * 7);"
         "print(sorted(k for k in ('yourdfpy', 'trimesh', 'scipy.optimize') if k in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]", out.stdout + out.stderr
+    assert out.stdout.split() == ["False", "[]"], out.stdout + out.stderr  # numba: at first FK

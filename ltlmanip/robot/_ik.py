@@ -25,7 +25,10 @@ SAME = 1e-3
 
 
 class IkStatus(enum.Enum):
+    """How :func:`solve_ik` ended."""
+
     OK = "ok"
+    """At least one seed converged within the limits and was accepted."""
     UNREACHABLE = "unreachable"
     """No seed converged to the target pose within limits."""
     REJECTED = "rejected"
@@ -34,7 +37,10 @@ class IkStatus(enum.Enum):
 
 @dataclass(frozen=True)
 class IkResult:
+    """What :func:`solve_ik` found (build by keyword)."""
+
     status: IkStatus
+    """OK, UNREACHABLE or REJECTED."""
     config: tuple[float, ...] | None
     """The chosen solution (closest to the reference), or None."""
     position_error: float
