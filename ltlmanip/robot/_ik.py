@@ -16,6 +16,9 @@ POS_TOL = 1e-4
 """Position error (m) below which a solution is accepted."""
 ROT_TOL = 1e-3
 """Rotation error (rad) below which a solution is accepted."""
+POLISH = 1e-3
+"""Each descent aims at this fraction of the tolerances (a few more quadratic steps), so a
+solution is as exact as the seed allows, not just within tolerance."""
 W_ROT = 0.3
 """Weight (m per rad) of the rotation error against the position error in the descent."""
 MAX_ITER = 100
@@ -110,7 +113,7 @@ def solve_ik(
         q0 = ref if k == 0 else rng.uniform(lo, hi)
         tried += 1
         q, perr, rerr, _ = ik_solve(
-            q0, lo, hi, T_t, *kin, frame, T_fl, POS_TOL, ROT_TOL, W_ROT, MAX_ITER
+            q0, lo, hi, T_t, *kin, frame, T_fl, POLISH * POS_TOL, POLISH * ROT_TOL, W_ROT, MAX_ITER
         )
         if perr + rerr < sum(best):
             best = (perr, rerr)
