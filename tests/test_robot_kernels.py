@@ -27,7 +27,7 @@ def test_rotation_vector_of_the_descent_recovers_the_rotation(angle):
         axis = rng.normal(size=3)
         R_t = rodrigues(angle * axis / np.linalg.norm(axis)) @ R
         w = np.empty(3)
-        got = rotvec(R_t, R, w)
+        got = rotvec(R_t, R, w, 0)
         assert got == pytest.approx(angle, abs=1e-7)
         assert np.abs(rodrigues(w) @ R - R_t).max() < 1e-7
 

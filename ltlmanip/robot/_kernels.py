@@ -24,7 +24,9 @@ STALL_RATIO = 0.9
 def fk_into(q, meta, coef, A, T):
     """``T_world_frame`` of every moving frame of one configuration, written into ``T``."""
     n = meta.shape[0]
-    T[0] = A[0, 0]
+    for i in range(4):
+        for j in range(4):
+            T[0, i, j] = A[0, 0, i, j]
     for k in range(1, n):
         v = coef[k, 0] * q[meta[k, 1]] + coef[k, 1]
         if meta[k, 2]:
@@ -76,9 +78,12 @@ def link_poses(Q, meta, coef, A, frame, T_fl):
 
 
 @numba.njit(cache=True, nogil=True)
-def _jacobian_into(T, p, meta, coef, frame, J):
-    """Geometric Jacobian (rows: linear velocity of ``p``, angular velocity; world frame)."""
-    J[:, :] = 0.0
+def _jacobian_into(T, L, meta, coef, frame, J):
+    """Geometric Jacobian at the origin of link pose ``L`` (rows: its linear velocity, the
+    angular velocity; world frame)."""
+    for r in range(6):
+        for c in range(J.shape[1]):
+            J[r, c] = 0.0
     k = frame
     while k > 0:
         x, y, z = coef[k, 2], coef[k, 3], coef[k, 4]
@@ -92,7 +97,7 @@ def _jacobian_into(T, p, meta, coef, frame, J):
             J[1, c] += m * a1
             J[2, c] += m * a2
         else:
-            r0, r1, r2 = p[0] - T[k, 0, 3], p[1] - T[k, 1, 3], p[2] - T[k, 2, 3]
+            r0, r1, r2 = L[0, 3] - T[k, 0, 3], L[1, 3] - T[k, 1, 3], L[2, 3] - T[k, 2, 3]
             J[0, c] += m * (a1 * r2 - a2 * r1)
             J[1, c] += m * (a2 * r0 - a0 * r2)
             J[2, c] += m * (a0 * r1 - a1 * r0)
@@ -112,13 +117,14 @@ def jacobians(Q, meta, coef, A, frame, T_fl):
     for b in range(Q.shape[0]):
         fk_into(Q[b], meta, coef, A, T)
         _link_pose(T, frame, T_fl, L)
-        _jacobian_into(T, L[:3, 3], meta, coef, frame, out[b])
+        _jacobian_into(T, L, meta, coef, frame, out[b])
     return out
 
 
 @numba.njit(cache=True, nogil=True)
-def rotvec(R_target, R, out):
-    """Rotation vector ``w`` (world frame) with ``exp(w) R = R_target``; returns its angle."""
+def rotvec(R_target, R, out, at):
+    """Rotation vector ``w`` (world frame) with ``exp(w) R = R_target``, written to
+    ``out[at:at + 3]``; returns its angle. Reads the top-left 3x3 of both matrices."""
     E = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
@@ -129,24 +135,27 @@ def rotvec(R_target, R, out):
     angle = math.atan2(s, cos)
     if s > 1e-6:
         f = angle / (2.0 * s)
-        out[0], out[1], out[2] = f * v0, f * v1, f * v2
+        out[at], out[at + 1], out[at + 2] = f * v0, f * v1, f * v2
     elif cos > 0.0:
-        out[0], out[1], out[2] = 0.5 * v0, 0.5 * v1, 0.5 * v2
+        out[at], out[at + 1], out[at + 2] = 0.5 * v0, 0.5 * v1, 0.5 * v2
     else:  # angle near pi: sym(E) = cos I + (1 - cos) k k^T gives the axis k
-        c = min(cos, 0.0)
+        c = cos if cos < 0.0 else 0.0
         i = 0
         for d in range(1, 3):
             if E[d, d] > E[i, i]:
                 i = d
         nrm = 0.0
+        dot = 0.0
         for d in range(3):
-            out[d] = 0.5 * (E[d, i] + E[i, d]) - (c if d == i else 0.0)
-            nrm += out[d] * out[d]
+            x = 0.5 * (E[d, i] + E[i, d]) - (c if d == i else 0.0)
+            out[at + d] = x
+            nrm += x * x
+        dot = out[at] * v0 + out[at + 1] * v1 + out[at + 2] * v2
         nrm = math.sqrt(nrm)
-        if out[0] * v0 + out[1] * v1 + out[2] * v2 < 0.0:  # the sign of the small sin(angle) k
+        if dot < 0.0:  # the sign of the small sin(angle) k
             nrm = -nrm
         for d in range(3):
-            out[d] *= angle / nrm
+            out[at + d] *= angle / nrm
     return angle
 
 
@@ -156,7 +165,7 @@ def _pose_error(T, frame, T_fl, T_target, L, e):
     _link_pose(T, frame, T_fl, L)
     for i in range(3):
         e[i] = T_target[i, 3] - L[i, 3]
-    angle = rotvec(T_target[:3, :3], L[:3, :3], e[3:])
+    angle = rotvec(T_target, L, e, 3)
     return math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), angle
 
 
@@ -190,6 +199,11 @@ def _solve_spd(H, g, x):
 
 
 @numba.njit(cache=True, nogil=True)
+def _clamp(x, lo, hi):
+    return lo if x < lo else (hi if x > hi else x)
+
+
+@numba.njit(cache=True, nogil=True)
 def ik_solve(
     q0,
     lo,
@@ -215,7 +229,7 @@ def ik_solve(
     n = q0.shape[0]
     q = np.empty(n)
     for i in range(n):
-        q[i] = min(hi[i], max(lo[i], q0[i]))
+        q[i] = _clamp(q0[i], lo[i], hi[i])
     T = np.empty((meta.shape[0], 4, 4))
     L = np.empty((4, 4))
     e = np.empty(6)
@@ -226,7 +240,9 @@ def ik_solve(
     g = np.empty(n)
     dq = np.empty(n)
     q_new = np.empty(n)
-    w = np.array([1.0, 1.0, 1.0, w_rot, w_rot, w_rot])
+    w = np.empty(6)
+    for r in range(6):
+        w[r] = 1.0 if r < 3 else w_rot
     fk_into(q, meta, coef, A, T)
     perr, rerr = _pose_error(T, frame, T_fl, T_target, L, e)
     cost = 0.0
@@ -234,13 +250,15 @@ def ik_solve(
         cost += w[r] * w[r] * e[r] * e[r]
     lam = 1e-3
     it = 0
-    window = np.full(STALL_ITERS, np.inf)  # cost of the last iterations, a ring
+    window = np.empty(STALL_ITERS)  # cost of the last iterations, a ring
+    for i in range(STALL_ITERS):
+        window[i] = np.inf
     while it < max_iter and (perr > pos_tol or rerr > rot_tol):
         if cost > STALL_RATIO * window[it % STALL_ITERS]:
             break  # a local minimum away from the target: the caller restarts elsewhere
         window[it % STALL_ITERS] = cost
         it += 1
-        _jacobian_into(T, L[:3, 3], meta, coef, frame, J)
+        _jacobian_into(T, L, meta, coef, frame, J)
         for i in range(n):
             s = 0.0
             for r in range(6):
@@ -260,22 +278,25 @@ def ik_solve(
                 H[j, i] = s
         improved = False
         for _ in range(8):
-            Hc[:, :] = H
             for i in range(n):
+                for j in range(n):
+                    Hc[i, j] = H[i, j]
                 Hc[i, i] += lam * (1.0 + H[i, i])
             _solve_spd(Hc, g, dq)
             for i in range(n):
-                q_new[i] = min(hi[i], max(lo[i], q[i] + dq[i]))
+                q_new[i] = _clamp(q[i] + dq[i], lo[i], hi[i])
             fk_into(q_new, meta, coef, A, T)
             pn, rn = _pose_error(T, frame, T_fl, T_target, L, e_new)
             c = 0.0
             for r in range(6):
                 c += w[r] * w[r] * e_new[r] * e_new[r]
             if c < cost:
-                q[:] = q_new
-                e[:] = e_new
+                for i in range(n):
+                    q[i] = q_new[i]
+                for r in range(6):
+                    e[r] = e_new[r]
                 cost, perr, rerr = c, pn, rn
-                lam = max(lam * 0.2, 1e-9)
+                lam = lam * 0.2 if lam > 5e-9 else 1e-9
                 improved = True
                 break
             lam *= 10.0
