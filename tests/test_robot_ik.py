@@ -124,3 +124,11 @@ def test_ik_stops_at_enough_solutions_and_draws_seeds_only_when_needed():
     assert np.allclose(r.config, START, atol=1e-6)
     r = solve_ik(model, T, reference=START, seeds=16, enough=3)
     assert r.solutions == 3
+
+
+def test_malformed_ik_arguments_are_refused():
+    model = load_robot(PANDA, ee_link="panda_tcp", joints=JOINTS)
+    with pytest.raises(ValueError, match="7 reference values"):
+        solve_ik(model, np.eye(4), reference=START[:6])
+    with pytest.raises(ValueError, match=r"4x4 target.*\(3, 4\)"):
+        solve_ik(model, np.eye(4)[:3], reference=START)

@@ -99,7 +99,12 @@ def solve_ik(
     frame, T_fl = model.link_target(link)
     T_t = np.ascontiguousarray(T_world_target, dtype=np.float64)
     lo, hi = model.lower, model.upper
-    ref = np.minimum(np.maximum(np.asarray(reference, dtype=float), lo), hi)
+    ref = np.asarray(reference, dtype=float)
+    if T_t.shape != (4, 4) or ref.shape != lo.shape:  # the kernel does not check bounds
+        raise ValueError(
+            f"IK needs a 4x4 target and {len(lo)} reference values; got {T_t.shape} and {ref.shape}"
+        )
+    ref = np.minimum(np.maximum(ref, lo), hi)
     kin = model.kin
     ik_solve = kernels().ik_solve
     rng = np.random.default_rng(rng_seed)
