@@ -12,6 +12,9 @@ import numpy as np
 
 SHAPE_KINDS = ("box", "cylinder", "sphere", "mesh")
 
+KinArrays = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""What :attr:`RobotModel.kin` returns: the compiled kernels' (meta, coef, A)."""
+
 
 @dataclass(frozen=True, eq=False)
 class LinkShape:
@@ -87,22 +90,36 @@ class RobotModel:
     """URDF parent link of every link (root: None); used for adjacency."""
 
     @property
-    def fk_table(self) -> list[tuple[int, float, float, bool]]:
-        """(qindex, multiplier, offset, prismatic) of frames 1.. as Python scalars (fast FK)."""
-        table = self.__dict__.get("_fk_table")
-        if table is None:
-            table = [
-                (int(i), float(m), float(o), bool(p))
-                for i, m, o, p in zip(
-                    self.qindex[1:],
-                    self.multiplier[1:],
-                    self.offset[1:],
-                    self.prismatic[1:],
-                    strict=True,
-                )
-            ]
-            object.__setattr__(self, "_fk_table", table)
-        return table
+    def kin(self) -> KinArrays:
+        """The chain packed for the compiled kernels: ``(meta, coef, A)``.
+
+        ``meta`` (int64, (n_frames, 3)): parent, qindex, prismatic (0/1);
+        ``coef`` (float64, (n_frames, 5)): multiplier, offset, axis x, y, z;
+        ``A`` (float64, (n_frames, 3, 4, 4)): :attr:`A` with ``A[0, 0]`` set to
+        :attr:`T_world_base` (frame 0 has no joint).
+        """
+        kin = self.__dict__.get("_kin")
+        if kin is None:
+            meta = np.stack([self.parent, self.qindex, self.prismatic], axis=1).astype(np.int64)
+            coef = np.column_stack([self.multiplier, self.offset, self.axis]).astype(np.float64)
+            A = np.array(self.A, dtype=np.float64, order="C")
+            A[0, 0] = self.T_world_base
+            kin = (np.ascontiguousarray(meta), np.ascontiguousarray(coef), A)
+            object.__setattr__(self, "_kin", kin)
+        return kin
+
+    def link_target(self, link: str | None = None) -> tuple[int, np.ndarray]:
+        """(moving frame, contiguous ``T_frame_link``) of ``link`` (default: the end effector)."""
+        cache = self.__dict__.get("_targets")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_targets", cache)
+        name = link or self.ee_link
+        out = cache.get(name)
+        if out is None:
+            frame, T = self.link_frame[name]
+            out = cache[name] = (int(frame), np.ascontiguousarray(T, dtype=np.float64))
+        return out
 
     @property
     def n_joints(self) -> int:
