@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import click
@@ -86,6 +87,13 @@ DEFAULT_SEARCH = "astar"
     help="Seed of the motion planner's random number generator.",
 )
 @click.option(
+    "--clearance",
+    type=click.FloatRange(min=0, max=0.1),
+    default=None,
+    help="Metres kept between the robot (and a held object) and obstacles and resting "
+    "objects [default: the scene's [planner] clearance, else 0.005]; 0 allows grazing.",
+)
+@click.option(
     "--no-validate", is_flag=True, help="Skip the independent validation of the finished plan."
 )
 @click.option("--view", is_flag=True, help="Open the web view on the plan when done.")
@@ -111,6 +119,7 @@ def plan(
     query_time,
     time_limit,
     seed,
+    clearance,
     no_validate,
     view,
     html,
@@ -147,6 +156,9 @@ def plan(
 
     # Inputs first, then the outputs, both before any planning.
     problem = load_problem(scene, spec)
+    if clearance is not None:  # the backend reads it from the scene's [planner]
+        settings = replace(problem.scene.planner, clearance=clearance)
+        problem = replace(problem, scene=replace(problem.scene, planner=settings))
     out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
     if html is not None:
         check_output(html, force=force, alternative="--html OTHER.html")

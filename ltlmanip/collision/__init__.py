@@ -1,6 +1,7 @@
 """Collision checking with python-fcl (the only package that imports it)."""
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, interpolate
+from ltlmanip.collision._fast import SphereChecker
 from ltlmanip.collision._self import checked_pairs
 from ltlmanip.collision._world import Allowance, CollisionWorld
 
@@ -8,6 +9,7 @@ __all__ = [
     "DENSE_RESOLUTION",
     "Allowance",
     "CollisionWorld",
+    "SphereChecker",
     "StateChecker",
     "checked_pairs",
     "interpolate",

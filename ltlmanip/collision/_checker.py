@@ -17,18 +17,32 @@ DENSE_RESOLUTION = 0.002
 
 
 class StateChecker:
-    """Collision checks of the robot (and a held object) for one :class:`WorldState`."""
+    """Collision checks of the robot (and a held object) for one :class:`WorldState`.
 
-    def __init__(self, world: CollisionWorld, state: WorldState, allow: Allowance = NO_ALLOWANCE):
+    ``margin`` (metres, the clearance) is kept between the robot or the held object and
+    every world body it may not touch: a configuration closer than that is invalid
+    (FCL distances). Self-collision is checked for contact only. This is the reference
+    check: a bounding sphere per shape rules pairs out, FCL judges the rest.
+    """
+
+    def __init__(
+        self,
+        world: CollisionWorld,
+        state: WorldState,
+        allow: Allowance = NO_ALLOWANCE,
+        margin: float = 0.0,
+    ):
         m = world.model
         self.world, self.state, self.allow, self.model = world, state, allow, m
+        self.margin = float(margin)
         self.objs = world.link_objects()
         self.idx = np.array([s.frame for s in m.shapes], dtype=int)
         self.consts = (
             np.stack([s.T_frame_shape for s in m.shapes]) if m.shapes else np.zeros((0, 4, 4))
         )
         self.radii = np.array([s.radius for s in m.shapes])
-        self.r2 = self.radii**2
+        self.r2 = (self.radii + self.margin) ** 2
+        """Squared bounding radius, padded by the margin, of each shape (against bodies)."""
         grip = world.gripper_mask
         self.arm_ids = np.flatnonzero(~grip)
         self.env = world.env_bodies(state)
@@ -51,8 +65,9 @@ class StateChecker:
             geom, r, _ = world.object_geom[state.held]
             frame, T_fe = m.link_frame[m.ee_link]
             self.held = fcl.CollisionObject(geom, fcl.Transform())
-            self.held_radius = r
-            self.held_reach2 = (self.radii[self.arm_ids] + r) ** 2
+            self.held_radius = r + self.margin
+            """Bounding radius of the held object, padded by the margin."""
+            self.held_reach2 = (self.radii[self.arm_ids] + r + self.margin) ** 2
             self.T_frame_held = T_fe @ world.held_transform(state.held, state.grasp)
             ignore = (
                 set(world.supports(state.held, allow.held_support)) if allow.held_support else set()
@@ -114,7 +129,8 @@ class StateChecker:
         if self.held is not None:
             Fh = F[:, self.held_frame]
             h = np.einsum("mij,j->mi", Fh[:, :3, :3], self.T_frame_held[:3, 3]) + Fh[:, :3, 3]
-        rows = self._pairs(C, h)
+        m = len(C)
+        rows = [_by_row(c, m) for c in self._refine(F, self._pairs(C, h))]
         for i in sorted(set().union(*rows)):
             P = Fs[i] @ self.consts
             H = None if h is None else F[i, self.held_frame] @ self.T_frame_held
@@ -122,22 +138,26 @@ class StateChecker:
                 return i
         return None if limit == len(Q) else limit
 
-    def _pairs(self, C: np.ndarray, h) -> list[dict[int, list[list[int]]]]:
+    def _pairs(self, C: np.ndarray, h) -> list[tuple[np.ndarray, ...]]:
         """Broad phase of a batch: shape centres ``C`` (m, n_shapes, 3), held-object centres
         ``h`` (m, 3) or None. Returns, per check kind (shape-body, self pair, held-body,
-        held-arm shape), {sample: candidate index pairs} for the samples that have some."""
-        m = len(C)
-        env = self._near_bodies(C, self.radii, self.env_allowed)
+        held-arm shape), the ``np.nonzero`` indices (sample first) of candidate pairs."""
+        env = self._near_bodies(C, self.radii + self.margin, self.env_allowed)
         d = C[:, self.sa] - C[:, self.sb]
         pairs = np.einsum("...k,...k->...", d, d) <= self.srad2
-        rows = [_by_row(np.nonzero(env), m), _by_row(np.nonzero(pairs), m)]
+        kinds = [np.nonzero(env), np.nonzero(pairs)]
         if h is not None:
             near = self._near_bodies(h[:, None], self.held_radius, self.held_allowed[None])
             held_env = near[:, 0]
             d = C[:, self.arm_ids] - h[:, None]
             held_arm = np.einsum("...k,...k->...", d, d) <= self.held_reach2
-            rows += [_by_row(np.nonzero(held_env), m), _by_row(np.nonzero(held_arm), m)]
-        return rows
+            kinds += [np.nonzero(held_env), np.nonzero(held_arm)]
+        return kinds
+
+    def _refine(self, F: np.ndarray, kinds: list[tuple[np.ndarray, ...]]):
+        """Drop candidates a finer broad phase can rule out (frames ``F`` of the batch);
+        the reference check keeps them all."""
+        return kinds
 
     def _near_bodies(self, C: np.ndarray, r, allowed: np.ndarray) -> np.ndarray:
         """Bounding spheres (centres ``C`` of shape (m, k, 3), radii ``r``) that meet each
@@ -176,9 +196,11 @@ class StateChecker:
             res.is_collision, res.contacts[:] = False, []
             return True
 
+        margin = self.margin
+        near = hit if margin <= 0 else (lambda a, b: too_close(a, b, margin))
         env = self.env
         for s, b in cands[0]:
-            if hit(put(s), env[b].obj):
+            if near(put(s), env[b].obj):
                 return False
         sa, sb = self.sa, self.sb
         for k in cands[1]:
@@ -190,10 +212,10 @@ class StateChecker:
         held.setRotation(H[:3, :3])
         held.setTranslation(H[:3, 3])
         for b in cands[2]:
-            if hit(held, env[b].obj):
+            if near(held, env[b].obj):
                 return False
         arm = self.arm_ids
-        return not any(hit(held, put(int(arm[k]))) for k in cands[3])
+        return not any(near(held, put(int(arm[k]))) for k in cands[3])
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
         """Straight joint-space edge, checked every ``resolution`` (both ends included)."""
@@ -231,19 +253,38 @@ class StateChecker:
         grip = self.world.gripper_mask
         for i, o in enumerate(self.objs):
             for b in self.grip_env if grip[i] else self.env:
-                if collide(o, b.obj):
-                    return f"link {shapes[i].link} collides with {b.name}"
+                if why := self._contact(o, b.obj):
+                    return f"link {shapes[i].link} {why} {b.name}"
         for a, b in zip(self.sa.tolist(), self.sb.tolist(), strict=True):
             if collide(self.objs[a], self.objs[b]):
                 return f"self-collision between {shapes[a].link} and {shapes[b].link}"
         if self.held is not None:
             for b in self.held_env:
-                if collide(self.held, b.obj):
-                    return f"held object {self.state.held} collides with {b.name}"
+                if why := self._contact(self.held, b.obj):
+                    return f"held object {self.state.held} {why} {b.name}"
             for i in self.arm_ids.tolist():
-                if collide(self.held, self.objs[i]):
-                    return f"held object {self.state.held} collides with link {shapes[i].link}"
+                if why := self._contact(self.held, self.objs[i]):
+                    return f"held object {self.state.held} {why} link {shapes[i].link}"
         return "valid"
+
+    def _contact(self, a, b) -> str:
+        """'collides with', 'is closer than the clearance to', or '' (far enough)."""
+        if collide(a, b):
+            return "collides with"
+        if self.margin > 0 and too_close(a, b, self.margin):
+            d = max(distance(a, b), 0.0) * 1000
+            return f"is {d:.2f} mm (under the clearance of {self.margin * 1000:g} mm) from"
+        return ""
+
+
+def distance(a: fcl.CollisionObject, b: fcl.CollisionObject) -> float:
+    """FCL's distance between two objects (negative when they touch)."""
+    return float(fcl.distance(a, b, fcl.DistanceRequest(), fcl.DistanceResult()))
+
+
+def too_close(a: fcl.CollisionObject, b: fcl.CollisionObject, margin: float) -> bool:
+    """True if the objects touch or are less than ``margin`` apart (FCL distance)."""
+    return distance(a, b) < margin
 
 
 def _by_row(nonzero: tuple[np.ndarray, ...], m: int) -> dict[int, list]:

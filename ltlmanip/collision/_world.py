@@ -10,7 +10,9 @@ import fcl
 import numpy as np
 
 from ltlmanip.collision._shapes import (
+    body_form,
     collide,
+    geometry_spheres,
     link_geometry,
     placed,
     scene_geometry,
@@ -22,6 +24,7 @@ from ltlmanip.synergy import WorldState
 
 if TYPE_CHECKING:
     from ltlmanip.collision._checker import StateChecker
+    from ltlmanip.collision._fast import SphereChecker
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,12 @@ class Body:
     """World centre of the box ``center ± half`` that contains the body."""
     half: np.ndarray
     """Half extents of that world-axis-aligned box. Shape: (3,)."""
+    pose: np.ndarray
+    """``T_world_body``. Shape: (4, 4)."""
+    form: int
+    """:data:`~ltlmanip.collision._shapes.BOX`, ``CYLINDER`` or ``SPHERE`` (meshes: a box)."""
+    dims: np.ndarray
+    """Dimensions of the form in the body frame (see :func:`body_form`). Shape: (3,)."""
 
 
 class CollisionWorld:
@@ -56,16 +65,36 @@ class CollisionWorld:
     during a grasp approach they may touch the object being grasped.
     """
 
-    def __init__(self, scene: Scene, model: RobotModel, self_pairs: tuple[tuple[str, str], ...]):
+    def __init__(
+        self,
+        scene: Scene,
+        model: RobotModel,
+        self_pairs: tuple[tuple[str, str], ...],
+        *,
+        clearance: float = 0.0,
+    ):
         self.scene, self.model = scene, model
+        self.clearance = float(clearance)
+        """Default margin (m) of the checkers handed out (see :class:`StateChecker`)."""
         self.obstacles = []
         for ob in scene.obstacles:
             geom, _, half = scene_geometry(ob.geometry)
             T = ob.pose.matrix()
+            form, dims = body_form(ob.geometry)
             self.obstacles.append(
-                Body(ob.name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
+                Body(
+                    ob.name,
+                    placed(geom, T),
+                    T[:3, 3],
+                    world_half_extents(half, T),
+                    T,
+                    form,
+                    dims,
+                )
             )
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
+        self.object_form = {o.name: body_form(o.geometry) for o in scene.objects}
+        self._object_spheres: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.T_gripper_object = {
             (o.name, g.name): np.linalg.inv(g.pose.matrix())
             for o in scene.objects
@@ -77,6 +106,25 @@ class CollisionWorld:
         self.self_pairs = self._shape_pairs(self_pairs)
         self._supports: dict[tuple[str, str], tuple[str, ...]] = {}
         self._checkers: dict[tuple, StateChecker] = {}
+        self._fast: dict[tuple, SphereChecker] = {}
+        self._link_spheres: tuple[np.ndarray, np.ndarray] | None = None
+
+    def link_spheres(self) -> tuple[np.ndarray, np.ndarray]:
+        """Covering spheres of every robot shape in its moving frame, padded to the same
+        count per shape: centres (n_shapes, k, 3) and radii (n_shapes, k), -inf radius
+        for padding (a sphere that is never near anything)."""
+        if self._link_spheres is None:
+            from ltlmanip.collision._shapes import shape_spheres
+
+            fits = [shape_spheres(s) for s in self.model.shapes]
+            self._link_spheres = _padded(fits)
+        return self._link_spheres
+
+    def object_spheres(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Covering spheres (centres (k, 3), radii (k,)) of an object in its own frame."""
+        if name not in self._object_spheres:
+            self._object_spheres[name] = geometry_spheres(self.scene.object(name).geometry)
+        return self._object_spheres[name]
 
     def _shape_pairs(self, link_pairs) -> np.ndarray:
         wanted = {frozenset(p) for p in link_pairs}
@@ -96,7 +144,8 @@ class CollisionWorld:
     def object_body(self, name: str, location: str) -> Body:
         geom, _, half = self.object_geom[name]
         T = self.scene.location(location).pose.matrix()
-        return Body(name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
+        form, dims = self.object_form[name]
+        return Body(name, placed(geom, T), T[:3, 3], world_half_extents(half, T), T, form, dims)
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
         """Obstacles an object resting at ``location`` touches (it may touch them)."""
@@ -115,18 +164,44 @@ class CollisionWorld:
         ]
         return bodies
 
-    def checker(self, world: WorldState, allow: Allowance | None = None) -> StateChecker:
-        """A (cached) validity checker for the robot in ``world``."""
+    def checker(
+        self, world: WorldState, allow: Allowance | None = None, *, margin: float | None = None
+    ) -> StateChecker:
+        """A (cached) reference validity checker for the robot in ``world``, keeping
+        ``margin`` metres of clearance (None: :attr:`clearance`)."""
         from ltlmanip.collision._checker import StateChecker
 
         allow = allow or NO_ALLOWANCE
-        key = (world, allow)
+        margin = self.clearance if margin is None else float(margin)
+        key = (world, allow, margin)
         if key not in self._checkers:
-            self._checkers[key] = StateChecker(self, world, allow)
+            self._checkers[key] = StateChecker(self, world, allow, margin)
         return self._checkers[key]
+
+    def fast_checker(
+        self, world: WorldState, allow: Allowance | None = None, *, margin: float | None = None
+    ) -> SphereChecker:
+        """Like :meth:`checker`, with the sphere broad phase in front of FCL (the planner's)."""
+        from ltlmanip.collision._fast import SphereChecker
+
+        allow = allow or NO_ALLOWANCE
+        margin = self.clearance if margin is None else float(margin)
+        key = (world, allow, margin)
+        if key not in self._fast:
+            self._fast[key] = SphereChecker(self, world, allow, margin)
+        return self._fast[key]
 
     def link_objects(self) -> list[fcl.CollisionObject]:
         return [fcl.CollisionObject(link_geometry(s), fcl.Transform()) for s in self.model.shapes]
+
+
+def _padded(fits) -> tuple[np.ndarray, np.ndarray]:
+    k = max((len(r) for _, r in fits), default=1)
+    C = np.zeros((len(fits), k, 3))
+    R = np.full((len(fits), k), -np.inf)
+    for i, (c, r) in enumerate(fits):
+        C[i, : len(r)], R[i, : len(r)] = c, r
+    return C, R
 
 
 __all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import atexit
+import gc
 import logging
 import time
 import weakref
@@ -33,16 +34,43 @@ atexit.register(lambda: [b.close() for b in list(_open)])
 REPAIRS = 3
 """Segments of a returned path that fail dense re-validation are re-planned at most this often."""
 
+EDGE_STEP = 0.01
+"""Joint step (rad, or m) at which the planner checks each edge in one batch; every
+returned path is re-checked at :data:`~ltlmanip.collision.DENSE_RESOLUTION` after."""
 
-def build_backend(scene: Scene, *, planner: str = "KPIECE1", seed: int = 0) -> OmplBackend:
-    """Load the scene's robot and geometry; raise :class:`RobotError` if it is unusable."""
-    return OmplBackend(scene, planner=planner, seed=seed)
+
+def _clearance_hint(clearance: float) -> str:
+    if clearance <= 0:
+        return ""
+    return f" (the clearance is {clearance * 1000:g} mm: [planner] clearance, or plan --clearance)"
+
+
+def build_backend(
+    scene: Scene, *, planner: str = "KPIECE1", seed: int = 0, clearance: float | None = None
+) -> OmplBackend:
+    """Load the scene's robot and geometry; raise :class:`RobotError` if it is unusable.
+
+    ``clearance`` (metres) overrides the scene's ``[planner] clearance``.
+    """
+    return OmplBackend(scene, planner=planner, seed=seed, clearance=clearance)
 
 
 class OmplBackend:
-    """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries."""
+    """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries.
 
-    def __init__(self, scene: Scene, *, planner: str = "KPIECE1", seed: int = 0):
+    Every check keeps :attr:`clearance` metres between the robot (and a held object)
+    and the world bodies it may not touch, unless a call passes its own ``clearance``.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        *,
+        planner: str = "KPIECE1",
+        seed: int = 0,
+        clearance: float | None = None,
+        edge_step: float = EDGE_STEP,
+    ):
         if planner not in PLANNERS:
             raise UnknownNameError("planner", planner, PLANNERS)
         spec = scene.robot
@@ -69,12 +97,18 @@ class OmplBackend:
                 raise RobotError(
                     f"{where}: robot.start: {name} = {v} is outside its limits [{lo:.4f}, {hi:.4f}]"
                 )
-        self.world = CollisionWorld(scene, m, checked_pairs(m))
+        self.clearance = float(scene.planner.clearance if clearance is None else clearance)
+        """Margin (m) every check keeps by default (the scene's, or the override)."""
+        if not (self.clearance >= 0 and np.isfinite(self.clearance)):
+            raise RobotError(f"{where}: clearance must be >= 0 metres, got {self.clearance}")
+        self.edge_step = edge_step
+        self.world = CollisionWorld(scene, m, checked_pairs(m), clearance=self.clearance)
         initial = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
         checker = self.world.checker(initial)
         if not checker.valid(self.start_config):
             raise RobotError(
                 f"{where}: robot.start is in collision: {checker.explain(self.start_config)}"
+                + _clearance_hint(self.clearance)
             )
         seed_ompl(seed)
         self.resolution = scene.planner.resolution
@@ -140,7 +174,7 @@ class OmplBackend:
         key = query.key
         if reuse and key in self._solved:
             return self._solved[key]
-        checker = self.world.checker(query.world)
+        checker = self.world.fast_checker(query.world)
         for what, q in (("start", query.start), ("goal", query.goal)):
             if not checker.valid(q):
                 return MotionResult(
@@ -167,7 +201,7 @@ class OmplBackend:
         out = oq.solve(budget)
         if not out.solved:
             if not resume:  # the next attempt at this query starts from an empty tree
-                self._queries.pop(key).close()
+                self._queries.pop(key).close(collect=False)
             return MotionResult(
                 MotionStatus.TIMEOUT,
                 (),
@@ -181,7 +215,7 @@ class OmplBackend:
         oq.total_time += repair_time
         if path is None:
             if not resume:
-                self._queries.pop(key).close()
+                self._queries.pop(key).close(collect=False)
             return MotionResult(
                 MotionStatus.TIMEOUT,
                 (),
@@ -194,7 +228,7 @@ class OmplBackend:
             MotionStatus.SOLVED, path, out.time + extra, oq.total_time, out.tree_size
         )
         self._solved[key] = result
-        self._queries.pop(key).close()
+        self._queries.pop(key).close(collect=False)
         return result
 
     def _shortcut(self, checker, query: MotionQuery) -> tuple[Config, ...] | None:
@@ -239,7 +273,12 @@ class OmplBackend:
             planner=planner,
             resolution=resolution or self.resolution,
             projection_dims=dims,
+            motion=self._motion(checker),
         )
+
+    def _motion(self, checker):
+        step = self.edge_step
+        return lambda a, b: checker.motion_valid(a, b, step)
 
     def _repair(self, checker, path):
         """Re-plan path segments that fail the dense check, finer each time."""
@@ -268,6 +307,7 @@ class OmplBackend:
                 1.0,
                 planner="RRTConnect",
                 resolution=fine,
+                motion=self._motion(checker),
             )
             spent += out.time
             if not out.solved:
@@ -276,6 +316,11 @@ class OmplBackend:
             passed = bad
         return None, spent, checker.check_path(path)
 
+    def _checker(self, world, touches, support, clearance, reference):
+        allowance = Allowance(gripper_touches=touches, held_support=support)
+        get = self.world.checker if reference else self.world.fast_checker
+        return get(world, allowance, margin=clearance)
+
     def check_path(
         self,
         path: tuple[Config, ...],
@@ -283,9 +328,17 @@ class OmplBackend:
         *,
         touches: str | None = None,
         support: str | None = None,
+        clearance: float | None = None,
+        reference: bool = False,
     ) -> str | None:
-        allowance = Allowance(gripper_touches=touches, held_support=support)
-        return self.world.checker(world, allowance).check_path(path)
+        """Dense re-check of a waypoint path: None, or what failed and where.
+
+        ``clearance`` (m; None: :attr:`clearance`) is the margin kept to world bodies.
+        ``reference`` True checks with FCL behind one bounding sphere per shape only,
+        sharing none of the planner's sphere broad phase (for an independent validator).
+        """
+        checker = self._checker(world, touches, support, clearance, reference)
+        return checker.check_path(path)
 
     def first_invalid(
         self,
@@ -294,18 +347,27 @@ class OmplBackend:
         *,
         touches: str | None = None,
         support: str | None = None,
+        clearance: float | None = None,
+        reference: bool = False,
     ) -> int | None:
-        """Index of the first invalid row of ``configs`` (shape (m, n_joints)), or None."""
-        allowance = Allowance(gripper_touches=touches, held_support=support)
-        return self.world.checker(world, allowance).first_invalid(configs)
+        """Index of the first invalid row of ``configs`` (shape (m, n_joints)), or None
+        (``clearance`` and ``reference`` as in :meth:`check_path`)."""
+        checker = self._checker(world, touches, support, clearance, reference)
+        return checker.first_invalid(configs)
+
+    def check_stats(self) -> tuple[int, int]:
+        """(configurations checked, of them sent to FCL) by the planner's checkers so far."""
+        fast = self.world._fast.values()
+        return sum(c.states for c in fast), sum(c.narrow for c in fast)
 
     def ee_pose(self, config: Config) -> Pose:
         return pose_from_matrix(link_pose(self.model, config))
 
     def close(self) -> None:
         for q in self._queries.values():
-            q.close()
+            q.close(collect=False)
         self._queries.clear()
+        gc.collect()  # once for every query this backend dropped
         _open.discard(self)
 
     def __enter__(self) -> OmplBackend:

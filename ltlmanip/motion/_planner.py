@@ -59,8 +59,30 @@ class SolveOutcome:
     tree_size: int
 
 
+class _EdgeValidator(ob.MotionValidator):
+    """OMPL motion validator that hands each whole edge to one Python call (a batch check).
+
+    OMPL's own validator calls back once per interpolated state; this one once per edge.
+    Planners that ask for the last valid state of an edge (KPIECE1) get a plain yes/no
+    from the bindings, so they keep no partial edge.
+    """
+
+    def __init__(self, si, n: int, motion: Callable[[list[float], list[float]], bool]):
+        super().__init__(si)
+        self._n, self._motion = n, motion
+
+    def checkMotion(self, s1, s2) -> bool:
+        n = self._n
+        return bool(self._motion([s1[i] for i in range(n)], [s2[i] for i in range(n)]))
+
+
 class OmplQuery:
-    """One start/goal query over a joint box, resumable across :meth:`solve` calls."""
+    """One start/goal query over a joint box, resumable across :meth:`solve` calls.
+
+    ``motion(q0, q1)``, if given, checks a whole edge (``q0`` already valid) in one call;
+    otherwise OMPL checks edges state by state at ``resolution`` (a fraction of the
+    space's extent) through ``valid``.
+    """
 
     def __init__(
         self,
@@ -73,6 +95,7 @@ class OmplQuery:
         planner: str = "KPIECE1",
         resolution: float = 0.002,
         projection_dims: int = 2,
+        motion: Callable[[list[float], list[float]], bool] | None = None,
     ):
         n = len(lower)
         self.n = n
@@ -86,6 +109,10 @@ class OmplQuery:
         self.ss.setStateValidityChecker(lambda s: valid([s[i] for i in range(n)]))
         self.si = self.ss.getSpaceInformation()
         self.si.setStateValidityCheckingResolution(resolution)
+        self.validator = None
+        if motion is not None:
+            self.validator = _EdgeValidator(self.si, n, motion)
+            self.si.setMotionValidator(self.validator)
         self.start, self.goal = self._state(start), self._state(goal)
         self.ss.setStartAndGoalStates(self.start, self.goal)
         self.planner = PLANNERS[planner](self.si)
@@ -126,11 +153,13 @@ class OmplQuery:
         self.planner.getPlannerData(data)
         return int(data.numVertices())
 
-    def close(self) -> None:
-        """Drop every OMPL object (nanobind warns about survivors at exit)."""
-        for name in ("ss", "si", "planner", "projection", "start", "goal", "space"):
+    def close(self, *, collect: bool = True) -> None:
+        """Drop every OMPL object (nanobind warns about survivors at exit). ``collect``
+        False leaves the garbage collection to the caller (a full one costs a while)."""
+        for name in ("ss", "si", "validator", "planner", "projection", "start", "goal", "space"):
             self.__dict__.pop(name, None)
-        gc.collect()
+        if collect:
+            gc.collect()
 
 
 def plan_once(
@@ -143,13 +172,16 @@ def plan_once(
     *,
     planner: str = "RRTConnect",
     resolution: float = 0.002,
+    motion: Callable[[list[float], list[float]], bool] | None = None,
 ) -> SolveOutcome:
     """A one-shot query (used to repair a segment); releases its OMPL objects."""
-    q = OmplQuery(lower, upper, valid, start, goal, planner=planner, resolution=resolution)
+    q = OmplQuery(
+        lower, upper, valid, start, goal, planner=planner, resolution=resolution, motion=motion
+    )
     try:
         return q.solve(budget)
     finally:
-        q.close()
+        q.close(collect=False)
 
 
 def extent(lower, upper) -> float:

@@ -155,9 +155,21 @@ def _planner(t: Table) -> PlannerSettings:
         query_time=t.number("query_time", d.query_time, positive=True),
         time_limit=t.number("time_limit", d.time_limit, positive=True),
         resolution=t.number("resolution", d.resolution, positive=True),
+        clearance=_clearance(t, d.clearance),
     )
     t.done()
     return settings
+
+
+MAX_CLEARANCE = 0.1
+"""Largest ``[planner] clearance`` accepted (metres): more leaves no room to grasp."""
+
+
+def _clearance(t: Table, default: float) -> float:
+    value = t.number("clearance", default)
+    if not 0 <= value <= MAX_CLEARANCE:
+        raise t.error("clearance", f"must be in [0, {MAX_CLEARANCE:g}] metres, got {value}")
+    return value
 
 
 def _geometry(t: Table, check_files: bool) -> Geometry:

@@ -217,6 +217,9 @@ class PlannerSettings:
     """Global limit in seconds for one ``plan`` run."""
     resolution: float = 0.002
     """OMPL state-validity resolution as a fraction of the space extent."""
+    clearance: float = 0.005
+    """Margin in metres the planner keeps between the robot (and a held object) and the
+    obstacles and resting objects it may not touch; 0 allows contact-free grazing."""
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,212 @@
+"""The planner's checker: a sphere broad phase over whole batches in front of FCL.
+
+Every robot shape, and a held object, is covered by fitted spheres
+(:mod:`ltlmanip.collision._spheres`). For a batch of configurations the spheres'
+centres come from one matrix product per moving frame; a test is a (sphere, world
+body) pair, against the body's exact box, cylinder or sphere (a mesh body: a box
+around it), or a (sphere, sphere) pair between robot shapes or the held object.
+Tests whose spheres stay apart over the whole batch's bounding boxes are dropped
+at once; the rest are evaluated per configuration. A sphere farther than the margin
+from what it is tested against proves that part of the shape clear, because the
+spheres cover the shapes; every pair a sphere cannot clear goes to FCL, which
+stays the judge. The spheres only ever *clear* pairs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
+from ltlmanip.collision._shapes import BOX, CYLINDER
+from ltlmanip.collision._spheres import transformed
+from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
+from ltlmanip.robot import frames_batch
+from ltlmanip.synergy import WorldState
+
+
+COARSE_STRIDE = 8
+"""An edge of many states is checked every this many states first."""
+
+
+class SphereChecker(StateChecker):
+    """:class:`StateChecker` whose batches pass the sphere broad phase before FCL."""
+
+    def __init__(
+        self,
+        world: CollisionWorld,
+        state: WorldState,
+        allow: Allowance = NO_ALLOWANCE,
+        margin: float = 0.0,
+    ):
+        super().__init__(world, state, allow, margin)
+        C, R = world.link_spheres()
+        n_shapes, k = R.shape
+        ok = np.isfinite(R)
+        self._sph_ok = ok
+        """Which of the (n_shapes, k) padded sphere slots are real spheres."""
+        table = np.cumsum(ok.ravel()).reshape(n_shapes, k) - 1
+        self._sph_table = np.where(ok, table, 0)
+        """Index of each shape's spheres in the sphere list (padding: 0, masked)."""
+        shape_of = np.repeat(np.arange(n_shapes), k)[ok.ravel()]
+        local = [C[ok], self.consts[:, :3, 3]]
+        radius = [R[ok]]
+        frame = [self.idx[shape_of], self.idx]
+        if self.held is not None:
+            assert state.held is not None
+            hc, hr = world.object_spheres(state.held)
+            local.insert(1, transformed(hc, self.T_frame_held))
+            radius.append(hr)
+            frame.insert(1, np.full(len(hr), self.held_frame))
+            local.append(self.T_frame_held[None, :3, 3])
+            frame.append(np.array([self.held_frame]))
+        self.sph_radius = np.concatenate(radius)
+        """Radius of every fitted sphere (the robot's, then the held object's)."""
+        n_robot = int(ok.sum())
+        self._held_ids = np.arange(n_robot, len(self.sph_radius))
+        pts, frames = np.concatenate(local), np.concatenate(frame)
+        self._n_points = len(pts)
+        self._by_frame = []
+        """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame."""
+        for f in np.unique(frames).tolist():
+            on = frames == f
+            self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
+        env = self.env
+        self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
+        self.body_c = np.array([x.pose[:3, 3] for x in env]).reshape(-1, 3)
+        self.body_form = np.array([x.form for x in env], dtype=int)
+        self.body_dims = np.array([x.dims for x in env]).reshape(-1, 3)
+        self.states = 0
+        """Configurations checked by :meth:`first_invalid` (counter for benchmarks)."""
+        self.narrow = 0
+        """Of those, the ones the spheres could not clear (sent to FCL)."""
+
+    # -- the planner's entry points ----------------------------------------------------------
+    def valid_in_bounds(self, q) -> bool:
+        return self.first_invalid(np.asarray(q, dtype=float)[None]) is None
+
+    def valid(self, q) -> bool:
+        return self.model.within_limits(q) and self.valid_in_bounds(q)
+
+    def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
+        """The edge from ``q0`` (already known valid) to ``q1``, sampled every ``step``
+        (max joint change): a sparse batch first (most colliding edges fail there), then
+        the states in between as a second batch."""
+        Q = interpolate(q0, q1, step)[1:]
+        if len(Q) <= 2 * COARSE_STRIDE:
+            return self.first_invalid(Q) is None
+        coarse = np.zeros(len(Q), dtype=bool)
+        coarse[COARSE_STRIDE - 1 :: COARSE_STRIDE] = True
+        coarse[-1] = True
+        return self.first_invalid(Q[coarse]) is None and self.first_invalid(Q[~coarse]) is None
+
+    def first_invalid(self, Q) -> int | None:
+        """Index of the first invalid configuration of ``Q``, or None (see the module)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        self.states += len(Q)
+        bad = np.flatnonzero(
+            ~np.all((self.model.lower - 1e-9 <= Q) & (self.model.upper + 1e-9 >= Q), axis=1)
+        )
+        limit = int(bad[0]) if len(bad) else len(Q)
+        if limit == 0:
+            return 0
+        F = frames_batch(self.model, Q[:limit])
+        rows = self.candidates(F)
+        todo = sorted(set().union(*rows))
+        self.narrow += len(todo)
+        for i in todo:
+            P = F[i, self.idx] @ self.consts
+            H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
+            if not self._valid_candidates(P, H, [r.get(i, ()) for r in rows]):
+                return i
+        return None if limit == len(Q) else limit
+
+    def centres(self, F: np.ndarray) -> np.ndarray:
+        """World centres of every sphere for frames ``F`` (m, n_frames, 4, 4): (m, S, 3),
+        the fitted spheres first, then each shape's bounding sphere centre, then the held
+        object's origin."""
+        m = len(F)
+        X = np.empty((m, self._n_points, 3))
+        for ids, Ph, f in self._by_frame:
+            W = F[:, f, :3, :].reshape(-1, 4) @ Ph
+            X[:, ids] = W.reshape(m, 3, -1).transpose(0, 2, 1)
+        return X
+
+    def candidates(self, F: np.ndarray) -> list[dict[int, list]]:
+        """FCL pairs the spheres cannot clear, per check kind (shape-body, self pair,
+        held-body, held-arm): {sample: [candidates]}. The reference broad phase (one
+        bounding sphere per shape) runs first; its candidates are tried again with the
+        fitted spheres."""
+        m = len(F)
+        X = self.centres(F)
+        n = len(self.sph_radius)
+        C = X[:, n : n + len(self.idx)]
+        h = X[:, -1] if self.held is not None else None
+        kinds = self._pairs(C, h)
+        out = [self._refine_env(X, *kinds[0]), self._refine_self(X, *kinds[1])]
+        if h is not None:
+            out += [self._refine_held_env(X, *kinds[2]), self._refine_held_arm(X, *kinds[3])]
+        return [_by_row(k, m) for k in out]
+
+    def _body_near(self, P: np.ndarray, ok: np.ndarray, b: np.ndarray, reach) -> np.ndarray:
+        """Whether any of the points ``P`` (t, k, 3; masked by ``ok``) is within ``reach``
+        (t, k) of body ``b[t]``'s box, cylinder or sphere. Shape: (t,)."""
+        d = P - self.body_c[b][:, None]
+        R = self.body_R[b][:, None]
+        p = d[..., 0, None] * R[..., 0, :] + d[..., 1, None] * R[..., 1, :]
+        p += d[..., 2, None] * R[..., 2, :]
+        dims = self.body_dims[b][:, None]
+        form = self.body_form[b][:, None]
+        q = np.maximum(np.abs(p) - dims, 0.0)
+        box2 = (q * q).sum(axis=-1)
+        radial = np.maximum(np.sqrt(p[..., 0] ** 2 + p[..., 1] ** 2) - dims[..., 0], 0.0)
+        cyl2 = radial**2 + q[..., 2] ** 2
+        ball = np.maximum(np.sqrt((p * p).sum(axis=-1)) - dims[..., 0], 0.0)
+        d2 = np.where(form == BOX, box2, np.where(form == CYLINDER, cyl2, ball**2))
+        return np.any(ok & (d2 <= reach**2), axis=1)
+
+    def _refine_env(self, X, i, s, b):
+        if len(i) == 0:
+            return i, s, b
+        ids = self._sph_table[s]
+        near = self._body_near(
+            X[i[:, None], ids], self._sph_ok[s], b, self.sph_radius[ids] + self.margin
+        )
+        return i[near], s[near], b[near]
+
+    def _refine_self(self, X, i, p):
+        if len(i) == 0:
+            return i, p
+        A, B = self._sph_table[self.sa[p]], self._sph_table[self.sb[p]]
+        d = X[i[:, None, None], A[:, :, None]] - X[i[:, None, None], B[:, None, :]]
+        reach = self.sph_radius[A][:, :, None] + self.sph_radius[B][:, None]
+        ok = self._sph_ok[self.sa[p]][:, :, None] & self._sph_ok[self.sb[p]][:, None]
+        near = np.any(ok & ((d * d).sum(axis=-1) <= reach**2), axis=(1, 2))
+        return i[near], p[near]
+
+    def _refine_held_env(self, X, i, b):
+        if len(i) == 0:
+            return i, b
+        H = X[:, self._held_ids][i]
+        ok = np.ones(H.shape[:2], dtype=bool)
+        near = self._body_near(H, ok, b, self.sph_radius[self._held_ids][None] + self.margin)
+        return i[near], b[near]
+
+    def _refine_held_arm(self, X, i, k):
+        if len(i) == 0:
+            return i, k
+        s = self.arm_ids[k]
+        A = self._sph_table[s]
+        hid = self._held_ids
+        d = X[i[:, None, None], A[:, :, None]] - X[i][:, None, hid]
+        reach = self.sph_radius[A][:, :, None] + self.sph_radius[hid] + self.margin
+        ok = self._sph_ok[s][:, :, None]
+        near = np.any(ok & ((d * d).sum(axis=-1) <= reach**2), axis=(1, 2))
+        return i[near], k[near]
+
+
+def _unique_rows(cols: list, m: int) -> dict[int, list]:
+    """Candidate index columns (sample first) without repeats, grouped by sample."""
+    if not cols or len(cols[0]) == 0:
+        return {}
+    stacked = np.unique(np.stack(cols, axis=1), axis=0)
+    return _by_row(tuple(stacked.T), m)
