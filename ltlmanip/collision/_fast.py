@@ -23,7 +23,6 @@ from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
 from ltlmanip.robot import frames_batch
 from ltlmanip.synergy import WorldState
 
-
 COARSE_STRIDE = 8
 """An edge of many states is checked every this many states first."""
 

@@ -1,0 +1,140 @@
+"""The sphere broad phase never clears a state FCL rejects (every bundled scene, a mesh robot)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_robot_urdf import write_mesh_robot
+
+from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.collision._world import Allowance
+from ltlmanip.geometry import Pose
+from ltlmanip.robot import load_robot_spec
+from ltlmanip.scene import (
+    Box,
+    Cylinder,
+    Grasp,
+    Location,
+    LocationGraph,
+    Obstacle,
+    RobotSpec,
+    Scene,
+    SceneObject,
+    Sphere,
+    load_scene,
+)
+from ltlmanip.synergy import WorldState
+
+SCENES = sorted(Path(__file__).resolve().parents[1].glob("scenes/*.toml"))
+
+
+def near_contact(ref, lower, upper, rng, n: int) -> np.ndarray:
+    """Configurations within a few millimetres of contact: the boundary between a valid
+    and an invalid random configuration (bisection), jittered a little."""
+    out = []
+    tries = 0
+    while len(out) < n and tries < 40 * n:
+        tries += 1
+        a, b = rng.uniform(lower, upper, (2, len(lower)))
+        va, vb = ref.first_invalid(a[None]) is None, ref.first_invalid(b[None]) is None
+        if va == vb:
+            continue
+        good, bad = (a, b) if va else (b, a)
+        for _ in range(14):
+            mid = (good + bad) / 2
+            if ref.first_invalid(mid[None]) is None:
+                good = mid
+            else:
+                bad = mid
+        for q in (good, bad, good + rng.normal(0, 0.003, len(lower))):
+            out.append(np.clip(q, lower, upper))
+    return np.array(out)
+
+
+def worlds(scene: Scene):
+    """The initial world, and one with each of (up to) two objects held by its first grasp."""
+    placed = tuple(sorted((o.name, o.initial) for o in scene.objects))
+    yield WorldState(placed, None), None
+    for obj in scene.objects[:2]:
+        rest = tuple(p for p in placed if p[0] != obj.name)
+        support = Allowance(held_support=obj.initial)
+        yield WorldState(rest, obj.name, obj.grasps[0].name), support
+    if scene.objects:
+        obj = scene.objects[0]
+        yield WorldState(placed, None), Allowance(gripper_touches=obj.name)
+
+
+def assert_never_clears_more(world: CollisionWorld, state, allow, rng, n: int) -> int:
+    """Check fast vs reference on near-contact states; returns how many were checked."""
+    m = world.model
+    checked = 0
+    for margin in (0.0, 0.005):
+        ref = world.checker(state, allow, margin=margin)
+        fast = world.fast_checker(state, allow, margin=margin)
+        Q = near_contact(ref, m.lower, m.upper, rng, n)
+        for q in Q:
+            r = ref.first_invalid(q[None]) is None
+            f = fast.first_invalid(q[None]) is None
+            assert f == r, f"sphere broad phase {'cleared' if f else 'rejected'} {list(q)}"
+        if len(Q):  # the same states as one batch
+            bad_ref, bad_fast = ref.first_invalid(Q), fast.first_invalid(Q)
+            assert bad_ref == bad_fast
+        checked += len(Q)
+    return checked
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
+def test_spheres_never_clear_a_state_fcl_rejects_in_bundled_scenes(path):
+    scene = load_scene(path)
+    if scene.robot is None:
+        pytest.skip("task-only scene")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(abs(hash(path.stem)) % 2**32)
+    checked = sum(
+        assert_never_clears_more(world, state, allow, rng, 8) for state, allow in worlds(scene)
+    )
+    assert checked > 0
+
+
+def test_spheres_never_clear_a_state_fcl_rejects_on_a_mesh_robot(tmp_path, monkeypatch):
+    monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    spec = RobotSpec(
+        urdf=urdf,
+        base=Pose(),
+        ee_link="tip",
+        joints=("j1", "j2"),
+        start=(0.0, 0.0),
+        package_dirs=(pkgs,),
+    )
+    obstacles = (
+        Obstacle("wall", Box((0.02, 0.02, 0.4)), Pose((0.2, 0.2, 0.2))),
+        Obstacle("post", Cylinder(0.02, 0.3), Pose((-0.15, 0.1, 0.3), (0.9239, 0.3827, 0, 0))),
+        Obstacle("ball", Sphere(0.03), Pose((0.0, -0.25, 0.35))),
+    )
+    locs = (Location("a", Pose((0.3, 0, 0.3)), frozenset()),)
+    cube = SceneObject("cube", Box((0.04, 0.04, 0.04)), "a", (Grasp("top", Pose((0, 0, 0.03))),))
+    scene = Scene(
+        "mesh", "", None, spec, obstacles, locs, (cube,), LocationGraph(("I",), (("I", "a"),)), "I"
+    )
+    model = load_robot_spec(spec)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(7)
+    checked = sum(
+        assert_never_clears_more(world, state, allow, rng, 30) for state, allow in worlds(scene)
+    )
+    assert checked > 100
+
+
+def test_spheres_clear_most_states_of_a_free_edge():
+    """The point of the broad phase: a collision-free edge rarely reaches FCL."""
+    scene = load_scene(SCENES[0].parent / "shelf.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model), clearance=0.005)
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    fast = world.fast_checker(state)
+    start = np.asarray(scene.robot.start)
+    Q = start + np.linspace(0, 0.3, 200)[:, None] * np.r_[1.0, np.zeros(model.n_joints - 1)]
+    assert fast.first_invalid(Q) is None
+    assert fast.narrow < 0.05 * fast.states
