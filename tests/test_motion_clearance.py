@@ -9,7 +9,7 @@ from _motion_scene import START, serving_scene
 from click.testing import CliRunner
 
 from ltlmanip.cli.main import cli
-from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.collision import Allowance, CollisionWorld, checked_pairs
 from ltlmanip.errors import RobotError, SceneError
 from ltlmanip.geometry import Pose
 from ltlmanip.motion import build_backend
@@ -109,3 +109,14 @@ def test_plan_rejects_a_negative_clearance(tmp_path):
         ],
     )
     assert r.exit_code == 2 and "--clearance" in r.output
+
+
+def test_grasp_and_place_approaches_are_checked_for_contact_only():
+    scene, model = gap_scene(0.003)
+    world = CollisionWorld(scene, model, checked_pairs(model), clearance=0.005)
+    touch = Allowance(gripper_touches="cup")
+    assert world.checker(EMPTY).margin == world.fast_checker(EMPTY).margin == 0.005
+    assert world.checker(EMPTY, touch).margin == world.fast_checker(EMPTY, touch).margin == 0.0
+    assert world.checker(EMPTY).first_invalid([START]) == 0
+    assert world.fast_checker(EMPTY, touch).first_invalid([START]) is None
+    assert world.checker(EMPTY, touch, margin=0.005).first_invalid([START]) == 0

@@ -64,11 +64,13 @@ class SphereChecker(StateChecker):
         self._held_ids = np.arange(n_robot, len(self.sph_radius))
         pts, frames = np.concatenate(local), np.concatenate(frame)
         self._n_points = len(pts)
-        self._by_frame = []
-        """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame."""
-        for f in np.unique(frames).tolist():
-            on = frames == f
-            self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
+        n_frames = len(self.model.A)
+        self._lift = np.zeros((n_frames * 4, len(pts)))
+        """Maps the flattened top rows of every frame to the sphere centres: row
+        ``4 f + j`` holds the homogeneous local centre's ``j`` for spheres on frame ``f``."""
+        cols = np.arange(len(pts))
+        for j in range(4):
+            self._lift[frames * 4 + j, cols] = pts[:, j] if j < 3 else 1.0
         env = self.env
         self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
         self.body_c = np.array([x.pose[:3, 3] for x in env]).reshape(-1, 3)
@@ -80,18 +82,15 @@ class SphereChecker(StateChecker):
         """Of those, the ones the spheres could not clear (sent to FCL)."""
 
     # -- the planner's entry points ----------------------------------------------------------
-    def valid_in_bounds(self, q) -> bool:
-        return self.first_invalid(np.asarray(q, dtype=float)[None]) is None
-
-    def valid(self, q) -> bool:
-        return self.model.within_limits(q) and self.valid_in_bounds(q)
+    # One configuration at a time, the reference's scalar path is quicker than a batch of
+    # one; valid() and valid_in_bounds() stay the inherited ones.
 
     def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
         """The edge from ``q0`` (already known valid) to ``q1``, sampled every ``step``
         (max joint change): a sparse batch first (most colliding edges fail there), then
         the states in between as a second batch."""
         Q = interpolate(q0, q1, step)[1:]
-        if len(Q) <= 2 * COARSE_STRIDE:
+        if len(Q) <= 4 * COARSE_STRIDE:
             return self.first_invalid(Q) is None
         coarse = np.zeros(len(Q), dtype=bool)
         coarse[COARSE_STRIDE - 1 :: COARSE_STRIDE] = True
@@ -110,9 +109,8 @@ class SphereChecker(StateChecker):
             return 0
         F = frames_batch(self.model, Q[:limit])
         rows = self.candidates(F)
-        todo = sorted(set().union(*rows))
-        self.narrow += len(todo)
-        for i in todo:
+        for i in sorted(set().union(*rows)):
+            self.narrow += 1
             P = F[i, self.idx] @ self.consts
             H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
             if not self._valid_candidates(P, H, [r.get(i, ()) for r in rows]):
@@ -124,11 +122,8 @@ class SphereChecker(StateChecker):
         the fitted spheres first, then each shape's bounding sphere centre, then the held
         object's origin."""
         m = len(F)
-        X = np.empty((m, self._n_points, 3))
-        for ids, Ph, f in self._by_frame:
-            W = F[:, f, :3, :].reshape(-1, 4) @ Ph
-            X[:, ids] = W.reshape(m, 3, -1).transpose(0, 2, 1)
-        return X
+        top = F[:, :, :3, :].transpose(0, 2, 1, 3).reshape(m * 3, -1)
+        return (top @ self._lift).reshape(m, 3, -1).transpose(0, 2, 1)
 
     def candidates(self, F: np.ndarray) -> list[dict[int, list]]:
         """FCL pairs the spheres cannot clear, per check kind (shape-body, self pair,

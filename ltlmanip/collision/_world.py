@@ -75,7 +75,8 @@ class CollisionWorld:
     ):
         self.scene, self.model = scene, model
         self.clearance = float(clearance)
-        """Default margin (m) of the checkers handed out (see :class:`StateChecker`)."""
+        """Default margin (m) of the checkers handed out for free motion (see
+        :class:`StateChecker` and :meth:`default_margin`)."""
         self.obstacles = []
         for ob in scene.obstacles:
             geom, _, half = scene_geometry(ob.geometry)
@@ -164,15 +165,20 @@ class CollisionWorld:
         ]
         return bodies
 
+    def default_margin(self, allow: Allowance) -> float:
+        """:attr:`clearance` for free motion; 0 under an allowance: a grasp/place approach
+        ends in contact by design, and is checked for contact only."""
+        return self.clearance if allow == NO_ALLOWANCE else 0.0
+
     def checker(
         self, world: WorldState, allow: Allowance | None = None, *, margin: float | None = None
     ) -> StateChecker:
         """A (cached) reference validity checker for the robot in ``world``, keeping
-        ``margin`` metres of clearance (None: :attr:`clearance`)."""
+        ``margin`` metres of clearance (None: :meth:`default_margin`)."""
         from ltlmanip.collision._checker import StateChecker
 
         allow = allow or NO_ALLOWANCE
-        margin = self.clearance if margin is None else float(margin)
+        margin = self.default_margin(allow) if margin is None else float(margin)
         key = (world, allow, margin)
         if key not in self._checkers:
             self._checkers[key] = StateChecker(self, world, allow, margin)
@@ -185,7 +191,7 @@ class CollisionWorld:
         from ltlmanip.collision._fast import SphereChecker
 
         allow = allow or NO_ALLOWANCE
-        margin = self.clearance if margin is None else float(margin)
+        margin = self.default_margin(allow) if margin is None else float(margin)
         key = (world, allow, margin)
         if key not in self._fast:
             self._fast[key] = SphereChecker(self, world, allow, margin)

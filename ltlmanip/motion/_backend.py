@@ -58,8 +58,9 @@ def build_backend(
 class OmplBackend:
     """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries.
 
-    Every check keeps :attr:`clearance` metres between the robot (and a held object)
-    and the world bodies it may not touch, unless a call passes its own ``clearance``.
+    Every check of free motion keeps :attr:`clearance` metres between the robot (and a
+    held object) and the world bodies it may not touch, unless a call passes its own
+    ``clearance``; grasp/place approaches are checked for contact only.
     """
 
     def __init__(
@@ -333,7 +334,9 @@ class OmplBackend:
     ) -> str | None:
         """Dense re-check of a waypoint path: None, or what failed and where.
 
-        ``clearance`` (m; None: :attr:`clearance`) is the margin kept to world bodies.
+        ``clearance`` (m) is the margin kept to world bodies; None: :attr:`clearance`
+        for free motion, 0 with ``touches`` or ``support`` (a grasp/place approach ends in
+        contact by design and is checked for contact only).
         ``reference`` True checks with FCL behind one bounding sphere per shape only,
         sharing none of the planner's sphere broad phase (for an independent validator).
         """
