@@ -70,7 +70,9 @@ def collect(scene_name: str, seed: int) -> list[dict]:
 def collect_worker(scene_name: str, seed: int, path: Path) -> None:
     from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
 
-    problem = load_problem(ROOT / "scenes" / f"{scene_name}.toml", ROOT / "specs" / SPECS[scene_name])
+    problem = load_problem(
+        ROOT / "scenes" / f"{scene_name}.toml", ROOT / "specs" / SPECS[scene_name]
+    )
     options = PlanOptions(seed=seed)
     backend = open_backend(problem, options)
     seen: dict = {}
@@ -118,6 +120,8 @@ def worker(args) -> None:
     scene = load_scene(job["scene"])
     kw = {} if job["clearance"] is None else {"clearance": job["clearance"]}
     backend = build_backend(scene, planner=job["planner"], seed=job["seed"], **kw)
+    if job.get("edge_step"):
+        backend.edge_step = job["edge_step"]
     results = []
     for q in job["queries"]:
         query = MotionQuery(tuple(q["start"]), tuple(q["goal"]), world_of(q))
@@ -180,13 +184,22 @@ def run_worker(kind: str, path: str | None, job: dict) -> dict:
         if path is not None:
             env["PYTHONPATH"] = path
             env["LTLMANIP_BENCH_PATH"] = path
-        cmd = [sys.executable, __file__, "--worker", kind, "--input", str(src), "--output", str(dst)]
+        cmd = [
+            sys.executable,
+            __file__,
+            "--worker",
+            kind,
+            "--input",
+            str(src),
+            "--output",
+            str(dst),
+        ]
         subprocess.run(cmd, env=env, check=True, cwd=tmp)
         return json.loads(dst.read_text())
 
 
 # -- mplib ------------------------------------------------------------------------------------
-MPLIB_WORKER = r'''
+MPLIB_WORKER = r"""
 import json, sys, time
 import numpy as np
 import mplib
@@ -219,12 +232,16 @@ def geom(g):
 
 
 def pose(T):
-    T = np.asarray(T)
-    return Pose(T)
+    return Pose(np.asarray(T, dtype=float))
+
+
+def body(name, b):
+    shape = mfcl.CollisionObject(geom(b["geom"]))
+    return mfcl.FCLObject(name, pose(b["T"]), [shape], [Pose()])
 
 
 for ob in job["obstacles"]:
-    world.add_object(mfcl.FCLObject(ob["name"], pose(ob["T"]), [mfcl.CollisionObject(geom(ob["geom"]))], [Pose()]))
+    world.add_object(body(ob["name"], ob))
 out = []
 for q in job["queries"]:
     for name in list(world.get_object_names()):
@@ -234,13 +251,14 @@ for q in job["queries"]:
             else:
                 world.remove_object(name)
     for o in q["resting"]:
-        world.add_object(mfcl.FCLObject("obj:" + o["name"], pose(o["T"]), [mfcl.CollisionObject(geom(o["geom"]))], [Pose()]))
+        world.add_object(body("obj:" + o["name"], o))
     start = np.asarray(q["start"]); goal = np.asarray(q["goal"])
     full_s = full.copy(); full_s[order] = start
     planner.robot.set_qpos(full_s, True)
     if q["held"] is not None:
         h = q["held"]
-        world.attach_object("obj:" + h["name"], geom(h["geom"]), art, ee_id, pose(h["T"]), job["touch_links"])
+        g, T = geom(h["geom"]), pose(h["T"])
+        world.attach_object("obj:" + h["name"], g, art, ee_id, T, job["touch_links"])
     s = full_s[move]
     g = full.copy(); g[order] = goal; g = g[move]
     t0 = time.perf_counter()
@@ -253,18 +271,23 @@ for q in job["queries"]:
         P = [list(map(float, np.asarray(p)[inv])) for p in np.asarray(path)]
     out.append({"time": dt, "solved": ok, "path": P})
 open(sys.argv[2], "w").write(json.dumps({"results": out}))
-'''
+"""
 
 
 def mplib_python() -> Path:
     """The venv with mplib (created on first use); raises with the reason if it cannot be."""
     venv = cache_dir().parent / "mplib-venv"
     py = venv / "bin" / "python"
-    ok = py.is_file() and subprocess.run([py, "-c", "import mplib"], capture_output=True).returncode == 0
+    ok = (
+        py.is_file()
+        and subprocess.run([py, "-c", "import mplib"], capture_output=True).returncode == 0
+    )
     if not ok:
         subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
         r = subprocess.run(
-            [venv / "bin" / "pip", "install", "-q", MPLIB, "numpy<2"], capture_output=True, text=True
+            [venv / "bin" / "pip", "install", "-q", MPLIB, "numpy<2"],
+            capture_output=True,
+            text=True,
         )
         if r.returncode:
             raise RuntimeError(f"pip install {MPLIB} 'numpy<2' failed: {r.stderr.strip()[-800:]}")
@@ -317,7 +340,11 @@ def mplib_job(scene, model, queries, budget: float, tmp: Path) -> dict:
         held = None
         if q["held"]:
             T = world.held_transform(q["held"], q.get("grasp"))
-            held = {"name": q["held"], "geom": geometry_json(scene.object(q["held"]).geometry), "T": T.tolist()}
+            held = {
+                "name": q["held"],
+                "geom": geometry_json(scene.object(q["held"]).geometry),
+                "T": T.tolist(),
+            }
         jobs.append({"start": q["start"], "goal": q["goal"], "resting": resting, "held": held})
     return {
         "urdf": str(urdf),
@@ -360,10 +387,16 @@ def main() -> None:
     ap.add_argument("--scenes", nargs="+", default=list(SPECS))
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3, 4])
     ap.add_argument("--budget", type=float, default=2.0)
-    ap.add_argument("--landed", default=None, help="a checkout of the landed code (e.g. /work/main)")
+    ap.add_argument(
+        "--landed", default=None, help="a checkout of the landed code (e.g. /work/main)"
+    )
     ap.add_argument("--mplib", action="store_true", help=f"also run {MPLIB} (venv of its own)")
     ap.add_argument("--planners", nargs="+", default=["RRTConnect"], help="our planners")
     ap.add_argument("--rates", action="store_true", help="state and edge checks/s")
+    ap.add_argument(
+        "--edge-steps", nargs="+", type=float, default=[None], help="our edge steps (rad)"
+    )
+    ap.add_argument("--no-zero", action="store_true", help="skip our runs without clearance")
     ap.add_argument("--worker", choices=["ours", "landed", "collect"], help=argparse.SUPPRESS)
     ap.add_argument("--seed", type=int, default=0, help=argparse.SUPPRESS)
     ap.add_argument("--input", help=argparse.SUPPRESS)
@@ -378,7 +411,9 @@ def main() -> None:
     from ltlmanip.robot import load_robot_spec
     from ltlmanip.scene import load_scene
 
-    print(f"# bench_motion: budget {args.budget:g} s, seeds {args.seeds}; uptime: {os.getloadavg()}")
+    print(
+        f"# bench_motion: budget {args.budget:g} s, seeds {args.seeds}; uptime: {os.getloadavg()}"
+    )
     py = None
     if args.mplib:
         try:
@@ -395,17 +430,23 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as t:
             tmp = Path(t)
             base = {"scene": str(path), "seed": 0, "budget": args.budget, "queries": queries}
+            variants = [(None, "")] if args.no_zero else [(None, ""), (0.0, " c=0")]
             for planner in args.planners:
-                for label, clearance in ((f"ours {planner}", None), (f"ours {planner} c=0", 0.0)):
-                    job = {**base, "planner": planner, "clearance": clearance}
-                    job["rates"] = args.rates and clearance is None and planner == args.planners[0]
-                    runs[label] = run_worker("ours", None, job)
+                for step in args.edge_steps:
+                    for clearance, tag in variants:
+                        label = f"ours {planner}{tag}" + (f" step {step:g}" if step else "")
+                        job = {**base, "planner": planner, "clearance": clearance}
+                        job["edge_step"] = step
+                        job["rates"] = args.rates and not runs
+                        runs[label] = run_worker("ours", None, job)
             if args.landed:
                 job = {**base, "planner": "RRTConnect", "clearance": None, "rates": args.rates}
                 runs["landed RRTConnect"] = run_worker("landed", args.landed, job)
             if py is not None:
                 try:
-                    runs["mplib RRTConnect"] = run_mplib(py, mplib_job(scene, model, queries, args.budget, tmp), tmp)
+                    runs["mplib RRTConnect"] = run_mplib(
+                        py, mplib_job(scene, model, queries, args.budget, tmp), tmp
+                    )
                 except (subprocess.CalledProcessError, ValueError) as err:
                     print(f"# mplib failed on {name}: {err}")
         ref = runs.get("mplib RRTConnect")
@@ -429,7 +470,9 @@ def main() -> None:
                 )
             )
             if "rates" in out:
-                rate_rows.append((name, label, out["rates"]["states_per_s"], out["rates"]["edges_per_s"]))
+                rate_rows.append(
+                    (name, label, out["rates"]["states_per_s"], out["rates"]["edges_per_s"])
+                )
     head = ("scene", "run", "queries", "solved", "dense fail", "median ms", "total s", "x mplib")
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))

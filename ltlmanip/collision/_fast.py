@@ -64,13 +64,13 @@ class SphereChecker(StateChecker):
         self._held_ids = np.arange(n_robot, len(self.sph_radius))
         pts, frames = np.concatenate(local), np.concatenate(frame)
         self._n_points = len(pts)
-        n_frames = len(self.model.A)
-        self._lift = np.zeros((n_frames * 4, len(pts)))
-        """Maps the flattened top rows of every frame to the sphere centres: row
-        ``4 f + j`` holds the homogeneous local centre's ``j`` for spheres on frame ``f``."""
-        cols = np.arange(len(pts))
-        for j in range(4):
-            self._lift[frames * 4 + j, cols] = pts[:, j] if j < 3 else 1.0
+        self._by_frame = []
+        """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame
+        (one small product per frame: a single product over all frames would be mostly
+        zeros, and large enough for a multi-threaded BLAS, slow on a busy machine)."""
+        for f in np.unique(frames).tolist():
+            on = frames == f
+            self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
         env = self.env
         self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
         self.body_c = np.array([x.pose[:3, 3] for x in env]).reshape(-1, 3)
@@ -122,8 +122,11 @@ class SphereChecker(StateChecker):
         the fitted spheres first, then each shape's bounding sphere centre, then the held
         object's origin."""
         m = len(F)
-        top = F[:, :, :3, :].transpose(0, 2, 1, 3).reshape(m * 3, -1)
-        return (top @ self._lift).reshape(m, 3, -1).transpose(0, 2, 1)
+        X = np.empty((m, self._n_points, 3))
+        for ids, Ph, f in self._by_frame:
+            W = F[:, f, :3, :].reshape(-1, 4) @ Ph
+            X[:, ids] = W.reshape(m, 3, -1).transpose(0, 2, 1)
+        return X
 
     def candidates(self, F: np.ndarray) -> list[dict[int, list]]:
         """FCL pairs the spheres cannot clear, per check kind (shape-body, self pair,
