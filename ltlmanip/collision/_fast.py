@@ -87,9 +87,15 @@ class SphereChecker(StateChecker):
 
     def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
         """The edge from ``q0`` (already known valid) to ``q1``, sampled every ``step``
-        (max joint change): a sparse batch first (most colliding edges fail there), then
-        the states in between as a second batch."""
-        Q = interpolate(q0, q1, step)[1:]
+        (max joint change), checked in batches (see :meth:`all_valid`)."""
+        return self.all_valid(interpolate(q0, q1, step)[1:])
+
+    def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
+        return self.all_valid(interpolate(q0, q1, resolution))
+
+    def all_valid(self, Q: np.ndarray) -> bool:
+        """Every configuration of ``Q`` valid: a sparse batch first (most colliding edges
+        fail there), then the configurations in between as a second batch."""
         if len(Q) <= 4 * COARSE_STRIDE:
             return self.first_invalid(Q) is None
         coarse = np.zeros(len(Q), dtype=bool)
