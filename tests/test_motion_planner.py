@@ -1,5 +1,7 @@
 """OmplQuery: whole edges go to one batch callback (our MotionValidator) when given."""
 
+import itertools
+
 import numpy as np
 
 from ltlmanip.motion import OmplQuery
@@ -32,7 +34,7 @@ def test_edges_are_checked_by_the_motion_callback():
         q.close()
     assert out.solved and edges
     path = np.array(out.path)
-    for a, b in zip(path[:-1], path[1:], strict=True):
+    for a, b in itertools.pairwise(path):
         assert not any(blocked(p) for p in np.linspace(a, b, 500))
     assert path[:, 1].min() < -0.8  # went round through the gap
 
