@@ -277,8 +277,9 @@ class OmplBackend:
             motion=self._motion(checker),
         )
 
-    def _motion(self, checker):
-        step = self.edge_step
+    def _motion(self, checker, step: float | None = None):
+        """Edge check for OMPL: one batch per edge, every ``step`` (default: edge_step)."""
+        step = step or self.edge_step
         return lambda a, b: checker.motion_valid(a, b, step)
 
     def _repair(self, checker, path):
@@ -308,7 +309,7 @@ class OmplBackend:
                 1.0,
                 planner="RRTConnect",
                 resolution=fine,
-                motion=self._motion(checker),
+                motion=self._motion(checker, DENSE_RESOLUTION),
             )
             spent += out.time
             if not out.solved:
