@@ -16,9 +16,11 @@
    link pairs our self-collision check skips). Runs are interleaved scene by scene.
 3. Every returned path is re-checked densely (0.002 rad, FCL, zero clearance) by this
    tree's reference checker; the table counts the paths that fail.
-4. ``--rates``: state checks/s (single configurations, uniform in the joint box) and
+4. ``--rates``: state checks/s (single configurations, uniform in the joint box),
    edge checks/s (edges of 0.3 rad from each query's start, as each planner checks
-   them) in each query's world, this tree against the landed code.
+   them) and states/s of the free ones among those edges checked densely as one batch
+   (what the broad phase clears), in each query's world, this tree against the landed
+   code.
 
 Times are wall-clock medians per query; the machine may be shared (see ``uptime``).
 """
@@ -144,8 +146,8 @@ def rates(backend, job) -> dict:
     rng = np.random.default_rng(0)
     m = backend.model
     states = edges = 0
-    t_state = t_edge = 0.0
-    edge_states = 0
+    t_state = t_edge = t_free = 0.0
+    edge_states = free = 0
     for q in job["queries"]:
         w = world_of(q)
         checker = world.fast_checker(w) if fast else world.checker(w)
@@ -173,7 +175,19 @@ def rates(backend, job) -> dict:
                         break
         t_edge += time.perf_counter() - t0
         edges += len(ends)
-    return {"states_per_s": states / t_state, "edges_per_s": edges / t_edge}
+        # free dense edges (0.002 rad) as one batch each: the broad phase clears them
+        dense = [np.linspace(start, e, 151) for e in ends]
+        dense = [Q for Q in dense if checker.first_invalid(Q) is None]
+        t0 = time.perf_counter()
+        for Q in dense:
+            checker.first_invalid(Q)
+        t_free += time.perf_counter() - t0
+        free += sum(len(Q) for Q in dense)
+    return {
+        "states_per_s": states / t_state,
+        "edges_per_s": edges / t_edge,
+        "free_batch_states_per_s": free / t_free if t_free else float("nan"),
+    }
 
 
 def run_worker(kind: str, path: str | None, job: dict) -> dict:
@@ -480,10 +494,10 @@ def main() -> None:
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]:.1f} | {r[6]:.2f} | {r[7]} |")
     if rate_rows:
         print()
-        print("| scene | run | state checks/s | edge checks/s |")
-        print("|---|---|---|---|")
+        print("| scene | run | state checks/s | edge checks/s | free-edge batch states/s |")
+        print("|---|---|---|---|---|")
         for r in rate_rows:
-            print(f"| {r[0]} | {r[1]} | {r[2]:.0f} | {r[3]:.0f} |")
+            print(f"| {r[0]} | {r[1]} | {r[2]:.0f} | {r[3]:.0f} | {r[4]:.0f} |")
     print(f"# uptime at end: {os.getloadavg()}")
 
 
