@@ -2,6 +2,7 @@
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, interpolate
 from ltlmanip.collision._clearance import gripper_clearance, support_clearance
+from ltlmanip.collision._fast import SphereChecker
 from ltlmanip.collision._self import checked_pairs
 from ltlmanip.collision._world import Allowance, CollisionWorld
 
@@ -9,6 +10,7 @@ __all__ = [
     "DENSE_RESOLUTION",
     "Allowance",
     "CollisionWorld",
+    "SphereChecker",
     "StateChecker",
     "checked_pairs",
     "gripper_clearance",
