@@ -103,7 +103,7 @@ def collect_worker(scene_name: str, seed: int, path: Path) -> None:
 
 
 def world_of(q: dict):
-    from ltlmanip.synergy import WorldState
+    from ltlmanip.world import WorldState
 
     held = q["held"]
     return WorldState(
@@ -116,7 +116,7 @@ def worker(args) -> None:
     """Plan the queries of ``--input`` with the ltlmanip on sys.path; write ``--output``."""
     from ltlmanip.motion import build_backend
     from ltlmanip.scene import load_scene
-    from ltlmanip.synergy import MotionQuery, MotionStatus
+    from ltlmanip.world import MotionQuery, MotionStatus
 
     job = json.loads(Path(args.input).read_text())
     scene = load_scene(job["scene"])

@@ -23,7 +23,7 @@ from ltlmanip.scene import (
     Sphere,
     load_scene,
 )
-from ltlmanip.synergy import WorldState
+from ltlmanip.world import WorldState
 
 SCENES = sorted(Path(__file__).resolve().parents[1].glob("scenes/*.toml"))
 

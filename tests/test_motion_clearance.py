@@ -15,7 +15,7 @@ from ltlmanip.geometry import Pose
 from ltlmanip.motion import build_backend
 from ltlmanip.robot import link_pose, load_robot_spec
 from ltlmanip.scene import Box, Obstacle, PlannerSettings, load_scene
-from ltlmanip.synergy import MotionQuery, MotionStatus, WorldState
+from ltlmanip.world import MotionQuery, MotionStatus, WorldState
 
 ROOT = Path(__file__).resolve().parents[1]
 EMPTY = WorldState((), None)

@@ -21,7 +21,7 @@ from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
 from ltlmanip.robot import frames_batch
-from ltlmanip.synergy import WorldState
+from ltlmanip.world import WorldState
 
 COARSE_STRIDE = 8
 """An edge of many states is checked every this many states first."""
