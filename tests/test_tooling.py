@@ -179,3 +179,42 @@ def test_packages_form_layers_without_import_cycles():
                     f"(layer {LAYERS.get(target)})"
                 )
     assert not upward, "imports that do not go down a layer:\n" + "\n".join(upward)
+
+
+def _records(tree: ast.AST) -> dict[str, int]:
+    """Dataclasses and NamedTuples defined in ``tree`` -> their number of fields."""
+    out = {}
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.ClassDef):
+            continue
+        decorated = any("dataclass" in ast.unparse(d) for d in node.decorator_list) or any(
+            ast.unparse(b).endswith("NamedTuple") for b in node.bases
+        )
+        if decorated:
+            fields = [s for s in node.body if isinstance(s, ast.AnnAssign)]
+            fields = [s for s in fields if "ClassVar" not in ast.unparse(s.annotation)]
+            out[node.name] = len(fields)
+    return out
+
+
+def test_records_with_more_than_four_fields_are_built_by_keyword():
+    """STYLE.md 11: ``Plan(status=..., ...)``, not ``Plan(status, inputs, ...)``."""
+    paths = sorted((ROOT / "ltlmanip").rglob("*.py"))
+    trees = {path: ast.parse(path.read_text(), filename=str(path)) for path in paths}
+    wide = {name for tree in trees.values() for name, n in _records(tree).items() if n > 4}
+    found = []
+    for path, tree in trees.items():
+        foreign = {  # names this module takes from other libraries (rich's Progress, ...)
+            a.asname or a.name
+            for n in ast.walk(tree)
+            if isinstance(n, ast.ImportFrom) and not (n.module or "").startswith("ltlmanip")
+            for a in n.names
+        }
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Call) or not node.args:
+                continue
+            func = node.func
+            name = func.id if isinstance(func, ast.Name) else getattr(func, "attr", None)
+            if name in wide and name not in foreign and len(node.args) > 1:
+                found.append(f"{path.relative_to(ROOT)}:{node.lineno}: {name}(...)")
+    assert not found, "records built from positional arguments:\n" + "\n".join(found)
