@@ -99,11 +99,17 @@ class CollisionWorld:
         return Body(name, placed(geom, T), T[:3, 3], world_half_extents(half, T))
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
-        """Obstacles an object resting at ``location`` touches (it may touch them)."""
+        """Obstacles an object resting at ``location`` touches or is within 1 um of (it may
+        touch them; FCL's collide misses some exact contacts that its distance reports)."""
         key = (obj, location)
         if key not in self._supports:
             body = self.object_body(obj, location)
-            self._supports[key] = tuple(o.name for o in self.obstacles if collide(body.obj, o.obj))
+            self._supports[key] = tuple(
+                o.name
+                for o in self.obstacles
+                if collide(body.obj, o.obj)
+                or fcl.distance(body.obj, o.obj, fcl.DistanceRequest(), fcl.DistanceResult()) < 1e-6
+            )
         return self._supports[key]
 
     def env_bodies(self, world: WorldState, *, without: Set[str] = frozenset()) -> list[Body]:
