@@ -145,7 +145,6 @@ def rotvec(R_target, R, out, at):
             if E[d, d] > E[i, i]:
                 i = d
         nrm = 0.0
-        dot = 0.0
         for d in range(3):
             x = 0.5 * (E[d, i] + E[i, d]) - (c if d == i else 0.0)
             out[at + d] = x
