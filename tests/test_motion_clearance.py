@@ -75,6 +75,8 @@ def test_dense_recheck_keeps_the_clearance_on_planned_paths():
         r = b.plan(MotionQuery(START, goal, EMPTY), 5.0)
         assert r.status is MotionStatus.SOLVED, r.message
         assert b.check_path(r.path, EMPTY, clearance=0.01, reference=True) is None
+        checked, narrow = b.check_stats()
+        assert checked > len(r.path) and 0 <= narrow < checked
 
 
 def scene_text(tmp_path, planner_lines: str) -> Path:

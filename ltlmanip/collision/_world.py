@@ -197,6 +197,11 @@ class CollisionWorld:
             self._fast[key] = SphereChecker(self, world, allow, margin)
         return self._fast[key]
 
+    def check_counts(self) -> tuple[int, int]:
+        """(configurations checked, of them sent to FCL) by the fast checkers so far."""
+        fast = self._fast.values()
+        return sum(c.states for c in fast), sum(c.narrow for c in fast)
+
     def link_objects(self) -> list[fcl.CollisionObject]:
         return [fcl.CollisionObject(link_geometry(s), fcl.Transform()) for s in self.model.shapes]
 

@@ -361,8 +361,7 @@ class OmplBackend:
 
     def check_stats(self) -> tuple[int, int]:
         """(configurations checked, of them sent to FCL) by the planner's checkers so far."""
-        fast = self.world._fast.values()
-        return sum(c.states for c in fast), sum(c.narrow for c in fast)
+        return self.world.check_counts()
 
     def ee_pose(self, config: Config) -> Pose:
         return pose_from_matrix(link_pose(self.model, config))
