@@ -125,7 +125,7 @@ def worker(args) -> None:
     if job.get("edge_step"):
         backend.edge_step = job["edge_step"]
     results = []
-    for q in job["queries"]:
+    for q in [] if job.get("rates_only") else job["queries"]:
         query = MotionQuery(tuple(q["start"]), tuple(q["goal"]), world_of(q))
         t0 = time.perf_counter()
         r = backend.plan(query, job["budget"], resume=False, reuse=False)
@@ -411,6 +411,7 @@ def main() -> None:
         "--edge-steps", nargs="+", type=float, default=[None], help="our edge steps (rad)"
     )
     ap.add_argument("--no-zero", action="store_true", help="skip our runs without clearance")
+    ap.add_argument("--rates-only", action="store_true", help="only the check rates")
     ap.add_argument("--worker", choices=["ours", "landed", "collect"], help=argparse.SUPPRESS)
     ap.add_argument("--seed", type=int, default=0, help=argparse.SUPPRESS)
     ap.add_argument("--input", help=argparse.SUPPRESS)
@@ -441,6 +442,14 @@ def main() -> None:
         scene = load_scene(path)
         model = load_robot_spec(scene.robot)
         runs: dict[str, dict] = {}
+        if args.rates_only:
+            job = {"scene": str(path), "seed": 0, "budget": 0, "queries": queries}
+            job.update(planner="RRTConnect", clearance=None, rates=True, rates_only=True)
+            for label, where in (("ours", None), ("landed", args.landed)):
+                if label == "ours" or where:
+                    r = run_worker(label, where, job)["rates"]
+                    rate_rows.append((name, label, *r.values()))
+            continue
         with tempfile.TemporaryDirectory() as t:
             tmp = Path(t)
             base = {"scene": str(path), "seed": 0, "budget": args.budget, "queries": queries}
@@ -488,8 +497,9 @@ def main() -> None:
                     (name, label, out["rates"]["states_per_s"], out["rates"]["edges_per_s"])
                 )
     head = ("scene", "run", "queries", "solved", "dense fail", "median ms", "total s", "x mplib")
-    print("| " + " | ".join(head) + " |")
-    print("|" + "---|" * len(head))
+    if rows:
+        print("| " + " | ".join(head) + " |")
+        print("|" + "---|" * len(head))
     for r in rows:
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]:.1f} | {r[6]:.2f} | {r[7]} |")
     if rate_rows:
