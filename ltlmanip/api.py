@@ -56,6 +56,9 @@ class PlanOptions:
     """Bound of ``search='wastar'``: guides cost at most this x the minimum (default 2)."""
     max_memory: float | None = DEFAULT_MAX_MEMORY
     """Memory budget of each product search in bytes (None: no limit)."""
+    clearance: float | None = None
+    """Metres kept between the robot (and what it holds) and everything else in free
+    motion (None: the scene's ``[planner] clearance``)."""
     loop: LoopConfig | None = None
     """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the
     defaults. Its budgets are replaced by ``query_time`` / ``time_limit`` as resolved."""
@@ -70,7 +73,12 @@ def open_backend(problem: Problem, options: PlanOptions = PlanOptions()) -> Moti
         raise SceneError(scene.path or scene.name, "robot", "no [robot]; use --task-only")
     from ltlmanip.motion import build_backend
 
-    return build_backend(scene, planner=options.planner or scene.planner.planner, seed=options.seed)
+    return build_backend(
+        scene,
+        planner=options.planner or scene.planner.planner,
+        seed=options.seed,
+        clearance=options.clearance,
+    )
 
 
 def plan_files(
@@ -131,6 +139,7 @@ def plan_problem(
         backend = open_backend(problem, options)
     try:
         backend.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
+        settings = replace(settings, clearance=backend.clearance)  # a given backend's own
         # the loop times each segment it solves, so the plan's trajectories pass validation
         timer = MotionTimer(problem.scene, backend)
         loop = SynergyLoop(
@@ -166,5 +175,6 @@ def _settings(problem: Problem, options: PlanOptions) -> RunSettings:
         query_time=options.query_time or scene_settings.query_time,
         time_limit=options.time_limit or scene_settings.time_limit,
         task_only=options.task_only,
+        clearance=scene_settings.clearance if options.clearance is None else options.clearance,
         switches=options.loop,
     )

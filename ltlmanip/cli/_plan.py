@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import click
@@ -157,9 +156,6 @@ def plan(
 
     # Inputs first, then the outputs, both before any planning.
     problem = load_problem(scene, spec)
-    if clearance is not None:  # the backend reads it from the scene's [planner]
-        settings = replace(problem.scene.planner, clearance=clearance)
-        problem = replace(problem, scene=replace(problem.scene, planner=settings))
     out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
     if html is not None:
         check_output(html, force=force, alternative="--html OTHER.html")
@@ -172,6 +168,7 @@ def plan(
         seed=seed,
         weight=weight,
         max_memory=memory,
+        clearance=clearance,
     )
     # One backend (robot, collision world, pre-image cache) serves planning and the
     # validation after it; the validator rebuilds every world from its own replay.

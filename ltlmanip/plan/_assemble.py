@@ -39,6 +39,8 @@ class RunSettings:
     """Global time limit in seconds."""
     task_only: bool
     """Only the first guide was computed."""
+    clearance: float
+    """Metres kept in free motion (the validator checks the plan's trajectories with it)."""
     switches: LoopConfig | None = None
     """The loop's switches when the caller gave them (recorded only then)."""
 
@@ -52,6 +54,7 @@ class RunSettings:
             "query_time": self.query_time,
             "time_limit": self.time_limit,
             "task_only": self.task_only,
+            "clearance": self.clearance,
         }
         if self.switches is not None:
             s = self.switches

@@ -49,6 +49,8 @@ class _Replay:
         """The replay's own world, stepped by each action (never read from the plan)."""
         self.q: Config | None = None if checker is None else tuple(checker.start_config)
         self.waypoints = 0
+        self.clearance = float(plan.options.get("clearance", 0.0))
+        """Metres the plan keeps in free motion (plans before it kept none)."""
 
     def letter(self) -> tuple:
         return self.world.letter(self.scene, self.dfa.propositions)
@@ -203,8 +205,15 @@ class _Replay:
             )
 
     def collision_free(self, where: str, Q: np.ndarray, world, *, dense: bool, **allowance):
-        """Dense samples checked one by one, or (``dense`` False) a polyline edge by edge."""
+        """Dense samples checked one by one, or (``dense`` False) a polyline edge by edge.
+
+        Free motion keeps the plan's clearance; a grasp/place approach (an ``allowance``)
+        is checked for contact. FCL alone judges (``reference``): nothing of the
+        planner's broad phase is used.
+        """
         assert self.checker is not None
+        allowance["clearance"] = 0.0 if allowance else self.clearance
+        allowance["reference"] = True
         if not dense:
             problem = self.checker.check_path(tuple(map(tuple, Q)), world, **allowance)
             if problem:

@@ -88,6 +88,9 @@ class MotionBackend(Protocol):
     """Per planning joint, from the URDF (rad/s or m/s)."""
     joint_limits: tuple[tuple[float, float], ...]
     """(lower, upper) per planning joint, from the URDF."""
+    clearance: float
+    """Metres kept between the robot (and what it holds) and everything else in free
+    motion; grasp/place approaches are checked for contact only."""
 
     @property
     def acceleration_limits(self) -> tuple[float, ...]:
@@ -128,12 +131,16 @@ class MotionBackend(Protocol):
         *,
         touches: str | None = None,
         support: str | None = None,
+        clearance: float | None = None,
+        reference: bool = False,
     ) -> str | None:
         """Dense independent re-validation; None if valid, else what failed and where.
 
         A grasp/place controller may let the gripper ``touches`` the object at rest
         it grasps/releases, and the held object touch the ``support`` of the
-        location it is lifted from / set down at.
+        location it is lifted from / set down at. ``clearance`` is the margin kept
+        (None: :attr:`clearance` in free motion, 0 with ``touches`` or ``support``);
+        ``reference`` checks with FCL alone, sharing none of the planner's broad phase.
         """
         ...
 
@@ -144,9 +151,11 @@ class MotionBackend(Protocol):
         *,
         touches: str | None = None,
         support: str | None = None,
+        clearance: float | None = None,
+        reference: bool = False,
     ) -> int | None:
         """Index of the first invalid of densely sampled ``configs`` (shape (m, n_joints)),
-        or None; ``touches`` and ``support`` as for :meth:`check_path`."""
+        or None; the keywords as for :meth:`check_path`."""
         ...
 
     def close(self) -> None:
