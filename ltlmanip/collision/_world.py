@@ -84,13 +84,13 @@ class CollisionWorld:
             form, dims = body_form(ob.geometry)
             self.obstacles.append(
                 Body(
-                    ob.name,
-                    placed(geom, T),
-                    T[:3, 3],
-                    world_half_extents(half, T),
-                    T,
-                    form,
-                    dims,
+                    name=ob.name,
+                    obj=placed(geom, T),
+                    center=T[:3, 3],
+                    half=world_half_extents(half, T),
+                    pose=T,
+                    form=form,
+                    dims=dims,
                 )
             )
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
@@ -146,7 +146,15 @@ class CollisionWorld:
         geom, _, half = self.object_geom[name]
         T = self.scene.location(location).pose.matrix()
         form, dims = self.object_form[name]
-        return Body(name, placed(geom, T), T[:3, 3], world_half_extents(half, T), T, form, dims)
+        return Body(
+            name=name,
+            obj=placed(geom, T),
+            center=T[:3, 3],
+            half=world_half_extents(half, T),
+            pose=T,
+            form=form,
+            dims=dims,
+        )
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
         """Obstacles an object resting at ``location`` touches or is within 1 um of (it may

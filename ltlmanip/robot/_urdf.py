@@ -273,31 +273,19 @@ class _Builder:
             T = T_fl @ origin
             if g.box is not None:
                 size = tuple(float(v) for v in g.box.size)
-                out.append(
-                    LinkShape(name, "box", size, frame, T, 0.5 * float(np.linalg.norm(size)))
-                )
+                radius = 0.5 * float(np.linalg.norm(size))
+                out.append(_shape(name, "box", size, frame, T, radius))
             elif g.cylinder is not None:
                 r, length = float(g.cylinder.radius), float(g.cylinder.length)
-                out.append(
-                    LinkShape(name, "cylinder", (r, length), frame, T, math.hypot(r, length / 2))
-                )
+                radius = math.hypot(r, length / 2)
+                out.append(_shape(name, "cylinder", (r, length), frame, T, radius))
             elif g.sphere is not None:
                 r = float(g.sphere.radius)
-                out.append(LinkShape(name, "sphere", (r,), frame, T, r))
+                out.append(_shape(name, "sphere", (r,), frame, T, r))
             elif g.mesh is not None:
                 verts, faces = self.load_mesh(name, g.mesh)
-                out.append(
-                    LinkShape(
-                        name,
-                        "mesh",
-                        (),
-                        frame,
-                        T,
-                        float(np.linalg.norm(verts, axis=1).max()),
-                        verts,
-                        faces,
-                    )
-                )
+                radius = float(np.linalg.norm(verts, axis=1).max())
+                out.append(_shape(name, "mesh", (), frame, T, radius, verts, faces))
         return out
 
     def resolve(self, link: str, uri: str) -> Path:
@@ -335,3 +323,17 @@ def _motion(kind: str, axis: np.ndarray, value: float) -> np.ndarray:
         K = _skew(axis)
         T[:3, :3] = np.eye(3) + math.sin(value) * K + (1 - math.cos(value)) * K @ K
     return T
+
+
+def _shape(link, kind, params, frame, T, radius, vertices=None, faces=None) -> LinkShape:
+    """A :class:`LinkShape` (built by keyword: it has eight fields)."""
+    return LinkShape(
+        link=link,
+        kind=kind,
+        params=params,
+        frame=frame,
+        T_frame_shape=T,
+        radius=radius,
+        vertices=vertices,
+        faces=faces,
+    )
