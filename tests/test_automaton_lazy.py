@@ -15,6 +15,7 @@ def test_discovers_states_on_demand():
     assert lazy.state_label(lazy.rejecting) == "false" and lazy.num_states == 2
     s = lazy.step(lazy.initial, ["a@x"])
     assert lazy.size == 2 and lazy.state_label(s) == "F b@x"
+    assert lazy.residual(s) == parse("F b@x")
     assert lazy.step_mask(lazy.initial, 0b01) == s  # memo
     t = lazy.step_mask(s, 0b10)
     assert lazy.is_accepting(t) and not lazy.is_rejecting(t)

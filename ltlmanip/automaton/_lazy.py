@@ -58,7 +58,12 @@ class LazyDfa(MemoStepping):
 
     def state_label(self, state: int) -> str:
         """The residual formula of ``state``."""
-        return str(self._terms.to_formula(self._states[state]))
+        return str(self.residual(state))
+
+    def residual(self, state: int) -> ltl.Formula:
+        """The residual obligation of ``state`` (co-safe, in negation normal form): what a
+        heuristic may split, e.g. a conjunction of eventualities into one per object."""
+        return self._terms.to_formula(self._states[state])
 
     def _fill(self, state: int, mask: int) -> int:
         dst = self._state(progress(self._terms, self._states[state], mask))
