@@ -74,7 +74,11 @@ def child(scene: str, config: str, seed: int, time_limit: float) -> dict:
         its, status = plan.iterations, plan.status.value
         task = plan.totals.task_time
         complete = plan.status is PlanStatus.COMPLETE  # a partial plan is cut short
-        valid = validate_plan(problem.scene, problem.dfa, plan, backend).ok if complete else None
+        valid = (
+            validate_plan(problem.scene, problem.dfa, plan, backend, formula=problem.formula).ok
+            if complete
+            else None
+        )
     finally:
         backend.close()
     return {

@@ -65,5 +65,5 @@ def test_the_loop_plans_a_refused_segment_again_and_the_plan_validates(problem, 
     refused = [c for it in plan.iterations for c in it.weight_changes if c["status"] == "refused"]
     assert refused
     with build_backend(problem.scene) as checker:
-        report = validate_plan(problem.scene, problem.dfa, plan, checker)
+        report = validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula)
     assert report.ok, report.findings

@@ -31,7 +31,7 @@ def plan_and_validate(scene, spec, **options):
     plan = plan_problem(problem, PlanOptions(**options))
     assert plan.status is PlanStatus.COMPLETE, plan.diagnostics
     with build_backend(problem.scene) as checker:
-        report = validate_plan(problem.scene, problem.dfa, plan, checker)
+        report = validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula)
         robot = problem.scene.robot
         velocity = np.asarray(checker.velocity_limits) * robot.velocity_scale
         acceleration = np.asarray(checker.acceleration_limits) * robot.acceleration_scale
@@ -102,7 +102,7 @@ def test_feedback_learns_to_avoid_the_walled_off_location(tmp_path):
     assert places(plan) == [("can", "B")]
     problem = load_problem(scene, tmp_path / "goal.ltl")
     with build_backend(problem.scene) as checker:
-        assert validate_plan(problem.scene, problem.dfa, plan, checker).ok
+        assert validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula).ok
 
 
 def test_first_guide_prefers_the_walled_off_location(tmp_path):

@@ -222,7 +222,7 @@ def _report(result, out: Path, *, quiet: bool) -> None:
 def _validate(problem, result, backend, out, *, quiet: bool) -> None:
     from ltlmanip.plan import validate_plan
 
-    report = validate_plan(problem.scene, problem.dfa, result, backend)
+    report = validate_plan(problem.scene, problem.dfa, result, backend, formula=problem.formula)
     if not report.ok:
         lines = "\n".join(f"  {f}" for f in report.findings)
         raise PlanInvalidError(f"{out} failed its independent validation:\n{lines}")

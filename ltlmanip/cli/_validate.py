@@ -45,7 +45,7 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
 
         checker = build_backend(problem.scene)
     try:
-        report = validate_plan(problem.scene, problem.dfa, plan, checker)
+        report = validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula)
     finally:
         if checker is not None:
             checker.close()

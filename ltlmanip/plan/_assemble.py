@@ -68,8 +68,6 @@ def task_only_plan(
     problem: Problem, result: SearchResult, settings: RunSettings, t0: float
 ) -> Plan:
     """The first guide as a plan without trajectories."""
-    from ltlmanip.synergy import world_of
-
     guide, stats = result.guide, result.stats
     assert guide is not None
     iteration = IterationStats(
@@ -86,18 +84,20 @@ def task_only_plan(
         cached=0,
         infeasible=0,
     )
-    names = tuple(o.name for o in problem.scene.objects)
-    actions = tuple(
-        PlanAction(
-            kind=a.kind,
-            obj=a.obj,
-            location=a.location,
-            source=a.source,
-            trajectory=None,
-            placements=world_of(names, guide.states[a.start]).placements,
+    world = World.initial((o.name, o.initial) for o in problem.scene.objects)
+    actions = []
+    for a in guide.actions:
+        actions.append(
+            PlanAction(
+                kind=a.kind,
+                obj=a.obj,
+                location=a.location,
+                source=a.source,
+                trajectory=None,
+                placements=_resting(world, a.kind, a.obj),
+            )
         )
-        for a in guide.actions
-    )
+        world = world.apply(a.kind, a.obj, a.location)
     word, run = replay_word(problem, actions)
     totals = Totals(
         dfa_size=problem.dfa.size,
@@ -111,7 +111,7 @@ def task_only_plan(
         status=PlanStatus.TASK_ONLY,
         inputs=problem.inputs,
         options=settings.options(),
-        actions=actions,
+        actions=tuple(actions),
         word=word,
         dfa_run=run,
         iterations=(iteration,),
@@ -148,7 +148,7 @@ def assemble_plan(
                 location=a.location,
                 source=None,
                 trajectory=trajectory,
-                placements=tuple(o for o in world.placements if o[0] != a.obj),
+                placements=_resting(world, a.kind, a.obj),
                 grasp=item.grasp,
             )
         )
@@ -181,6 +181,14 @@ def assemble_plan(
         totals=totals,
         diagnostics=diagnostics,
     )
+
+
+def _resting(world: World, kind: str, obj: str | None) -> tuple[tuple[str, str], ...]:
+    """``PlanAction.placements``: the objects at rest during the action (a grasp's or
+    place's own object is in transit)."""
+    if kind in ("grasp", "place"):
+        return tuple(o for o in world.placements if o[0] != obj)
+    return world.placements
 
 
 def _motion(item: SolvedSegment, world: World, timer: MotionTimer) -> PlanAction:

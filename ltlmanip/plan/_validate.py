@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ltlmanip import ltl
+from ltlmanip.automaton import Dfa
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
 from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, dense
@@ -42,8 +44,9 @@ class ValidationReport:
 
 
 class _Replay:
-    def __init__(self, scene: Scene, dfa, plan: Plan, checker: MotionBackend | None):
+    def __init__(self, scene: Scene, dfa, plan: Plan, checker: MotionBackend | None, formula=None):
         self.scene, self.dfa, self.plan, self.checker = scene, dfa, plan, checker
+        self.formula = formula
         self.findings: list[str] = []
         self.world = World.initial((o.name, o.initial) for o in scene.objects)
         """The replay's own world, stepped by each action (never read from the plan)."""
@@ -69,13 +72,23 @@ class _Replay:
             state = self.dfa.step(state, letter)
             run.append(state)
         accepted = self.dfa.is_accepting(state)
+        if self.formula is not None:  # the spec itself, evaluated on the word: no automaton
+            holds = ltl.evaluate(self.formula, letters)
+            if holds != accepted:
+                self.fail(
+                    "word",
+                    f"the DFA {'accepts' if accepted else 'rejects'} the replayed word but the "
+                    f"formula {'holds' if holds else 'does not hold'} on it (a bug in ltlmanip)",
+                )
+            accepted = accepted and holds
         if not accepted:
             self.fail(
                 "word", f"the replayed word ends in DFA state {state}, which is not accepting"
             )
         if tuple(letters) != tuple(tuple(x) for x in self.plan.word):
             self.fail("word", "the plan's word differs from the word of the replay")
-        if tuple(run) != tuple(self.plan.dfa_run):
+        # a lazy DFA numbers its states as it meets them: only a minimal one's run compares
+        if isinstance(self.dfa, Dfa) and tuple(run) != tuple(self.plan.dfa_run):
             self.fail(
                 "dfa_run",
                 f"the plan's DFA run {list(self.plan.dfa_run)} differs from the replay's {run}",
@@ -267,8 +280,20 @@ class _Replay:
         return best[2], best[0], best[1]
 
 
-def validate_plan(scene: Scene, dfa, plan: Plan, checker: MotionBackend | None) -> ValidationReport:
-    """Replay ``plan`` in ``scene``; ``checker`` None checks the task level only."""
+def validate_plan(
+    scene: Scene,
+    dfa,
+    plan: Plan,
+    checker: MotionBackend | None,
+    *,
+    formula: ltl.Formula | None = None,
+) -> ValidationReport:
+    """Replay ``plan`` in ``scene``; ``checker`` None checks the task level only.
+
+    The replayed word must be accepted by ``dfa`` and, given the spec's co-safe
+    ``formula``, satisfy it by direct evaluation (no automaton). The plan's DFA run
+    is compared with the replay's when ``dfa`` is a minimal :class:`Dfa`.
+    """
     if checker is None and plan.status is not PlanStatus.TASK_ONLY:
         raise ValueError("a motion plan needs a collision checker to validate")
-    return _Replay(scene, dfa, plan, checker).run()
+    return _Replay(scene, dfa, plan, checker, formula).run()
