@@ -66,13 +66,18 @@ class Run:
     note: str = ""
 
 
-def run_process(cmd: list[str], cap: float, cwd: Path) -> tuple[int | None, str, float, float]:
-    """(exit code or None if killed at the cap, stdout+stderr, seconds, peak RSS MB)."""
+def run_process(
+    cmd: list[str], cap: float, cwd: Path, env: dict | None = None
+) -> tuple[int | None, str, float, float]:
+    """(exit code or None if killed at the cap, stdout+stderr, seconds, peak RSS MB).
+
+    The process runs in a session of its own, killed whole at the cap (nothing it
+    started outlives it); ``env`` defaults to :data:`USER_ENV`."""
     out = cwd / "out.txt"
     with out.open("w") as sink:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=sink, stderr=subprocess.STDOUT,
-                                start_new_session=True, env=USER_ENV)  # fmt: skip
+                                start_new_session=True, env=env or USER_ENV)  # fmt: skip
         killed = threading.Event()
 
         def kill() -> None:

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import subprocess
 import sys
 import tempfile
 import time
@@ -29,28 +28,28 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+sys.path.insert(0, str(ROOT / "bench"))
+
 from _rearrangement import (  # noqa: E402
     eventually_spec,
     final_spec,
     ordered_spec,
     rearrangement_scene,
 )
+from bench_clutter import USER_ENV, run_process  # noqa: E402
 
 LTLMANIP = [sys.executable, "-m", "ltlmanip.cli.main"]
 
 
 def run(argv: list[str], tree: Path, timeout: float) -> tuple[str, float | None, int | None]:
-    """(status, seconds, peak KB) of one whole process with ``PYTHONPATH=tree``."""
-    env = dict(os.environ, PYTHONPATH=str(tree))
-    cmd = ["/usr/bin/time", "-f", "%e %M", *LTLMANIP, *argv]
-    try:
-        proc = subprocess.run(
-            cmd, env=env, cwd=tree, capture_output=True, text=True, timeout=timeout
-        )
-    except subprocess.TimeoutExpired:
+    """(status, seconds, peak KB) of one whole process with ``PYTHONPATH=tree``, killed
+    with all it started at ``timeout`` (bench_clutter's :func:`run_process`)."""
+    env = dict(USER_ENV, PYTHONPATH=str(tree))
+    with tempfile.TemporaryDirectory() as tmp:
+        code, _, seconds, peak_mb = run_process([*LTLMANIP, *argv], timeout, Path(tmp), env)
+    if code is None:
         return f">{timeout:g}s", None, None
-    seconds, kb = proc.stderr.strip().splitlines()[-1].split()
-    return f"exit {proc.returncode}", float(seconds), int(kb)
+    return f"exit {code}", seconds, round(peak_mb * 1024)
 
 
 def cell(result: tuple[str, float | None, int | None]) -> str:
