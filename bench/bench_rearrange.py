@@ -141,6 +141,8 @@ def main() -> None:
     ap.add_argument("--abstraction", choices=("manip", "naive"), default="manip")
     ap.add_argument("--no-fd", dest="fd", action="store_false")
     ap.add_argument("--no-lmcut", dest="lmcut", action="store_false")
+    ap.add_argument("--fd-max-k", type=int, default=100,
+                    help="skip the export and FD above this k (the export is slow)")  # fmt: skip
     ap.add_argument("--write", type=Path, default=None, help="only write the files there")
     args = ap.parse_args()
     if args.write is not None:
@@ -175,7 +177,10 @@ def main() -> None:
                         name: ours(scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp)
                         for name in args.searches
                     }
-                    if args.fd:
+                    if args.fd and k > args.fd_max_k:
+                        skipped = Run(None, None, math.nan, 0.0, "skipped")
+                        runs.update(dict.fromkeys(cols[len(args.searches) :], skipped))
+                    elif args.fd:
                         runs["export-pddl"], out = export(scene, spec, args.cap, tmp)
                         for name, search in (("FD LM-cut", LMCUT), ("FD lazy FF", LAZY_FF)):
                             if name == "FD LM-cut" and not args.lmcut:

@@ -37,7 +37,7 @@ from ltlmanip.planning._budget import (
     check_search,
     problem_size,
 )
-from ltlmanip.planning._expand import Successor, product_edges
+from ltlmanip.planning._expand import Successors, product_step
 from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._objects import ObjectModel
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
@@ -96,7 +96,7 @@ class SharedSearch:
             self.objects = ObjectModel(abstraction, dfa)  # type: ignore[arg-type]
         else:
             self.heuristic = ProductHeuristic(abstraction, dfa, limits)
-        self.successors: dict[int, list[Successor]] = {}
+        self.successors: dict[int, Successors] = {}
         """Expanded abstraction node -> its successors."""
         self.cached = 0
         """Successor entries held in :attr:`successors` (for the memory budget)."""
@@ -111,16 +111,16 @@ class SharedSearch:
             rows.append(h.state_index[self.product.states[len(rows)]] * h.num_nodes)
         return rows[q]
 
-    def expand(self, u: int) -> list[Successor]:
+    def expand(self, u: int) -> Successors:
         abstraction = self.abstraction
-        shift, pair_of = abstraction.letter_shift, abstraction.pair_of
-        if self.heuristic is None:
-            out = [(v, w, v >> shift, 0, pair_of(u, v)) for v, w in abstraction.successors(u)]
-        else:
-            alpha = self.heuristic.alpha
-            out = [
-                (v, w, v >> shift, alpha(v), pair_of(u, v)) for v, w in abstraction.successors(u)
+        shift, pair_of, qb = abstraction.letter_shift, abstraction.pair_of, Q_BITS
+        alpha = self.heuristic.alpha if self.heuristic is not None else lambda v: 0
+        out = tuple(
+            [
+                (v << qb, w, (v >> shift) << qb, alpha(v), pair_of(u, v))
+                for v, w in abstraction.successors(u)
             ]
+        )
         self.successors[u] = out
         self.cached += len(out)
         return out
@@ -224,6 +224,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
     prod = shared.product
     cache, expand, row = shared.successors, shared.expand, shared.row
     accepting, states = prod.accepting, prod.states
+    edges = product_step(prod, over, bans)
     inf = math.inf
     reopen = wh == 1.0  # with consistent h, A* never finds a cheaper path to a closed node
 
@@ -264,7 +265,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
         succ = cache.get(u)
         if succ is None:
             succ = expand(u)
-        for pv, w, a, q2 in product_edges(prod, u, q, succ, over, bans):
+        for pv, w, a, q2 in edges(u, q, succ):
             nc = cost + w
             old = best.get(pv)
             if old is None or nc < old:

@@ -12,7 +12,7 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_search
-from ltlmanip.planning._expand import Successor, product_edges, successors_of
+from ltlmanip.planning._expand import Successors, product_step, successors_of
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
@@ -41,12 +41,13 @@ def dijkstra(
     over = weights.overrides if weights is not None else {}
     bans = weights.banned_ids if weights is not None else frozenset()
     accepting = prod.accepting
+    edges = product_step(prod, over, bans)
 
     start = prod.start()
     best = {start: 0.0}
     parent: dict[int, int] = {}
     heap = [(0.0, 0, start)]
-    cache: dict[int, list[Successor]] = {}  # u -> its successor records (u recurs with many q)
+    cache: dict[int, Successors] = {}  # u -> its successor records (u recurs with many q)
     cached = 0
     pairs = bool(bans)
     counter = 1
@@ -71,7 +72,7 @@ def dijkstra(
         if succ is None:
             succ = cache[u] = successors_of(abstraction, u, pairs)
             cached += len(succ)
-        for pv, w, _, _ in product_edges(prod, u, q, succ, over, bans):
+        for pv, w, _, _ in edges(u, q, succ):
             nc = cost + w
             old = best.get(pv)
             if old is None or nc < old:

@@ -18,7 +18,7 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_search
-from ltlmanip.planning._expand import product_edges, successors_of
+from ltlmanip.planning._expand import product_step, successors_of
 from ltlmanip.planning._objects import GuardedDfa
 from ltlmanip.planning._product import Q_BITS, Q_MASK
 from ltlmanip.planning._result import SearchResult, search_result
@@ -49,6 +49,7 @@ def gbfs(
     estimate, states, accepting = model.estimate, prod.states, prod.accepting
     inf = math.inf
     pairs = bool(bans)
+    edges = product_step(prod, over, bans)
 
     start = prod.start()
     bound = model.bound(start >> Q_BITS, states[start & Q_MASK])
@@ -76,7 +77,7 @@ def gbfs(
         u = pn >> Q_BITS
         cost = best[pn]
         succ = successors_of(abstraction, u, pairs)
-        for pv, w, _, q2 in product_edges(prod, u, q, succ, over, bans):
+        for pv, w, _, q2 in edges(u, q, succ):
             nc = cost + w
             old = best.get(pv)
             if old is not None and (nc >= old or pv in closed):
