@@ -64,3 +64,18 @@ def test_a_heuristic_past_the_budget_exits_7_before_the_search_starts():
     assert result.exit_code == EXIT_MEMORY, result.output
     assert "astar's heuristic stopped at the search's memory budget of 100 KiB" in result.output
     assert "Traceback" not in result.output
+
+
+def test_greedy_search_prints_a_lower_bound_below_its_cost():
+    exact = _plan()
+    greedy = _plan("--search", "gbfs")
+    assert greedy.exit_code == 0, greedy.output
+    cost = lambda out: float(out.split("cost ")[1].split(";")[0])  # noqa: E731
+    bound = float(greedy.output.split("minimum >= ")[1].split(")")[0])
+    assert bound <= cost(exact.output) <= cost(greedy.output)
+    assert "(manip, gbfs, minimum >= " in greedy.output
+
+
+def test_help_says_when_to_use_each_search():
+    text = CliRunner().invoke(cli, ["plan", "--help"]).output
+    assert "gbfs" in text and "satisficing" in text and "wastar" in text

@@ -130,14 +130,13 @@ def test_bound_is_admissible_and_consistent(seed, name):
 
 def test_a_cube_no_location_satisfies_gives_inf():
     """F(o1@a & o1@b) where no location carries both labels: no cube the scene can satisfy
-    leads to acceptance, so the bound (and the greedy estimate) prove it unreachable."""
+    leads to acceptance, so the bound proves it unreachable."""
     scene = tiny_scene([["a"], ["b"], []], [("o1", 2)])
     dfa = build_dfa(ltl.Finally(ltl.And(ltl.Atom("o1", "a"), ltl.Atom("o1", "b"))))
     graph = ABSTRACTIONS["manip"](scene, tuple(dfa.propositions))
     model = ObjectModel(graph, dfa)
     assert model.cubes  # the DFA has the cube; the model dropped it as unsatisfiable
     assert model.bound(graph.start(), dfa.initial) == math.inf
-    assert model.estimate(graph.start(), dfa.initial) == math.inf
 
 
 def test_each_object_carry_adds_up():

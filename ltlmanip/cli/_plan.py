@@ -129,7 +129,10 @@ def plan(
 
     The default search, astar, returns a minimum-cost guide. Where it
     expands many nodes, --search wastar --weight W returns one costing at
-    most W times the minimum, usually with fewer (docs/search.md).
+    most W times the minimum, usually with fewer. For specs that name many
+    objects ("put every object on its bin") where neither finishes,
+    --search gbfs finds a guide fast and prints a proven lower bound on the
+    minimum ("minimum >= L") (docs/search.md).
     """
     memory = _memory_option(max_memory)
     if weight is not None and search != "wastar":

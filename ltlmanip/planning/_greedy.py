@@ -1,11 +1,11 @@
 """Greedy best-first search over the product: a first guide fast, with a proven cost bound.
 
-``gbfs`` orders the open list by the inadmissible per-object estimate of
-:meth:`ObjectModel.estimate` (ties: smaller g, then generation order), never
-reopens a node, and stops at the first accepting node popped. Its guide is
-not minimal; the result carries the admissible bound of
-:meth:`ObjectModel.bound` at the start (``stats.lower_bound``), so the
-caller knows how far from the minimum it can be at most. Nothing it needs
+``gbfs`` orders the open list by h alone, the per-object bound of
+:meth:`ObjectModel.bound` (ties: smaller g, then generation order), never
+reopens a node, and stops at the first accepting node popped. Ignoring g
+makes it greedy: its guide is not minimal, but the result carries the
+bound at the start (``stats.lower_bound``), so the caller knows how far
+from the minimum it can be at most. Nothing it needs
 grows with the arrangements of the named objects, so it answers specs that
 name many objects, where A*'s relaxed product does not fit.
 """
@@ -46,14 +46,13 @@ def gbfs(
     over = weights.overrides if weights is not None else {}
     bans = weights.banned_ids if weights is not None else frozenset()
     model.sync(over)
-    estimate, states, accepting = model.estimate, prod.states, prod.accepting
+    h_of, states, accepting = model.bound, prod.states, prod.accepting
     inf = math.inf
     pairs = bool(bans)
     edges = product_step(prod, over, bans)
 
     start = prod.start()
-    bound = model.bound(start >> Q_BITS, states[start & Q_MASK])
-    h0 = estimate(start >> Q_BITS, states[start & Q_MASK])
+    h0 = bound = h_of(start >> Q_BITS, states[start & Q_MASK])
     best = {start: 0.0}
     parent: dict[int, int] = {}
     closed: set[int] = set()
@@ -61,7 +60,7 @@ def gbfs(
     counter = 1
     expanded = 0
     goal = -1
-    # pn: product node (u << Q_BITS) | q; pv: a successor, nc: its g, h: its estimate
+    # pn: product node (u << Q_BITS) | q; pv: a successor, nc: its g, h: its bound
     while heap:
         _, _, _, pn = heappop(heap)
         if pn in closed:
@@ -84,8 +83,8 @@ def gbfs(
                 continue
             best[pv] = nc
             parent[pv] = pn
-            h = estimate(pv >> Q_BITS, states[q2])
-            if h == inf:  # no DFA path to acceptance over cubes the scene can satisfy
+            h = h_of(pv >> Q_BITS, states[q2])
+            if h == inf:  # proven dead: no DFA path of cubes the scene can satisfy
                 continue
             heappush(heap, (h, nc, counter, pv))
             counter += 1

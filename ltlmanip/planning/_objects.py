@@ -9,8 +9,8 @@ distance in the robot's move graph: nothing here grows with the number of
 arrangements.
 
 :class:`ObjectModel` holds those needs, the move graph's all-pairs
-distances under the current weights, and the DFA's cubes, and gives two
-heuristics of a product node (abstraction node u, DFA state q):
+distances under the current weights, and the DFA's cubes, and gives a
+heuristic of a product node (abstraction node u, DFA state q):
 
 - :meth:`ObjectModel.bound`: admissible and consistent under the synergy
   loop's weights (0, positive, inf, pair bans; proof in ``docs/search.md``).
@@ -20,12 +20,9 @@ heuristics of a product node (abstraction node u, DFA state q):
   each unsatisfied object to its nearest satisfying location, plus the
   empty moves between grasps of different objects (each at least the
   distance between two distinct locations). The minimum over those cubes.
-- :meth:`ObjectModel.estimate`: inadmissible, for greedy search. The
-  cheapest next cube out of q (each unsatisfied object costs an approach
-  and its carry) plus a DFA-level cost-to-go from the cube's target state,
-  computed once from the start world.
+  Greedy search (``gbfs``) orders its open list by it too.
 
-Both need the DFA's guards (:class:`GuardedDfa`: the minimal ``Dfa`` has
+It needs the DFA's guards (:class:`GuardedDfa`: the minimal ``Dfa`` has
 them as ``transitions``).
 """
 
@@ -34,7 +31,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from heapq import heappop, heappush
 from typing import Protocol
 
 import numpy as np
@@ -131,7 +127,6 @@ class ObjectModel:
         self._paths: tuple[list, list] | None = None
         """Bottleneck carries and leaves per DFA state (:meth:`_bottlenecks`), on first use."""
         self._row: dict[int, int] = {}
-        self._togo = self._cost_to_go()
 
     # -- weights ------------------------------------------------------------
 
@@ -303,59 +298,3 @@ class ObjectModel:
                 carry[need.obj, n:] = to
             leave[need.obj] = [0.0 if loc in need.spots else 1.0 for loc in range(n)]
         return carry, leave
-
-    def estimate(self, node: int, state: int) -> float:
-        """Inadmissible h for greedy search: the cheapest next cube, then the DFA's cost-to-go."""
-        if self.dfa.is_accepting(state):
-            return 0.0
-        ee, held, locs = self.world(node)
-        best = INF
-        togo = self._togo
-        for needs, dst in self.cubes.get(state, ()):
-            rest = togo.get(dst, INF)
-            if dst != state and rest < best:
-                best = min(best, self._effort(needs, ee, held, locs) + rest)
-        return best
-
-    def _effort(self, needs: Needs, ee: int, held: bool, locs: list[int]) -> float:
-        """Approach and carry of each unsatisfied object (the nearest approached from here)."""
-        step = self.step if self.step < INF else 1.0
-        total = 0.0
-        near = INF
-        row = self._d[ee]
-        for need in needs:
-            loc = locs[need.obj]
-            if loc < 0:
-                if not need.held_ok:
-                    total += self.carry(need)[ee]
-            elif loc not in need.spots:
-                total += step + (0.0 if need.held_ok else self.carry(need)[loc])
-                near = min(near, row[loc])
-        if not held and near < INF:
-            total -= step - min(step, near)
-        return total
-
-    def _cost_to_go(self) -> dict[int, float]:
-        """DFA state -> cheapest sum of cube efforts to acceptance, each from the start world
-        (a backward Dijkstra over the DFA's transitions)."""
-        ee, held, locs = self.world(self.abstraction.start())
-        into: dict[int, list[tuple[float, int]]] = {}
-        states = {self.dfa.initial}
-        for src, cubes in self.cubes.items():
-            states.add(src)
-            for needs, dst in cubes:
-                states.add(dst)
-                if dst != src:
-                    into.setdefault(dst, []).append((self._effort(needs, ee, held, locs), src))
-        togo = {q: 0.0 for q in states if self.dfa.is_accepting(q)}
-        heap = [(0.0, q) for q in togo]
-        while heap:
-            d, q = heappop(heap)
-            if d > togo.get(q, INF):
-                continue
-            for c, src in into.get(q, ()):
-                nd = d + c
-                if nd < togo.get(src, INF):
-                    togo[src] = nd
-                    heappush(heap, (nd, src))
-        return togo
