@@ -134,7 +134,7 @@ def _reference_layout(graph):
                 if graph._internal[r]:
                     moves += [(index[(k, r, at)], index[(k, r, b)]) for b in ats if b != at]
     manips = [(index[(k, r, at)], index[(k2, r, at2)], key)
-              for k, r, at, k2, at2, key in graph._manips]  # fmt: skip
+              for k, r, at, k2, at2, key in graph.manipulations]  # fmt: skip
     return keys, moves, manips
 
 

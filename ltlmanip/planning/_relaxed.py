@@ -152,8 +152,13 @@ class RelaxedGraph:
         """What the nodes hold besides the robot: (held, classes, occupants)."""
         self.config_index: dict[Config, int] = {}
         self._config_letters: list[int] = []
-        self._manips: list[Manipulation] = []
-        """Every relaxed grasp and place found while building."""
+        self._manip_ints: list[int] = []
+        """Every relaxed grasp and place found while building: the first five fields of its
+        :class:`Manipulation`, five ints in a row (a flat list: a build makes hundreds of
+        thousands, and a record each costs several times the appends)."""
+        self.edge_pairs: list[tuple[int, int]] = []
+        """Per grasp/place edge (after the moves): the (held, class) it moves, the
+        :attr:`Manipulation.moved` of :attr:`manipulations`."""
         start = self.alpha_state(abstraction.decode(abstraction.start()))
         self._build(start[1:4])
         self._lay_out()
@@ -197,11 +202,9 @@ class RelaxedGraph:
         moves = sum(len(x) for x in src)
         self.n_moves = moves
         """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
-        self.edge_pairs: list[tuple[int, int]] = [m.moved for m in self._manips]
-        """Per grasp/place edge (after the moves): the (held, class) it moves."""
-        if self._manips:
-            k, r, at, k2, at2 = np.asarray([m[:5] for m in self._manips], dtype=np.int64).T
+        if self.edge_pairs:
             # columns: config, robot, at, config_after, at_after (Manipulation's first five)
+            k, r, at, k2, at2 = np.asarray(self._manip_ints, dtype=np.int64).reshape(-1, 5).T
             src.append(ids[k, r, _column(at)])
             dst.append(ids[k2, r, _column(at2)])
         self.src = np.concatenate(src) if src else np.zeros(0, dtype=np.int64)
@@ -253,6 +256,14 @@ class RelaxedGraph:
                     if a < n_loc and b < n_loc and self.loc_class[a] == self.loc_class[b]:
                         out[self.loc_class[a]] = True
         return out
+
+    @property
+    def manipulations(self) -> list[Manipulation]:
+        """Every relaxed grasp and place as a record (for tests and inspection)."""
+        ints = self._manip_ints
+        return [
+            Manipulation(*ints[5 * e : 5 * e + 5], moved) for e, moved in enumerate(self.edge_pairs)
+        ]
 
     @property
     def edges(self) -> list[tuple[int, int, float]]:
@@ -352,7 +363,8 @@ class RelaxedGraph:
         """Configs reachable by grasps and places (the robot reaches every class by moves)."""
         queue: deque[int] = deque()
         self._add(start, queue)
-        configs, add, manips = self.configs, self._add, self._manips
+        configs, add = self.configs, self._add
+        ints, moved = self._manip_ints, self.edge_pairs
         per_config = 2 * self.n_robot * RELAXED_NODE_BYTES  # about 2 `at` values per class
         while queue:
             k = queue.popleft()
@@ -363,11 +375,12 @@ class RelaxedGraph:
                 for target, key in self._manipulations((r, held, cls, occ)):
                     k2 = add(target[1:4], queue)
                     if not self.spot:
-                        manips.append(Manipulation(k, r, NONE, k2, NONE, key))
+                        ints.extend((k, r, NONE, k2, NONE))
                     elif held == NONE:  # grasp: the spot held the object, then is free
-                        manips.append(Manipulation(k, r, key[0], k2, NONE, key))
+                        ints.extend((k, r, key[0], k2, NONE))
                     else:  # place: the spot was free, then holds it
-                        manips.append(Manipulation(k, r, NONE, k2, key[0], key))
+                        ints.extend((k, r, NONE, k2, key[0]))
+                    moved.append(key)
 
     def _manipulations(self, node) -> list[tuple[tuple, tuple[int, int]]]:
         """Grasps and places from (r, held, classes, occupants), with the (held, class) moved."""
