@@ -204,9 +204,10 @@ class RelaxedGraph:
         """Edges 0..n_moves-1 are moves (initial cost 1), the rest grasps and places (0)."""
         if self.edge_pairs:
             # columns: config, robot, at, config_after, at_after (Manipulation's first five)
-            k, r, at, k2, at2 = np.asarray(self._manip_ints, dtype=np.int64).reshape(-1, 5).T
-            src.append(ids[k, r, _column(at)])
-            dst.append(ids[k2, r, _column(at2)])
+            cols5 = np.asarray(self._manip_ints, dtype=np.int64).reshape(-1, 5).T
+            cfg, rob, at, cfg2, at2 = cols5
+            src.append(ids[cfg, rob, _column(at)])
+            dst.append(ids[cfg2, rob, _column(at2)])
         self.src = np.concatenate(src) if src else np.zeros(0, dtype=np.int64)
         """Source node of each edge."""
         self.dst = np.concatenate(dst) if dst else np.zeros(0, dtype=np.int64)
@@ -260,10 +261,11 @@ class RelaxedGraph:
     @property
     def manipulations(self) -> list[Manipulation]:
         """Every relaxed grasp and place as a record (for tests and inspection)."""
-        ints = self._manip_ints
-        return [
-            Manipulation(*ints[5 * e : 5 * e + 5], moved) for e, moved in enumerate(self.edge_pairs)
-        ]
+        ints, out = self._manip_ints, []
+        for e, moved in enumerate(self.edge_pairs):
+            k, r, at, k2, at2 = ints[5 * e : 5 * e + 5]
+            out.append(Manipulation(k, r, at, k2, at2, moved))
+        return out
 
     @property
     def edges(self) -> list[tuple[int, int, float]]:
