@@ -4,8 +4,8 @@ A search's memory is almost all in a few containers whose sizes it knows:
 the ``best`` and ``parent`` dicts (one entry per generated node), the heap
 (one tuple per push) and, for A*, the successor lists of expanded nodes. The
 bytes per item below were calibrated against the peak RSS of a run stopped
-by the budget (bar phi2 clutter 8/20: 9.2 M nodes generated, 5.1 GB peak
-RSS; CPython 3.11, 64-bit) and rounded up, so the estimate errs high.
+by the budget (bar phi2 clutter 8/20; CPython 3.11, 64-bit; the figures are in
+``docs/benchmarks.md``) and rounded up, so the estimate errs high.
 ``resource.getrusage`` was not used: its peak RSS is per process and
 never goes down, so a second search in one process (the synergy loop, the
 benchmarks) could not be measured by it, and it counts the motion backend
@@ -30,8 +30,8 @@ SUCCESSOR_BYTES = 170
 CHECK_EVERY = 4096
 """Expansions between two budget (and deadline) checks."""
 RELAXED_NODE_BYTES = 450
-"""Per relaxed-graph node of the heuristic (its key tuple, index entry, letter; measured
-98 k nodes in 43 MB, bar clutter 8/20), and a config's share before the nodes exist."""
+"""Per relaxed-graph node of the heuristic (its key tuple, index entry, letter; calibrated
+on bar clutter 8/20), and a config's share before the nodes exist."""
 RELAXED_EDGE_BYTES = 40
 """Per relaxed edge (source and target in lists, then numpy arrays)."""
 VALUE_BYTES = 80

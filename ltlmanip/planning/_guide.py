@@ -80,15 +80,22 @@ def actions_of(states: Sequence[AbstractState]) -> tuple[GuideAction, ...]:
     for k in range(1, len(states)):
         a, b = states[k - 1], states[k]
         if a.grasped is None and b.grasped is not None:
-            out.append(GuideAction("grasp", b.grasped, a.ee, None, (), k - 1, k))
+            out.append(_action("grasp", b.grasped, a.ee, None, (), k - 1, k))
         elif a.grasped is not None and b.grasped is None:
-            out.append(GuideAction("place", a.grasped, b.ee, None, (), k - 1, k))
+            out.append(_action("place", a.grasped, b.ee, None, (), k - 1, k))
         elif a.ee != b.ee:
             kind: ActionKind = "hold" if a.grasped is not None else "move"
             last = out[-1] if out else None
             if last is not None and last.kind == kind and last.end == k - 1:
                 via = (*last.via, last.location)
-                out[-1] = GuideAction(kind, a.grasped, b.ee, last.source, via, last.start, k)
+                out[-1] = _action(kind, a.grasped, b.ee, last.source, via, last.start, k)
             else:
-                out.append(GuideAction(kind, a.grasped, b.ee, a.ee, (), k - 1, k))
+                out.append(_action(kind, a.grasped, b.ee, a.ee, (), k - 1, k))
     return tuple(out)
+
+
+def _action(kind, obj, location, source, via, start, end) -> GuideAction:
+    """A :class:`GuideAction` (built by keyword: it has seven fields)."""
+    return GuideAction(
+        kind=kind, obj=obj, location=location, source=source, via=via, start=start, end=end
+    )

@@ -43,11 +43,11 @@ from ltlmanip.planning._relaxed import RelaxedGraph
 SMALL_PRODUCT = 100_000
 """Relaxed product size (DFA states x (nodes + edges)) up to which the initial values come
 from the heap Dijkstra of :meth:`ProductHeuristic._propagate` once scipy is imported (by IK,
-say); larger ones go to ``scipy.sparse.csgraph`` (:mod:`._layers`, ~4x faster per node)."""
+say); larger ones go to ``scipy.sparse.csgraph`` (:mod:`._layers`, faster per node)."""
 COLD_SMALL_PRODUCT = 600_000
-"""The same bound while ``scipy.sparse.csgraph`` is not imported yet: importing it costs
-~0.18 s, what the heap Dijkstra spends on ~450 k (measured: 207 k in 85 ms; bar_k3_occupied
-phi2, Table 5.2's rows, stays below it)."""
+"""The same bound while ``scipy.sparse.csgraph`` is not imported yet: up to it the heap
+Dijkstra costs less than that import (``docs/benchmarks.md``; bar_k3_occupied phi2, Table
+5.2's rows, stays below it)."""
 
 
 class ProductHeuristic:
@@ -61,7 +61,7 @@ class ProductHeuristic:
         self.num_nodes = graph.num_nodes
         """Relaxed nodes (the stride of :attr:`values`)."""
         node_letters = graph.letters.tolist()
-        letters = sorted(set(node_letters))  # not np.unique: it imports numpy.ma (10 ms)
+        letters = sorted(set(node_letters))  # not np.unique: it imports numpy.ma
         letter_index = {letter: i for i, letter in enumerate(letters)}
         self._node_letter = [letter_index[letter] for letter in node_letters]
         self.states, self._table = dfa_states(dfa, letters)

@@ -18,7 +18,7 @@ A co-safe formula's DFA is mostly such a chain of single states with
 self-loops (bar phi2: 28 states, 28 SCCs), so each Dijkstra runs on the
 relaxed graph alone, not on the product 28 times its size: the same values
 as one Dijkstra over the whole product (the tests compare them with the
-heap Dijkstra of ``_heuristic``), about 8x faster, and the sparse matrix
+heap Dijkstra of ``_heuristic``), faster (``docs/benchmarks.md``), and the sparse matrix
 never holds more than one SCC's edges.
 """
 

@@ -264,7 +264,9 @@ class RelaxedGraph:
         ints, out = self._manip_ints, []
         for e, moved in enumerate(self.edge_pairs):
             k, r, at, k2, at2 = ints[5 * e : 5 * e + 5]
-            out.append(Manipulation(k, r, at, k2, at2, moved))
+            out.append(
+                Manipulation(config=k, robot=r, at=at, config_after=k2, at_after=at2, moved=moved)
+            )
         return out
 
     @property

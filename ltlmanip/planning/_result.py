@@ -66,12 +66,21 @@ def search_result(
 ) -> SearchResult:
     """The result of a product search that stopped at ``goal`` (-1: none found)."""
     abstraction = prod.abstraction.name
-    if goal < 0:
-        stats = SearchStats(len(best), expanded, elapsed, math.inf)
-        return SearchResult(SearchStatus.UNSATISFIABLE, None, stats, name, abstraction)
-    guide = build_guide(prod, parent, goal, best[goal])
-    stats = SearchStats(len(best), expanded, elapsed, best[goal], lower_bound)
-    return SearchResult(SearchStatus.FOUND, guide, stats, name, abstraction)
+    found = goal >= 0
+    stats = SearchStats(
+        generated=len(best),
+        expanded=expanded,
+        time=elapsed,
+        cost=best[goal] if found else math.inf,
+        lower_bound=lower_bound if found else None,
+    )
+    return SearchResult(
+        status=SearchStatus.FOUND if found else SearchStatus.UNSATISFIABLE,
+        guide=build_guide(prod, parent, goal, best[goal]) if found else None,
+        stats=stats,
+        search=name,
+        abstraction=abstraction,
+    )
 
 
 def build_guide(prod: Product, parent: dict[int, int], goal: int, cost: float) -> Guide:
