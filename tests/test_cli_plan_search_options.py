@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from _rearrangement import eventually_spec, rearrangement_scene
 from click.testing import CliRunner
 
 from ltlmanip.cli.main import cli
@@ -79,3 +80,17 @@ def test_greedy_search_prints_a_lower_bound_below_its_cost():
 def test_help_says_when_to_use_each_search():
     text = CliRunner().invoke(cli, ["plan", "--help"]).output
     assert "gbfs" in text and "satisficing" in text and "wastar" in text
+
+
+def test_gbfs_on_a_spec_whose_minimal_dfa_is_too_large_says_what_to_use(tmp_path):
+    """Each of 16 objects eventually on its bin: 2^16 minimal states, stepped lazily; gbfs
+    reads the minimal DFA's guards, so it refuses with exit 7 and names the searches that
+    work, instead of an internal error."""
+    scene, spec = tmp_path / "k16.toml", tmp_path / "each16.ltl"
+    scene.write_text(rearrangement_scene(16))
+    spec.write_text(eventually_spec(16))
+    result = CliRunner().invoke(
+        cli, ["plan", str(scene), str(spec), "--task-only", "--search", "gbfs"]
+    )
+    assert result.exit_code == EXIT_MEMORY, result.output
+    assert "stepped lazily" in result.output and "--search astar or dijkstra" in result.output

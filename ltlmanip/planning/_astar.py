@@ -154,7 +154,20 @@ class SearchContext:
         return shared
 
     def objects(self, abstraction: Abstraction, dfa) -> tuple[ObjectModel, Product]:
-        """The per-object model and product of this pair (greedy search), built on first use."""
+        """The per-object model and product of this pair (greedy search), built on first use.
+
+        The model reads the minimal DFA's guards: a spec whose minimal DFA was too large to
+        build (a lazily stepped one) gets :class:`~ltlmanip.errors.SearchMemoryError`.
+        """
+        from ltlmanip.automaton import Dfa
+        from ltlmanip.errors import SearchMemoryError
+
+        if not isinstance(dfa, Dfa):
+            raise SearchMemoryError(
+                "gbfs reads the guards of the spec's minimal DFA, which is past its size "
+                "budget here (it is stepped lazily); use --search astar or dijkstra, which "
+                "step it lazily, or a spec with a smaller automaton"
+            )
         found = self._objects
         if found is None or found[0].abstraction is not abstraction or found[0].dfa is not dfa:
             found = self._objects = (ObjectModel(abstraction, dfa), Product(abstraction, dfa))
