@@ -103,7 +103,9 @@ def ours(scene: Path, spec: Path, args: list[str], cap: float, cwd: Path) -> Run
     found = re.search(r"cost ([0-9.]+); \|P\| = (\d+)", text)
     if code != 0 or found is None:
         return Run(None, None, seconds, peak, f"exit {code}")
-    return Run(float(found.group(1)), int(found.group(2)), seconds, peak)
+    bound = re.search(r"minimum >= ([0-9.]+)", text)  # gbfs proves a lower bound
+    return Run(float(found.group(1)), int(found.group(2)), seconds, peak,
+               f"[>= {bound.group(1)}]" if bound else "")  # fmt: skip
 
 
 def downward(domain: Path, problem: Path, search: str, cap: float, cwd: Path) -> Run:

@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import math
 import random
-import re
 import subprocess
 import sys
 import tempfile
@@ -37,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from bench_clutter import LAZY_FF, LMCUT, USER_ENV, Run, downward, run_process  # noqa: E402
+from bench_clutter import LAZY_FF, LMCUT, USER_ENV, Run, downward, ours, run_process  # noqa: E402
 
 from ltlmanip.scene._generate import _location, _object  # noqa: E402
 
@@ -90,20 +89,6 @@ def spec_text(k: int, form: str) -> str:
     for a in reversed(atoms[:-1]):
         text = f"F({a} & {text})"
     return text + "\n"
-
-
-def ours(scene: Path, spec: Path, args: list[str], cap: float, cwd: Path) -> Run:
-    cmd = [sys.executable, "-m", "ltlmanip.cli.main", "plan", str(scene), str(spec),
-           "--task-only", *args]  # fmt: skip
-    code, text, seconds, peak = run_process(cmd, cap, cwd)
-    if code is None:
-        return Run(None, None, math.inf, peak, "cap")
-    found = re.search(r"cost ([0-9.]+); \|P\| = (\d+)", text)
-    if code != 0 or found is None:
-        return Run(None, None, seconds, peak, f"exit {code}")
-    bound = re.search(r"minimum >= ([0-9.]+)", text)
-    return Run(float(found.group(1)), int(found.group(2)), seconds, peak,
-               f"[>= {bound.group(1)}]" if bound else "")  # fmt: skip
 
 
 def export(scene: Path, spec: Path, cap: float, cwd: Path) -> tuple[Run, Path | None]:
