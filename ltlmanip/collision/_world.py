@@ -79,20 +79,8 @@ class CollisionWorld:
         :class:`StateChecker` and :meth:`default_margin`)."""
         self.obstacles = []
         for ob in scene.obstacles:
-            geom, _, half = scene_geometry(ob.geometry)
-            T = ob.pose.matrix()
-            form, dims = body_form(ob.geometry)
-            self.obstacles.append(
-                Body(
-                    name=ob.name,
-                    obj=placed(geom, T),
-                    center=T[:3, 3],
-                    half=world_half_extents(half, T),
-                    pose=T,
-                    form=form,
-                    dims=dims,
-                )
-            )
+            shape = scene_geometry(ob.geometry)
+            self.obstacles.append(_body(ob.name, shape, body_form(ob.geometry), ob.pose.matrix()))
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
         self.object_form = {o.name: body_form(o.geometry) for o in scene.objects}
         self._object_spheres: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -143,18 +131,8 @@ class CollisionWorld:
         return self.T_gripper_object[(obj, self.scene.object(obj).grasp_named(grasp).name)]
 
     def object_body(self, name: str, location: str) -> Body:
-        geom, _, half = self.object_geom[name]
         T = self.scene.location(location).pose.matrix()
-        form, dims = self.object_form[name]
-        return Body(
-            name=name,
-            obj=placed(geom, T),
-            center=T[:3, 3],
-            half=world_half_extents(half, T),
-            pose=T,
-            form=form,
-            dims=dims,
-        )
+        return _body(name, self.object_geom[name], self.object_form[name], T)
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
         """Obstacles an object resting at ``location`` touches or is within 1 um of (it may
@@ -230,3 +208,18 @@ def _padded(fits) -> tuple[np.ndarray, np.ndarray]:
 
 
 __all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld"]
+
+
+def _body(name: str, shape, form_dims, T: np.ndarray) -> Body:
+    """The :class:`Body` of a scene shape (``scene_geometry``'s triple) placed at ``T``."""
+    geom, _, half = shape
+    form, dims = form_dims
+    return Body(
+        name=name,
+        obj=placed(geom, T),
+        center=T[:3, 3],
+        half=world_half_extents(half, T),
+        pose=T,
+        form=form,
+        dims=dims,
+    )
