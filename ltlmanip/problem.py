@@ -12,7 +12,7 @@ import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ltlmanip.automaton import Dfa, LazyDfa
+from ltlmanip.automaton import DEFAULT_MAX_SIZE, Dfa, LazyDfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
 from ltlmanip.planning import DEFAULT_MAX_MEMORY, SearchResult
@@ -37,11 +37,14 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-LAZY_ABOVE = 20_000
+LAZY_ABOVE = DEFAULT_MAX_SIZE
 """Size budget (states plus guard cubes, as :func:`ltlmanip.automaton.build_dfa` counts it)
-up to which a problem's minimal DFA is built; past it the product steps a ``LazyDfa``. The
-build stops after work proportional to this budget, so trying costs little: ``F a1 & … &
-F ak`` is built up to k = 8 and stepped lazily from k = 9 (2^k minimal states)."""
+up to which a problem's minimal DFA is built; past it the product steps a ``LazyDfa``.
+The same budget as ``ltlmanip dfa``'s: the per-object bound and ``gbfs`` read the minimal
+DFA's guards, so it is built wherever it can be (the in-order spec of 30 objects, 31
+states, needs more exploring than a smaller budget allows). The build stops after work
+proportional to the budget: ``F a1 & … & F ak`` is built up to k = 10 and stepped lazily
+from k = 11 (2^k minimal states)."""
 
 
 def problem_dfa(
