@@ -35,10 +35,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
+sys.path.insert(0, str(ROOT / "tests"))
 
+from _rearrangement import (  # noqa: E402
+    eventually_spec,
+    final_spec,
+    ordered_spec,
+    rearrangement_scene,
+)
 from bench_clutter import LAZY_FF, LMCUT, USER_ENV, Run, downward, ours, run_process  # noqa: E402
-
-from ltlmanip.scene._generate import _location, _object  # noqa: E402
 
 KS = [4, 6, 8, 10, 12, 16, 20, 30]
 FORMS = ("final", "each", "order")
@@ -64,31 +69,15 @@ def starts(k: int, order: str) -> list[int]:
 
 def rearrange_scene(k: int, order: str) -> str:
     """The scene TOML: k objects on each other's bins, k bins, k free spots, no robot."""
-    names = [f"b{i + 1}" for i in range(k)] + [f"f{i + 1}" for i in range(k)]
-    cols = max(2, math.ceil(math.sqrt(len(names))))
-    text = [
-        f'name = "rearrange_{order}_{k}"\n',
-        f'description = "Rearrangement: {k} objects onto their bins ({order})"\n',
-        "labels = [" + ", ".join(f'"b{i + 1}"' for i in range(k)) + "]\n",
-    ]
-    for j, name in enumerate(names):
-        xy = (0.3 + 0.6 * (j % cols) / (cols - 1), -0.5 + 1.0 * (j // cols) / (cols - 1))
-        text.append(_location(name, xy, [name] if name.startswith("b") else []))
-    text += [_object(f"o{i + 1}", f"b{s + 1}") for i, s in enumerate(starts(k, order))]
-    text.append('\n[graph]\nstart = "I"\narea_positions = { I = [0.5, 0.0, 0.35] }\n')
-    return "".join(text)
+    return rearrangement_scene(k, starts(k, order))
+
+
+SPECS = {"final": final_spec, "each": eventually_spec, "order": ordered_spec}
+"""Spec form -> the family's spec text (``tests/_rearrangement.py``)."""
 
 
 def spec_text(k: int, form: str) -> str:
-    atoms = [f"o{i + 1}@b{i + 1}" for i in range(k)]
-    if form == "final":
-        return "F(" + " & ".join(atoms) + ")\n"
-    if form == "each":
-        return " & ".join(f"F {a}" for a in atoms) + "\n"
-    text = f"F {atoms[-1]}"
-    for a in reversed(atoms[:-1]):
-        text = f"F({a} & {text})"
-    return text + "\n"
+    return SPECS[form](k) + "\n"
 
 
 def export(scene: Path, spec: Path, cap: float, cwd: Path) -> tuple[Run, Path | None]:
