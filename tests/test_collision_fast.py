@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_robot_urdf import write_mesh_robot
+from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
 from ltlmanip.collision import CollisionWorld, checked_pairs
 from ltlmanip.collision._world import Allowance
@@ -17,7 +17,6 @@ from ltlmanip.scene import (
     Location,
     LocationGraph,
     Obstacle,
-    RobotSpec,
     Scene,
     SceneObject,
     Sphere,
@@ -100,14 +99,7 @@ def test_spheres_never_clear_a_state_fcl_rejects_in_bundled_scenes(path):
 def test_spheres_never_clear_a_state_fcl_rejects_on_a_mesh_robot(tmp_path, monkeypatch):
     monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))
     urdf, pkgs = write_mesh_robot(tmp_path)
-    spec = RobotSpec(
-        urdf=urdf,
-        base=Pose(),
-        ee_link="tip",
-        joints=("j1", "j2"),
-        start=(0.0, 0.0),
-        package_dirs=(pkgs,),
-    )
+    spec = mesh_robot_spec(urdf, pkgs)
     obstacles = (
         Obstacle("wall", Box((0.02, 0.02, 0.4)), Pose((0.2, 0.2, 0.2))),
         Obstacle("post", Cylinder(0.02, 0.3), Pose((-0.15, 0.1, 0.3), (0.9239, 0.3827, 0, 0))),

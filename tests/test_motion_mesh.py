@@ -5,7 +5,7 @@ import math
 from pathlib import Path
 
 import pytest
-from test_robot_urdf import write_mesh_robot
+from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
 from ltlmanip.errors import RobotError
 from ltlmanip.geometry import Pose
@@ -17,14 +17,7 @@ from ltlmanip.world import MotionQuery, MotionStatus, WorldState
 def test_mesh_robot_plans(tmp_path, monkeypatch):
     monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))
     urdf, pkgs = write_mesh_robot(tmp_path)
-    spec = RobotSpec(
-        urdf=urdf,
-        base=Pose(),
-        ee_link="tip",
-        joints=("j1", "j2"),
-        start=(0.0, 0.0),
-        package_dirs=(pkgs,),
-    )
+    spec = mesh_robot_spec(urdf, pkgs)
     wall = Obstacle("wall", Box((0.02, 0.02, 0.4)), Pose((0.2, 0.2, 0.2)))
     scene = Scene(
         "mesh",

@@ -39,6 +39,21 @@ def write_mesh_robot(tmp_path):
     return urdf, tmp_path / "pkgs"
 
 
+def mesh_robot_spec(urdf, pkgs):
+    """The scene's robot entry for the two-joint mesh robot :func:`write_mesh_robot` writes."""
+    from ltlmanip.geometry import Pose
+    from ltlmanip.scene import RobotSpec
+
+    return RobotSpec(
+        urdf=urdf,
+        base=Pose(),
+        ee_link="tip",
+        joints=("j1", "j2"),
+        start=(0.0, 0.0),
+        package_dirs=(pkgs,),
+    )
+
+
 def test_mesh_urdf_loads(tmp_path):
     urdf, pkgs = write_mesh_robot(tmp_path)
     model = load_robot(urdf, ee_link="tip", joints=("j1", "j2"), package_dirs=[pkgs])

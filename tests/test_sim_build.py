@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import trimesh
 from _sim_plans import PROBLEMS
-from test_robot_urdf import write_mesh_robot
+from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
 from ltlmanip.errors import RobotError, SimUnavailableError
 from ltlmanip.geometry import Pose
@@ -83,14 +83,7 @@ def test_the_robot_base_pose_is_applied():
 
 
 def mesh_scene(urdf, pkgs, objects=()) -> Scene:
-    spec = RobotSpec(
-        urdf=urdf,
-        base=Pose(),
-        ee_link="tip",
-        joints=("j1", "j2"),
-        start=(0.0, 0.0),
-        package_dirs=(pkgs,),
-    )
+    spec = mesh_robot_spec(urdf, pkgs)
     loc = Location("a", Pose((0.6, 0, 0.05)), frozenset())
     table = Box((0.4, 0.4, 0.02))
     from ltlmanip.scene import Obstacle

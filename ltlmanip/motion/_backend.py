@@ -150,15 +150,7 @@ class OmplBackend:
             if ok is not None:
                 return ok
             reason = "; ".join(p.reason for p in tried)
-            return Preimage(
-                obj=obj,
-                location=location,
-                status=PreimageStatus.INFEASIBLE,
-                config=None,
-                contact=None,
-                approach=(),
-                reason=reason,
-            )
+            return Preimage.infeasible(obj, location, reason)
         if grasp not in grasps:
             raise UnknownNameError("grasp", grasp, grasps, where=f"object {obj!r}")
         key = (obj, location, grasp)

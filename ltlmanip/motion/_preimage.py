@@ -38,16 +38,7 @@ MAX_JOINT_JUMP = 0.25
 
 def _fail(obj: str, loc: str, grasp: str, reason: str, *, named: bool) -> Preimage:
     where = f"{obj} at {loc} (grasp {grasp})" if named else f"{obj} at {loc}"
-    return Preimage(
-        obj=obj,
-        location=loc,
-        status=PreimageStatus.INFEASIBLE,
-        config=None,
-        contact=None,
-        approach=(),
-        reason=f"{where}: {reason}",
-        grasp=grasp,
-    )
+    return Preimage.infeasible(obj, loc, f"{where}: {reason}", grasp)
 
 
 def compute_preimage(

@@ -37,6 +37,19 @@ class Preimage:
     grasp: str | None = None
     """Name of the object's grasp this controller uses (None: the first grasp)."""
 
+    @classmethod
+    def infeasible(cls, obj: str, location: str, reason: str, grasp: str | None = None):
+        """The pair has no controller, for ``reason``."""
+        return cls(
+            obj=obj,
+            location=location,
+            status=PreimageStatus.INFEASIBLE,
+            config=None,
+            contact=None,
+            reason=reason,
+            grasp=grasp,
+        )
+
 
 @dataclass(frozen=True)
 class MotionQuery:
