@@ -421,20 +421,24 @@ class SynergyLoop:
             _change(it, label, result.status.value, result.time, n, "inf")
             return None
         it.timed_out += 1
-        extra = self.config.penalty * result.time / self.config.query_time
-        for u, v in (*seg.transitions, seg.after.transition):
-            self.weights.add(u, v, extra)
+        extra = self._penalise(seg, result.time)
         log.info("%s timed out after %.2f s (%.2f s in all)", label, result.time, result.total_time)
         _change(it, label, result.status.value, result.time, n, extra)
         return None
+
+    def _penalise(self, seg: Segment, spent: float) -> float:
+        """A failed segment's transitions (and the action after it) get dearer in proportion
+        to the ``spent`` seconds; returns the weight added to each."""
+        extra = self.config.penalty * spent / self.config.query_time
+        for u, v in (*seg.transitions, seg.after.transition):
+            self.weights.add(u, v, extra)
+        return extra
 
     def _refused(self, seg: Segment, query: MotionQuery, why: str, spent: float, it: _Iteration):
         """A solved path the plan's timing refused: re-planned afresh, and dearer meanwhile."""
         self._rejected.add(query.key)
         it.timed_out += 1
-        extra = self.config.penalty * spent / self.config.query_time
-        for u, v in (*seg.transitions, seg.after.transition):
-            self.weights.add(u, v, extra)
+        extra = self._penalise(seg, spent)
         label = _describe(seg)
         log.info("%s: path refused by timing: %s", label, why)
         _change(it, label, "refused", spent, len(seg.transitions), extra)
