@@ -25,7 +25,7 @@ def test_version_2_points_round_trip_exactly(tmp_path):
     plan = timed_plan()
     write_plan(plan, tmp_path / "p.json")
     doc = json.loads((tmp_path / "p.json").read_text())
-    assert doc["version"] == PLAN_VERSION == 2
+    assert doc["version"] == PLAN_VERSION == 3
     point = doc["actions"][0]["trajectory"]["points"][1]
     assert set(point) == {"time", "positions", "velocities", "accelerations"}
     back = load_plan(tmp_path / "p.json")

@@ -113,12 +113,12 @@ LAYERS: dict[str, int] = {
     # 1: plain data, formulas, output files
     "ltl": 1,
     "scene": 1,
-    "world": 1,
     "trajectory": 1,
     # 2-4: the pure core and the adapters it defines protocols for
     "automaton": 2,
     "abstraction": 2,
     "robot": 2,
+    "world": 2,
     "planning": 3,
     "collision": 3,
     "synergy": 4,

@@ -19,6 +19,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.synergy import IterationStats
+from ltlmanip.world import SOLE_ROBOT
 
 
 def plan_to_dict(plan: Plan) -> dict:
@@ -35,6 +36,7 @@ def plan_to_dict(plan: Plan) -> dict:
         "iterations": [_iteration_to_dict(it) for it in plan.iterations],
         "totals": vars(plan.totals).copy(),
         "diagnostics": list(plan.diagnostics),
+        "robots": list(plan.robots),
     }
 
 
@@ -47,6 +49,8 @@ def _action_to_dict(action: PlanAction) -> dict:
         "source": action.source,
         "placements": {obj: loc for obj, loc in action.placements},
         "grasp": action.grasp,
+        "robot": action.robot,
+        "step": action.step,
         "trajectory": None if traj is None else _trajectory_to_dict(traj),
     }
 
@@ -100,6 +104,7 @@ def plan_from_dict(doc: dict, *, source: str = "<plan>") -> Plan:
             ),
             totals=Totals(**doc["totals"]),
             diagnostics=tuple(doc.get("diagnostics", ())),
+            robots=tuple(str(r) for r in doc.get("robots", (SOLE_ROBOT,))),
         )
     except (KeyError, TypeError, ValueError) as err:
         raise PlanFileError(f"{source}: malformed plan document: {err!r}") from None
@@ -116,6 +121,8 @@ def _action_from_dict(doc: dict) -> PlanAction:
         source=doc["source"],
         placements=tuple(sorted(doc.get("placements", {}).items())),
         grasp=doc.get("grasp"),
+        robot=str(doc.get("robot", SOLE_ROBOT)),
+        step=None if doc.get("step") is None else int(doc["step"]),
         trajectory=None if traj is None else _trajectory_from_dict(traj),
     )
 

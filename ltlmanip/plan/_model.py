@@ -11,12 +11,13 @@ from dataclasses import dataclass, field
 from typing import Literal, get_args
 
 from ltlmanip.synergy import IterationStats
-from ltlmanip.world import Config
+from ltlmanip.world import SOLE_ROBOT, Config
 
 PLAN_FORMAT = "ltlmanip-plan"
-PLAN_VERSION = 2
-"""Version 2: trajectory points carry velocities and accelerations (version 1 is still read)."""
-READABLE_VERSIONS = (1, 2)
+PLAN_VERSION = 3
+"""Version 3: several robots; each action names its robot and joint step. Version 2:
+trajectory points carry velocities and accelerations. Versions 1 and 2 are still read."""
+READABLE_VERSIONS = (1, 2, 3)
 """Plan format versions :func:`~ltlmanip.plan.load_plan` reads."""
 
 ActionKind = Literal["move", "hold", "grasp", "place"]
@@ -82,6 +83,12 @@ class PlanAction:
     """(object, location) of every object resting somewhere during this action."""
     grasp: str | None = None
     """Name of the object's grasp used by a grasp/place/hold (None: the object's first grasp)."""
+    robot: str = SOLE_ROBOT
+    """The robot that does it."""
+    step: int | None = None
+    """Joint step it belongs to (several robots): the actions of one step start together,
+    and the next step starts when the slowest of them ends; a robot with no action in a
+    step stays at rest. None (one robot): each action is a step of its own."""
 
 
 @dataclass(frozen=True)
@@ -118,3 +125,25 @@ class Plan:
     totals: Totals
     diagnostics: tuple[str, ...] = field(default=())
     """Human-readable findings: infeasible grasps, timed-out segments, ..."""
+    robots: tuple[str, ...] = (SOLE_ROBOT,)
+    """The scene's robots, in scene order."""
+
+    def steps(self) -> tuple[tuple[PlanAction, ...], ...]:
+        """The actions grouped by joint step, in order (one action per step for one robot)."""
+        groups: list[list[PlanAction]] = []
+        last = object()
+        for i, a in enumerate(self.actions):
+            key = i if a.step is None else a.step
+            if not groups or key != last:
+                groups.append([])
+                last = key
+            groups[-1].append(a)
+        return tuple(tuple(g) for g in groups)
+
+    def step_starts(self) -> tuple[float, ...]:
+        """Start time (s from the plan's start) of each of :meth:`steps`, then the end."""
+        t, out = 0.0, [0.0]
+        for group in self.steps():
+            t += max((a.trajectory.duration for a in group if a.trajectory), default=0.0)
+            out.append(t)
+        return tuple(out)

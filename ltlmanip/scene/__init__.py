@@ -3,6 +3,7 @@
 from ltlmanip.scene._load import load_scene, parse_scene
 from ltlmanip.scene._model import (
     DEFAULT_ACCELERATION,
+    SOLE_ROBOT,
     Box,
     Cylinder,
     Geometry,
@@ -21,6 +22,7 @@ from ltlmanip.scene._starter import StarterRobot, bundled_robot, starter_scene, 
 
 __all__ = [
     "DEFAULT_ACCELERATION",
+    "SOLE_ROBOT",
     "Box",
     "Cylinder",
     "Geometry",

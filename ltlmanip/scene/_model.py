@@ -165,9 +165,14 @@ joints in the bundled scenes: they hold ``fixed_joints`` during motion) get
 """
 
 
+SOLE_ROBOT = "robot"
+"""The name of the robot of a scene with one ``[robot]`` (several robots: ``[[robots]]``
+entries name theirs)."""
+
+
 @dataclass(frozen=True)
 class RobotSpec:
-    """The robot as the scene file names it; the URDF is loaded by an adapter."""
+    """A robot as the scene file names it; the URDF is loaded by an adapter."""
 
     urdf: Path
     """Absolute path of the URDF."""
@@ -191,6 +196,12 @@ class RobotSpec:
     """Fraction (0, 1] of the URDF velocity limits that timed trajectories use."""
     acceleration_scale: float = 0.5
     """Fraction (0, 1] of ``acceleration_limits`` that timed trajectories use."""
+    name: str = SOLE_ROBOT
+    """Unique among the scene's robots (``[[robots]] name``; :data:`SOLE_ROBOT` for
+    ``[robot]``). Plans and the world state name robots by it."""
+    start_area: str | None = None
+    """Node of the location graph this robot's end effector starts at (None: the scene's
+    ``[graph] start``)."""
 
     def joint_accelerations(self) -> tuple[float, ...]:
         """Unscaled acceleration limit of each planning joint (rad/s² or m/s²).
@@ -231,7 +242,7 @@ class Scene:
     path: Path | None
     """File the scene came from (None if built in code)."""
     robot: RobotSpec | None
-    """None for task-only scenes (no geometry)."""
+    """The first robot (the only one of a ``[robot]`` scene); None for task-only scenes."""
     obstacles: tuple[Obstacle, ...]
     locations: tuple[Location, ...]
     objects: tuple[SceneObject, ...]
@@ -239,6 +250,29 @@ class Scene:
     start_area: str
     """Node of the location graph where the end effector starts."""
     planner: PlannerSettings = PlannerSettings()
+    robots: tuple[RobotSpec, ...] = ()
+    """Every robot, in scene order (``[[robots]]``; ``(robot,)`` for a ``[robot]`` scene);
+    filled from ``robot`` when left empty, and ``robot`` from it."""
+
+    def __post_init__(self) -> None:
+        if not self.robots and self.robot is not None:
+            object.__setattr__(self, "robots", (self.robot,))
+        elif self.robots and self.robot is None:
+            object.__setattr__(self, "robot", self.robots[0])
+
+    @property
+    def robot_names(self) -> tuple[str, ...]:
+        return tuple(r.name for r in self.robots)
+
+    def robot_named(self, name: str) -> RobotSpec:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(name)
+
+    def start_area_of(self, robot: RobotSpec) -> str:
+        """The graph node ``robot``'s end effector starts at."""
+        return robot.start_area or self.start_area
 
     @property
     def labels(self) -> frozenset[str]:

@@ -14,7 +14,15 @@ from ltlmanip.world._backend import (
     Preimage,
     PreimageStatus,
 )
-from ltlmanip.world._state import SOLE_ROBOT, Config, Holding, Labels, World, WorldState
+from ltlmanip.world._state import (
+    SOLE_ROBOT,
+    Config,
+    Holding,
+    Labels,
+    Parked,
+    World,
+    WorldState,
+)
 
 __all__ = [
     "SOLE_ROBOT",
@@ -25,6 +33,7 @@ __all__ = [
     "MotionQuery",
     "MotionResult",
     "MotionStatus",
+    "Parked",
     "Preimage",
     "PreimageStatus",
     "World",

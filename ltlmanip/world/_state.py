@@ -13,18 +13,30 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Literal, Protocol
 
+from ltlmanip.scene import SOLE_ROBOT  # the robot of a scene with one [robot]
+
 Config = tuple[float, ...]
 """A configuration over the planning joints (radians / metres)."""
-
-SOLE_ROBOT = "robot"
-"""The name the robot of a scene with one ``[robot]`` goes by in a :class:`World`."""
 
 Manipulation = Literal["grasp", "place"]
 
 
 @dataclass(frozen=True)
+class Parked:
+    """Another robot of the scene, standing still during one robot's motion."""
+
+    robot: str
+    config: Config
+    """Its configuration over its own planning joints."""
+    held: str | None = None
+    """The object it holds (moving rigidly with its end effector), or None."""
+    grasp: str | None = None
+    """Name of the grasp ``held`` is held by (None: the object's first grasp)."""
+
+
+@dataclass(frozen=True)
 class WorldState:
-    """Where the manipulable objects are during one robot's motion."""
+    """Where the manipulable objects (and the other robots) are during one robot's motion."""
 
     placements: tuple[tuple[str, str], ...]
     """(object, location) of every object resting at a location, sorted by object name."""
@@ -32,6 +44,9 @@ class WorldState:
     """Object attached to the end effector (with its grasp transform), or None."""
     grasp: str | None = None
     """Name of the grasp ``held`` is held by (None: the object's first grasp)."""
+    others: tuple[Parked, ...] = ()
+    """The scene's other robots, at rest where the motion sees them, sorted by name (empty
+    in a one-robot scene)."""
 
 
 @dataclass(frozen=True)
@@ -82,10 +97,21 @@ class World:
         """``obj`` is one of the world's objects (at rest or held)."""
         return obj in self.resting or self.holder(obj) is not None
 
-    def view(self, robot: str = SOLE_ROBOT) -> WorldState:
-        """What a motion of ``robot`` sees: every object at rest, and what it carries."""
+    def view(
+        self, robot: str = SOLE_ROBOT, parked: Mapping[str, Config] | None = None
+    ) -> WorldState:
+        """What a motion of ``robot`` sees: every object at rest, what it carries, and the
+        other robots at rest at their ``parked`` configurations (robot name -> config)."""
         h = self.holding(robot)
-        return WorldState(self.placements, h.obj if h else None, h.grasp if h else None)
+        others = []
+        for name, config in sorted((parked or {}).items()):
+            if name == robot:
+                continue
+            o = self.holding(name)
+            others.append(Parked(name, tuple(config), o.obj if o else None, o.grasp if o else None))
+        return WorldState(
+            self.placements, h.obj if h else None, h.grasp if h else None, tuple(others)
+        )
 
     def letter(self, labels: Labels, propositions: Sequence[str]) -> tuple[str, ...]:
         """Sorted propositions (of ``propositions``) that hold: held objects make none."""
