@@ -203,6 +203,15 @@ class Table:
                 )
 
 
+def resolve_file(t: Table, name: str, check_files: bool) -> Path:
+    """The file ``t[name]`` names, resolved against the scene file's folder; with
+    ``check_files``, SceneError if it does not exist."""
+    path = (t.file.parent / t.string(name)).resolve()
+    if check_files and not path.is_file():
+        raise t.error(name, f"file not found: {path}")
+    return path
+
+
 RIGID_TOLERANCE = 1e-6
 """Largest deviation of a matrix from a rigid transform that is accepted (rounding)."""
 

@@ -12,7 +12,13 @@ from pathlib import Path
 
 from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_names
 from ltlmanip.geometry import Pose
-from ltlmanip.scene._fields import MAX_COORDINATE, MAX_MESH_SCALE, MAX_SIZE, Table
+from ltlmanip.scene._fields import (
+    MAX_COORDINATE,
+    MAX_MESH_SCALE,
+    MAX_SIZE,
+    Table,
+    resolve_file,
+)
 from ltlmanip.scene._model import (
     RETREATS,
     SINGLE_GRASP,
@@ -25,16 +31,13 @@ from ltlmanip.scene._model import (
     Mesh,
     Obstacle,
     PlannerSettings,
-    RobotSpec,
     Scene,
     SceneObject,
     Sphere,
 )
+from ltlmanip.scene._robots import check_start_areas, read_robots
 
 GEOMETRY_TYPES = ("box", "cylinder", "sphere", "mesh")
-
-MAX_APPROACH = 2.0
-"""Largest ``robot.approach`` (m): no arm backs off a grasp by more than a few metres."""
 
 
 def load_scene(path: str | Path, *, check_files: bool = True) -> Scene:
@@ -66,8 +69,7 @@ def parse_scene(data: dict, *, file: Path, check_files: bool = True) -> Scene:
         raise top.error("description", "must be a string")
     declared = top.strings("labels", None) if top.has("labels") else None
     top.raw("labels", None)
-    robot = _robot(top.table("robot"), check_files) if top.has("robot") else None
-    top.raw("robot", None)
+    robots = read_robots(top, check_files)
     planner = _planner(top.table("planner")) if top.has("planner") else PlannerSettings()
     top.raw("planner", None)
     obstacles = tuple(_obstacle(t, check_files) for t in top.tables("obstacles"))
@@ -82,73 +84,21 @@ def parse_scene(data: dict, *, file: Path, check_files: bool = True) -> Scene:
     _unique(file, "objects", [o.name for o in objects])
     _shared_locations(file, objects)
     graph, start = _graph(top.table("graph", {}), locations)
+    check_start_areas(file, robots, [loc.name for loc in locations] + list(graph.areas))
     top.done()
     return Scene(
         name=name,
         description=description,
         path=file,
-        robot=robot,
+        robot=robots[0] if robots else None,
         obstacles=obstacles,
         locations=locations,
         objects=objects,
         graph=graph,
         start_area=start,
         planner=planner,
+        robots=robots,
     )
-
-
-def _file(t: Table, name: str, check_files: bool) -> Path:
-    path = (t.file.parent / t.string(name)).resolve()
-    if check_files and not path.is_file():
-        raise t.error(name, f"file not found: {path}")
-    return path
-
-
-def _robot(t: Table, check_files: bool) -> RobotSpec:
-    urdf = _file(t, "urdf", check_files)
-    joints = t.strings("joints")
-    if not joints:
-        raise t.error("joints", "name at least one planning joint")
-    if len(set(joints)) != len(joints):
-        raise t.error("joints", f"duplicate joint names in {list(joints)}")
-    start = t.vector("start", len(joints), [0.0] * len(joints))
-    fixed = t.table("fixed_joints", {})
-    fixed_values = {k: fixed.number(k) for k in list(fixed.data)}
-    fixed.done()
-    dirs = tuple((t.file.parent / d).resolve() for d in t.strings("package_dirs", []))
-    spec = RobotSpec(
-        urdf=urdf,
-        base=t.pose("base", Pose()),
-        ee_link=t.string("ee_link"),
-        joints=joints,
-        start=start,
-        approach=t.number("approach", 0.08, positive=True, at_most=MAX_APPROACH, unit=" m"),
-        package_dirs=dirs,
-        fixed_joints=fixed_values,
-        **_limits(t, joints),
-    )
-    t.done()
-    return spec
-
-
-def _limits(t: Table, joints: tuple[str, ...]) -> dict:
-    """``acceleration_limits``, ``velocity_scale``, ``acceleration_scale`` of ``[robot]``.
-
-    Joints without a value or a default are refused when a backend is built
-    (task-only commands need no limits).
-    """
-    out: dict = {}
-    if t.has("acceleration_limits"):
-        limits = t.vector("acceleration_limits", len(joints))
-        if not all(v > 0 for v in limits):
-            raise t.error("acceleration_limits", f"must all be > 0, got {list(limits)}")
-        out["acceleration_limits"] = limits
-    for name in ("velocity_scale", "acceleration_scale"):
-        value = t.number(name, 0.5, positive=True)
-        if value > 1:
-            raise t.error(name, f"must be in (0, 1], got {value}")
-        out[name] = value
-    return out
 
 
 def _planner(t: Table) -> PlannerSettings:
@@ -195,7 +145,7 @@ def _geometry(t: Table, check_files: bool) -> Geometry:
             raise g.error(
                 "scale", f"scale factors must be in (0, {MAX_MESH_SCALE:g}], got {list(scale)}"
             )
-        geom = Mesh(_file(g, "path", check_files), scale)  # type: ignore[arg-type]
+        geom = Mesh(resolve_file(g, "path", check_files), scale)  # type: ignore[arg-type]
     else:
         raise g.error(
             "type",
