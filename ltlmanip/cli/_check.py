@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from ltlmanip.cli._check_robots import reach_table, robot_lines, robot_view, start_areas
+from ltlmanip.scene import SOLE_ROBOT
+
 GRIPPER_CLEARANCE = 0.003
 """Least gap (m) the open gripper should leave around an object it holds; closer, and the
 physics replay's fingers press on the object (``docs/physics.md``)."""
@@ -18,7 +21,9 @@ def check(scene: str, spec: str | None) -> None:
     Lists objects, locations with labels, the location graph, |Aφ| of the
     spec and the reachable size of each abstraction. A scene with a robot has
     it loaded as ``plan`` loads it (URDF, meshes, start configuration), so a
-    robot error shows here too (exit 2). Warns, on stderr without failing,
+    robot error shows here too (exit 2). A scene with several robots has each
+    loaded, and a table of which robot reaches (has a grasp/place pre-image
+    of) each object at each location. Warns, on stderr without failing,
     about objects as wide as the open gripper and objects resting on nothing.
     """
     from ltlmanip.abstraction import ABSTRACTIONS
@@ -28,7 +33,9 @@ def check(scene: str, spec: str | None) -> None:
     for line in scene_summary(loaded):
         click.echo(line)
     warnings: list[str] = []
-    if loaded.robot is not None:
+    if several_robots(loaded):
+        warnings = check_robots(loaded)
+    elif loaded.robot is not None:
         from ltlmanip.motion import build_backend
 
         with build_backend(loaded, planner=loaded.planner.planner) as backend:
@@ -54,12 +61,57 @@ def check(scene: str, spec: str | None) -> None:
         click.echo(f"warning: {warning}", err=True)
 
 
-def robot_summary(model, accelerations: tuple[float, ...]) -> str:
-    """Two lines on the loaded robot model and its acceleration limits."""
+def several_robots(scene) -> bool:
+    """Whether ``scene`` names its robots (``[[robots]]``), rather than one ``[robot]``."""
+    return scene.robot_names not in ((), (SOLE_ROBOT,))
+
+
+def check_robots(scene) -> list[str]:
+    """Load each robot of ``scene`` as ``plan`` does, print it and the reach table; return
+    the physics warnings (each once). A robot error names the robot."""
+    from ltlmanip.errors import RobotError
+    from ltlmanip.motion import build_backend
+    from ltlmanip.world import PreimageStatus
+
+    reached: dict[str, dict[str, frozenset[str]]] = {}
+    warnings: list[str] = []
+    for i, robot in enumerate(scene.robots):
+        try:
+            with build_backend(robot_view(scene, robot), planner=scene.planner.planner) as backend:
+                click.echo(robot_summary(backend.model, backend.acceleration_limits, robot.name))
+                reached[robot.name] = {
+                    loc.name: frozenset(
+                        o.name
+                        for o in scene.objects
+                        if backend.preimage(o.name, loc.name).status is PreimageStatus.OK
+                    )
+                    for loc in scene.locations
+                }
+                warnings += [w for w in physics_warnings(scene, backend.world) if w not in warnings]
+        except RobotError as err:
+            raise RobotError(_entry_error(str(err), scene, i)) from None
+    for line in reach_table(scene, reached):
+        click.echo(line)
+    return warnings
+
+
+def _entry_error(message: str, scene, i: int) -> str:
+    """A backend's error about the one robot of a view (``FILE: robot.KEY: ...``) as one
+    about the ``[[robots]]`` entry ``i`` (``FILE: robots[i].KEY: ...``)."""
+    where = f"{scene.path or scene.name}: "
+    if message.startswith(where + "robot."):
+        return f"{where}robots[{i}].{message.removeprefix(where + 'robot.')}"
+    return f"robots[{i}] ({scene.robots[i].name}): {message}"
+
+
+def robot_summary(model, accelerations: tuple[float, ...], name: str | None = None) -> str:
+    """Two lines on the loaded robot model (of the robot ``name``, if named) and its
+    acceleration limits."""
     meshes = sum(s.kind == "mesh" for s in model.shapes)
     links = len({s.link for s in model.shapes})
+    which = "robot" if name is None else f"robot {name}:"
     return (
-        f"robot model {model.name}: {len(model.shapes)} collision shapes ({meshes} meshes) "
+        f"{which} model {model.name}: {len(model.shapes)} collision shapes ({meshes} meshes) "
         f"on {links} links; start within the joint limits and collision-free\n"
         f"  acceleration limits: {', '.join(f'{a:g}' for a in accelerations)} (rad/s² or m/s²)"
     )
@@ -117,6 +169,8 @@ def scene_summary(scene) -> list[str]:
     lines = [f"scene {scene.name}: {scene.description}".rstrip(": ")]
     if scene.robot is None:
         lines.append("robot: none (task-only scene)")
+    elif several_robots(scene):
+        lines += robot_lines(scene)
     else:
         r = scene.robot
         lines.append(
@@ -134,9 +188,9 @@ def scene_summary(scene) -> list[str]:
         lines.append(f"  {loc.name:<8} labels: {labels}{here}")
     lines.append(f"labels: {', '.join(sorted(scene.labels)) or '(none)'}")
     g = scene.graph
+    starts = start_areas(scene) if several_robots(scene) else f"robot starts at {scene.start_area}"
     lines.append(
-        f"location graph: areas {', '.join(g.areas) or '(none)'}, {len(g.edges)} edges, "
-        f"robot starts at {scene.start_area}"
+        f"location graph: areas {', '.join(g.areas) or '(none)'}, {len(g.edges)} edges, {starts}"
     )
     lines.append(f"obstacles: {', '.join(o.name for o in scene.obstacles) or '(none)'}")
     return lines

@@ -1,8 +1,9 @@
 """Write the bundled thesis scenes as TOML: the serving table and the bar with k customers.
 
 Run ``python -m ltlmanip.scene._generate scenes/ specs/`` to (re)write every file in
-``scenes/`` and the hard suite's specs in ``specs/``; :func:`serving_scene` and
-:func:`bar_scene` return one file's text (the hard suite: ``_generate_hard``).
+``scenes/`` and the hard suite's and two-arm scenes' specs in ``specs/``; :func:`serving_scene`
+and :func:`bar_scene` return one file's text (the hard suite: ``_generate_hard``; the two-arm
+scenes: ``_generate_two_arms``).
 The scenes recreate thesis §5.2 (bar, Figure 5.1), §5.3 (serving table) and
 the Table 5.2 sweep (3 objects in 6-12 locations, 4-5 objects in 6).
 """
@@ -224,15 +225,18 @@ def bundled() -> dict[str, str]:
         files[f"bar_k{k}.toml"] = bar_scene(k)
     files["bar_k3_occupied.toml"] = bar_scene(3, occupied=True)
     from ltlmanip.scene._generate_hard import hard_scenes
+    from ltlmanip.scene._generate_two_arms import two_arm_scenes
 
-    return files | hard_scenes()
+    return files | hard_scenes() | two_arm_scenes()
 
 
 def bundled_specs() -> dict[str, str]:
-    """File name -> text of the specs written with the scenes (the hard suite's)."""
+    """File name -> text of the specs written with the scenes (the hard suite's and the
+    two-arm scenes')."""
     from ltlmanip.scene._generate_hard import hard_specs
+    from ltlmanip.scene._generate_two_arms import two_arm_specs
 
-    return hard_specs()
+    return hard_specs() | two_arm_specs()
 
 
 def main(argv: list[str]) -> None:
