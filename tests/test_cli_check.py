@@ -175,3 +175,49 @@ def test_a_joint_without_an_acceleration_limit_is_exit_2_as_in_plan(tmp_path):
         "robot.acceleration_limits: not given, and there is no default for joint(s) elbow"
         in result.stderr
     )
+
+
+SERVING_TWO_ARMS = ROOT / "scenes" / "serving_two_arms.toml"
+
+
+def test_a_two_arm_scene_lists_each_robot_and_who_reaches_each_location():
+    result = CliRunner().invoke(cli, ["check", str(SERVING_TWO_ARMS)])
+    assert result.exit_code == 0, result.output
+    out = result.stdout.splitlines()
+    assert "robots (2):" in out
+    assert any(line.startswith("  left: panda.urdf, ee panda_tcp, 7 joints") for line in out)
+    assert any(line.endswith("base at (0, -0.4, 0), starts at IR") for line in out)
+    assert "location graph: areas IL, IR, 14 edges, left starts at IL, right at IR" in out
+    for name in ("left", "right"):
+        assert f"robot {name}: model panda: 17 collision shapes (0 meshes) on 11 links; " in (
+            result.stdout
+        )
+    table = out[out.index("  location  left  right  who") :]
+    assert table[1:3] == [
+        "  T1        all   -      left only",
+        "  T2        all   -      left only",
+    ]
+    assert table[3:9] == [f"  T{i}        all   all    both" for i in range(3, 9)]
+    assert result.stderr == ""
+
+
+def test_a_robot_error_names_the_robots_entry(tmp_path):
+    text = SERVING_TWO_ARMS.read_text().replace('"robots/panda.urdf"', f'"{PANDA}"')
+    head, right = text.split('name = "right"')
+    scene = tmp_path / "two.toml"
+    scene.write_text(head + 'name = "right"' + right.replace("start = [0, ", "start = [9, ", 1))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == EXIT_BAD_INPUT, result.output
+    assert f"{scene.resolve()}: robots[1].start: panda_joint1 = 9.0 is outside its limits" in (
+        result.stderr
+    )
+
+
+def test_robot_and_robots_together_are_exit_2(tmp_path):
+    robot = SERVING.read_text().split("[robot]", 1)[1].split("[planner]", 1)[0]
+    text = _serving(tmp_path).read_text() + f'\n[[robots]]\nname = "extra"{robot}'
+    (tmp_path / "scene.toml").write_text(text)
+    result = CliRunner().invoke(cli, ["check", str(tmp_path / "scene.toml")])
+    assert result.exit_code == EXIT_BAD_INPUT, result.output
+    assert "robots: give either [robot] (one robot) or [[robots]] entries" in result.stderr
+    assert "Traceback" not in result.output

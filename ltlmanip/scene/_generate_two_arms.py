@@ -67,8 +67,8 @@ SERVING_LEFT_Y, SERVING_RIGHT_Y = 0.2, -0.4
 
 SERVING_SPOTS: dict[str, tuple[float, float, list[str]]] = {
     # left end: customer 1, reached by the left arm only
-    "T1": (0.40, 0.72, ["cus1"]),
-    "T2": (0.56, 0.62, ["cus1"]),
+    "T1": (0.40, 0.50, ["cus1"]),
+    "T2": (0.56, 0.42, ["cus1"]),
     # middle: where the objects start; both arms reach it
     "T3": (0.40, 0.12, []),
     "T4": (0.56, 0.04, []),
@@ -103,7 +103,7 @@ def serving_two_arms_scene() -> str:
         _robot_entry("left", SERVING_LEFT_Y, "IL"),
         _robot_entry("right", SERVING_RIGHT_Y, "IR"),
         _PLANNER,
-        _box("table", (0.55, 0.1, -0.02), (0.8, 1.8, 0.04), WOOD),
+        _box("table", (0.55, 0.0, -0.02), (0.8, 1.6, 0.04), WOOD),
     ]
     for name, (x, y, labels) in SERVING_SPOTS.items():
         text.append(_location(name, (x, y, HEIGHT / 2), labels))
