@@ -27,18 +27,30 @@ AREA_HEIGHT = 0.35
 """z (m) of a start area's position: above the table, in front of its arm."""
 
 
-def _robot_entry(name: str, y: float, area: str) -> str:
-    joints = ", ".join(f'"{j}"' for j in PANDA_JOINTS)
+def _robot_entry(
+    name: str,
+    y: float,
+    area: str,
+    *,
+    urdf: str = "robots/panda.urdf",
+    ee_link: str = "panda_tcp",
+    joints: tuple[str, ...] = tuple(PANDA_JOINTS),
+    start: tuple[float, ...] = tuple(PANDA_START),
+    fixed: str = "{ panda_finger_joint1 = 0.04 }",
+) -> str:
+    """One ``[[robots]]`` entry: an arm at (0, ``y``, 0) facing +x, starting at ``area``
+    (default: the bundled Panda, in its ready pose, gripper open)."""
+    names = ", ".join(f'"{j}"' for j in joints)
     return (
         f'[[robots]]\nname = "{name}"\n'
-        'urdf = "robots/panda.urdf"\n'
-        'ee_link = "panda_tcp"\n'
+        f'urdf = "{urdf}"\n'
+        f'ee_link = "{ee_link}"\n'
         f"base = {{ xyz = [0.0, {y:g}, 0.0], rpy = [0.0, 0.0, 0.0] }}\n"
-        f"joints = [{joints}]\n"
-        f"start = {_fmt(PANDA_START)}\n"
+        f"joints = [{names}]\n"
+        f"start = {_fmt(start)}\n"
         "approach = 0.08\n"
-        "fixed_joints = { panda_finger_joint1 = 0.04 }\n"
-        f'start_area = "{area}"\n\n'
+        + (f"fixed_joints = {fixed}\n" if fixed else "")
+        + f'start_area = "{area}"\n\n'
     )
 
 
