@@ -112,6 +112,17 @@ def test_refuses_when_only_the_spec_exists(tmp_path):
         (["--objects", "4"], "--objects must be 1 to 3 (fewer than the 4 locations"),
         (["--robot", "pnada"], "neither a bundled robot (panda, panda_rail) nor a URDF file"),
         (["--robot", "nope.urdf"], "nope.urdf: URDF file not found"),
+        (["--robots", "0"], "--robots must be 1 to 2, got 0"),
+        (["--robots", "3"], "--robots must be 1 to 2, got 3"),
+        (
+            ["--robots", "2", "--locations", "2"],
+            "--locations must be 3 to 12 (with two arms: the left end, the middle and the "
+            "right end), got 2",
+        ),
+        (
+            ["--robots", "2", "--robot", "panda_rail"],
+            "--robots 2 puts the arms side by side at one table: use --robot panda",
+        ),
     ],
 )
 def test_bad_options_are_explained(tmp_path, args, message):
@@ -124,3 +135,27 @@ def test_bad_options_are_explained(tmp_path, args, message):
 def test_the_scene_file_must_be_toml(tmp_path):
     result = new_scene(str(tmp_path / "scene.yaml"))
     assert result.exit_code == EXIT_BAD_INPUT and "must end in .toml" in result.output
+
+
+@pytest.mark.parametrize(("locations", "objects"), [(3, 1), (7, 3), (12, 5)])
+def test_two_arm_starter_scenes_pass_check_and_each_arm_has_its_end(tmp_path, locations, objects):
+    from ltlmanip.scene._starter_two_arms import zone_sizes
+
+    scene = tmp_path / "two.toml"
+    made = new_scene(str(scene), "--robots", "2", "--locations", str(locations),
+                     "--objects", str(objects))  # fmt: skip
+    assert made.exit_code == EXIT_OK, made.output
+    assert scene.read_text().splitlines().count("[[robots]]") == 2
+    checked = CliRunner().invoke(cli, ["check", str(scene), str(scene.with_suffix(".ltl"))])
+    assert checked.exit_code == EXIT_OK, checked.output
+    assert checked.stderr == ""
+    out = checked.stdout.splitlines()
+    assert f"locations ({locations}):" in out and "robots (2):" in out
+    rows = out[out.index("  location  left  right  who") + 1 :][:locations]
+    who = [row.split(maxsplit=3)[3] for row in rows]
+    left, middle, right = zone_sizes(locations)
+    assert who == ["left only"] * left + ["both"] * middle + ["right only"] * right
+    assert scene.with_suffix(".ltl").read_text().endswith("F item1@goal\n")
+    assert f"objects ({objects}): item1@L1" in checked.stdout
+    goals = [line.split()[0] for line in out if line.startswith("  L") and "labels: goal" in line]
+    assert goals == [f"L{locations}"]

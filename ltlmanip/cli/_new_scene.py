@@ -35,13 +35,24 @@ from ltlmanip.errors import InputError, OutputExistsError
     show_default=True,
     help="Objects, on the first locations (fewer than the locations).",
 )
+@click.option(
+    "--robots",
+    "n_robots",
+    type=int,
+    default=1,
+    show_default=True,
+    help="Arms at the table (1-2); two stand side by side, each with its own end of the "
+    "table and a shared middle (at least 3 locations).",
+)
 @click.option("--force", is_flag=True, help="Overwrite existing files.")
-def new_scene(path: str, robot: str, n_locations: int, n_objects: int, force: bool) -> None:
+def new_scene(
+    path: str, robot: str, n_locations: int, n_objects: int, n_robots: int, force: bool
+) -> None:
     """Write a commented scene to PATH (.toml) and a sample spec next to it (.ltl).
 
     A bundled robot's URDF is copied to robots/ beside the scene, so the new
     folder is self-contained; your own URDF is referenced where it is. The
-    result passes `ltlmanip check` and `ltlmanip plan` solves it.
+    result passes `ltlmanip check`, and `ltlmanip plan` solves a one-arm one.
     """
     from ltlmanip.robot import BUNDLED_ROBOTS, bundled_urdf, urdf_outline
     from ltlmanip.scene import StarterRobot, bundled_robot, starter_scene, starter_spec
@@ -67,8 +78,10 @@ def new_scene(path: str, robot: str, n_locations: int, n_objects: int, force: bo
         starter = StarterRobot(
             urdf=ref, joints=outline.joints, start=outline.start, ee_link=outline.ee_link
         )
-    text = starter_scene(scene_path.stem, starter, n_locations=n_locations, n_objects=n_objects)
-    spec = starter_spec(scene_path.name, n_objects)
+    text = starter_scene(
+        scene_path.stem, starter, n_locations=n_locations, n_objects=n_objects, n_robots=n_robots
+    )
+    spec = starter_spec(scene_path.name, n_objects, n_robots=n_robots)
     # Refuse before writing anything: every output is checked first.
     scene_path.parent.mkdir(parents=True, exist_ok=True)
     check_output(scene_path, force=force)

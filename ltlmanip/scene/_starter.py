@@ -20,9 +20,12 @@ from ltlmanip.scene._generate import (
     _object,
     _robot,
 )
+from ltlmanip.scene._starter_two_arms import two_arm_starter_scene, two_arm_starter_spec
 
 MAX_LOCATIONS = 12
 """Most spots the starter table holds (two rows, 0.15 m or more apart)."""
+MAX_ROBOTS = 2
+"""Most arms a starter scene has (two: side by side at one table)."""
 
 _PALETTE = ((0.85, 0.3, 0.2), (0.2, 0.6, 0.3), (0.2, 0.4, 0.85), (0.9, 0.7, 0.1), (0.6, 0.3, 0.7))
 
@@ -54,9 +57,18 @@ def bundled_robot(name: str, urdf: str) -> StarterRobot:
     )
 
 
-def _check_sizes(n_locations: int, n_objects: int) -> None:
-    if not 2 <= n_locations <= MAX_LOCATIONS:
-        raise InputError(f"--locations must be 2 to {MAX_LOCATIONS}, got {n_locations}")
+def _check_sizes(n_locations: int, n_objects: int, n_robots: int, robot: StarterRobot) -> None:
+    if not 1 <= n_robots <= MAX_ROBOTS:
+        raise InputError(f"--robots must be 1 to {MAX_ROBOTS}, got {n_robots}")
+    if n_robots > 1 and robot.bundled == "panda_rail":
+        raise InputError(
+            f"--robots {n_robots} puts the arms side by side at one table: use --robot panda "
+            "(or your own URDF); panda_rail's 3 m rail leaves no room for a second arm"
+        )
+    least = 3 if n_robots > 1 else 2
+    if not least <= n_locations <= MAX_LOCATIONS:
+        why = " (with two arms: the left end, the middle and the right end)" if least == 3 else ""
+        raise InputError(f"--locations must be {least} to {MAX_LOCATIONS}{why}, got {n_locations}")
     if not 1 <= n_objects < n_locations:
         raise InputError(
             f"--objects must be 1 to {n_locations - 1} (fewer than the {n_locations} "
@@ -93,9 +105,14 @@ def _robot_section(robot: StarterRobot) -> str:
     )
 
 
-def starter_scene(name: str, robot: StarterRobot, *, n_locations: int, n_objects: int) -> str:
-    """The text of a commented starter scene (TOML); InputError for sizes out of range."""
-    _check_sizes(n_locations, n_objects)
+def starter_scene(
+    name: str, robot: StarterRobot, *, n_locations: int, n_objects: int, n_robots: int = 1
+) -> str:
+    """The text of a commented starter scene (TOML) with ``n_robots`` arms; InputError for
+    sizes out of range."""
+    _check_sizes(n_locations, n_objects, n_robots, robot)
+    if n_robots == 2:
+        return two_arm_starter_scene(name, robot, n_locations=n_locations, n_objects=n_objects)
     rail = robot.bundled == "panda_rail"
     half = 1.2 if rail else 0.4
     spots = _spots(n_locations, half)
@@ -130,8 +147,10 @@ def starter_scene(name: str, robot: StarterRobot, *, n_locations: int, n_objects
     return "".join(parts)
 
 
-def starter_spec(scene_file: str, n_objects: int) -> str:
+def starter_spec(scene_file: str, n_objects: int, *, n_robots: int = 1) -> str:
     """A sample co-safe LTL spec for :func:`starter_scene` (``F item1@goal`` and examples)."""
+    if n_robots == 2:
+        return two_arm_starter_spec(scene_file, n_objects)
     lines = [
         f"# A sample task for {scene_file}: bring item1 to the location labelled goal.",
         "# Syntax: docs/spec-language.md. Atoms are obj@label; F = eventually, & = and,",
