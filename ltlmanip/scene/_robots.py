@@ -13,7 +13,7 @@ from pathlib import Path
 from ltlmanip.errors import UnknownNameError
 from ltlmanip.geometry import Pose
 from ltlmanip.scene._fields import Table, resolve_file
-from ltlmanip.scene._model import RobotSpec
+from ltlmanip.scene._model import SOLE_ROBOT, RobotSpec
 
 MAX_APPROACH = 2.0
 """Largest ``robot.approach`` (m): no arm backs off a grasp by more than a few metres."""
@@ -80,7 +80,7 @@ def _name(t: Table) -> str:
 
 
 def _robot(
-    t: Table, check_files: bool, *, name: str | None = None, start_area: str | None = None
+    t: Table, check_files: bool, *, name: str = SOLE_ROBOT, start_area: str | None = None
 ) -> RobotSpec:
     urdf = resolve_file(t, "urdf", check_files)
     joints = t.strings("joints")
@@ -93,7 +93,6 @@ def _robot(
     fixed_values = {k: fixed.number(k) for k in list(fixed.data)}
     fixed.done()
     dirs = tuple((t.file.parent / d).resolve() for d in t.strings("package_dirs", []))
-    named = {} if name is None else {"name": name, "start_area": start_area}
     spec = RobotSpec(
         urdf=urdf,
         base=t.pose("base", Pose()),
@@ -104,7 +103,8 @@ def _robot(
         package_dirs=dirs,
         fixed_joints=fixed_values,
         **_limits(t, joints),
-        **named,
+        name=name,
+        start_area=start_area,
     )
     t.done()
     return spec
