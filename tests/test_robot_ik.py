@@ -11,9 +11,13 @@ from ltlmanip.robot import link_pose, load_robot, solve_ik
 from ltlmanip.robot._ik import POS_TOL, ROT_TOL, IkStatus, rotation_error
 from ltlmanip.scene import load_scene
 from ltlmanip.scene._generate_hard import hard_scenes
+from ltlmanip.scene._generate_two_arms import two_arm_scenes
 
-BUNDLED = sorted(p for p in (ROOT / "scenes").glob("*.toml") if p.name not in hard_scenes())
-"""The thesis' scenes; the hard suite has unreachable pairs by design (docs/hard-scenes.md)."""
+BUNDLED = sorted(
+    p for p in (ROOT / "scenes").glob("*.toml") if p.name not in hard_scenes() | two_arm_scenes()
+)
+"""The thesis' scenes; the hard suite has unreachable pairs by design (docs/hard-scenes.md),
+and so have the two-arm scenes, each arm its own (tests/test_scene_two_arms.py)."""
 _SEEN: set = set()
 """(robot, obstacles, object shape and grasp, location pose) already checked in another scene."""
 
