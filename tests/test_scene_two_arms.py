@@ -120,7 +120,7 @@ def test_sorting_bins_are_one_arms_and_the_middle_both(sorting):
     assert len(scene.objects) == 6 and len(scene.locations) <= 14
 
 
-def test_sorting_forces_four_handovers_through_the_middle(sorting):
+def test_sorting_forces_two_handovers_through_the_middle(sorting):
     scene, reached = sorting
 
     def robots_at(obj: str, loc: str) -> set[str]:
@@ -131,7 +131,7 @@ def test_sorting_forces_four_handovers_through_the_middle(sorting):
         (bin_loc,) = [loc.name for loc in scene.locations if f"bin{obj.name[1]}" in loc.labels]
         if not robots_at(obj.name, obj.initial) & robots_at(obj.name, bin_loc):
             crossing.add(obj.name)
-    assert crossing == {"o1", "o2", "o4", "o5"}
+    assert crossing == {"o1", "o4"}
     assert {o.name: o.initial for o in scene.objects} == SORTING_START
     occupied = {o.initial for o in scene.objects}
     assert {loc.name for loc in scene.locations} - occupied == {"M1", "M2", "M3"}

@@ -162,9 +162,11 @@ SORTING_MIDDLE: dict[str, tuple[float, float]] = {
 }
 """The middle zone, free at the start, both arms reach: objects change hands here."""
 
-SORTING_START = {"o4": "B1", "o3": "B2", "o5": "B3", "o6": "B4", "o1": "B5", "o2": "B6"}
-"""Object -> the bin it starts in. o1, o2, o4, o5 start at the other end from their bin
-(a handover through the middle); o3 and o6 stay at their end, but their bin is taken."""
+SORTING_START = {"o2": "B1", "o3": "B2", "o4": "B3", "o5": "B4", "o6": "B5", "o1": "B6"}
+"""Object -> the bin it starts in: each object one bin before its own, the two ends joined
+through the middle. o4 (B3 -> B4) and o1 (B6 -> B1) start at the other end from their bin
+(a handover through the middle); the others move along their own end once their bin is
+emptied."""
 
 _SORT_COLORS = {
     "o1": (0.85, 0.3, 0.2),
@@ -179,17 +181,18 @@ _SORT_COLORS = {
 def sorting_two_arms_scene() -> str:
     """Six objects sorted into six bins, three at each end of the table.
 
-    Each arm reaches only its own end's bins and the middle; every bin is
-    full at the start, four objects must cross to the other end (placed in
-    the middle by one arm, picked up there by the other), and two move to
-    another bin at their end once it is emptied.
+    Each arm reaches only its own end's bins and the middle. Every bin is
+    full at the start, each object in the bin before its own (o1 in the last):
+    o4 and o1 must cross to the other end (put down in the middle by one arm,
+    picked up there by the other), and the other four move one bin along
+    their own end once it is emptied, so each arm has four carries to do.
     """
     bins = [f"bin{k}" for k in range(1, 7)]
     text = [
         _header(
             "sorting_two_arms",
             "Sorting table with two arms: six objects into bins bin1-bin6; each arm reaches "
-            "its own end's three bins and the middle (M1-M3), so four objects change hands there",
+            "its own end's three bins and the middle (M1-M3), where o1 and o4 change hands",
             bins,
         ),
         _robot_entry("left", SORTING_LEFT_Y, "IL"),
@@ -219,9 +222,10 @@ def sorting_two_arms_scene() -> str:
 
 SORTING_SPEC = """\
 # Sort the six objects into their bins (bin k at location Bk). Every bin is
-# full at the start: o1, o2, o4 and o5 start at the other end of the table
-# from their bin, which the other arm alone reaches, so each is handed over
-# through the middle (M1-M3); o3 and o6 wait for their bin to be emptied.
+# full at the start, each object in the bin before its own: o4 (in B3, left)
+# and o1 (in B6, right) start at the other end of the table from their bin,
+# which the other arm alone reaches, so each is handed over through the
+# middle (M1-M3); the others move one bin along once their bin is emptied.
 F( o1@bin1 & o2@bin2 & o3@bin3 & o4@bin4 & o5@bin5 & o6@bin6 )
 """
 
