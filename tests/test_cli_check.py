@@ -221,3 +221,15 @@ def test_robot_and_robots_together_are_exit_2(tmp_path):
     assert result.exit_code == EXIT_BAD_INPUT, result.output
     assert "robots: give either [robot] (one robot) or [[robots]] entries" in result.stderr
     assert "Traceback" not in result.output
+
+
+def test_one_robots_entry_is_shown_by_name_with_its_start_area(tmp_path):
+    text = SERVING_TWO_ARMS.read_text().replace('"robots/panda.urdf"', f'"{PANDA}"')
+    head, _ = text.split('[[robots]]\nname = "right"')
+    rest = text[text.index("[planner]") :]
+    scene = tmp_path / "one.toml"
+    scene.write_text(head.replace('name = "left"', 'name = "robot"') + rest)
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == 0, result.output
+    assert "robots (1):" in result.stdout and "robot starts at IL" in result.stdout
+    assert "  T1        all    robot" in result.stdout.splitlines()

@@ -62,8 +62,11 @@ def check(scene: str, spec: str | None) -> None:
 
 
 def several_robots(scene) -> bool:
-    """Whether ``scene`` names its robots (``[[robots]]``), rather than one ``[robot]``."""
-    return scene.robot_names not in ((), (SOLE_ROBOT,))
+    """Whether ``scene`` names its robots or their start areas (``[[robots]]``), rather than
+    having one ``[robot]`` (or none)."""
+    if not scene.robots:
+        return False
+    return scene.robot_names != (SOLE_ROBOT,) or scene.robot.start_area is not None
 
 
 def check_robots(scene) -> list[str]:

@@ -73,8 +73,11 @@ def _cell(objs: frozenset[str], objects: frozenset[str]) -> str:
 
 
 def _who(robots: list[str], n: int) -> str:
+    """Who of the scene's ``n`` robots reaches a location: ``left only``, ``both``, ..."""
     if not robots:
         return "no robot"
+    if n == 1:
+        return robots[0]
     if len(robots) == 1:
         return f"{robots[0]} only"
     if len(robots) == n:
