@@ -233,3 +233,23 @@ def test_one_robots_entry_is_shown_by_name_with_its_start_area(tmp_path):
     assert result.exit_code == 0, result.output
     assert "robots (1):" in result.stdout and "robot starts at IL" in result.stdout
     assert "  T1        all    robot" in result.stdout.splitlines()
+
+
+def test_the_reach_table_names_the_objects_a_robot_reaches_where_not_all():
+    from ltlmanip.cli._check_robots import reach_table
+    from ltlmanip.scene import load_scene
+
+    scene = load_scene(SERVING_TWO_ARMS, check_files=False)
+    every = frozenset({"can", "snack", "tipjar"})
+    reached = {
+        "left": {loc.name: every for loc in scene.locations} | {"T8": frozenset()},
+        "right": {loc.name: frozenset() for loc in scene.locations} | {"T3": frozenset({"can"})},
+    }
+    lines = reach_table(scene, reached)
+    assert lines[1] == "  location  left  right  who"
+    assert lines[2:5] == [
+        "  T1        all   -      left only",
+        "  T2        all   -      left only",
+        "  T3        all   can    both",
+    ]
+    assert lines[-1] == "  T8        -     -      no robot"
