@@ -11,9 +11,24 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from ltlmanip.plan._model import ActionKind, Plan, PlanAction, PlanStatus, Totals
+from ltlmanip.plan._model import (
+    ActionKind,
+    Plan,
+    PlanAction,
+    PlanStatus,
+    Totals,
+    group_steps,
+)
+from ltlmanip.plan._schedule import StepTimer, delayed
 from ltlmanip.plan._timer import MotionTimer
-from ltlmanip.synergy import IterationStats, LoopConfig, LoopResult, LoopStatus, SolvedSegment
+from ltlmanip.synergy import (
+    IterationStats,
+    JointLoopResult,
+    LoopConfig,
+    LoopResult,
+    LoopStatus,
+    SolvedSegment,
+)
 from ltlmanip.world import World
 
 if TYPE_CHECKING:
@@ -214,8 +229,13 @@ def _no_plan(problem: Problem, result: LoopResult):
 
     reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"
     banned = tuple(sorted(result.banned_pairs))
-    pairs = ", ".join(f"({o}, {loc})" for o, loc in banned)
-    found = f" ({len(banned)} (object, location) pairs banned: {pairs})" if banned else ""
+    pairs = ", ".join(f"({', '.join(t)})" for t in banned)
+    what = (
+        "(robot, object, location) triples"
+        if banned and len(banned[0]) == 3
+        else ("(object, location) pairs")
+    )
+    found = f" ({len(banned)} {what} banned: {pairs})" if banned else ""
     return NoPlanError(
         f"{problem.inputs['spec']}: no plan exists after {len(result.iterations)} "
         f"iterations{found}: {reasons}",
@@ -227,15 +247,83 @@ def _no_plan(problem: Problem, result: LoopResult):
 def replay_word(
     problem: Problem, actions: Sequence[PlanAction]
 ) -> tuple[tuple[tuple[str, ...], ...], tuple[int, ...]]:
-    """The word (a letter at the start and after each action) and the DFA's run on it."""
+    """The word (a letter at the start and after each step: each action of one robot, each
+    joint step of several) and the DFA's run on it."""
     scene, dfa = problem.scene, problem.dfa
     world = World.initial((o.name, o.initial) for o in scene.objects)
     letters = [world.letter(scene, dfa.propositions)]
-    for act in actions:
-        world = world.apply(act.kind, act.obj, act.location, grasp=act.grasp)
+    for group in group_steps(actions):
+        for act in group:
+            world = world.apply(act.kind, act.obj, act.location, grasp=act.grasp, robot=act.robot)
         letters.append(world.letter(scene, dfa.propositions))
     run, z = [], dfa.initial
     for letter in letters:
         z = dfa.step(z, letter)
         run.append(z)
     return tuple(letters), tuple(run)
+
+
+def assemble_joint_plan(
+    problem: Problem,
+    timer: StepTimer,
+    result: JointLoopResult,
+    settings: RunSettings,
+    t0: float,
+) -> Plan:
+    """A several-robot plan from the joint loop's steps, each robot's trajectory timed by
+    ``timer`` (the one the loop coordinated the steps with) and delayed as coordinated."""
+    if result.status is LoopStatus.NO_PLAN:
+        raise _no_plan(problem, result)
+    scene = problem.scene
+    world = World.initial((o.name, o.initial) for o in scene.objects)
+    actions = []
+    for step in result.steps:
+        after = world
+        for motion, delay in zip(step.motions, step.delays, strict=True):
+            kind: ActionKind = motion.kind  # type: ignore[assignment]
+            actions.append(
+                PlanAction(
+                    kind=kind,
+                    obj=motion.obj,
+                    location=motion.location,
+                    source=motion.source,
+                    trajectory=delayed(timer.trajectory(motion), delay),
+                    placements=_resting(world, motion.kind, motion.obj),
+                    grasp=motion.grasp,
+                    robot=motion.robot,
+                    step=step.index,
+                )
+            )
+            after = after.apply(
+                motion.kind, motion.obj, motion.location, grasp=motion.grasp, robot=motion.robot
+            )
+        world = after
+    word, run = replay_word(problem, actions)
+    status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
+    totals = Totals(
+        dfa_size=problem.dfa.size,
+        generated=sum(it.generated for it in result.iterations),
+        task_time=result.task_time,
+        motion_time=result.motion_time,
+        iterations=len(result.iterations),
+        wall_time=time.perf_counter() - t0,
+        timing_time=timer.seconds,
+    )
+    diagnostics = result.diagnostics
+    if timer.corners:
+        diagnostics += (
+            f"smoothing would have left the free space near {timer.corners} waypoint(s): "
+            "the robot stops there and follows the validated polyline",
+        )
+    return Plan(
+        status=status,
+        inputs=problem.inputs,
+        options=settings.options(timer.limits_record()),
+        actions=tuple(actions),
+        word=word,
+        dfa_run=run,
+        iterations=result.iterations,
+        totals=totals,
+        diagnostics=diagnostics,
+        robots=scene.robot_names,
+    )

@@ -130,15 +130,7 @@ class Plan:
 
     def steps(self) -> tuple[tuple[PlanAction, ...], ...]:
         """The actions grouped by joint step, in order (one action per step for one robot)."""
-        groups: list[list[PlanAction]] = []
-        last = object()
-        for i, a in enumerate(self.actions):
-            key = i if a.step is None else a.step
-            if not groups or key != last:
-                groups.append([])
-                last = key
-            groups[-1].append(a)
-        return tuple(tuple(g) for g in groups)
+        return group_steps(self.actions)
 
     def step_starts(self) -> tuple[float, ...]:
         """Start time (s from the plan's start) of each of :meth:`steps`, then the end."""
@@ -147,3 +139,16 @@ class Plan:
             t += max((a.trajectory.duration for a in group if a.trajectory), default=0.0)
             out.append(t)
         return tuple(out)
+
+
+def group_steps(actions) -> tuple[tuple[PlanAction, ...], ...]:
+    """Actions grouped by joint step, in order (an action with no step is a step alone)."""
+    groups: list[list[PlanAction]] = []
+    last: object = None
+    for i, a in enumerate(actions):
+        key = ("own", i) if a.step is None else a.step
+        if not groups or key != last:
+            groups.append([])
+            last = key
+        groups[-1].append(a)
+    return tuple(tuple(g) for g in groups)

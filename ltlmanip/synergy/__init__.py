@@ -4,6 +4,13 @@ The world state and the motion backend's protocol it plans with live below it,
 in :mod:`ltlmanip.world`.
 """
 
+from ltlmanip.synergy._joint import (
+    JointLoop,
+    JointLoopResult,
+    RobotMotion,
+    SolvedStep,
+    StepScheduler,
+)
 from ltlmanip.synergy._loop import (
     LoopConfig,
     LoopResult,
@@ -17,11 +24,16 @@ from ltlmanip.synergy._stats import IterationStats
 
 __all__ = [
     "IterationStats",
+    "JointLoop",
+    "JointLoopResult",
     "LoopConfig",
     "LoopResult",
     "LoopStatus",
+    "RobotMotion",
     "SolvedAction",
     "SolvedSegment",
+    "SolvedStep",
+    "StepScheduler",
     "SynergyLoop",
     "world_of",
 ]

@@ -5,7 +5,14 @@ The core of this package is numpy only; TOPP-RA (toppra) is imported by
 """
 
 from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits
-from ltlmanip.trajectory._quintic import DENSE_STEP, RATE_SUBSAMPLES, Points, dense, evaluate
+from ltlmanip.trajectory._quintic import (
+    DENSE_STEP,
+    RATE_SUBSAMPLES,
+    Points,
+    at_times,
+    dense,
+    evaluate,
+)
 from ltlmanip.trajectory._timing import (
     Part,
     PieceMemo,
@@ -25,6 +32,7 @@ __all__ = [
     "Points",
     "TimedMotion",
     "TopP",
+    "at_times",
     "dense",
     "evaluate",
     "piece_timer",

@@ -75,6 +75,19 @@ def evaluate(p: Points, interval: np.ndarray, tau: np.ndarray) -> Points:
     return Points(t, q, v / hh, a / (hh * hh))
 
 
+def at_times(p: Points, times) -> np.ndarray:
+    """Positions of the motion at ``times`` (seconds, any order, shape (m,)): at rest at the
+    first point before it and at the last point after it. Shape: (m, n_joints)."""
+    t = np.asarray(times, dtype=float).reshape(-1)
+    if len(p) < 2:
+        return np.repeat(p.q[:1], len(t), axis=0)
+    clipped = np.clip(t, p.t[0], p.t[-1])
+    interval = np.clip(np.searchsorted(p.t, clipped, side="right") - 1, 0, len(p) - 2)
+    h = p.t[interval + 1] - p.t[interval]
+    tau = np.clip((clipped - p.t[interval]) / h, 0.0, 1.0)
+    return evaluate(p, interval, tau).q
+
+
 def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Points:
     """Samples of the motion, every point included, no joint moving more than ``step``
     between consecutive samples and at least ``per_interval`` per point interval
