@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from ltlmanip.planning import DEFAULT_MAX_MEMORY
 from ltlmanip.problem import Problem, first_guide, load_problem
+from ltlmanip.scene import SOLE_ROBOT
 
 if TYPE_CHECKING:
     from ltlmanip.plan import Plan, RunSettings
@@ -26,9 +27,11 @@ if TYPE_CHECKING:
 __all__ = [
     "PlanOptions",
     "Problem",
+    "acting_robots",
     "first_guide",
     "load_problem",
     "open_backend",
+    "open_backends",
     "plan_files",
     "plan_problem",
 ]
@@ -62,6 +65,61 @@ class PlanOptions:
     loop: LoopConfig | None = None
     """Loop switches (cache, resume, learn, grasps; see :class:`LoopConfig`); None: the
     defaults. Its budgets are replaced by ``query_time`` / ``time_limit`` as resolved."""
+    robots: tuple[str, ...] | None = None
+    """The robots that act (None: all of the scene's); the others stay parked at their
+    start configurations."""
+    cost: str = "makespan"
+    """Several robots: what the joint search minimises, 'makespan' (a step costs its
+    longest action) or 'sum' (a step costs all its actions)."""
+
+
+def acting_robots(problem: Problem, options: PlanOptions) -> tuple[str, ...]:
+    """The robots that act in this run (``options.robots``, checked against the scene)."""
+    from ltlmanip.errors import InputError, UnknownNameError
+
+    names = problem.scene.robot_names
+    if options.robots is None:
+        return names
+    for name in options.robots:
+        if name not in names:
+            raise UnknownNameError("robot", name, names, where="--robots")
+    if len(set(options.robots)) != len(options.robots) or not options.robots:
+        raise InputError(f"--robots must name distinct robots of the scene: {', '.join(names)}")
+    return tuple(n for n in names if n in options.robots)
+
+
+def open_backends(problem: Problem, options: PlanOptions = PlanOptions()) -> dict:
+    """A motion backend per robot, by name (close each after use).
+
+    One acting robot of several: its backend alone, the others parked at their start
+    configurations in every check it makes.
+    """
+    scene = problem.scene
+    if scene.robot is None:
+        from ltlmanip.errors import SceneError
+
+        raise SceneError(scene.path or scene.name, "robot", "no [robot]; use --task-only")
+    from ltlmanip.motion import build_backend
+
+    acting = acting_robots(problem, options)
+    common = {
+        "planner": options.planner or scene.planner.planner,
+        "seed": options.seed,
+        "clearance": options.clearance,
+    }
+    if len(scene.robots) == 1:
+        return {acting[0]: build_backend(scene, **common)}
+    if len(acting) == 1:
+        return {acting[0]: build_backend(scene, robot=acting[0], parked="start", **common)}
+    out = {}
+    try:
+        for name in scene.robot_names:
+            out[name] = build_backend(scene, robot=name, **common)
+    except BaseException:
+        for b in out.values():
+            b.close()
+        raise
+    return out
 
 
 def open_backend(problem: Problem, options: PlanOptions = PlanOptions()) -> MotionBackend:
@@ -117,6 +175,16 @@ def plan_problem(
         raise UnknownNameError("search", options.search, SEARCHES)
     t0 = time.perf_counter()
     settings = _settings(problem, options)
+    acting = acting_robots(problem, options)
+    if len(acting) > 1:
+        from ltlmanip._joint_api import plan_joint
+
+        return plan_joint(problem, options, settings, acting, backend, progress=progress, t0=t0)
+    if isinstance(backend, dict):
+        backend = backend[acting[0]]
+    full = problem
+    if len(problem.scene.robots) > 1:  # one robot acts, the others stay parked
+        problem = replace(problem, scene=problem.scene.one_robot(acting[0]))
     if options.task_only:
         from ltlmanip.plan import task_only_plan
 
@@ -127,7 +195,8 @@ def plan_problem(
             weight=options.weight,
             max_memory=options.max_memory,
         )
-        return task_only_plan(problem, result, settings, t0)
+        plan = task_only_plan(problem, result, settings, t0)
+        return plan if acting[0] == SOLE_ROBOT else _acted_by(plan, acting[0])
     from ltlmanip.plan import MotionTimer, assemble_plan
     from ltlmanip.synergy import LoopConfig, SynergyLoop
 
@@ -136,7 +205,7 @@ def plan_problem(
     search = bind_search(options.search, weight=options.weight, max_memory=options.max_memory)
     owned = backend is None
     if backend is None:
-        backend = open_backend(problem, options)
+        backend = open_backends(full, options)[acting[0]]
     try:
         backend.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
         settings = replace(settings, clearance=backend.clearance)  # a given backend's own
@@ -156,10 +225,17 @@ def plan_problem(
             progress=progress,
             accept=timer.accept,
         )
-        return assemble_plan(problem, timer, loop.run(), settings, t0)
+        plan = assemble_plan(problem, timer, loop.run(), settings, t0)
+        return plan if acting[0] == SOLE_ROBOT else _acted_by(plan, acting[0])
     finally:
         if owned:
             backend.close()
+
+
+def _acted_by(plan: Plan, robot: str) -> Plan:
+    """A one-robot plan of a several-robot scene: its actions done by ``robot``."""
+    actions = tuple(replace(a, robot=robot) for a in plan.actions)
+    return replace(plan, actions=actions, robots=(robot,))
 
 
 def _settings(problem: Problem, options: PlanOptions) -> RunSettings:

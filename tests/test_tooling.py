@@ -128,6 +128,7 @@ LAYERS: dict[str, int] = {
     "plan": 5,
     # 6-9: faces users meet
     "api": 6,
+    "_joint_api": 6,
     "sim": 6,
     "view": 6,
     "batch": 7,

@@ -94,6 +94,21 @@ DEFAULT_SEARCH = "astar"
     "objects [default: the scene's [planner] clearance, else 0.005]; 0 allows grazing.",
 )
 @click.option(
+    "--robots",
+    default=None,
+    metavar="NAMES",
+    help="Several robots: the comma-separated robots that act [default: all]; the others "
+    "stay parked at their start configurations.",
+)
+@click.option(
+    "--cost",
+    type=click.Choice(["makespan", "sum"]),
+    default="makespan",
+    show_default=True,
+    help="Several robots: what the joint search minimises: the makespan (a step lasts as "
+    "long as its longest action) or the sum of the actions' costs.",
+)
+@click.option(
     "--no-validate", is_flag=True, help="Skip the independent validation of the finished plan."
 )
 @click.option("--view", is_flag=True, help="Open the web view on the plan when done.")
@@ -120,6 +135,8 @@ def plan(
     time_limit,
     seed,
     clearance,
+    robots,
+    cost,
     no_validate,
     view,
     html,
@@ -147,14 +164,22 @@ def plan(
         raise click.BadParameter(
             f"--weight needs --search wastar, not {search}", param_hint="--weight"
         )
+    acting = _robots_option(robots)
     if task_only:
         lines = task_only_lines(
-            scene, spec, abstraction=abstraction, search=search, weight=weight, max_memory=memory
+            scene,
+            spec,
+            abstraction=abstraction,
+            search=search,
+            weight=weight,
+            max_memory=memory,
+            robots=acting,
+            cost=cost,
         )
         for line in lines:
             click.echo(line)
         return
-    from ltlmanip.api import PlanOptions, load_problem, open_backend, plan_problem
+    from ltlmanip.api import PlanOptions, load_problem, open_backends, plan_problem
     from ltlmanip.plan import write_plan
 
     # Inputs first, then the outputs, both before any planning.
@@ -172,10 +197,12 @@ def plan(
         weight=weight,
         max_memory=memory,
         clearance=clearance,
+        robots=acting,
+        cost=cost,
     )
-    # One backend (robot, collision world, pre-image cache) serves planning and the
-    # validation after it; the validator rebuilds every world from its own replay.
-    backend = open_backend(problem, options)
+    # One backend per robot (robot, collision world, pre-image cache) serves planning and
+    # the validation after it; the validator rebuilds every world from its own replay.
+    backend = open_backends(problem, options)
     try:
         reporter = _Reporter(quiet=quiet, verbose=verbose)
         try:
@@ -187,7 +214,8 @@ def plan(
         if not no_validate:
             _validate(problem, result, backend, out, quiet=quiet)
     finally:
-        backend.close()
+        for b in backend.values():
+            b.close()
     if view or html:
         from ltlmanip.cli._interrupt import bounded_interrupt
         from ltlmanip.view import show_plan
@@ -265,10 +293,31 @@ def task_only_plan(
     )
 
 
+def _robots_option(text: str | None) -> tuple[str, ...] | None:
+    if text is None:
+        return None
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    if not names:
+        raise click.BadParameter("name at least one robot", param_hint="--robots")
+    return names
+
+
 def task_only_lines(
-    scene: str, spec: str, *, abstraction: str, search: str, **options
+    scene: str,
+    spec: str,
+    *,
+    abstraction: str,
+    search: str,
+    robots: tuple[str, ...] | None = None,
+    cost: str = "makespan",
+    **options,
 ) -> list[str]:
     """The text ``plan --task-only`` prints: numbered actions, then a summary line."""
+    from ltlmanip.problem import load_problem
+
+    problem = load_problem(scene, spec)
+    if len(problem.scene.robots) > 1:
+        return _joint_task_lines(problem, abstraction, search, robots, cost, options)
     result = task_only_plan(scene, spec, abstraction=abstraction, search=search, **options)
     guide, stats = result.guide, result.stats
     assert guide is not None
@@ -281,6 +330,54 @@ def task_only_lines(
         f"({abstraction}, {_search_name(search, options.get('weight'))}"
         + (f", minimum >= {stats.lower_bound:g}" if stats.lower_bound is not None else "")
         + "); checked"
+    )
+    return lines
+
+
+def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> list[str]:
+    """``plan --task-only`` with several robots: the steps of the first joint guide."""
+    from ltlmanip._joint_api import joint_abstraction, joint_search_fn
+    from ltlmanip.api import PlanOptions, acting_robots
+    from ltlmanip.errors import UnsatisfiableError
+    from ltlmanip.planning import joint_steps
+
+    opts = PlanOptions(
+        abstraction=abstraction,
+        search=search,
+        weight=options.get("weight"),
+        max_memory=options.get("max_memory", DEFAULT_MAX_MEMORY),
+        robots=robots,
+        cost=cost,
+    )
+    acting = acting_robots(problem, opts)
+    graph = joint_abstraction(problem, opts, acting)
+    result = joint_search_fn(opts)(graph, problem.dfa)
+    guide, stats = result.guide, result.stats
+    if guide is None:
+        raise UnsatisfiableError(
+            f"{problem.inputs['spec']}: unsatisfiable in this scene {problem.inputs['scene']}: "
+            f"the whole reachable joint product ({stats.generated} nodes) has no accepting node"
+        )
+    steps = joint_steps(graph, guide.nodes)
+    lines = []
+    for k, step in enumerate(steps, start=1):
+        parts = []
+        for a in step.actions:
+            what = f"{a.kind} {a.obj}" if a.obj else a.kind
+            where = (
+                f"{a.source or 'start'} -> {a.location}"
+                if a.kind in ("move", "hold")
+                else (f"at {a.location}")
+            )
+            parts.append(f"{a.robot}: {what} {where}")
+        lines.append(f"{k}. " + "; ".join(parts))
+    if not lines:
+        lines.append("(the spec already holds in the initial state: nothing to do)")
+    lines.append(
+        f"joint guide: {len(steps)} steps, {cost} {stats.cost:g}; |P| = {stats.generated} "
+        f"generated, {stats.expanded} expanded in {stats.time * 1000:.1f} ms "
+        f"({abstraction}, {_search_name(search, options.get('weight'))}, robots "
+        f"{', '.join(acting)})"
     )
     return lines
 

@@ -39,16 +39,20 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
         from ltlmanip.cli._physics import check_physics_inputs
 
         check_physics_inputs(plan, plan_file)
-    checker = None
+    checkers: dict = {}
     if plan.status is not PlanStatus.TASK_ONLY:
-        from ltlmanip.motion import build_backend
+        from ltlmanip.api import PlanOptions, open_backends
 
-        checker = build_backend(problem.scene)
+        several = len(problem.scene.robots) > 1
+        acting = tuple(plan.robots) if several else None
+        checkers = open_backends(problem, PlanOptions(robots=acting))
     try:
-        report = validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula)
+        report = validate_plan(
+            problem.scene, problem.dfa, plan, checkers or None, formula=problem.formula
+        )
     finally:
-        if checker is not None:
-            checker.close()
+        for c in checkers.values():
+            c.close()
     if plan.inputs.get("scene_sha256") not in (None, problem.inputs["scene_sha256"]):
         click.echo(f"note: {scene} changed since the plan was made", err=True)
     if plan.inputs.get("spec_sha256") not in (None, problem.inputs["spec_sha256"]):
@@ -58,6 +62,7 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
         from ltlmanip.cli._physics import run_physics
 
         # the backend's RobotModel is plain arrays, still valid after checker.close()
+        checker = next(iter(checkers.values()), None)
         model = checker.model if checker is not None else None
         findings += run_physics(problem.scene, plan, model)
     if findings:

@@ -1,6 +1,13 @@
 """Plans: data model, assembly from the loop's result, JSON format, independent validation."""
 
-from ltlmanip.plan._assemble import RunSettings, assemble_plan, replay_word, task_only_plan
+from ltlmanip.plan._assemble import (
+    RunSettings,
+    assemble_joint_plan,
+    assemble_plan,
+    joint_task_plan,
+    replay_word,
+    task_only_plan,
+)
 from ltlmanip.plan._export import (
     EXPORT_FORMATS,
     joint_trajectories,
@@ -20,6 +27,7 @@ from ltlmanip.plan._model import (
     Trajectory,
 )
 from ltlmanip.plan._plot import plot_joints
+from ltlmanip.plan._schedule import StepTimer, delayed
 from ltlmanip.plan._timer import MotionTimer
 from ltlmanip.plan._validate import ValidationReport, validate_plan
 
@@ -34,10 +42,14 @@ __all__ = [
     "PlanAction",
     "PlanStatus",
     "RunSettings",
+    "StepTimer",
     "Totals",
     "Trajectory",
     "ValidationReport",
+    "assemble_joint_plan",
     "assemble_plan",
+    "delayed",
+    "joint_task_plan",
     "joint_trajectories",
     "load_plan",
     "plan_from_dict",

@@ -58,6 +58,10 @@ class RunSettings:
     """Metres kept in free motion (the validator checks the plan's trajectories with it)."""
     switches: LoopConfig | None = None
     """The loop's switches when the caller gave them (recorded only then)."""
+    robots: tuple[str, ...] = ()
+    """Several robots: those that act (recorded only then)."""
+    cost: str | None = None
+    """Several robots: what the joint search minimises, 'makespan' or 'sum'."""
 
     def options(self, limits: dict | None = None) -> dict:
         """``plan.options``: these settings, then the ``limits`` every trajectory respects."""
@@ -74,6 +78,8 @@ class RunSettings:
         if self.switches is not None:
             s = self.switches
             out.update(cache=s.cache, resume=s.resume, learn=s.learn, grasps=s.grasps)
+        if self.robots:
+            out.update(robots=list(self.robots), cost=self.cost)
         if limits is not None:
             out["limits"] = limits
         return out
@@ -261,6 +267,74 @@ def replay_word(
         z = dfa.step(z, letter)
         run.append(z)
     return tuple(letters), tuple(run)
+
+
+def joint_task_plan(
+    problem: Problem, abstraction, result: SearchResult, settings: RunSettings, t0: float
+) -> Plan:
+    """The first joint guide as a plan without trajectories: each step's actions."""
+    from ltlmanip.errors import UnsatisfiableError
+    from ltlmanip.planning import joint_steps
+
+    guide, stats = result.guide, result.stats
+    if guide is None:
+        raise UnsatisfiableError(
+            f"{problem.inputs['spec']}: unsatisfiable in this scene {problem.inputs['scene']}: "
+            f"the whole reachable joint product ({stats.generated} nodes) has no accepting node"
+        )
+    world = World.initial((o.name, o.initial) for o in problem.scene.objects)
+    actions = []
+    for k, step in enumerate(joint_steps(abstraction, guide.nodes)):
+        after = world
+        for a in step.actions:
+            actions.append(
+                PlanAction(
+                    kind=a.kind,
+                    obj=a.obj,
+                    location=a.location,
+                    source=a.source,
+                    trajectory=None,
+                    placements=_resting(world, a.kind, a.obj),
+                    robot=a.robot,
+                    step=k,
+                )
+            )
+            after = after.apply(a.kind, a.obj, a.location, robot=a.robot)
+        world = after
+    word, run = replay_word(problem, actions)
+    iteration = IterationStats(
+        iteration=1,
+        guide_cost=guide.cost,
+        generated=stats.generated,
+        expanded=stats.expanded,
+        task_time=stats.time,
+        motion_time=0.0,
+        segments=0,
+        tried=0,
+        solved=0,
+        timed_out=0,
+        cached=0,
+        infeasible=0,
+    )
+    totals = Totals(
+        dfa_size=problem.dfa.size,
+        generated=stats.generated,
+        task_time=stats.time,
+        motion_time=0.0,
+        iterations=1,
+        wall_time=time.perf_counter() - t0,
+    )
+    return Plan(
+        status=PlanStatus.TASK_ONLY,
+        inputs=problem.inputs,
+        options=settings.options(),
+        actions=tuple(actions),
+        word=word,
+        dfa_run=run,
+        iterations=(iteration,),
+        totals=totals,
+        robots=problem.scene.robot_names,
+    )
 
 
 def assemble_joint_plan(

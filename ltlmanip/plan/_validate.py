@@ -9,7 +9,8 @@ produces must be accepted by the DFA.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from ltlmanip import ltl
 from ltlmanip.automaton import Dfa
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
-from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, dense
+from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, at_times, dense
 from ltlmanip.world import Config, MotionBackend, World, WorldState
 
 START_TOLERANCE = 1e-6
@@ -44,13 +45,23 @@ class ValidationReport:
 
 
 class _Replay:
-    def __init__(self, scene: Scene, dfa, plan: Plan, checker: MotionBackend | None, formula=None):
-        self.scene, self.dfa, self.plan, self.checker = scene, dfa, plan, checker
+    def __init__(self, scene: Scene, dfa, plan: Plan, checkers, formula=None):
+        self.scene, self.dfa, self.plan = scene, dfa, plan
+        self.checkers: dict[str, MotionBackend] = checkers
+        """Robot name -> its backend (empty: the task level only)."""
         self.formula = formula
         self.findings: list[str] = []
         self.world = World.initial((o.name, o.initial) for o in scene.objects)
         """The replay's own world, stepped by each action (never read from the plan)."""
-        self.q: Config | None = None if checker is None else tuple(checker.start_config)
+        self.configs: dict[str, Config] = {
+            name: tuple(c.start_config) for name, c in checkers.items()
+        }
+        """Where each robot is (it starts at its start configuration)."""
+        self.robot = next(iter(checkers), None)
+        """The robot of the action being checked."""
+        self.step_world: World = self.world
+        """The world at the start of the step being checked."""
+        self.step: tuple[PlanAction, ...] = ()
         self.waypoints = 0
         self.clearance = float(plan.options.get("clearance", 0.0))
         """Metres the plan keeps in free motion (plans before it kept none)."""
@@ -61,10 +72,37 @@ class _Replay:
     def fail(self, where: str, what: str) -> None:
         self.findings.append(f"{where}: {what}")
 
+    @property
+    def checker(self) -> MotionBackend | None:
+        return self.checkers.get(self.robot) if self.robot is not None else None
+
+    @property
+    def q(self) -> Config | None:
+        return self.configs.get(self.robot) if self.robot is not None else None
+
+    @q.setter
+    def q(self, value: Config) -> None:
+        assert self.robot is not None
+        self.configs[self.robot] = value
+
     def run(self) -> ValidationReport:
         letters = [self.letter()]
-        for i, action in enumerate(self.plan.actions):
-            self.action(f"action {i + 1} ({action.kind})", action)
+        i = 0
+        several = len(self.plan.robots) > 1
+        for step in self.plan.steps():
+            self.step_world, self.step = self.world, step
+            starts = dict(self.configs)
+            for action in step:
+                i += 1
+                where = f"action {i} ({action.kind})"
+                if several:
+                    where = f"action {i} ({action.robot} {action.kind}, step {action.step})"
+                if not self.known_robot(where, action):
+                    continue
+                self.robot = action.robot
+                self.action(where, action)
+            if len(self.checkers) > 1:
+                self.robots_apart(step, starts, i)
             letters.append(self.letter())
         state = self.dfa.initial
         run = []
@@ -101,17 +139,95 @@ class _Replay:
             accepted=accepted,
         )
 
+    def known_robot(self, where: str, action: PlanAction) -> bool:
+        if action.robot in self.plan.robots and (
+            not self.checkers or action.robot in self.checkers
+        ):
+            return True
+        self.fail(where, f"unknown robot {action.robot!r}; robots: {', '.join(self.plan.robots)}")
+        return False
+
+    def view(self, action: PlanAction, *, after: bool = False) -> WorldState:
+        """What ``action``'s robot is checked against, before its contact or ``after`` it.
+
+        Objects rest where the step found them, with two changes that last the whole
+        step (they happen at some instant of it): what the step's other actions place
+        rests at its new place, and what they grasp rests where it was. The robot holds
+        what it held when the step began; after its own contact, a grasp holds the object
+        and a place has set it down.
+        """
+        start = self.step_world
+        rest = dict(start.placements)
+        for b in self.step:
+            if b is not action and b.kind == "place" and b.obj is not None:
+                rest[b.obj] = b.location
+        base = start.view(action.robot)
+        held, grasp = base.held, base.grasp
+        if after and action.kind == "grasp" and action.obj is not None:
+            rest.pop(action.obj, None)
+            held, grasp = action.obj, action.grasp
+        elif after and action.kind == "place" and action.obj is not None:
+            rest[action.obj] = action.location
+            held, grasp = None, None
+        return WorldState(tuple(sorted(rest.items())), held, grasp)
+
     def action(self, where: str, action: PlanAction) -> None:
         world = self.world
-        resting = tuple(o for o in world.placements if o[0] != action.obj)
+        resting = tuple(o for o in self.step_world.placements if o[0] != action.obj)
         if action.placements and tuple(sorted(action.placements)) != resting:
             self.fail(where, "the plan's object placements differ from the replay's")
         if action.kind in ("grasp", "place"):
             self.manipulate(where, action)
             return
-        for problem in world.problems(action.kind, action.obj, None, grasp=action.grasp):
+        problems = world.problems(
+            action.kind, action.obj, None, grasp=action.grasp, robot=action.robot
+        )
+        for problem in problems:
             self.fail(where, problem)
-        self.trajectory(where, action, world.view())
+        self.trajectory(where, action, self.view(action))
+
+    def robots_apart(self, step: tuple[PlanAction, ...], starts: dict, last: int) -> None:
+        """Every two robots over the whole step, at the union of their dense sample times.
+
+        A robot without an action rests where the step found it; one whose action ends
+        early rests at its end. An object a robot grasps or places counts as held by it
+        for its whole action (and as resting for the others, :meth:`view`), a superset
+        of where it is at any instant. Free motions keep the plan's clearance from each
+        other; a grasp/place approach is checked for contact.
+        """
+        from itertools import combinations
+
+        where = f"step {step[0].step if step[0].step is not None else last}"
+        tracks = {}
+        for name in sorted(self.checkers):
+            mine = [a for a in step if a.robot == name]
+            if len(mine) > 1:
+                self.fail(where, f"robot {name} has {len(mine)} actions in one step")
+                return
+            a = mine[0] if mine else None
+            traj = a.trajectory if a is not None else None
+            if traj is not None and traj.timed:
+                points = Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
+                held = (a.obj, a.grasp) if a.kind != "move" and a.obj else None
+                margin = self.clearance if a.kind in ("move", "hold") else 0.0
+            else:
+                q = np.asarray([starts[name]], dtype=float)
+                points = Points.of([0.0], q, q * 0, q * 0)
+                h = self.step_world.holding(name)
+                held = (h.obj, h.grasp) if h else None
+                margin = self.clearance
+            tracks[name] = (points, held, margin)
+        for a_name, b_name in combinations(sorted(tracks), 2):
+            pa, held_a, ma = tracks[a_name]
+            pb, held_b, mb = tracks[b_name]
+            t = np.union1d(np.union1d(dense(pa).t, dense(pb).t), [0.0])
+            qa, qb = at_times(pa, t), at_times(pb, t)
+            found = self.checkers[a_name].first_robot_contact(
+                qa, b_name, qb, held=held_a, other_held=held_b, clearance=min(ma, mb)
+            )
+            if found is not None:
+                k, why = found
+                self.fail(where, f"t = {t[k]:.3f} s: {a_name} and {b_name} collide: {why}")
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location
@@ -127,12 +243,14 @@ class _Replay:
         if grasp not in grasps:
             self.fail(where, f"unknown grasp {grasp!r} of {obj!r}; its grasps: {', '.join(grasps)}")
             return
-        before = self.world
-        for problem in before.problems(action.kind, obj, loc, grasp=grasp):
+        before, robot = self.world, action.robot
+        for problem in before.problems(action.kind, obj, loc, grasp=grasp, robot=robot):
             self.fail(where, problem)
-        self.world = before.apply(action.kind, obj, loc, grasp=grasp)
-        contact = (obj, loc, grasp, before.view(), self.world.view())
-        self.trajectory(where, action, before.view(), contact=contact)
+        self.world = before.apply(action.kind, obj, loc, grasp=grasp, robot=robot)
+        action = replace(action, grasp=grasp)
+        world_in, world_out = self.view(action), self.view(action, after=True)
+        contact = (obj, loc, grasp, world_in, world_out)
+        self.trajectory(where, action, world_in, contact=contact)
 
     def trajectory(self, where, action: PlanAction, world: WorldState, contact=None) -> None:
         traj = action.trajectory
@@ -188,7 +306,7 @@ class _Replay:
     def within_rates(self, where: str, samples: Points) -> None:
         """Velocity and acceleration bounds (the scene's scaled limits) on the fine grid."""
         assert self.checker is not None and self.scene.robot is not None
-        robot = self.scene.robot
+        robot = self.spec()
         bounds = (
             ("velocity", samples.v, self.checker.velocity_limits, robot.velocity_scale),
             ("acceleration", samples.a, self.checker.acceleration_limits, robot.acceleration_scale),
@@ -204,6 +322,12 @@ class _Replay:
                     f"{values[i, j]:.4g} exceeds its limit {limit[j]:.4g} "
                     f"({scale:g} x {limits[j]:g})",
                 )
+
+    def spec(self):
+        """The scene's entry of the robot being checked."""
+        if self.robot in self.scene.robot_names:
+            return self.scene.robot_named(self.robot)
+        return self.scene.robot
 
     def within_joint_limits(self, where: str, samples: Points) -> None:
         assert self.checker is not None
@@ -284,11 +408,15 @@ def validate_plan(
     scene: Scene,
     dfa,
     plan: Plan,
-    checker: MotionBackend | None,
+    checker: MotionBackend | Mapping[str, MotionBackend] | None,
     *,
     formula: ltl.Formula | None = None,
 ) -> ValidationReport:
     """Replay ``plan`` in ``scene``; ``checker`` None checks the task level only.
+
+    ``checker`` is the robot's backend, or for several robots a mapping from each robot
+    of ``plan.robots`` to its backend: every robot is then also checked against every
+    other one (links and held objects, FCL) at the union of their dense sample times.
 
     The replayed word must be accepted by ``dfa`` and, given the spec's co-safe
     ``formula``, satisfy it by direct evaluation (no automaton). The plan's DFA run
@@ -296,4 +424,10 @@ def validate_plan(
     """
     if checker is None and plan.status is not PlanStatus.TASK_ONLY:
         raise ValueError("a motion plan needs a collision checker to validate")
-    return _Replay(scene, dfa, plan, checker, formula).run()
+    if checker is None:
+        checkers: dict[str, MotionBackend] = {}
+    elif isinstance(checker, Mapping):
+        checkers = dict(checker)
+    else:
+        checkers = {name: checker for name in plan.robots}
+    return _Replay(scene, dfa, plan, checkers, formula).run()

@@ -270,6 +270,14 @@ class Scene:
                 return r
         raise KeyError(name)
 
+    def one_robot(self, name: str) -> Scene:
+        """This scene as robot ``name`` alone sees it: that robot, starting at its start area
+        (the others are no part of it)."""
+        from dataclasses import replace
+
+        spec = self.robot_named(name)
+        return replace(self, robot=spec, robots=(spec,), start_area=self.start_area_of(spec))
+
     def start_area_of(self, robot: RobotSpec) -> str:
         """The graph node ``robot``'s end effector starts at."""
         return robot.start_area or self.start_area
