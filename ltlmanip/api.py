@@ -10,7 +10,7 @@ here), so commands that only search do not import the loop.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -88,7 +88,9 @@ def acting_robots(problem: Problem, options: PlanOptions) -> tuple[str, ...]:
     return tuple(n for n in names if n in options.robots)
 
 
-def open_backends(problem: Problem, options: PlanOptions = PlanOptions()) -> dict:
+def open_backends(
+    problem: Problem, options: PlanOptions = PlanOptions()
+) -> dict[str, MotionBackend]:
     """A motion backend per robot, by name (close each after use).
 
     One acting robot of several: its backend alone, the others parked at their start
@@ -102,19 +104,21 @@ def open_backends(problem: Problem, options: PlanOptions = PlanOptions()) -> dic
     from ltlmanip.motion import build_backend
 
     acting = acting_robots(problem, options)
-    common = {
-        "planner": options.planner or scene.planner.planner,
-        "seed": options.seed,
-        "clearance": options.clearance,
-    }
+    planner, seed, clearance = options.planner or scene.planner.planner, options.seed, None
+    clearance = options.clearance
     if len(scene.robots) == 1:
-        return {acting[0]: build_backend(scene, **common)}
+        return {acting[0]: build_backend(scene, planner=planner, seed=seed, clearance=clearance)}
     if len(acting) == 1:
-        return {acting[0]: build_backend(scene, robot=acting[0], parked="start", **common)}
-    out = {}
+        backend = build_backend(
+            scene, robot=acting[0], parked="start", planner=planner, seed=seed, clearance=clearance
+        )
+        return {acting[0]: backend}
+    out: dict[str, MotionBackend] = {}
     try:
         for name in scene.robot_names:
-            out[name] = build_backend(scene, robot=name, **common)
+            out[name] = build_backend(
+                scene, robot=name, planner=planner, seed=seed, clearance=clearance
+            )
     except BaseException:
         for b in out.values():
             b.close()
@@ -158,12 +162,13 @@ def plan_problem(
     options: PlanOptions,
     *,
     progress: Callable | None = None,
-    backend: MotionBackend | None = None,
+    backend: MotionBackend | Mapping[str, MotionBackend] | None = None,
 ) -> Plan:
     """Plan a loaded problem (see :func:`plan_files`).
 
-    ``backend`` is the scene's motion backend if the caller already has one (it
-    is left open); by default one is built for this run and closed after it.
+    ``backend`` is the scene's motion backend if the caller already has one, or one per
+    robot by name (:func:`open_backends`; they are left open); by default they are built
+    for this run and closed after it.
     """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.errors import UnknownNameError
@@ -179,8 +184,9 @@ def plan_problem(
     if len(acting) > 1:
         from ltlmanip._joint_api import plan_joint
 
-        return plan_joint(problem, options, settings, acting, backend, progress=progress, t0=t0)
-    if isinstance(backend, dict):
+        given = dict(backend) if isinstance(backend, Mapping) else None
+        return plan_joint(problem, options, settings, acting, given, progress=progress, t0=t0)
+    if isinstance(backend, Mapping):
         backend = backend[acting[0]]
     full = problem
     if len(problem.scene.robots) > 1:  # one robot acts, the others stay parked

@@ -179,7 +179,7 @@ def test_validate_checks_the_timed_trajectory_and_reads_version_1_plans(tmp_path
     out = tmp_path / "plan.json"
     assert CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out), "-q"]).exit_code == 0
     doc = json.loads(out.read_text())
-    assert doc["version"] == 2 and doc["options"]["limits"]["velocity"][0] == 2.175 * 0.5
+    assert doc["version"] == 3 and doc["options"]["limits"]["velocity"][0] == 2.175 * 0.5
     move = doc["actions"][0]["trajectory"]["points"]
     fast = json.loads(json.dumps(doc))
     for p in fast["actions"][0]["trajectory"]["points"]:

@@ -230,7 +230,7 @@ def _motion(item: SolvedSegment, world: World, timer: MotionTimer) -> PlanAction
     )
 
 
-def _no_plan(problem: Problem, result: LoopResult):
+def _no_plan(problem: Problem, result: LoopResult | JointLoopResult):
     from ltlmanip.errors import NoPlanError
 
     reasons = "; ".join(result.diagnostics) or "the spec cannot be satisfied in this scene"

@@ -159,14 +159,14 @@ class _Replay:
         start = self.step_world
         rest = dict(start.placements)
         for b in self.step:
-            if b is not action and b.kind == "place" and b.obj is not None:
+            if b is not action and b.kind == "place" and b.obj and b.location:
                 rest[b.obj] = b.location
         base = start.view(action.robot)
         held, grasp = base.held, base.grasp
         if after and action.kind == "grasp" and action.obj is not None:
             rest.pop(action.obj, None)
             held, grasp = action.obj, action.grasp
-        elif after and action.kind == "place" and action.obj is not None:
+        elif after and action.kind == "place" and action.obj and action.location:
             rest[action.obj] = action.location
             held, grasp = None, None
         return WorldState(tuple(sorted(rest.items())), held, grasp)
@@ -206,7 +206,7 @@ class _Replay:
                 return
             a = mine[0] if mine else None
             traj = a.trajectory if a is not None else None
-            if traj is not None and traj.timed:
+            if a is not None and traj is not None and traj.timed:
                 points = Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
                 held = (a.obj, a.grasp) if a.kind != "move" and a.obj else None
                 margin = self.clearance if a.kind in ("move", "hold") else 0.0

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 from ltlmanip.errors import PlanningTimeoutError
+from ltlmanip.planning import SearchResult
 from ltlmanip.synergy._loop import LoopConfig, LoopStatus, Progress
 from ltlmanip.synergy._stats import IterationStats
 from ltlmanip.world import (
@@ -117,7 +118,7 @@ class StepScheduler(Protocol):
         ...
 
 
-SearchFn = Callable[..., object]
+SearchFn = Callable[..., SearchResult]
 
 
 @dataclass
@@ -298,7 +299,7 @@ class JointLoop:
         chosen: dict[tuple[int, str], Preimage] = {}
         missing: list[tuple[str, str, str, str]] = []
         pending: dict[str, tuple[int, str, str]] = {}  # robot -> (step, obj, location) grasped
-        carries = []
+        carries: list[tuple] = []
         for k, step in enumerate(steps):
             for a in step.actions:
                 if a.kind == "grasp":
@@ -491,6 +492,7 @@ class JointLoop:
         return self._motion(k, step, a, configs[a.robot], pre, view(rest, held, grasp), it)
 
     def _motion(self, k, step, a, start: Config, pre: Preimage, world, it) -> RobotMotion:
+        assert pre.config is not None
         goal = tuple(pre.config)
         motion = RobotMotion(
             robot=a.robot,
