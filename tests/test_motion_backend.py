@@ -133,7 +133,7 @@ def test_start_wrong_length():
 
 def test_no_robot():
     with pytest.raises(RobotError, match="no \\[robot\\]"):
-        build_backend(dataclasses.replace(serving_scene(), robot=None))
+        build_backend(dataclasses.replace(serving_scene(), robot=None, robots=()))
 
 
 def test_without_resume_a_timed_out_query_starts_afresh_and_without_reuse_replans(backend):

@@ -1,30 +1,43 @@
-"""The scene in FCL: static obstacles, objects at locations, the robot's shapes."""
+"""The scene in FCL: static obstacles, objects at locations, other robots standing still,
+the robot's shapes."""
 
 from __future__ import annotations
 
-from collections.abc import Set
+import dataclasses
+from collections.abc import Mapping, Set
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import fcl
 import numpy as np
 
+from ltlmanip.collision._parts import (
+    Body,
+    RobotPart,
+    held_part,
+    link_part,
+    posed_bodies,
+    scene_body,
+)
 from ltlmanip.collision._shapes import (
     body_form,
     collide,
     geometry_spheres,
     link_geometry,
-    placed,
     scene_geometry,
-    world_half_extents,
 )
+from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.robot import RobotModel
-from ltlmanip.scene import Scene
-from ltlmanip.world import WorldState
+from ltlmanip.scene import SOLE_ROBOT, Scene
+from ltlmanip.world import Parked, WorldState
 
 if TYPE_CHECKING:
     from ltlmanip.collision._checker import StateChecker
     from ltlmanip.collision._fast import SphereChecker
+    from ltlmanip.collision._pair import RobotPairChecker
+
+Held = tuple[str, str | None]
+"""(object, grasp name) of an object a robot holds (grasp None: the object's first)."""
 
 
 @dataclass(frozen=True)
@@ -40,29 +53,17 @@ class Allowance:
 NO_ALLOWANCE = Allowance()
 
 
-@dataclass
-class Body:
-    name: str
-    """Obstacle name, or object name."""
-    obj: fcl.CollisionObject
-    center: np.ndarray
-    """World centre of the box ``center ± half`` that contains the body."""
-    half: np.ndarray
-    """Half extents of that world-axis-aligned box. Shape: (3,)."""
-    pose: np.ndarray
-    """``T_world_body``. Shape: (4, 4)."""
-    form: int
-    """:data:`~ltlmanip.collision._shapes.BOX`, ``CYLINDER`` or ``SPHERE`` (meshes: a box)."""
-    dims: np.ndarray
-    """Dimensions of the form in the body frame (see :func:`body_form`). Shape: (3,)."""
-
-
 class CollisionWorld:
     """FCL geometry of one scene and one robot; hands out :class:`StateChecker` objects.
 
     Robot shapes on the end effector's moving frame form the *gripper*: a held
     object is never checked against them (they move rigidly together), and
     during a grasp approach they may touch the object being grasped.
+
+    The scene's other robots (:attr:`others`) are static bodies where a world state's
+    :class:`~ltlmanip.world.Parked` entries (and :attr:`parked`) put them: every
+    collision shape of theirs, and the object each holds, kept at the same clearance
+    as any obstacle.
     """
 
     def __init__(
@@ -72,15 +73,23 @@ class CollisionWorld:
         self_pairs: tuple[tuple[str, str], ...],
         *,
         clearance: float = 0.0,
+        name: str = SOLE_ROBOT,
+        others: Mapping[str, RobotModel] | None = None,
+        parked: tuple[Parked, ...] = (),
     ):
-        self.scene, self.model = scene, model
+        self.scene, self.model, self.name = scene, model, name
+        """The scene, the model of the robot checked, and that robot's name."""
         self.clearance = float(clearance)
         """Default margin (m) of the checkers handed out for free motion (see
         :class:`StateChecker` and :meth:`default_margin`)."""
+        self.others: dict[str, RobotModel] = dict(others or {})
+        """The scene's other robots: name -> model (its base pose included)."""
         self.obstacles = []
         for ob in scene.obstacles:
             shape = scene_geometry(ob.geometry)
-            self.obstacles.append(_body(ob.name, shape, body_form(ob.geometry), ob.pose.matrix()))
+            self.obstacles.append(
+                scene_body(ob.name, shape, body_form(ob.geometry), ob.pose.matrix())
+            )
         self.object_geom = {o.name: scene_geometry(o.geometry) for o in scene.objects}
         self.object_form = {o.name: body_form(o.geometry) for o in scene.objects}
         self._object_spheres: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -97,6 +106,14 @@ class CollisionWorld:
         self._checkers: dict[tuple, StateChecker] = {}
         self._fast: dict[tuple, SphereChecker] = {}
         self._link_spheres: tuple[np.ndarray, np.ndarray] | None = None
+        self._parts: dict[tuple[str, Held | None], tuple[RobotPart, ...]] = {}
+        self._parked_bodies: dict[Parked, tuple[Body, ...]] = {}
+        self._pairs: dict[tuple, RobotPairChecker] = {}
+        for p in parked:
+            self.parked_bodies(p)  # a parked robot that is unknown or misconfigured fails here
+        self.parked = tuple(sorted(parked, key=lambda p: p.robot))
+        """Robots standing still in every check (sorted by name): :meth:`resolve` adds
+        each to a world state that does not name that robot."""
 
     def link_spheres(self) -> tuple[np.ndarray, np.ndarray]:
         """Covering spheres of every robot shape in its moving frame, padded to the same
@@ -132,7 +149,67 @@ class CollisionWorld:
 
     def object_body(self, name: str, location: str) -> Body:
         T = self.scene.location(location).pose.matrix()
-        return _body(name, self.object_geom[name], self.object_form[name], T)
+        return scene_body(name, self.object_geom[name], self.object_form[name], T)
+
+    # -- other robots -------------------------------------------------------------------------
+    def model_of(self, robot: str) -> RobotModel:
+        """The model of ``robot``: this world's own, or one of :attr:`others`."""
+        if robot == self.name:
+            return self.model
+        if robot not in self.others:
+            raise UnknownNameError("robot", robot, [self.name, *self.others])
+        return self.others[robot]
+
+    def robot_parts(self, robot: str, held: Held | None = None) -> tuple[RobotPart, ...]:
+        """Every collision shape of ``robot`` (this world's or another), then the object it
+        holds, as :class:`RobotPart` objects on its moving frames (cached)."""
+        key = (robot, held)
+        if key not in self._parts:
+            model = self.model_of(robot)
+            parts = [link_part(robot, s) for s in model.shapes]
+            if held is not None:
+                obj, grasp = held
+                parts.append(
+                    held_part(
+                        robot,
+                        model,
+                        obj,
+                        self.object_geom[obj],
+                        self.object_form[obj],
+                        self.object_spheres(obj),
+                        self.held_transform(obj, grasp),
+                    )
+                )
+            self._parts[key] = tuple(parts)
+        return self._parts[key]
+
+    def parked_bodies(self, parked: Parked) -> tuple[Body, ...]:
+        """Static bodies of another robot standing still (memoised per :class:`Parked`)."""
+        if parked not in self._parked_bodies:
+            if parked.robot not in self.others:
+                raise UnknownNameError(
+                    "robot", parked.robot, self.others, where=f"robot {self.name!r} sees parked"
+                )
+            model = self.others[parked.robot]
+            if len(parked.config) != model.n_joints:
+                raise RobotError(
+                    f"robot {parked.robot!r} parked at {len(parked.config)} joint values; "
+                    f"its joints are {', '.join(model.joint_names)}"
+                )
+            held = None if parked.held is None else (parked.held, parked.grasp)
+            parts = self.robot_parts(parked.robot, held)
+            self._parked_bodies[parked] = posed_bodies(model, parts, parked.config)
+        return self._parked_bodies[parked]
+
+    def resolve(self, world: WorldState) -> WorldState:
+        """``world`` with every robot of :attr:`parked` that it does not name added to its
+        ``others`` (the world's own entries win)."""
+        named = {p.robot for p in world.others}
+        extra = [p for p in self.parked if p.robot not in named]
+        if not extra:
+            return world
+        others = tuple(sorted((*world.others, *extra), key=lambda p: p.robot))
+        return dataclasses.replace(world, others=others)
 
     def supports(self, obj: str, location: str) -> tuple[str, ...]:
         """Obstacles an object resting at ``location`` touches or is within 1 um of (it may
@@ -149,12 +226,18 @@ class CollisionWorld:
         return self._supports[key]
 
     def env_bodies(self, world: WorldState, *, without: Set[str] = frozenset()) -> list[Body]:
+        """The static bodies of ``world`` (:meth:`resolve`-d): obstacles, objects at rest,
+        other robots standing still and what they hold; none named in ``without``."""
+        world = self.resolve(world)
+        held = {world.held} | {p.held for p in world.others}
         bodies = [o for o in self.obstacles if o.name not in without]
         bodies += [
             self.object_body(o, loc)
             for o, loc in world.placements
-            if o != world.held and o not in without
+            if o not in held and o not in without
         ]
+        for p in world.others:
+            bodies += [b for b in self.parked_bodies(p) if b.name not in without]
         return bodies
 
     def default_margin(self, allow: Allowance) -> float:
@@ -171,6 +254,7 @@ class CollisionWorld:
 
         allow = allow or NO_ALLOWANCE
         margin = self.default_margin(allow) if margin is None else float(margin)
+        world = self.resolve(world)
         key = (world, allow, margin)
         if key not in self._checkers:
             self._checkers[key] = StateChecker(self, world, allow, margin)
@@ -184,10 +268,39 @@ class CollisionWorld:
 
         allow = allow or NO_ALLOWANCE
         margin = self.default_margin(allow) if margin is None else float(margin)
+        world = self.resolve(world)
         key = (world, allow, margin)
         if key not in self._fast:
             self._fast[key] = SphereChecker(self, world, allow, margin)
         return self._fast[key]
+
+    def pair_checker(
+        self,
+        other: str,
+        *,
+        held: Held | None = None,
+        held_other: Held | None = None,
+        margin: float | None = None,
+        reference: bool = True,
+    ) -> RobotPairChecker:
+        """A (cached) check of this world's robot holding ``held`` against robot ``other``
+        holding ``held_other``, both moving, at ``margin`` metres (None: :attr:`clearance`).
+        ``reference`` False adds the fitted spheres to the broad phase."""
+        from ltlmanip.collision._pair import RobotPairChecker
+
+        if other == self.name or other not in self.others:
+            where = f"robot {self.name!r} checked against"
+            raise UnknownNameError("robot", other, self.others, where=where)
+        margin = self.clearance if margin is None else float(margin)
+        key = (other, held, held_other, margin, reference)
+        if key not in self._pairs:
+            self._pairs[key] = RobotPairChecker(
+                (self.model, self.robot_parts(self.name, held)),
+                (self.others[other], self.robot_parts(other, held_other)),
+                margin,
+                fitted=not reference,
+            )
+        return self._pairs[key]
 
     def check_counts(self) -> tuple[int, int]:
         """(configurations checked, of them sent to FCL) by the fast checkers so far."""
@@ -207,19 +320,4 @@ def _padded(fits) -> tuple[np.ndarray, np.ndarray]:
     return C, R
 
 
-__all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld"]
-
-
-def _body(name: str, shape, form_dims, T: np.ndarray) -> Body:
-    """The :class:`Body` of a scene shape (``scene_geometry``'s triple) placed at ``T``."""
-    geom, _, half = shape
-    form, dims = form_dims
-    return Body(
-        name=name,
-        obj=placed(geom, T),
-        center=T[:3, 3],
-        half=world_half_extents(half, T),
-        pose=T,
-        form=form,
-        dims=dims,
-    )
+__all__ = ["NO_ALLOWANCE", "Allowance", "Body", "CollisionWorld", "Held"]

@@ -10,11 +10,19 @@ import weakref
 
 import numpy as np
 
-from ltlmanip.collision import DENSE_RESOLUTION, Allowance, CollisionWorld, checked_pairs
+from ltlmanip.collision import DENSE_RESOLUTION, Allowance, CollisionWorld, Held, checked_pairs
 from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose, pose_from_matrix
 from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
 from ltlmanip.motion._preimage import compute_preimage
+from ltlmanip.motion._robots import (
+    ParkedSpec,
+    checked_config,
+    parked_robots,
+    pick_robot,
+    robot_key,
+    scene_where,
+)
 from ltlmanip.robot import link_pose, load_robot_spec, solve_ik
 from ltlmanip.scene import RobotSpec, Scene
 from ltlmanip.world import (
@@ -24,6 +32,7 @@ from ltlmanip.world import (
     MotionStatus,
     Preimage,
     PreimageStatus,
+    RobotContact,
     WorldState,
 )
 
@@ -46,27 +55,43 @@ def _clearance_hint(clearance: float) -> str:
 
 
 def build_backend(
-    scene: Scene, *, planner: str = "KPIECE1", seed: int = 0, clearance: float | None = None
+    scene: Scene,
+    *,
+    robot: str | None = None,
+    parked: ParkedSpec = None,
+    planner: str = "KPIECE1",
+    seed: int = 0,
+    clearance: float | None = None,
 ) -> OmplBackend:
-    """Load the scene's robot and geometry; raise :class:`RobotError` if it is unusable.
+    """Load the scene's robots and geometry; raise :class:`RobotError` if it is unusable.
 
-    ``clearance`` (metres) overrides the scene's ``[planner] clearance``.
+    ``robot`` names the robot the backend moves (None: the scene's first); the others
+    are obstacles wherever a world state's ``others`` put them, and the robots of
+    ``parked`` (name -> configuration, or ``"start"``: every other robot at its start)
+    stand still in every check. ``clearance`` (metres) overrides the scene's
+    ``[planner] clearance``.
     """
-    return OmplBackend(scene, planner=planner, seed=seed, clearance=clearance)
+    return OmplBackend(
+        scene, robot=robot, parked=parked, planner=planner, seed=seed, clearance=clearance
+    )
 
 
 class OmplBackend:
-    """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries.
+    """Grasp/place pre-images (IK, cached) and resumable OMPL motion queries of one robot.
 
     Every check of free motion keeps :attr:`clearance` metres between the robot (and a
     held object) and the world bodies it may not touch, unless a call passes its own
-    ``clearance``; grasp/place approaches are checked for contact only.
+    ``clearance``; grasp/place approaches are checked for contact only. The scene's other
+    robots are world bodies where a world state's ``others`` (and :attr:`parked`) put
+    them; :meth:`first_robot_contact` checks against one of them moving.
     """
 
     def __init__(
         self,
         scene: Scene,
         *,
+        robot: str | None = None,
+        parked: ParkedSpec = None,
         planner: str = "KPIECE1",
         seed: int = 0,
         clearance: float | None = None,
@@ -74,12 +99,14 @@ class OmplBackend:
     ):
         if planner not in PLANNERS:
             raise UnknownNameError("planner", planner, PLANNERS)
-        spec = scene.robot
-        where = str(scene.path or scene.name)
-        if spec is None:
-            raise RobotError(f"{where}: the scene has no [robot]; motion planning needs one")
+        spec = pick_robot(scene, robot)
+        where = scene_where(scene)
         self.scene, self.planner_name, self.seed = scene, planner, seed
         self.robot: RobotSpec = spec
+        self.robot_name = spec.name
+        """The robot this backend moves."""
+        self.other_robots = tuple(r.name for r in scene.robots if r.name != spec.name)
+        """The scene's other robots, in scene order."""
         self.model = load_robot_spec(spec)
         m = self.model
         self.joint_names = m.joint_names
@@ -87,29 +114,30 @@ class OmplBackend:
         self.joint_limits = tuple(
             (float(lo), float(hi)) for lo, hi in zip(m.lower, m.upper, strict=True)
         )
-        self.start_config: Config = tuple(float(v) for v in spec.start)
-        if len(spec.start) != m.n_joints:
-            raise RobotError(
-                f"{where}: robot.start has {len(spec.start)} values but robot.joints"
-                f" names {m.n_joints}: {', '.join(m.joint_names)}"
-            )
-        for name, v, lo, hi in zip(m.joint_names, spec.start, m.lower, m.upper, strict=True):
-            if not lo - 1e-9 <= v <= hi + 1e-9:
-                raise RobotError(
-                    f"{where}: robot.start: {name} = {v} is outside its limits [{lo:.4f}, {hi:.4f}]"
-                )
+        self.start_config: Config = checked_config(scene, spec, "start", m, spec.start)
+        others = {name: load_robot_spec(scene.robot_named(name)) for name in self.other_robots}
+        self.parked = parked_robots(scene, spec, parked, others)
+        """The other robots standing still in every check of this backend."""
         self.clearance = float(scene.planner.clearance if clearance is None else clearance)
         """Margin (m) every check keeps by default (the scene's, or the override)."""
         if not (self.clearance >= 0 and np.isfinite(self.clearance)):
             raise RobotError(f"{where}: clearance must be >= 0 metres, got {self.clearance}")
         self.edge_step = edge_step
-        self.world = CollisionWorld(scene, m, checked_pairs(m), clearance=self.clearance)
+        self.world = CollisionWorld(
+            scene,
+            m,
+            checked_pairs(m),
+            clearance=self.clearance,
+            name=spec.name,
+            others=others,
+            parked=self.parked,
+        )
         initial = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
         checker = self.world.checker(initial)
         if not checker.valid(self.start_config):
             raise RobotError(
-                f"{where}: robot.start is in collision: {checker.explain(self.start_config)}"
-                + _clearance_hint(self.clearance)
+                f"{where}: {robot_key(scene, spec, 'start')} is in collision: "
+                f"{checker.explain(self.start_config)}" + _clearance_hint(self.clearance)
             )
         seed_ompl(seed)
         self.resolution = scene.planner.resolution
@@ -126,8 +154,9 @@ class OmplBackend:
         try:
             return tuple(float(a) for a in self.robot.joint_accelerations())
         except KeyError as err:
+            key = robot_key(self.scene, self.robot, "acceleration_limits")
             raise RobotError(
-                f"{self.scene.path or self.scene.name}: robot.acceleration_limits: not given, and "
+                f"{scene_where(self.scene)}: {key}: not given, and "
                 f"there is no default for joint(s) {err.args[0]} (defaults exist for the bundled "
                 "robots' joints); give one value per robot.joints entry, in rad/s² or m/s²"
             ) from None
@@ -369,6 +398,24 @@ class OmplBackend:
         (``clearance`` and ``reference`` as in :meth:`check_path`)."""
         checker = self._checker(world, touches, support, clearance, reference)
         return checker.first_invalid(configs)
+
+    def first_robot_contact(
+        self,
+        configs,
+        other: str,
+        other_configs,
+        *,
+        held: Held | None = None,
+        held_other: Held | None = None,
+        clearance: float | None = None,
+        reference: bool = True,
+    ) -> RobotContact | None:
+        """The first sample at which this robot at ``configs[i]`` and robot ``other`` at
+        ``other_configs[i]`` meet, or None (see :class:`~ltlmanip.world.MultiRobotBackend`)."""
+        checker = self.world.pair_checker(
+            other, held=held, held_other=held_other, margin=clearance, reference=reference
+        )
+        return checker.contact(configs, other_configs)
 
     def check_stats(self) -> tuple[int, int]:
         """(configurations checked, of them sent to FCL) by the planner's checkers so far."""

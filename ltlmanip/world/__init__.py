@@ -11,8 +11,10 @@ from ltlmanip.world._backend import (
     MotionQuery,
     MotionResult,
     MotionStatus,
+    MultiRobotBackend,
     Preimage,
     PreimageStatus,
+    RobotContact,
 )
 from ltlmanip.world._state import (
     SOLE_ROBOT,
@@ -33,9 +35,11 @@ __all__ = [
     "MotionQuery",
     "MotionResult",
     "MotionStatus",
+    "MultiRobotBackend",
     "Parked",
     "Preimage",
     "PreimageStatus",
+    "RobotContact",
     "World",
     "WorldState",
 ]

@@ -92,6 +92,18 @@ class MotionResult:
     message: str = ""
 
 
+@dataclass(frozen=True)
+class RobotContact:
+    """Where two robots moving at once first meet, or come closer than the clearance."""
+
+    sample: int
+    """Index of the first such sample of the two equally long, equally timed batches."""
+    parts: tuple[str, str]
+    """The parts that meet, this robot's first: ``robot/link`` or ``robot/holds object``."""
+    message: str
+    """E.g. ``left/panda_link7 and right/holds snack collide at sample 17``."""
+
+
 class MotionBackend(Protocol):
     """Grasp/place pre-images and motion queries for one scene."""
 
@@ -173,4 +185,41 @@ class MotionBackend(Protocol):
 
     def close(self) -> None:
         """Release planner objects (silences nanobind leak warnings at exit)."""
+        ...
+
+
+class MultiRobotBackend(MotionBackend, Protocol):
+    """A :class:`MotionBackend` of one robot of a scene with several.
+
+    Its checks see the scene's other robots as static bodies wherever a world
+    state's ``others`` put them (and, in every check, the robots it was built
+    with parked). It also checks its robot against another one *moving*, both
+    trajectories sampled at the same instants.
+    """
+
+    robot_name: str
+    """The robot this backend moves (``RobotSpec.name``)."""
+    other_robots: tuple[str, ...]
+    """The scene's other robots, in scene order."""
+
+    def first_robot_contact(
+        self,
+        configs,
+        other: str,
+        other_configs,
+        *,
+        held: tuple[str, str | None] | None = None,
+        held_other: tuple[str, str | None] | None = None,
+        clearance: float | None = None,
+        reference: bool = True,
+    ) -> RobotContact | None:
+        """The first sample at which this robot at ``configs[i]`` (shape (m, n_joints)) and
+        robot ``other`` at ``other_configs[i]`` (shape (m, its n_joints)) meet, or None.
+
+        ``held`` and ``held_other`` are what each holds, as (object, grasp name; None: the
+        object's first grasp), or None. ``clearance`` (m) is the margin kept between the
+        two (None: :attr:`clearance`). ``reference`` checks with FCL behind one bounding
+        sphere per part only (False: the planner's fitted spheres too); FCL judges either
+        way.
+        """
         ...
