@@ -27,7 +27,9 @@ START = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
 BASE_Y = 0.45
 """The left base stands at y = +BASE_Y, the right one at -BASE_Y; both face +x."""
 DOWN = np.diag([1.0, -1.0, -1.0])
-"""Gripper z pointing down (world frame)."""
+"""Gripper z pointing down (world frame): the bar, held, lies along world x."""
+SIDEWAYS = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+"""Gripper pointing down, its x axis along world y: the bar, held, lies along world y."""
 GRASP = Pose.from_rpy((0.0, 0.0, 0.025), (math.pi, 0.0, 0.0))
 BAR_GRASP = Pose.from_rpy((0.0, 0.0, 0.0), (math.pi, 0.0, 0.0))
 
@@ -81,10 +83,11 @@ def two_arm_scene(*, clearance: float = 0.005) -> Scene:
     )
 
 
-def tcp_config(model, xyz, reference=START) -> tuple[float, ...]:
-    """An IK configuration of ``model`` with the gripper pointing down at ``xyz`` (world)."""
+def tcp_config(model, xyz, reference=START, rotation=DOWN) -> tuple[float, ...]:
+    """An IK configuration of ``model`` with the gripper at ``xyz`` (world), turned by
+    ``rotation`` (default: pointing down)."""
     T = np.eye(4)
-    T[:3, :3], T[:3, 3] = DOWN, xyz
+    T[:3, :3], T[:3, 3] = rotation, xyz
     r = solve_ik(model, T, reference=reference)
     assert r.config is not None, r.reason
     return tuple(r.config)

@@ -2,15 +2,20 @@
 
 import numpy as np
 import pytest
-from _two_arm_scene import START, fcl_parts, meet, min_distance, tcp_config, two_arm_scene
+from _two_arm_scene import (
+    SIDEWAYS,
+    START,
+    fcl_parts,
+    meet,
+    min_distance,
+    tcp_config,
+    two_arm_scene,
+)
 
 from ltlmanip.collision import CollisionWorld, checked_pairs, interpolate
 from ltlmanip.errors import RobotError, UnknownNameError
-from ltlmanip.robot import load_robot_spec, solve_ik
+from ltlmanip.robot import load_robot_spec
 from ltlmanip.world import Parked, WorldState
-
-SIDEWAYS = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-"""Gripper pointing down, its x axis along world y (a bar held by it points sideways)."""
 
 
 @pytest.fixture(scope="module")
@@ -74,9 +79,7 @@ def test_the_clearance_applies_to_a_parked_robot(two):
 
 def test_a_parked_robot_holding_an_object_blocks_with_the_object(two):
     scene, left, right, world = two
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = SIDEWAYS, (0.5, 0.2, 0.3)  # the bar spans y from 0.05 to 0.35
-    q_left = solve_ik(left, T, reference=START).config
+    q_left = tcp_config(left, (0.5, 0.2, 0.3), rotation=SIDEWAYS)  # bar: y from 0.05 to 0.35
     q_right = tcp_config(right, (0.5, 0.0, 0.3))  # a finger at the bar's end
     placed = resting(scene, skip=("bar",))
     empty = WorldState(placed, None, None, (Parked("left", q_left),))
