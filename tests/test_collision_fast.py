@@ -1,9 +1,11 @@
-"""The sphere broad phase never clears a state FCL rejects (every bundled scene, a mesh robot)."""
+"""The sphere broad phase never clears a state FCL rejects (every bundled scene, a mesh robot,
+a robot beside another one)."""
 
 from pathlib import Path
 
 import numpy as np
 import pytest
+from _two_arm_scene import SIDEWAYS, tcp_config, two_arm_scene
 from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
 from ltlmanip.collision import CollisionWorld, checked_pairs
@@ -22,7 +24,7 @@ from ltlmanip.scene import (
     Sphere,
     load_scene,
 )
-from ltlmanip.world import WorldState
+from ltlmanip.world import Parked, WorldState
 
 SCENES = sorted(Path(__file__).resolve().parents[1].glob("scenes/*.toml"))
 
@@ -130,3 +132,47 @@ def test_spheres_clear_most_states_of_a_free_edge():
     Q = start + np.linspace(0, 0.3, 200)[:, None] * np.r_[1.0, np.zeros(model.n_joints - 1)]
     assert fast.first_invalid(Q) is None
     assert fast.narrow < 0.05 * fast.states
+
+
+def near_contact_from(ref, blocked, lower, upper, rng, n: int) -> np.ndarray:
+    """Configurations within a few millimetres of contact on lines from ``blocked`` (an
+    invalid configuration) to random ones around it: each boundary (bisection), jittered."""
+    out = []
+    for _ in range(n):
+        free = np.clip(blocked + rng.normal(0, 0.6, len(blocked)), lower, upper)
+        if ref.first_invalid(free[None]) is not None:
+            continue
+        good, bad = free, blocked
+        for _ in range(14):
+            mid = (good + bad) / 2
+            good, bad = (mid, bad) if ref.first_invalid(mid[None]) is None else (good, mid)
+        out += [good, bad, np.clip(good + rng.normal(0, 0.003, len(good)), lower, upper)]
+    return np.array(out)
+
+
+@pytest.mark.parametrize("case", ["beside", "beside its bar", "holding a cup beside"])
+def test_spheres_never_clear_a_state_fcl_rejects_beside_a_parked_robot(case):
+    scene = two_arm_scene()
+    left, right = (load_robot_spec(s) for s in scene.robots)
+    world = CollisionWorld(scene, right, checked_pairs(right), name="right", others={"left": left})
+    held = ("bar", "top") if case == "beside its bar" else (None, None)
+    q_left = tcp_config(left, (0.5, 0.2, 0.3), rotation=SIDEWAYS)
+    mine = "cup_r" if case.startswith("holding") else None
+    placed = tuple(
+        sorted((o.name, o.initial) for o in scene.objects if o.name not in (*held, mine))
+    )
+    state = WorldState(placed, mine, None, (Parked("left", q_left, *held),))
+    blocked = np.array(tcp_config(right, (0.5, 0.15, 0.3)))  # into the left gripper
+    rng = np.random.default_rng(22)
+    for margin in (0.0, 0.005):
+        ref = world.checker(state, margin=margin)
+        fast = world.fast_checker(state, margin=margin)
+        assert not ref.valid(blocked)
+        Q = near_contact_from(ref, blocked, right.lower, right.upper, rng, 40)
+        verdicts = [ref.first_invalid(q[None]) is None for q in Q]
+        for q, r in zip(Q, verdicts, strict=True):
+            f = fast.first_invalid(q[None]) is None
+            assert f == r, f"sphere broad phase {'cleared' if f else 'rejected'} {list(q)}"
+        assert ref.first_invalid(Q) == fast.first_invalid(Q)
+        at_left = [ref.explain(q) for q, r in zip(Q, verdicts, strict=True) if not r]
+        assert sum("left/" in why for why in at_left) >= 10, at_left
