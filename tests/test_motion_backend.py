@@ -1,17 +1,26 @@
-"""OMPL motion queries through build_backend: held objects, clutter, resume, errors."""
+"""OMPL motion queries through build_backend: held objects, clutter, resume, errors, two arms."""
 
 import dataclasses
 
 import numpy as np
 import pytest
 from _motion_scene import START, robot_spec, serving_scene
+from _two_arm_scene import tcp_config, two_arm_scene
 
-from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.collision import CollisionWorld, checked_pairs, interpolate
 from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose
 from ltlmanip.motion import PLANNERS, build_backend
+from ltlmanip.robot import load_robot_spec
 from ltlmanip.scene import Box, Obstacle
-from ltlmanip.world import MotionQuery, MotionStatus, PreimageStatus, WorldState
+from ltlmanip.world import (
+    MotionQuery,
+    MotionStatus,
+    Parked,
+    PreimageStatus,
+    RobotContact,
+    WorldState,
+)
 
 CLUTTER = (
     Obstacle("post1", Box((0.04, 0.04, 0.45)), Pose((0.52, -0.15, 0.225))),
@@ -152,3 +161,87 @@ def test_without_resume_a_timed_out_query_starts_afresh_and_without_reuse_replan
     assert solved.status is MotionStatus.SOLVED
     assert backend.plan(easy, 1.0) is solved
     assert backend.plan(easy, 1.0, reuse=False) is not solved
+
+
+# -- several robots -------------------------------------------------------------------------
+def test_a_backend_moves_the_named_robot_around_the_parked_one():
+    scene = two_arm_scene()
+    left = load_robot_spec(scene.robot_named("left"))
+    q_left = tcp_config(left, (0.5, 0.0, 0.3))  # reaching across the table's middle
+    with build_backend(scene, robot="right", parked={"left": q_left}, seed=1) as b:
+        assert b.robot_name == "right" and b.other_robots == ("left",)
+        assert b.parked == (Parked("left", q_left),)
+        start, goal = tcp_config(b.model, (0.3, 0.1, 0.3)), tcp_config(b.model, (0.7, -0.15, 0.3))
+        world = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+        assert "left/" in b.check_path((start, goal), world, clearance=0.0)  # through the arm
+        result = b.plan(MotionQuery(start, goal, world), 20.0)
+        assert result.status is MotionStatus.SOLVED and result.message != "shortcut"
+        beside = dataclasses.replace(world, others=(Parked("left", q_left),))
+        assert b.check_path(result.path, beside, reference=True) is None
+        # and by a collision world that shares nothing with the planner's
+        right = b.model
+        fresh = CollisionWorld(
+            scene, right, checked_pairs(right), name="right", others={"left": left}
+        )
+        assert fresh.checker(beside, margin=b.clearance).check_path(result.path, 0.001) is None
+        assert fresh.checker(world).check_path(result.path) is None  # (left not there)
+
+
+def test_without_parked_robots_others_are_where_the_world_state_puts_them():
+    scene = two_arm_scene()
+    with build_backend(scene) as b:  # the first robot, nothing parked
+        assert b.robot_name == "left" and b.parked == ()
+        right = load_robot_spec(scene.robot_named("right"))
+        q_left = tcp_config(b.model, (0.5, 0.0, 0.3))
+        world = WorldState((), None)
+        assert b.check_path((q_left,), world) is None
+        there = dataclasses.replace(
+            world, others=(Parked("right", tcp_config(right, (0.5, 0, 0.3))),)
+        )
+        assert "right/" in b.check_path((q_left,), there)
+        assert b.first_invalid([q_left], there, reference=True) == 0
+
+
+def test_parked_at_start_and_robot_errors_name_the_robot():
+    scene = two_arm_scene()
+    with build_backend(scene, robot="right", parked="start") as b:
+        assert b.parked == (Parked("left", START),)
+    with pytest.raises(
+        UnknownNameError, match=r"unknown robot 'middle'.*valid robots: left, right"
+    ):
+        build_backend(scene, robot="middle")
+    with pytest.raises(UnknownNameError, match=r"parked beside 'right'.*valid robots: left$"):
+        build_backend(scene, robot="right", parked={"right": START})
+    with pytest.raises(RobotError, match=r"robots\[0\] \(left\): parked has 3 values but joints"):
+        build_backend(scene, robot="right", parked={"left": (0.0, 0.0, 0.0)})
+    left, right = (load_robot_spec(r) for r in scene.robots)
+    blocked = tcp_config(right, (0.5, 0.0, 0.3))
+    moved = dataclasses.replace(scene.robot_named("right"), start=blocked)
+    crowded = dataclasses.replace(scene, robots=(scene.robots[0], moved), robot=scene.robots[0])
+    build_backend(crowded, robot="right").close()  # free with the left arm out of the world
+    with pytest.raises(RobotError, match=r"robots\[1\] \(right\): start is in collision: .* left/"):
+        build_backend(crowded, robot="right", parked={"left": tcp_config(left, (0.5, 0, 0.3))})
+
+
+def test_first_robot_contact_of_two_timed_trajectories():
+    scene = two_arm_scene()
+    with build_backend(scene, robot="left") as b:
+        right = load_robot_spec(scene.robot_named("right"))
+        QL = interpolate(START, tcp_config(b.model, (0.45, -0.1, 0.3)), 0.01)
+        QR = interpolate(START, tcp_config(right, (0.45, 0.1, 0.3)), 0.01)
+        n = min(len(QL), len(QR))
+        QL, QR = (
+            QL[np.linspace(0, len(QL) - 1, n).astype(int)],
+            QR[np.linspace(0, len(QR) - 1, n).astype(int)],
+        )
+        found = b.first_robot_contact(QL, "right", QR)  # at the backend's clearance
+        assert isinstance(found, RobotContact) and 0 < found.sample < n
+        a, c = found.parts
+        assert found.message.startswith(f"{a} and {c} come ")
+        assert found.message.endswith(f"(under the clearance of 5 mm) at sample {found.sample}")
+        touch = b.first_robot_contact(QL, "right", QR, reference=False, clearance=0.0)
+        assert touch is not None and touch.sample >= found.sample
+        assert touch.message.endswith(f" collide at sample {touch.sample}")
+        assert b.first_robot_contact(QL[: found.sample], "right", QR[: found.sample]) is None
+        apart = b.first_robot_contact(QL[:1], "right", QR[:1], held=("cup_l", None))
+        assert apart is None
