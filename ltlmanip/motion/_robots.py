@@ -33,13 +33,14 @@ def robot_key(scene: Scene, spec: RobotSpec, field: str, *, first: bool = True) 
 
 
 def pick_robot(scene: Scene, robot: str | None) -> RobotSpec:
-    """The robot named ``robot`` (None: the scene's first); RobotError without robots."""
-    if not scene.robots:
+    """The robot named ``robot`` (None: the scene's first, ``scene.robot``); RobotError
+    without robots."""
+    if scene.robot is None:
         raise RobotError(
             f"{scene_where(scene)}: the scene has no [robot]; motion planning needs one"
         )
     if robot is None:
-        return scene.robots[0]
+        return scene.robot
     names = [r.name for r in scene.robots]
     if robot not in names:
         raise UnknownNameError("robot", robot, names, where=scene_where(scene))
