@@ -83,7 +83,8 @@ class OmplBackend:
     held object) and the world bodies it may not touch, unless a call passes its own
     ``clearance``; grasp/place approaches are checked for contact only. The scene's other
     robots are world bodies where a world state's ``others`` (and :attr:`parked`) put
-    them; :meth:`first_robot_contact` checks against one of them moving.
+    them; :meth:`first_robot_contact` checks against one of them moving. Pre-images are
+    checked against the parked robots, as against the obstacles, and against no others.
     """
 
     def __init__(
