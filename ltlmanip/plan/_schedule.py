@@ -13,6 +13,7 @@ actions always passes when the paths were planned against each other parked.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 import numpy as np
 
@@ -20,7 +21,7 @@ from ltlmanip.plan._model import Trajectory
 from ltlmanip.plan._timer import MotionTimer
 from ltlmanip.scene import Scene
 from ltlmanip.synergy import RobotMotion
-from ltlmanip.world import MotionBackend
+from ltlmanip.world import MotionBackend, MultiRobotBackend
 
 DELAY_STEP = 0.1
 """Seconds between the start delays tried for a robot that must let another one pass."""
@@ -115,7 +116,7 @@ class StepTimer:
         from ltlmanip.trajectory import at_times
 
         mine = _points(traj)
-        backend = self.backends[m.robot]
+        backend = cast(MultiRobotBackend, self.backends[m.robot])
         for e, de in zip(earlier, delays, strict=True):
             theirs = _points(self.trajectory(e))
             # both robots over the whole step, each at rest before its start and after its end
@@ -127,11 +128,11 @@ class StepTimer:
                 e.robot,
                 qb,
                 held=_held(m),
-                other_held=_held(e),
+                held_other=_held(e),
                 clearance=min(_margin(m, backend), _margin(e, backend)),
             )
             if bad is not None:
-                return f"{m.robot} and {e.robot} come too close at t = {t[bad[0]]:.2f} s: {bad[1]}"
+                return f"at t = {t[bad.sample]:.2f} s of the step: {bad.message}"
         return None
 
 

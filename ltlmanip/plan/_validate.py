@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from typing import cast
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from ltlmanip.automaton import Dfa
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
 from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, at_times, dense
-from ltlmanip.world import Config, MotionBackend, World, WorldState
+from ltlmanip.world import Config, MotionBackend, MultiRobotBackend, World, WorldState
 
 START_TOLERANCE = 1e-6
 """Max joint gap (rad / m) between one trajectory's end and the next one's start."""
@@ -222,12 +223,11 @@ class _Replay:
             pb, held_b, mb = tracks[b_name]
             t = np.union1d(np.union1d(dense(pa).t, dense(pb).t), [0.0])
             qa, qb = at_times(pa, t), at_times(pb, t)
-            found = self.checkers[a_name].first_robot_contact(
-                qa, b_name, qb, held=held_a, other_held=held_b, clearance=min(ma, mb)
+            found = cast(MultiRobotBackend, self.checkers[a_name]).first_robot_contact(
+                qa, b_name, qb, held=held_a, held_other=held_b, clearance=min(ma, mb)
             )
             if found is not None:
-                k, why = found
-                self.fail(where, f"t = {t[k]:.3f} s: {a_name} and {b_name} collide: {why}")
+                self.fail(where, f"t = {t[found.sample]:.3f} s of the step: {found.message}")
 
     def manipulate(self, where: str, action: PlanAction) -> None:
         obj, loc = action.obj, action.location

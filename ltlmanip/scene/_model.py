@@ -255,10 +255,13 @@ class Scene:
     filled from ``robot`` when left empty, and ``robot`` from it."""
 
     def __post_init__(self) -> None:
-        if not self.robots and self.robot is not None:
-            object.__setattr__(self, "robots", (self.robot,))
-        elif self.robots and self.robot is None:
+        if self.robots and self.robot is None:
             object.__setattr__(self, "robot", self.robots[0])
+        elif self.robot is not None and (len(self.robots) <= 1 or self.robot == self.robots[0]):
+            # one robot (a replaced one too): robots follows robot
+            object.__setattr__(self, "robots", (self.robot, *self.robots[1:]))
+        elif self.robot is not None:
+            raise ValueError("Scene.robot must be the first of Scene.robots")
 
     @property
     def robot_names(self) -> tuple[str, ...]:
