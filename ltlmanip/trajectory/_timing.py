@@ -278,7 +278,9 @@ def _first_invalid(
 def _on_segments(Q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise: Q[i] lies on the segment from a[i] to b[i] (within :data:`ON_LINE`)."""
     d = b - a
-    u = np.einsum("ij,ij->i", Q - a, d) / np.einsum("ij,ij->i", d, d)
+    dd = np.einsum("ij,ij->i", d, d)
+    # a segment of no length (a path that comes back to where it was): its one point
+    u = np.divide(np.einsum("ij,ij->i", Q - a, d), dd, out=np.zeros(len(dd)), where=dd > 0)
     off = np.max(np.abs(Q - (a + u[:, None] * d)), axis=1)
     return (off <= ON_LINE) & (u >= 0.0) & (u <= 1.0)
 
