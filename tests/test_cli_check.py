@@ -208,9 +208,21 @@ def test_a_robot_error_names_the_robots_entry(tmp_path):
     scene.write_text(head + 'name = "right"' + right.replace("start = [0, ", "start = [9, ", 1))
     result = CliRunner().invoke(cli, ["check", str(scene)])
     assert result.exit_code == EXIT_BAD_INPUT, result.output
-    assert f"{scene.resolve()}: robots[1].start: panda_joint1 = 9.0 is outside its limits" in (
+    assert f"{scene.resolve()}: robots[1] (right): start: panda_joint1 = 9.0 is outside" in (
         result.stderr
     )
+
+
+def test_two_arms_starting_in_collision_are_exit_2(tmp_path):
+    text = SERVING_TWO_ARMS.read_text().replace('"robots/panda.urdf"', f'"{PANDA}"')
+    scene = tmp_path / "two.toml"
+    scene.write_text(text.replace("xyz = [0.0, -0.4, 0.0]", "xyz = [0.0, 0.1, 0.0]"))
+    result = CliRunner().invoke(cli, ["check", str(scene)])
+    assert result.exit_code == EXIT_BAD_INPUT, result.output
+    assert f"{scene.resolve()}: robots 'left' and 'right' start in collision: left/" in (
+        result.stderr
+    )
+    assert "come within 5 mm ([planner] clearance)" in result.stderr
 
 
 def test_robot_and_robots_together_are_exit_2(tmp_path):

@@ -1,8 +1,9 @@
 """The bundled two-arm scenes: who reaches what, by IK on the real URDF, and arms apart.
 
-Each robot is checked in its one-robot view of the scene, as ``ltlmanip check``
-and the one-arm baseline load it; the distances between the arms are real
-FCL distances between their collision shapes.
+Each robot gets its own backend, as ``plan`` and ``ltlmanip check`` load it
+(the other robot not in its way); the one-arm baseline's has the other robot
+parked at its start. The distances between the arms are real FCL distances
+between their collision shapes.
 """
 
 from __future__ import annotations
@@ -35,12 +36,12 @@ def view(scene, robot):
     )
 
 
-def reach(scene) -> dict[str, dict[tuple[str, str], tuple]]:
+def reach(scene, parked=None) -> dict[str, dict[tuple[str, str], tuple]]:
     """robot -> (object, location) -> (pre-image, contact) configuration, for the pairs
-    it has a grasp/place controller for."""
+    it has a grasp/place controller for (with the ``parked`` robots in its way)."""
     out = {}
     for robot in scene.robots:
-        with build_backend(view(scene, robot)) as backend:
+        with build_backend(scene, robot=robot.name, parked=parked) as backend:
             out[robot.name] = {
                 (o.name, loc.name): (p.config, p.contact)
                 for o in scene.objects
@@ -88,7 +89,7 @@ def sorting():
     return scene, reach(scene)
 
 
-def test_a_robot_view_is_a_one_robot_scene():
+def test_a_one_robot_view_of_a_two_arm_scene_is_a_scene():
     scene = load_scene(SERVING)
     right = scene.robot_named("right")
     alone = view(scene, right)
@@ -107,6 +108,15 @@ def test_serving_left_reaches_everything_and_customer_1_is_left_only(serving):
     assert {"cus1"} == scene.location("T1").labels == scene.location("T2").labels
     for obj in scene.objects:  # every object starts where both arms reach it
         assert all((obj.name, obj.initial) in pairs for pairs in reached.values())
+
+
+def test_serving_one_arm_baseline_the_left_reaches_everything_beside_the_parked_right():
+    scene = load_scene(SERVING)
+    with build_backend(scene, robot="left", parked="start") as backend:
+        for obj in scene.objects:
+            for loc in scene.locations:
+                pre = backend.preimage(obj.name, loc.name)
+                assert pre.status is PreimageStatus.OK, pre.reason
 
 
 def test_sorting_bins_are_one_arms_and_the_middle_both(sorting):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ltlmanip.cli._check_robots import reach_table, robot_lines, robot_view, start_areas
+from ltlmanip.cli._check_robots import reach_table, robot_lines, start_areas
 from ltlmanip.scene import SOLE_ROBOT
 
 GRIPPER_CLEARANCE = 0.003
@@ -70,41 +70,51 @@ def several_robots(scene) -> bool:
 
 
 def check_robots(scene) -> list[str]:
-    """Load each robot of ``scene`` as ``plan`` does, print it and the reach table; return
-    the physics warnings (each once). A robot error names the robot."""
-    from ltlmanip.errors import RobotError
+    """Load each robot of ``scene`` as ``plan`` does (its own backend, the others not in
+    its way), print it and the reach table; return the physics warnings (each once).
+    RobotError when two robots touch, or come within the clearance, at their starts."""
     from ltlmanip.motion import build_backend
-    from ltlmanip.world import PreimageStatus
 
     reached: dict[str, dict[str, frozenset[str]]] = {}
     warnings: list[str] = []
     for i, robot in enumerate(scene.robots):
-        try:
-            with build_backend(robot_view(scene, robot), planner=scene.planner.planner) as backend:
-                click.echo(robot_summary(backend.model, backend.acceleration_limits, robot.name))
-                reached[robot.name] = {
-                    loc.name: frozenset(
-                        o.name
-                        for o in scene.objects
-                        if backend.preimage(o.name, loc.name).status is PreimageStatus.OK
-                    )
-                    for loc in scene.locations
-                }
-                warnings += [w for w in physics_warnings(scene, backend.world) if w not in warnings]
-        except RobotError as err:
-            raise RobotError(_entry_error(str(err), scene, i)) from None
+        with build_backend(scene, robot=robot.name, planner=scene.planner.planner) as backend:
+            click.echo(robot_summary(backend.model, backend.acceleration_limits, robot.name))
+            for other in scene.robots[i + 1 :]:
+                _starts_apart(scene, backend, robot, other)
+            reached[robot.name] = _reached(scene, backend)
+            warnings += [w for w in physics_warnings(scene, backend.world) if w not in warnings]
     for line in reach_table(scene, reached):
         click.echo(line)
     return warnings
 
 
-def _entry_error(message: str, scene, i: int) -> str:
-    """A backend's error about the one robot of a view (``FILE: robot.KEY: ...``) as one
-    about the ``[[robots]]`` entry ``i`` (``FILE: robots[i].KEY: ...``)."""
-    where = f"{scene.path or scene.name}: "
-    if message.startswith(where + "robot."):
-        return f"{where}robots[{i}].{message.removeprefix(where + 'robot.')}"
-    return f"robots[{i}] ({scene.robots[i].name}): {message}"
+def _reached(scene, backend) -> dict[str, frozenset[str]]:
+    """location -> the objects ``backend``'s robot has a grasp/place pre-image for there."""
+    from ltlmanip.world import PreimageStatus
+
+    return {
+        loc.name: frozenset(
+            o.name
+            for o in scene.objects
+            if backend.preimage(o.name, loc.name).status is PreimageStatus.OK
+        )
+        for loc in scene.locations
+    }
+
+
+def _starts_apart(scene, backend, robot, other) -> None:
+    """RobotError if ``robot`` (``backend``'s) and ``other`` meet at their starts."""
+    from ltlmanip.errors import RobotError
+
+    contact = backend.first_robot_contact([robot.start], other.name, [other.start])
+    if contact is not None:
+        a, b = contact.parts
+        raise RobotError(
+            f"{scene.path or scene.name}: robots {robot.name!r} and {other.name!r} start in "
+            f"collision: {a} and {b} touch or come within {backend.clearance * 1000:g} mm "
+            "([planner] clearance); move a base or change a start"
+        )
 
 
 def robot_summary(model, accelerations: tuple[float, ...], name: str | None = None) -> str:

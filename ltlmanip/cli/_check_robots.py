@@ -3,19 +3,10 @@
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 
 ALL, NONE = "all", "-"
 """Reach table cells: every object has a pre-image there, or none has."""
-
-
-def robot_view(scene, robot):
-    """``scene`` with ``robot`` as its only robot, starting at its own start area: what a
-    one-robot backend (:func:`~ltlmanip.motion.build_backend`) loads."""
-    return dataclasses.replace(
-        scene, robot=robot, robots=(robot,), start_area=scene.start_area_of(robot)
-    )
 
 
 def robot_lines(scene) -> list[str]:
