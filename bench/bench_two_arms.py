@@ -81,7 +81,9 @@ def main() -> None:
                 if row["code"] != 0:
                     cells.append(f"exit {row['code']} {row['error']}")
                     continue
-                ok = "ok" if row["physics"] == 0 else f"exit {row['physics']} {row['physics_error']}"
+                ok = (
+                    "ok" if row["physics"] == 0 else f"exit {row['physics']} {row['physics_error']}"
+                )
                 cells.append(
                     f"{row['length']:.2f} s, {row['wall_time']:.2f} s, {row['process']:.2f} s, {ok}"
                 )

@@ -59,13 +59,13 @@ def plan_joint(
     options: PlanOptions,
     settings: RunSettings,
     acting: tuple[str, ...],
-    backends: dict | None,
+    backends: dict,
     *,
     progress: Callable | None,
     t0: float,
 ) -> Plan:
-    """Plan with the ``acting`` robots at once (``backends``: robot -> backend, or None to
-    build them for this run and close them after it)."""
+    """Plan with the ``acting`` robots at once (``backends``: robot -> its motion backend,
+    every robot of the scene; unused with ``task_only``)."""
     from ltlmanip.plan import StepTimer, assemble_joint_plan, joint_task_plan
     from ltlmanip.planning import Weights, joint_steps
     from ltlmanip.synergy import JointLoop, LoopConfig
@@ -78,39 +78,29 @@ def plan_joint(
     if options.task_only:
         result = search(abstraction, problem.dfa)
         return joint_task_plan(problem, abstraction, result, settings, t0)
-    owned = backends is None
-    if backends is None:
-        from ltlmanip.api import open_backends
-
-        backends = open_backends(problem, options)
-    try:
-        for b in backends.values():
-            b.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
-        first = next(iter(backends.values()))
-        settings = replace(settings, clearance=first.clearance)
-        scenes = {name: scene.one_robot(name) for name in backends}
-        timer = StepTimer(scenes, backends)
-        loop = JointLoop(
-            abstraction,
-            problem.dfa,
-            search,
-            Weights(abstraction),
-            backends,
-            timer,
-            replace(
-                options.loop or LoopConfig(),
-                query_time=settings.query_time,
-                time_limit=settings.time_limit,
-            ),
-            steps_of=joint_steps,
-            initial=World.initial((o.name, o.initial) for o in scene.objects),
-            progress=progress,
-        )
-        return assemble_joint_plan(problem, timer, loop.run(), settings, t0)
-    finally:
-        if owned:
-            for b in backends.values():
-                b.close()
+    for b in backends.values():
+        b.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
+    first = next(iter(backends.values()))
+    settings = replace(settings, clearance=first.clearance)
+    scenes = {name: scene.one_robot(name) for name in backends}
+    timer = StepTimer(scenes, backends)
+    loop = JointLoop(
+        abstraction,
+        problem.dfa,
+        search,
+        Weights(abstraction),
+        backends,
+        timer,
+        replace(
+            options.loop or LoopConfig(),
+            query_time=settings.query_time,
+            time_limit=settings.time_limit,
+        ),
+        steps_of=joint_steps,
+        initial=World.initial((o.name, o.initial) for o in scene.objects),
+        progress=progress,
+    )
+    return assemble_joint_plan(problem, timer, loop.run(), settings, t0)
 
 
 __all__ = ["JOINT_SEARCHES", "joint_abstraction", "joint_search_fn", "plan_joint"]

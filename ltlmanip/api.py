@@ -184,8 +184,18 @@ def plan_problem(
     if len(acting) > 1:
         from ltlmanip._joint_api import plan_joint
 
+        if options.task_only:
+            return plan_joint(problem, options, settings, acting, {}, progress=progress, t0=t0)
         given = dict(backend) if isinstance(backend, Mapping) else None
-        return plan_joint(problem, options, settings, acting, given, progress=progress, t0=t0)
+        backends = given if given is not None else open_backends(problem, options)
+        try:
+            return plan_joint(
+                problem, options, settings, acting, backends, progress=progress, t0=t0
+            )
+        finally:
+            if given is None:
+                for b in backends.values():
+                    b.close()
     if isinstance(backend, Mapping):
         backend = backend[acting[0]]
     full = problem

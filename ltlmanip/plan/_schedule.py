@@ -86,7 +86,14 @@ class StepTimer:
         if len(motion.path) < 2:
             q = tuple(motion.path[0])
             zero = tuple(0.0 for _ in q)
-            return Trajectory(timer.names, (q,), (0.0,), (zero,), (zero,)), None
+            rest = Trajectory(
+                joint_names=timer.names,
+                positions=(q,),
+                times=(0.0,),
+                velocities=(zero,),
+                accelerations=(zero,),
+            )
+            return rest, None
         if motion.kind in ("move", "hold"):
             traj = timer.segment(motion.path, motion.world)
             return traj, timer.accept(motion.path, motion.world)
