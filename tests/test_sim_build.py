@@ -78,7 +78,8 @@ def test_tcp_site_agrees_with_our_forward_kinematics(name):
 def test_the_robot_base_pose_is_applied():
     scene = load_scene(PROBLEMS["serving"][0])
     base = Pose.from_rpy((0.3, -0.2, 0.1), (0.0, 0.0, 0.7))
-    moved = dataclasses.replace(scene, robot=dataclasses.replace(scene.robot, base=base))
+    robot = dataclasses.replace(scene.robot, base=base)
+    moved = dataclasses.replace(scene, robot=robot, robots=(robot,))  # the model builds robots
     assert tcp_agrees(moved) < 1e-6
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import click
 
@@ -22,12 +23,18 @@ def check_physics_inputs(plan: Plan, plan_file: str) -> None:
         )
 
 
-def run_physics(scene: Scene, plan: Plan, model: RobotModel | None = None) -> list[str]:
+def run_physics(
+    scene: Scene,
+    plan: Plan,
+    model: RobotModel | None = None,
+    *,
+    models: Mapping[str, RobotModel] | None = None,
+) -> list[str]:
     """Replay ``plan``, print the report, return its findings (prefixed ``physics:``).
 
-    ``model``: the scene robot's already-loaded model (the validator's), so the URDF is not
-    loaded a second time."""
-    report = replay_plan(scene, plan, model=model)
+    ``model``: the scene's first robot's already-loaded model (the validator's), so the
+    URDF is not loaded a second time; ``models``: any robot's, by robot name."""
+    report = replay_plan(scene, plan, model=model, models=models)
     click.echo(render_physics(report))
     return [f"physics: {f}" for f in report.findings]
 
@@ -65,10 +72,13 @@ def _flag(value_mm: float, limit_mm: float) -> str:
 
 
 def _action_lines(report: PhysicsReport) -> list[str]:
+    """One row per action; with several robots a ``robot`` column follows the number."""
     limit = report.settings.tracking_tolerance * 1000
+    several = len({a.robot for a in report.actions}) > 1
     rows = [
         (
             a.index,
+            *((a.robot,) if several else ()),
             a.kind,
             a.obj or "-",
             a.location or "-",
@@ -81,7 +91,9 @@ def _action_lines(report: PhysicsReport) -> list[str]:
         for a in report.actions
     ]
     head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts", "")
-    return _table(head, rows, right_from=4)
+    if several:
+        head = ("#", "robot", *head[1:])
+    return _table(head, rows, right_from=5 if several else 4)
 
 
 def _object_lines(report: PhysicsReport) -> list[str]:
@@ -115,8 +127,10 @@ def _verdict(report: PhysicsReport) -> str:
     missed = sum(a.missed for a in report.actions)
     if missed:
         ends += f", {missed} missed grasps"
+    arms = sum(c.between_robots for c in report.contacts)
+    between = f" ({arms} between robots)" if arms else ""
     return (
         f"physics: {report.status.value}: TCP tracking {report.max_tracking_error * 1000:.1f} mm "
-        f"(limit {st.tracking_tolerance * 1000:.0f}), {len(report.contacts)} unplanned contacts, "
-        f"{ends}"
+        f"(limit {st.tracking_tolerance * 1000:.0f}), {len(report.contacts)} unplanned contacts"
+        f"{between}, {ends}"
     )

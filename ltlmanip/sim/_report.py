@@ -5,6 +5,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+from ltlmanip.scene import SOLE_ROBOT
 from ltlmanip.sim._settings import SimSettings
 
 
@@ -17,7 +18,7 @@ class PhysicsStatus(enum.Enum):
 
 @dataclass(frozen=True)
 class ActionTrack:
-    """How the simulated arm followed one action's trajectory."""
+    """How the simulated robot followed one action's trajectory."""
 
     index: int
     """1-based action number, as ``validate`` counts."""
@@ -35,6 +36,8 @@ class ActionTrack:
     """Unplanned contacts that began during the action."""
     missed: bool = False
     """A grasp whose object was not where the gripper would hold it: nothing was welded."""
+    robot: str = SOLE_ROBOT
+    """The robot that did it."""
 
 
 @dataclass(frozen=True)
@@ -42,17 +45,28 @@ class Contact:
     """One unplanned contact: a pair of bodies touching over an interval of one action."""
 
     action: int
-    """1-based action during which the contact began."""
+    """1-based action during which the contact began (with several robots: the action of
+    the robot on the ``first`` side, else of the other one, else the step's first)."""
     first: str
-    """The robot side: ``link NAME`` or ``held OBJECT``."""
+    """The robot side: ``link NAME`` or ``held OBJECT`` (link names carry the robot's
+    prefix with several robots: ``link left/panda_link7``)."""
     second: str
-    """What it touched: ``obstacle NAME``, ``object NAME`` or ``held OBJECT``."""
+    """What it touched: ``obstacle NAME``, ``object NAME``, ``held OBJECT`` or, for a
+    contact between robots, ``link NAME`` of the other robot."""
     start: float
     """Simulation time (s) of the first step in contact."""
     end: float
     """Simulation time (s) of the last step in contact."""
     depth: float
     """Largest penetration (m) MuJoCo reported for the pair."""
+    robots: tuple[str, ...] = (SOLE_ROBOT,)
+    """The robots in the contact: the ``first`` side's, then the other one's for a contact
+    between two robots."""
+
+    @property
+    def between_robots(self) -> bool:
+        """Two robots touch (their links, or an object one of them holds)."""
+        return len(self.robots) > 1
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ def findings_of(
     contacts: tuple[Contact, ...],
     objects: tuple[ObjectEnd, ...],
 ) -> list[str]:
-    """One line per action that tracked badly, unplanned contact, and misplaced object."""
+    """One line per action that tracked badly, unplanned contact (naming the two robots of a
+    contact between robots), and misplaced object."""
     findings = []
     for a in tracks:
         if a.max_error > st.tracking_tolerance:
@@ -21,8 +22,9 @@ def findings_of(
                 f" > {st.tracking_tolerance * 1000:.1f} mm"
             )
     for c in contacts:
+        who = f"robots {' and '.join(c.robots)} collide: " if c.between_robots else ""
         findings.append(
-            f"action {c.action}: {c.first} touches {c.second} "
+            f"action {c.action}: {who}{c.first} touches {c.second} "
             f"(t = {c.start:.2f}-{c.end:.2f} s, {c.depth * 1000:.1f} mm deep), not allowed"
         )
     for o in objects:
