@@ -29,9 +29,7 @@ APPROACH = 0.08
 
 
 def two_arm_scene() -> Scene:
-    robots = tuple(
-        robot_spec(name=name, base=Pose((0.0, y, 0.0))) for name, y in BASE_Y.items()
-    )
+    robots = tuple(robot_spec(name=name, base=Pose((0.0, y, 0.0))) for name, y in BASE_Y.items())
     table = Obstacle("table", Box((0.8, 2.0, 0.05)), Pose((0.55, 0.0, -0.025)), (0.6, 0.45, 0.3))
     locations = tuple(
         Location(name, Pose((x, y, 0.06)), frozenset({name.lower()}))
@@ -149,8 +147,8 @@ def pick_and_place_plan(scene: Scene) -> Plan:
     for name, (cup, src, dst) in CUPS.items():
         arm = Arm(scene, name)
         down, put = arm.approach(src), arm.approach(dst)
-        go = timed([START, down[0]])
-        steps[0].append((name, "move", None, src, None, delayed(go, RIGHT_DELAY * (name == "right"))))
+        go = delayed(timed([START, down[0]]), RIGHT_DELAY if name == "right" else 0.0)
+        steps[0].append((name, "move", None, src, None, go))
         steps[1].append((name, "grasp", cup, src, src, timed(down, down[::-1])))
         steps[2].append((name, "hold", cup, dst, src, timed([down[0], put[0]])))
         steps[3].append((name, "place", cup, dst, dst, timed(put, put[::-1])))

@@ -73,3 +73,19 @@ def test_a_task_only_plan_has_nothing_to_simulate(tmp_path):
     result = CliRunner().invoke(cli, ["validate", SCENE, SPEC, str(plan), "--physics"])
     assert result.exit_code == EXIT_BAD_INPUT
     assert "task-only plan has no trajectories; --physics needs a motion plan" in result.output
+
+
+def test_a_two_robot_report_names_each_actions_robot_and_the_arm_arm_contacts():
+    from _two_arms import crash_plan, two_arm_scene
+
+    from ltlmanip.cli._physics import render_physics
+    from ltlmanip.sim import replay_plan
+
+    scene = two_arm_scene()
+    text = render_physics(replay_plan(scene, crash_plan(scene)))
+    lines = text.splitlines()
+    head = next(line for line in lines if line.startswith("#"))
+    assert head.split()[:3] == ["#", "robot", "action"]
+    assert any(line.split()[:3] == ["2", "right", "move"] for line in lines)
+    assert any("link left/panda_hand" in line and "link right/panda_hand" in line for line in lines)
+    assert "physics: failed" in lines[-1] and "between robots)" in lines[-1]

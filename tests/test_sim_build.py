@@ -150,3 +150,48 @@ def test_without_mujoco_the_error_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "mujoco", None)  # what an environment without it does
     with pytest.raises(SimUnavailableError, match=r"pip install 'ltlmanip\[sim\]'"):
         build_sim(load_scene(PROBLEMS["serving"][0]))
+
+
+def test_two_robots_compile_each_under_its_prefix_at_its_base():
+    from _two_arms import two_arm_scene
+
+    scene = two_arm_scene()
+    sim = build_sim(scene)
+    m = sim.model
+    assert [r.name for r in sim.robots] == ["left", "right"]
+    assert [r.prefix for r in sim.robots] == ["left/", "right/"]
+    assert m.nq == 2 * 7 + 7 * len(scene.objects) and m.nu == 2 * 2 * 7
+    assert m.neq == 2 * len(scene.objects)  # a weld per object and robot
+    assert set(sim.objects["cupL"].welds) == {"left", "right"}
+    left, right = sim.robots
+    assert not set(left.qpos) & set(right.qpos)
+    assert sim.robot_named("right") is right and sim.qpos is left.qpos
+    links = {sim.geom_label[g] for g in np.flatnonzero(sim.geom_robot == 1)}
+    assert "right/panda_link7" in links and not any(n.startswith("left/") for n in links)
+    data = mujoco.MjData(m)
+    rng = np.random.default_rng(1)
+    for r in sim.robots:  # each TCP where our FK of that robot (with its base) puts it
+        fk = fk_model(scene.robot_named(r.name))
+        q = rng.uniform(fk.lower, fk.upper)
+        data.qpos[r.qpos] = q
+        mujoco.mj_kinematics(m, data)
+        assert np.linalg.norm(data.site_xpos[r.tcp_site] - link_pose(fk, q)[:3, 3]) < 1e-6
+
+
+def test_the_robots_links_touch_each_other_but_not_their_own():
+    from _two_arms import two_arm_scene
+
+    from ltlmanip.sim._model import contact_bits
+
+    def touch(a, b) -> bool:
+        return bool(a[0] & b[1] or b[0] & a[1])
+
+    left = {role: contact_bits(role, 0, 2) for role in ("arm", "gripper", "held")}
+    right = {role: contact_bits(role, 1, 2) for role in ("arm", "gripper", "held")}
+    env = contact_bits("env", 0, 2)
+    assert not touch(left["arm"], left["gripper"]) and not touch(left["held"], left["gripper"])
+    assert touch(left["held"], left["arm"])
+    assert all(touch(a, b) for a in left.values() for b in right.values())
+    assert all(touch(a, env) for a in (*left.values(), *right.values()))
+    assert contact_bits("arm") == (1, 2) and contact_bits("env") == (2, 7)  # one robot as before
+    assert build_sim(two_arm_scene()).model.ngeom > 0

@@ -8,6 +8,13 @@ import json
 import numpy as np
 import pytest
 from _sim_plans import PROBLEMS, dive_into_table, make_plan, make_task_only_plan
+from _two_arms import (
+    RIGHT_DELAY,
+    crash_plan,
+    free_moves_plan,
+    pick_and_place_plan,
+    two_arm_scene,
+)
 
 from ltlmanip.errors import PlanFileError
 from ltlmanip.geometry import Pose
@@ -181,3 +188,83 @@ def test_an_object_the_open_hand_does_not_clear_is_dragged_after_its_place(plans
     assert not report.ok
     assert report.findings[0].startswith("action 4 (place): the gripper moved can ")
     assert "after releasing it (> 10.0 mm)" in report.findings[0]
+
+
+# -- two robots (tests/_two_arms.py: plan format 3, hand-timed, no planner) ------------------
+
+
+@pytest.fixture(scope="module")
+def arms():
+    return two_arm_scene()
+
+
+def test_two_arms_moving_at_once_pass_on_the_plan_clock(arms):
+    plan = free_moves_plan(arms)
+    report = replay_plan(arms, plan)
+    assert report.ok, report.findings
+    assert [(a.index, a.robot) for a in report.actions] == [
+        (1, "left"),
+        (2, "right"),
+        (3, "left"),
+        (4, "right"),
+    ]
+    starts = plan.step_starts()
+    first, second = report.actions[:2], report.actions[2:]
+    assert {a.start for a in first} == {0.0}  # both robots start the step together
+    assert [a.start for a in second] == [second[0].start] * 2  # after the slower one ends
+    assert second[0].start == pytest.approx(starts[1], abs=0.002)
+    assert report.sim_time == pytest.approx(starts[-1] + report.settings.settle, abs=0.01)
+    assert report.max_tracking_error < 0.005
+
+
+def test_two_arms_grasp_carry_and_place_their_cups_at_once(arms):
+    plan = pick_and_place_plan(arms)
+    assert plan.actions[1].trajectory.times[1] == pytest.approx(RIGHT_DELAY)  # a late start
+    report = replay_plan(arms, plan)
+    assert report.ok, report.findings
+    assert report.contacts == () and not any(a.missed for a in report.actions)
+    kinds = [(a.robot, a.kind) for a in report.actions]
+    assert kinds[2:4] == [("left", "grasp"), ("right", "grasp")]
+    assert kinds[-2:] == [("left", "move"), ("right", "move")]  # home one after the other
+    assert report.actions[-1].start > report.actions[-2].start
+    ends = {o.name: o for o in report.objects}
+    assert ends["cupL"].location == "L2" and ends["cupR"].location == "R2"
+    for o in report.objects:  # each carried by its own robot to its new spot
+        assert o.error <= 0.01 and o.tilt < 0.05
+        assert o.simulated[:2] == pytest.approx(arms.location(o.location).pose.xyz[:2], abs=0.01)
+
+
+def test_one_arm_holding_a_cup_at_the_end_ends_with_it_in_its_gripper(arms):
+    plan = pick_and_place_plan(arms)
+    first = plan.actions[:6]  # both move, grasp and carry; neither places
+    report = replay_plan(arms, dataclasses.replace(plan, actions=first))
+    assert report.ok, report.findings
+    for o in report.objects:
+        assert o.location is None and o.error <= 0.01
+        assert o.simulated[2] > 0.06 + 0.05  # lifted
+
+
+def test_arms_driven_into_each_other_report_the_arm_arm_contact(arms):
+    report = replay_plan(arms, crash_plan(arms))
+    assert report.status is PhysicsStatus.FAILED
+    between = [c for c in report.contacts if c.between_robots]
+    assert between and all(c.robots == ("left", "right") for c in between)
+    assert all(c.first.startswith("link left/") for c in between)
+    assert all(c.second.startswith("link right/") for c in between)
+    assert any(c.first == "link left/panda_hand" for c in between)
+    assert between[0].action == 1 and between[0].depth > 0
+    assert any(
+        "robots left and right collide: link left/" in f and "touches link right/" in f
+        for f in report.findings
+    )
+    assert report.actions[0].contacts >= 1  # the contact began in left's action
+
+
+def test_an_action_of_an_unknown_robot_is_a_finding(arms):
+    plan = free_moves_plan(arms)
+    bad = dataclasses.replace(plan.actions[2], robot="middle")
+    report = replay_plan(arms, dataclasses.replace(plan, actions=(*plan.actions[:2], bad)))
+    assert not report.ok and len(report.actions) == 2
+    assert report.findings[0] == (
+        "action 3 (move): unknown robot 'middle'; robots: left, right; replay stopped"
+    )

@@ -180,10 +180,7 @@ class _Replay:
         names = action.trajectory.joint_names if action.trajectory else ()
         if tuple(names) != joints:
             whose = "the scene's" if len(self.arms) == 1 else f"robot {action.robot}'s"
-            return (
-                f"trajectory joints {list(names)} are not {whose} planning joints "
-                f"{list(joints)}"
-            )
+            return f"trajectory joints {list(names)} are not {whose} planning joints {list(joints)}"
         if action.kind in ("grasp", "place"):
             if action.obj not in self.sim.objects:
                 return f"unknown object {action.obj!r}; objects: {', '.join(self.sim.objects)}"
