@@ -82,3 +82,21 @@ def test_plot_without_matplotlib_names_the_extra(tmp_path, plan_file):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == EXIT_BAD_INPUT, proc.stderr
     assert "pip install 'ltlmanip[plot]'" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_two_robot_plan_exports_per_robot_and_combined(tmp_path):
+    from _two_arms import pick_and_place_plan, two_arm_scene
+
+    path = tmp_path / "arms.json"
+    write_plan(pick_and_place_plan(two_arm_scene()), path)
+    runner = CliRunner()
+    per_robot = runner.invoke(cli, ["export", str(path), "--per", "robot", "-o", "-"])
+    assert per_robot.exit_code == EXIT_OK, per_robot.output
+    doc = json.loads(per_robot.stdout)
+    assert list(doc) == ["left", "right"] and doc["left"]["joint_names"][0] == "panda_joint1"
+    whole = tmp_path / "whole.json"
+    result = runner.invoke(cli, ["export", str(path), "--whole", "-o", str(whole)])
+    assert result.exit_code == EXIT_OK and "whole plan" in result.output
+    assert json.loads(whole.read_text())["joint_names"][7] == "right/panda_joint1"
+    clash = runner.invoke(cli, ["export", str(path), "--whole", "--per", "robot", "-o", "-"])
+    assert clash.exit_code == EXIT_BAD_INPUT and "--whole is --per plan" in clash.output

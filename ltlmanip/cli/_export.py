@@ -6,7 +6,7 @@ import json
 
 import click
 
-from ltlmanip.plan import EXPORT_FORMATS
+from ltlmanip.plan import EXPORT_FORMATS, EXPORT_UNITS
 
 
 @click.command("export")
@@ -27,33 +27,46 @@ from ltlmanip.plan import EXPORT_FORMATS
     help="File to write ('-' for standard output).",
 )
 @click.option(
-    "--whole", is_flag=True, help="One trajectory for the whole plan (default: one per action)."
+    "--per",
+    type=click.Choice(EXPORT_UNITS),
+    default="action",
+    show_default=True,
+    help="What one trajectory covers: an action; a robot over the whole plan; the whole plan.",
 )
+@click.option("--whole", is_flag=True, help="One trajectory for the whole plan (--per plan).")
 @click.option("--force", is_flag=True, help="Overwrite OUTPUT if it exists.")
-def export(plan_file: str, fmt: str, output: str, whole: bool, force: bool) -> None:
+def export(plan_file: str, fmt: str, output: str, per: str, whole: bool, force: bool) -> None:
     """Write PLAN's trajectories as ROS JointTrajectory JSON or CSV.
 
     Per action (default), JSON is a list of JointTrajectory objects in the
-    plan's action order, each timed from 0; --whole writes one object for the
-    whole plan. Every point carries positions, velocities, accelerations and
-    time_from_start (seconds). Exit 2 if PLAN is unreadable, has no timed
-    trajectories (task-only or version-1 plans), or OUTPUT exists without --force.
+    plan's action order, each timed from 0. --per robot writes an object of
+    one JointTrajectory per robot name, each over the whole plan on one clock
+    (points at rest where the robot waits); --per plan (or --whole) one
+    JointTrajectory for the whole plan, over every robot's joints named
+    ROBOT/JOINT when the plan has several robots. Every point carries
+    positions, velocities, accelerations and time_from_start (seconds).
+    Exit 2 if PLAN is unreadable, has no timed trajectories (task-only or
+    version-1 plans), or OUTPUT exists without --force.
     """
     from pathlib import Path
 
     from ltlmanip._output import write_output
     from ltlmanip.errors import OutputExistsError
-    from ltlmanip.plan import joint_trajectories, load_plan, trajectory_csv
+    from ltlmanip.plan import ExportUnit, joint_trajectories, load_plan, trajectory_csv
 
+    if whole and per not in ("action", "plan"):
+        raise click.BadParameter(f"--whole is --per plan, not --per {per}", param_hint="--whole")
+    unit: ExportUnit = "plan" if whole else per  # type: ignore[assignment]
     if output != "-" and Path(output).exists() and not force:
         raise OutputExistsError(Path(output))
     plan = load_plan(plan_file)
     if fmt == "csv":
-        text = trajectory_csv(plan, whole=whole, source=plan_file)
+        text = trajectory_csv(plan, per=unit, source=plan_file)
     else:
-        text = json.dumps(joint_trajectories(plan, whole=whole, source=plan_file)) + "\n"
+        text = json.dumps(joint_trajectories(plan, per=unit, source=plan_file)) + "\n"
     if output == "-":
         click.echo(text, nl=False)
         return
     write_output(output, text, force=force)
-    click.echo(f"wrote {output} ({fmt}{', whole plan' if whole else ', one per action'})", err=True)
+    what = {"action": "one per action", "robot": "one per robot", "plan": "whole plan"}[unit]
+    click.echo(f"wrote {output} ({fmt}, {what})", err=True)

@@ -8,10 +8,12 @@ from ltlmanip.plan._assemble import (
     replay_word,
     task_only_plan,
 )
+from ltlmanip.plan._clock import RobotTrack, robot_tracks, timed_trajectories
 from ltlmanip.plan._export import (
     EXPORT_FORMATS,
+    EXPORT_UNITS,
+    ExportUnit,
     joint_trajectories,
-    timed_trajectories,
     trajectory_csv,
 )
 from ltlmanip.plan._json import load_plan, plan_from_dict, plan_to_dict, write_plan
@@ -33,14 +35,17 @@ from ltlmanip.plan._validate import ValidationReport, validate_plan
 
 __all__ = [
     "EXPORT_FORMATS",
+    "EXPORT_UNITS",
     "PLAN_FORMAT",
     "PLAN_VERSION",
     "READABLE_VERSIONS",
     "ActionKind",
+    "ExportUnit",
     "MotionTimer",
     "Plan",
     "PlanAction",
     "PlanStatus",
+    "RobotTrack",
     "RunSettings",
     "StepTimer",
     "Totals",
@@ -56,6 +61,7 @@ __all__ = [
     "plan_to_dict",
     "plot_joints",
     "replay_word",
+    "robot_tracks",
     "task_only_plan",
     "timed_trajectories",
     "trajectory_csv",
