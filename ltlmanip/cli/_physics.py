@@ -90,7 +90,8 @@ def _action_lines(report: PhysicsReport) -> list[str]:
         )
         for a in report.actions
     ]
-    head = ("#", "action", "object", "location", "start s", "dur s", "TCP err mm", "contacts", "")
+    head: tuple[str, ...] = ("#", "action", "object", "location", "start s", "dur s")
+    head += ("TCP err mm", "contacts", "")
     if several:
         head = ("#", "robot", *head[1:])
     return _table(head, rows, right_from=5 if several else 4)

@@ -20,7 +20,15 @@ from ltlmanip.errors import RobotError, SceneError
 from ltlmanip.robot import read_mesh
 from ltlmanip.scene import Box, Cylinder, Geometry, Mesh, RobotSpec, Scene, Sphere
 from ltlmanip.sim._joints import check_joints, fix_joints
-from ltlmanip.sim._model import MAX_ROBOTS, GeomKind, SimModel, SimObject, SimRobot, contact_bits
+from ltlmanip.sim._model import (
+    MAX_ROBOTS,
+    GeomKind,
+    Role,
+    SimModel,
+    SimObject,
+    SimRobot,
+    contact_bits,
+)
 from ltlmanip.sim._require import require_mujoco
 from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
 from ltlmanip.sim._urdf import NATIVE_MESHES, prepare_urdf
@@ -116,7 +124,7 @@ def _robot_part(
     labels: dict[str, str] = {}
     for body in robot_bodies:
         body.gravcomp = 1.0 if settings.gravity_compensation else 0.0
-        role = "gripper" if body.name in gripper else "arm"
+        role: Role = "gripper" if body.name in gripper else "arm"
         for geom in body.geoms:
             geom.contype, geom.conaffinity = contact_bits(role, index, n_robots)
             geom.name = geom.name or f"{body.name}:{len(kinds)}"
