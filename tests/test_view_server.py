@@ -87,3 +87,26 @@ def test_live_view_shows_scene_timeline_and_motion(page):  # noqa: F811
     assert_scene_drawn(late)
     moved = changed_fraction(early, late)
     assert moved > 0.005, f"the arm did not visibly move between t=0.5 and t=2.0 ({moved:.2%})"
+
+
+def test_two_robots_are_drawn_and_each_carries_its_cup():
+    from _two_arms import pick_and_place_plan, two_arm_scene
+
+    from ltlmanip.view._panel import status_markdown
+
+    scene = two_arm_scene()
+    plan = pick_and_place_plan(scene)
+    with serve(scene, plan) as server:
+        server.pause()
+        assert [r.spec.name for r, _ in server.drawing.robots] == ["left", "right"]
+        starts = plan.step_starts()
+        t = (starts[2] + starts[3]) / 2  # both carrying
+        server.seek(t)
+        moment = server.timeline.at(t)
+        for (robot, _), config, cup in zip(
+            server.drawing.robots, moment.configs, ("cupL", "cupR"), strict=True
+        ):
+            T_world_cup = robot.T_world_ee(config) @ np.linalg.inv(scene.object(cup).grasp.matrix())
+            frame = server.drawing.objects[cup]
+            assert frame.visible and np.allclose(frame.position, T_world_cup[:3, 3], atol=1e-6)
+        assert "holding** left: cupL, right: cupR" in status_markdown(server.timeline, moment)

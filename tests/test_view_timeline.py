@@ -91,3 +91,56 @@ def test_plan_naming_an_unknown_location_is_refused_with_the_valid_names():
     bad = PlanAction("move", None, "tarsh", None, None)
     with pytest.raises(UnknownNameError, match=r"'tarsh'.*did you mean 'trash'.*counter, trash"):
         Timeline(view_scene(), dataclasses.replace(plan, actions=(bad,)))
+
+
+# -- two robots (tests/_two_arms.py, plan format 3) ---------------------------------------
+
+
+def test_two_robots_run_their_steps_together_on_the_plans_clock():
+    from _two_arms import RIGHT_DELAY, pick_and_place_plan, two_arm_scene
+
+    scene = two_arm_scene()
+    plan = pick_and_place_plan(scene)
+    tl = Timeline(scene, plan)
+    starts = plan.step_starts()
+    assert tl.robots == ("left", "right")
+    assert [tl.action_start(i) for i in range(len(plan.actions))] == [
+        starts[k] for k, step in enumerate(plan.steps()) for _ in step
+    ]
+    assert tl.plan_duration == pytest.approx(starts[-1])
+    m = tl.at(RIGHT_DELAY / 2)  # left moves at once, right waits at its start
+    assert (m.step, m.action) == (0, 0)
+    assert m.configs[1] == pytest.approx(START)
+    assert m.configs[0] != pytest.approx(START)
+    left_home = plan.actions[8]
+    assert (left_home.robot, left_home.kind) == ("left", "move")
+    in_step_4 = tl.at((starts[4] + starts[5]) / 2)  # left goes home; right rests where it placed
+    placed = plan.actions[7].trajectory.positions[-1]
+    assert in_step_4.configs[1] == pytest.approx(placed)
+    assert in_step_4.step == 4 and in_step_4.action == 8
+
+
+def test_each_robot_carries_its_own_cup():
+    from _two_arms import pick_and_place_plan, two_arm_scene
+
+    scene = two_arm_scene()
+    plan = pick_and_place_plan(scene)
+    tl = Timeline(scene, plan)
+    starts = plan.step_starts()
+    going = tl.at(starts[1] / 2)
+    assert going.held_by == (None, None) and dict(going.resting) == {"cupL": "L1", "cupR": "R1"}
+    carrying = tl.at((starts[2] + starts[3]) / 2)
+    assert carrying.held_by == ("cupL", "cupR") and carrying.resting == ()
+    assert carrying.held == "cupL"  # the first robot's
+    done = tl.at(tl.duration)
+    assert done.held_by == (None, None) and dict(done.resting) == {"cupL": "L2", "cupR": "R2"}
+
+
+def test_a_plan_naming_a_robot_the_scene_lacks_is_refused():
+    from _two_arms import free_moves_plan, two_arm_scene
+
+    scene = two_arm_scene()
+    plan = free_moves_plan(scene)
+    bad = dataclasses.replace(plan.actions[0], robot="lfet")
+    with pytest.raises(UnknownNameError, match=r"'lfet'.*did you mean 'left'"):
+        Timeline(scene, dataclasses.replace(plan, actions=(bad,)))

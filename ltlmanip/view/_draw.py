@@ -47,27 +47,36 @@ class SceneDrawing:
             _add_geometry(sc, f"/objects/{obj.name}/shape", obj.geometry, Pose(), obj.color)
             sc.add_label(f"/objects/{obj.name}/label", obj.name, position=(0, 0, 0.06))
             self.objects[obj.name] = frame
-        self.robot: ViewRobot | None = None
-        self.urdf: ViserUrdf | None = None
-        if scene.robot is not None:
-            self.robot = ViewRobot(scene.robot)
-            base = scene.robot.base
-            sc.add_frame("/robot", show_axes=False, wxyz=base.quat, position=base.xyz)
-            self.urdf = ViserUrdf(server, self.robot.urdf, root_node_name="/robot")
+        self.robots: list[tuple[ViewRobot, ViserUrdf]] = []
+        """Each robot of the scene, in scene order, and its node (``/robot`` for one robot,
+        ``/robots/NAME`` for several), at its base."""
+        for spec in scene.robots:
+            robot = ViewRobot(spec)
+            node = "/robot" if len(scene.robots) == 1 else f"/robots/{spec.name}"
+            sc.add_frame(node, show_axes=False, wxyz=spec.base.quat, position=spec.base.xyz)
+            self.robots.append((robot, ViserUrdf(server, robot.urdf, root_node_name=node)))
         _aim_camera(server, scene, CAMERA if camera is None else camera)
 
+    @property
+    def robot(self) -> ViewRobot | None:
+        """The first robot (the only one of a one-robot scene), or None."""
+        return self.robots[0][0] if self.robots else None
+
     def show(self, moment: Moment) -> None:
-        """Pose the robot and the objects as they are at ``moment``."""
-        T_world_ee = None
-        if self.robot is not None and self.urdf is not None:
-            # ViserUrdf updates self.robot.urdf (the same yourdfpy model): one FK per moment
-            self.urdf.update_cfg(self.robot.full_config(moment.config))
-            if moment.held is not None:
-                T_world_ee = self.robot.T_world_ee_current()
+        """Pose the robots and the objects as they are at ``moment``."""
+        carried = {}  # held object -> (T_world_ee of its robot, grasp name)
+        for (robot, urdf), config, held, grasp in zip(
+            self.robots, moment.configs, moment.held_by, moment.grasps, strict=False
+        ):
+            # ViserUrdf updates robot.urdf (the same yourdfpy model): one FK per moment
+            urdf.update_cfg(robot.full_config(config))
+            if held is not None:
+                carried[held] = (robot.T_world_ee_current(), grasp)
         resting = dict(moment.resting)
         for name, frame in self.objects.items():
-            if name == moment.held and T_world_ee is not None:
-                T_object_gripper = _held_grasp(self.scene.object(name), moment.grasp).matrix()
+            if name in carried:
+                T_world_ee, grasp = carried[name]
+                T_object_gripper = _held_grasp(self.scene.object(name), grasp).matrix()
                 pose = pose_from_matrix(T_world_ee @ np.linalg.inv(T_object_gripper))
             elif name in resting:
                 pose = self.scene.location(resting[name]).pose
@@ -121,11 +130,11 @@ def _add_location(sc, name: str, pose: Pose, labels: frozenset[str]) -> None:
 
 
 def _aim_camera(server: viser.ViserServer, scene: Scene, direction) -> None:
-    """Look at the middle of the workspace from in front of the robot, seeing all of it."""
+    """Look at the middle of the workspace from in front of the robots, seeing all of it."""
     points = [loc.pose.xyz for loc in scene.locations]
     points += [obs.pose.xyz for obs in scene.obstacles]
-    if scene.robot is not None:
-        base = np.array(scene.robot.base.xyz, dtype=float)
+    for robot in scene.robots:
+        base = np.array(robot.base.xyz, dtype=float)
         points += [tuple(base), tuple(base + np.array([0.0, 0.0, REACH_HEIGHT]))]
     if not points:
         return

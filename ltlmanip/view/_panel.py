@@ -24,24 +24,42 @@ def action_label(action: PlanAction) -> str:
 
 
 def action_rows(timeline: Timeline) -> list[str]:
-    """'t=1.5s  grasp can @ table' for each action, in order."""
+    """'t=1.5s  grasp can @ table' for each action, in order ('t=1.5s  left: grasp ...'
+    with several robots)."""
+    several = len(timeline.robots) > 1
     return [
-        f"{timeline.action_start(i):6.1f}s  {action_label(a)}"
+        f"{timeline.action_start(i):6.1f}s  {a.robot + ': ' if several else ''}{action_label(a)}"
         for i, a in enumerate(timeline.actions)
     ]
 
 
-def actions_markdown(timeline: Timeline, current: int) -> str:
-    """Markdown list of the actions with the current one highlighted."""
+def under_way(timeline: Timeline, moment: Moment) -> set[int]:
+    """Indices of the actions of the step under way at ``moment``."""
+    return {i for i, k in enumerate(timeline.step_of) if k == moment.step}
+
+
+def actions_markdown(timeline: Timeline, moment: Moment) -> str:
+    """Markdown list of the actions with the current step's highlighted."""
     if not timeline.actions:
         return "_no actions_"
     lines = []
+    current = under_way(timeline, moment)
     for i, row in enumerate(action_rows(timeline)):
         text = row.strip().replace("  ", " ")
-        lines.append(f"{i + 1}. **▶ {text}**" if i == current else f"{i + 1}. {text}")
-    if current >= len(timeline.actions):
+        lines.append(f"{i + 1}. **▶ {text}**" if i in current else f"{i + 1}. {text}")
+    if moment.action >= len(timeline.actions):
         lines.append("\n**✓ plan complete**")
     return "\n".join(lines)
+
+
+def holding_text(timeline: Timeline, moment: Moment) -> str:
+    """What the gripper holds ('can', 'nothing'); with several robots, each one's
+    ('left: can, right: nothing')."""
+    if len(timeline.robots) < 2:
+        return moment.held or "nothing"
+    return ", ".join(
+        f"{r}: {h or 'nothing'}" for r, h in zip(timeline.robots, moment.held_by, strict=False)
+    )
 
 
 def status_text(moment: Moment) -> tuple[str, str]:
@@ -56,15 +74,24 @@ def status_markdown(timeline: Timeline, moment: Moment) -> str:
     state, props = status_text(moment)
     n = len(timeline.actions)
     if moment.action < n:
-        doing = f"{moment.action + 1}/{n}: {action_label(timeline.actions[moment.action])}"
+        current = sorted(under_way(timeline, moment))
+        numbers = ", ".join(str(i + 1) for i in current)
+        labels = "; ".join(_labelled(timeline, timeline.actions[i]) for i in current)
+        doing = f"{numbers}/{n}: {labels}"
     else:
         doing = "done" if n else "scene only"
-    held = moment.held or "nothing"
+    held = holding_text(timeline, moment)
     return (
         f"**t** = {moment.time:.1f} s / {timeline.duration:.1f} s  \n"
         f"**action** {doing}  \n**holding** {held}  \n"
         f"**DFA state** {state}  \n**true** {props}"
     )
+
+
+def _labelled(timeline: Timeline, action: PlanAction) -> str:
+    """:func:`action_label`, after the robot's name with several robots."""
+    several = len(timeline.robots) > 1
+    return f"{action.robot}: {action_label(action)}" if several else action_label(action)
 
 
 def stats_markdown(plan: Plan) -> str:
@@ -119,14 +146,15 @@ def overlay_js(timeline: Timeline, moment: Moment) -> str:
     """JavaScript that shows the panel for ``moment`` in a self-contained page."""
     state, props = status_text(moment)
     rows = []
+    current = under_way(timeline, moment)
     for i, row in enumerate(action_rows(timeline)):
-        style = "background:#ffe08a;font-weight:bold" if i == moment.action else ""
+        style = "background:#ffe08a;font-weight:bold" if i in current else ""
         rows.append(f'<div style="{style}">{i + 1:2d} {html.escape(row)}</div>')
     done = moment.action >= len(timeline.actions) and timeline.actions
     body = (
         f"<b>{html.escape(timeline.scene.name)}</b><br>"
         f"DFA state <b>{state}</b><br>true: <b>{html.escape(props)}</b>"
-        f"<br>holding: {html.escape(moment.held or 'nothing')}"
+        f"<br>holding: {html.escape(holding_text(timeline, moment))}"
         f"<hr style='margin:4px 0'>{''.join(rows)}"
         + ("<div style='color:#1a7f37;font-weight:bold'>✓ plan complete</div>" if done else "")
     )

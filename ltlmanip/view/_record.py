@@ -44,7 +44,7 @@ def record_html(
             previous = t
             moment = timeline.at(t)
             drawing.show(moment)
-            panel = (moment.action, moment.held, moment.dfa_state)
+            panel = (moment.step, moment.held_by, moment.dfa_state)
             if plan is not None and panel != last_panel:
                 run_js(viser._messages.RunJavascriptMessage(source=overlay_js(timeline, moment)))
                 last_panel = panel

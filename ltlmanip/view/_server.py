@@ -40,7 +40,7 @@ class ViewServer:
         self._time = 0.0
         self._playing = autoplay and plan is not None
         self._speed = 1.0
-        self._panel_key: tuple[int, int, str | None] | None = None
+        self._panel_key: tuple[int, int, tuple[str | None, ...]] | None = None
         self._stop = threading.Event()
         self._build_gui(plan)
         self.seek(0.0)
@@ -77,9 +77,9 @@ class ViewServer:
                 # viser 1.1 defines the value setter after another method, so mypy sees
                 # the property as read-only (it is not: this is viser's own API).
                 self._slider.value = round(self._time, 2)  # type: ignore[misc]
-            key = (moment.action, moment.dfa_state, moment.held)
+            key = (moment.step, moment.dfa_state, moment.held_by)
             if key != self._panel_key:
-                self._actions_md.content = actions_markdown(self.timeline, moment.action)
+                self._actions_md.content = actions_markdown(self.timeline, moment)
                 self._panel_key = key
             self._status_md.content = status_markdown(self.timeline, moment)
 
