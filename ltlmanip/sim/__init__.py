@@ -1,4 +1,5 @@
-"""Physics replay of a plan in MuJoCo (the only package that imports ``mujoco``).
+"""Physics replay of a plan in MuJoCo (the only package that imports ``mujoco``), with
+every robot of the scene in one model.
 
 ``mujoco`` is an optional dependency (``pip install 'ltlmanip[sim]'``): it is
 imported when a model is built, and its absence raises
@@ -6,7 +7,7 @@ imported when a model is built, and its absence raises
 """
 
 from ltlmanip.sim._build import build_sim
-from ltlmanip.sim._model import GeomKind, SimModel, SimObject
+from ltlmanip.sim._model import GeomKind, SimModel, SimObject, SimRobot
 from ltlmanip.sim._reference import sample as sample_reference
 from ltlmanip.sim._replay import replay_plan
 from ltlmanip.sim._report import ActionTrack, Contact, ObjectEnd, PhysicsReport, PhysicsStatus
@@ -22,6 +23,7 @@ __all__ = [
     "PhysicsStatus",
     "SimModel",
     "SimObject",
+    "SimRobot",
     "SimSettings",
     "build_sim",
     "replay_plan",

@@ -27,9 +27,10 @@ from ltlmanip.robot import RobotModel, link_poses_batch, load_robot_spec
 from ltlmanip.scene import Scene
 from ltlmanip.sim._build import build_sim
 from ltlmanip.sim._contacts import Allowance, ContactLog, supports
-from ltlmanip.sim._model import Role, SimModel, SimRobot, contact_bits
+from ltlmanip.sim._ends import Arm, object_ends
+from ltlmanip.sim._model import Role, SimModel, contact_bits
 from ltlmanip.sim._reference import sample
-from ltlmanip.sim._report import ActionTrack, ObjectEnd, PhysicsReport, PhysicsStatus
+from ltlmanip.sim._report import ActionTrack, PhysicsReport, PhysicsStatus
 from ltlmanip.sim._require import require_mujoco
 from ltlmanip.sim._settings import DEFAULT_SETTINGS, SimSettings
 from ltlmanip.sim._verdict import findings_of
@@ -69,23 +70,6 @@ def replay_plan(
     return _Replay(scene, plan, sim, settings, build_time, loaded).run()
 
 
-class _Arm:
-    """One robot during the replay: where it was last sent, and what it holds."""
-
-    def __init__(self, index: int, sim: SimRobot, fk: RobotModel, q: np.ndarray):
-        self.index, self.sim, self.fk = index, sim, fk
-        self.name = sim.name
-        self.q = q
-        """Configuration it was last commanded to. Shape: (n_joints,)."""
-        self.held: str | None = None
-        """The object welded to its end effector (a missed grasp welds nothing)."""
-        self.held_grasp: np.ndarray | None = None  # T_object_gripper of ``held``
-
-    def ee_end(self) -> np.ndarray:
-        """Planned end-effector pose at :attr:`q`. Shape: (4, 4)."""
-        return link_poses_batch(self.fk, self.q[None])[0]
-
-
 @dataclass
 class _Motion:
     """One action of the step being simulated, sampled on the step's clock."""
@@ -93,7 +77,7 @@ class _Motion:
     number: int
     """1-based action number."""
     action: PlanAction
-    arm: _Arm
+    arm: Arm
     Q: np.ndarray
     """Planned positions at each simulation step. Shape: (n_steps, n_joints)."""
     V: np.ndarray
@@ -139,7 +123,7 @@ class _Replay:
                 (a.trajectory for a in plan.actions if a.robot == r.name and a.trajectory), None
             )
             q = np.asarray(first.positions[0] if first else spec.start, dtype=float)
-            self.arms[r.name] = _Arm(i, r, fk, q)
+            self.arms[r.name] = Arm(i, r, fk, q)
         self._supports: dict[tuple[str, str], frozenset[str]] = {}
         self.last: list[tuple[int, PlanAction]] = []
         """The last step simulated: (action number, action) of each of its actions."""
@@ -169,7 +153,7 @@ class _Replay:
             tracks += self.step(numbered)
         self.settle()
         simulate_time = time.perf_counter() - t0
-        objects = self.objects()
+        objects = object_ends(self.scene, self.sim, self.data, self.world, self.arms)
         return self.report(tuple(tracks), objects, simulate_time)
 
     def unusable(self, action: PlanAction) -> str | None:
@@ -274,7 +258,7 @@ class _Replay:
             mj.mj_step(sim.model, data)
             self.log.record(data, acting, default, float(data.time))
 
-    def contact_step(self, arm: _Arm, action: PlanAction, s: np.ndarray) -> int | None:
+    def contact_step(self, arm: Arm, action: PlanAction, s: np.ndarray) -> int | None:
         """Step at which a grasp welds / a place releases (None for move and hold)."""
         if action.kind not in ("grasp", "place"):
             return None
@@ -329,7 +313,7 @@ class _Replay:
         assert action.obj is not None
         return self.scene.object(action.obj).grasp_named(action.grasp).pose.matrix()
 
-    def grasp_miss(self, arm: _Arm, obj: str, T_object_gripper: np.ndarray) -> float:
+    def grasp_miss(self, arm: Arm, obj: str, T_object_gripper: np.ndarray) -> float:
         """Distance (m) between ``obj`` and where ``T_object_gripper`` puts it relative to
         ``arm``'s gripper."""
         data, e = self.data, arm.sim.ee_body
@@ -338,7 +322,7 @@ class _Replay:
         expected = T_world_ee @ np.linalg.inv(T_object_gripper)
         return float(np.linalg.norm(data.xpos[self.sim.objects[obj].body] - expected[:3, 3]))
 
-    def grasp(self, arm: _Arm, obj: str, T_object_gripper: np.ndarray) -> None:
+    def grasp(self, arm: Arm, obj: str, T_object_gripper: np.ndarray) -> None:
         """Weld ``obj`` (held by ``T_object_gripper``) to ``arm``'s end effector at their
         current relative pose."""
         mj, sim, data = self.mj, self.sim, self.data
@@ -358,7 +342,7 @@ class _Replay:
         arm.held, arm.held_grasp = obj, T_object_gripper
         self.log.hold(obj, arm.index)
 
-    def release(self, arm: _Arm) -> None:
+    def release(self, arm: Arm) -> None:
         if arm.held is None:
             return
         obj = arm.held
@@ -374,43 +358,6 @@ class _Replay:
             self.sim.model.geom_conaffinity[g] = conaffinity
 
     # -- judging --------------------------------------------------------------------------
-    def objects(self) -> tuple[ObjectEnd, ...]:
-        data, out = self.data, []
-        first = next(iter(self.arms.values()))
-        geoms = [g for gs in self.sim.obstacle_geoms.values() for g in gs]
-        floor = min(
-            (data.geom_xpos[g, 2] - self.sim.model.geom_rbound[g] for g in geoms), default=0.0
-        )
-        resting = self.world.resting
-        for obj in self.scene.objects:
-            holding = self.world.holder(obj.name)
-            welded = next((a for a in self.arms.values() if a.held == obj.name), None)
-            if welded is not None and welded.held_grasp is not None:
-                planned, loc = welded.ee_end() @ np.linalg.inv(welded.held_grasp), None
-            elif holding is not None or obj.name not in resting:
-                arm = self.arms[holding.robot] if holding else first
-                T_object_gripper = obj.grasp_named(holding.grasp if holding else None).pose
-                planned, loc = arm.ee_end() @ np.linalg.inv(T_object_gripper.matrix()), None
-            else:
-                loc = resting[obj.name]
-                planned = self.scene.location(loc).pose.matrix()
-            body = self.sim.objects[obj.name].body
-            pos = data.xpos[body].copy()
-            z = data.xmat[body].reshape(3, 3)[:, 2]
-            tilt = math.acos(max(-1.0, min(1.0, float(z @ planned[:3, 2]))))
-            out.append(
-                ObjectEnd(
-                    name=obj.name,
-                    location=loc,
-                    planned=_xyz(planned[:3, 3]),
-                    simulated=_xyz(pos),
-                    error=float(np.linalg.norm(pos - planned[:3, 3])),
-                    tilt=tilt,
-                    fell=bool(pos[2] < floor),
-                )
-            )
-        return tuple(out)
-
     def report(self, tracks, objects, simulate_time: float) -> PhysicsReport:
         st = self.settings
         contacts = self.log.contacts()
@@ -429,7 +376,3 @@ class _Replay:
             simulate_time=simulate_time,
             engine=f"MuJoCo {self.mj.__version__}",
         )
-
-
-def _xyz(v) -> tuple[float, float, float]:
-    return float(v[0]), float(v[1]), float(v[2])
