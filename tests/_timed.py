@@ -102,3 +102,15 @@ def timed_plan() -> Plan:
         (),
         Totals(2, 0, 0.0, 0.0, 0, 0.0),
     )
+
+
+def as_version_2(plan: Plan) -> Plan:
+    """``plan`` (one robot) written as a version-2 file, before robots and steps, read back."""
+    from ltlmanip.plan import plan_from_dict, plan_to_dict
+
+    doc = plan_to_dict(plan)
+    doc["version"] = 2
+    del doc["robots"]
+    for action in doc["actions"]:
+        del action["robot"], action["step"]
+    return plan_from_dict(doc)

@@ -168,3 +168,15 @@ def test_two_robot_csv_names_the_robot_and_the_combined_one_the_step(two_arm_pla
 def test_one_robot_per_robot_is_its_whole_plan():
     plan = timed_plan()
     assert joint_trajectories(plan, per="robot") == {"robot": joint_trajectories(plan, whole=True)}
+
+
+def test_a_version_2_plan_exports_as_before():
+    from _timed import as_version_2
+
+    plan = timed_plan()
+    old = as_version_2(plan)
+    assert old.robots == ("robot",) and {a.step for a in old.actions} == {None}
+    for per in ("action", "plan"):
+        assert joint_trajectories(old, per=per) == joint_trajectories(plan, per=per)
+        assert trajectory_csv(old, per=per) == trajectory_csv(plan, per=per)
+    assert trajectory_csv(old).startswith("action,kind,time_from_start,position_panda_joint1")

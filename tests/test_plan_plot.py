@@ -46,3 +46,11 @@ def test_two_robots_get_a_panel_each_on_the_plans_clock(tmp_path):
         )
         assert marks == pytest.approx(list(starts[1:-1]))  # the step boundaries
     assert "6 steps by 2 robots" in fig._suptitle.get_text()
+
+
+def test_a_version_2_plan_plots_as_before(tmp_path):
+    from _timed import as_version_2
+
+    out = plot_joints(as_version_2(timed_plan()), tmp_path / "v2.png")
+    with Image.open(out) as img, Image.open(plot_joints(timed_plan(), tmp_path / "v3.png")) as new:
+        assert img.size == new.size

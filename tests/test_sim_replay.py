@@ -268,3 +268,32 @@ def test_an_action_of_an_unknown_robot_is_a_finding(arms):
     assert report.findings[0] == (
         "action 3 (move): unknown robot 'middle'; robots: left, right; replay stopped"
     )
+
+
+def test_a_version_2_one_robot_plan_replays_as_before():
+    from _motion_scene import START, serving_scene
+    from _timed import as_version_2
+    from _two_arms import timed
+
+    from ltlmanip.plan import Plan, PlanAction, PlanStatus, Totals
+
+    out = (0.6, -0.5, 0.0, -2.2, 0.0, 1.9, 0.785)  # up in free space, over the table
+    plan = Plan(
+        status=PlanStatus.COMPLETE,
+        inputs={},
+        options={},
+        actions=(
+            PlanAction("move", None, None, None, timed([START, out])),
+            PlanAction("move", None, None, None, timed([out, START])),
+        ),
+        word=((), (), ()),
+        dfa_run=(0, 0, 0),
+        iterations=(),
+        totals=Totals(1, 0, 0.0, 0.0, 1, 0.0),
+    )
+    scene = serving_scene()
+    old, new = replay_plan(scene, as_version_2(plan)), replay_plan(scene, plan)
+    assert old.ok and new.ok, (old.findings, new.findings)
+    assert old.actions == new.actions and old.sim_time == new.sim_time
+    assert [a.robot for a in old.actions] == ["robot", "robot"]
+    assert old.actions[1].start == pytest.approx(plan.actions[0].trajectory.duration, abs=0.002)

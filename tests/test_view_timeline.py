@@ -144,3 +144,13 @@ def test_a_plan_naming_a_robot_the_scene_lacks_is_refused():
     bad = dataclasses.replace(plan.actions[0], robot="lfet")
     with pytest.raises(UnknownNameError, match=r"'lfet'.*did you mean 'left'"):
         Timeline(scene, dataclasses.replace(plan, actions=(bad,)))
+
+
+def test_a_version_2_plan_plays_as_before():
+    from _timed import as_version_2
+
+    plan = view_plan(move_time=2.0)
+    old, new = Timeline(view_scene(), as_version_2(plan)), Timeline(view_scene(), plan)
+    assert old.duration == new.duration and old.step_of == (0, 1, 2, 3, 4)
+    for t in np.linspace(0.0, new.duration, 41):
+        assert old.at(t) == new.at(t)
