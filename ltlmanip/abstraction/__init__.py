@@ -4,6 +4,20 @@
 ``Cls(scene, propositions)``.
 """
 
+from ltlmanip.abstraction._joint import (
+    MANIPULATION_COST,
+    JointAbstraction,
+    JointStyle,
+    StepCost,
+    joint_steps,
+)
+from ltlmanip.abstraction._joint_state import (
+    JointState,
+    JointStep,
+    RobotAction,
+    RobotPosition,
+    held_by,
+)
 from ltlmanip.abstraction._manipulation import ManipulationAbstraction
 from ltlmanip.abstraction._naive import NaiveAbstraction
 from ltlmanip.abstraction._protocol import (
@@ -12,6 +26,7 @@ from ltlmanip.abstraction._protocol import (
     AbstractState,
     Action,
     Moves,
+    SearchGraph,
 )
 
 ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] = {
@@ -23,10 +38,21 @@ ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] 
 __all__ = [
     "ABSTRACTIONS",
     "GRIPPER",
+    "MANIPULATION_COST",
     "AbstractState",
     "Abstraction",
     "Action",
+    "JointAbstraction",
+    "JointState",
+    "JointStep",
+    "JointStyle",
     "ManipulationAbstraction",
     "Moves",
     "NaiveAbstraction",
+    "RobotAction",
+    "RobotPosition",
+    "SearchGraph",
+    "StepCost",
+    "held_by",
+    "joint_steps",
 ]

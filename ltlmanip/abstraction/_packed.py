@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ltlmanip.abstraction._layout import Layout, bits_for, build_layout
 from ltlmanip.abstraction._protocol import GRIPPER
-from ltlmanip.scene import Scene
+from ltlmanip.scene import SOLE_ROBOT, Scene
 
 
 class PackedNodes:
@@ -24,6 +24,8 @@ class PackedNodes:
         self.propositions = tuple(propositions)
         self.layout = build_layout(scene, self.propositions)
         self.object_names = self.layout.object_names
+        self.robot_names: tuple[str, ...] = (scene.robot.name if scene.robot else SOLE_ROBOT,)
+        """The one robot (pair ids carry robot index 0)."""
 
     def _init_packing(self, low_bits: int) -> None:
         layout = self.layout
@@ -77,6 +79,11 @@ class PackedNodes:
         i, node = (gv, u) if gu == self._m else (gu, v)  # grasp: where i was; place: where it is
         loc = (node >> (self._o_shift + i * self._o_bits)) & self._o_mask
         return i * self._n + loc
+
+    def pairs_of(self, u: int, v: int) -> tuple[int, ...]:
+        """``(pair_of(u, v),)``, or ``()`` when u -> v neither grasps nor places."""
+        pair = self.pair_of(u, v)
+        return () if pair < 0 else (pair,)
 
     def _object_at(self, node: int, loc: int) -> int:
         """Index of the object resting at ``loc``, or -1."""

@@ -58,23 +58,23 @@ class AbstractState:
     """The node's action (manipulation abstraction), or None (naive abstraction)."""
 
 
-class Abstraction(Protocol):
-    """An implicit graph over world states, with letters over given propositions."""
+class SearchGraph(Protocol):
+    """What a product search needs of an implicit graph: the one-robot abstractions and the
+    joint (several-robot) one both offer it."""
 
     name: str
-    """Registry name ('manip', 'naive')."""
+    """Registry name ('manip', 'naive', 'joint-manip', ...)."""
     propositions: tuple[str, ...]
     """Propositions ``obj@label`` the letters are over; bit i of a letter is propositions[i]."""
     object_names: tuple[str, ...]
-    """Objects in the order of :attr:`AbstractState.objects`."""
+    """Objects in scene order (the order of a decoded node's ``objects``)."""
     layout: Layout
     """Indices of the scene's objects, locations and graph nodes."""
-    moves: Moves
-    """How the robot moves between graph nodes (the relaxed graph of A*'s heuristic copies
-    it)."""
     letter_shift: int
     """Letter layout: a node's letter is ``node >> letter_shift`` (the bits below hold the
     rest of the node), so the searches read it without a call."""
+    robot_names: tuple[str, ...]
+    """The robots that act, in the order of pair ids (:meth:`pairs_of`)."""
 
     def start(self) -> int:
         """The start node."""
@@ -88,6 +88,20 @@ class Abstraction(Protocol):
         """Bit mask over :attr:`propositions` of the propositions that hold at ``node``
         (equal to ``node >> letter_shift``)."""
         ...
+
+    def pairs_of(self, u: int, v: int) -> tuple[int, ...]:
+        """Pair id of every grasp and place the transition u -> v does:
+        ``robot * (n_objects * n_locations) + obj * n_locations + loc`` (indices in
+        :attr:`robot_names` and the scene; one robot: ``obj * n_locations + loc``)."""
+        ...
+
+
+class Abstraction(SearchGraph, Protocol):
+    """A one-robot implicit graph over world states, with letters over given propositions."""
+
+    moves: Moves
+    """How the robot moves between graph nodes (the relaxed graph of A*'s heuristic copies
+    it)."""
 
     def pair_of(self, u: int, v: int) -> int:
         """``obj * len(layout.location_names) + loc`` (scene indices) when u -> v grasps

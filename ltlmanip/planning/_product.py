@@ -9,9 +9,9 @@ is an abstraction edge and q' = δ(q, L(v)); the start is (v0, δ(z0, L(v0))).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Generic, Protocol, TypeVar
 
-from ltlmanip.abstraction import Abstraction
+from ltlmanip.abstraction import SearchGraph
 
 Q_BITS = 24
 """Bits of a product node holding the DFA state id (up to 16.7 million states)."""
@@ -36,10 +36,13 @@ class SteppableDfa(Protocol):
     def step_mask(self, state: int, mask: int) -> int: ...
 
 
-class Product:
+G = TypeVar("G", bound=SearchGraph)
+
+
+class Product(Generic[G]):
     """State ids, memoised DFA steps and packing for one (abstraction, DFA) pair."""
 
-    def __init__(self, abstraction: Abstraction, dfa: SteppableDfa):
+    def __init__(self, abstraction: G, dfa: SteppableDfa):
         if tuple(abstraction.propositions) != tuple(dfa.propositions):
             raise ValueError(
                 "abstraction and DFA disagree on the propositions: "
