@@ -18,8 +18,8 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_search
+from ltlmanip.planning._cubes import GuardedDfa
 from ltlmanip.planning._expand import product_step, successors_of
-from ltlmanip.planning._objects import GuardedDfa
 from ltlmanip.planning._product import Q_BITS, Q_MASK
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights

@@ -29,61 +29,14 @@ them as ``transitions``).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from typing import Protocol
+from collections.abc import Mapping
 
 import numpy as np
 
 from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
+from ltlmanip.planning._cubes import CubeNeeds, GuardedDfa, Need, Needs, bottleneck
 
 INF = math.inf
-
-
-class _Cube(Protocol):
-    @property
-    def pos(self) -> frozenset[str]: ...
-    @property
-    def neg(self) -> frozenset[str]: ...
-
-
-class _Transition(Protocol):
-    @property
-    def src(self) -> int: ...
-    @property
-    def dst(self) -> int: ...
-    @property
-    def guard(self) -> Sequence[_Cube]: ...
-
-
-class GuardedDfa(Protocol):
-    """A DFA whose guards are known: what :class:`ObjectModel` reads (``automaton.Dfa``)."""
-
-    @property
-    def propositions(self) -> tuple[str, ...]: ...
-    @property
-    def initial(self) -> int: ...
-    @property
-    def transitions(self) -> Sequence[_Transition]: ...
-    def is_accepting(self, state: int) -> bool: ...
-    def is_rejecting(self, state: int) -> bool: ...
-
-
-@dataclass(frozen=True)
-class Need:
-    """What one cube asks of one object."""
-
-    obj: int
-    """Object index (scene order)."""
-    spots: frozenset[int]
-    """Location indices where the object's letter bits satisfy the cube."""
-    held_ok: bool
-    """Whether the object satisfies the cube while held (the cube has no positive literal
-    on it)."""
-
-
-Needs = tuple[Need, ...]
-"""A cube as the needs of the objects it mentions (a cube on no object: ``()``, true)."""
 
 
 class ObjectModel:
@@ -97,12 +50,7 @@ class ObjectModel:
         self._loc = {name: i for i, name in enumerate(lay.location_names)}
         self._grasped = {name: i for i, name in enumerate(lay.object_names)}
         self.n_loc = n = len(lay.location_names)
-        owner = {name: i for i, name in enumerate(lay.object_names)}
-        self._bits = [0] * len(lay.object_names)
-        """Letter bits of each object's propositions."""
-        for b, prop in enumerate(abstraction.propositions):
-            self._bits[owner[prop.partition("@")[0]]] |= 1 << b
-        self._masks = lay.masks
+        self._cubes = CubeNeeds(abstraction, dfa)
         size = len(lay.node_names)
         self._cost = np.full((size, size), INF)
         """Lowest weight seen of a move between two graph nodes (1, or an override below)."""
@@ -115,15 +63,9 @@ class ObjectModel:
             np.fill_diagonal(self._cost, 0.0)
         self._seen: dict[tuple[int, int], float] = {}
         self._distances()
-        self._need_memo: dict[tuple[int, int, int], Need | None] = {}
         self._carry: dict[Need, list[float]] = {}
-        self.cubes: dict[int, list[tuple[Needs, int]]] = {}
+        self.cubes = self._cubes.cubes
         """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
-        for t in dfa.transitions:
-            for cube in t.guard:
-                needs = self._needs(cube)
-                if needs is not None:
-                    self.cubes.setdefault(t.src, []).append((needs, t.dst))
         self._paths: tuple[list, list] | None = None
         """Bottleneck carries and leaves per DFA state (:meth:`_bottlenecks`), on first use."""
         self._row: dict[int, int] = {}
@@ -164,29 +106,6 @@ class ObjectModel:
         """Least cost between two distinct locations: the least approach to another object."""
 
     # -- cubes --------------------------------------------------------------
-
-    def _needs(self, cube: _Cube) -> Needs | None:
-        """The cube as per-object needs; None if some object can satisfy it nowhere."""
-        index = {p: i for i, p in enumerate(self.dfa.propositions)}
-        pos = sum(1 << index[p] for p in cube.pos)
-        neg = sum(1 << index[p] for p in cube.neg)
-        out = []
-        for i, bits in enumerate(self._bits):
-            p, q = pos & bits, neg & bits
-            if not p and not q:
-                continue
-            key = (i, p, q)
-            if key not in self._need_memo:
-                spots = frozenset(
-                    loc for loc, m in enumerate(self._masks[i]) if m & p == p and not m & q
-                )
-                ok = not p
-                self._need_memo[key] = Need(i, spots, ok) if spots or ok else None
-            need = self._need_memo[key]
-            if need is None:
-                return None
-            out.append(need)
-        return tuple(out)
 
     def carry(self, need: Need) -> list[float]:
         """Per graph node: the cheapest moves from there to a location of ``need``."""
@@ -250,39 +169,12 @@ class ObjectModel:
         spots: its hold moves are at least the largest of those carries on the run's path.
         """
         n, size = self.n_loc, len(self._d)
-        m = len(self._bits)
-        states = [self.dfa.initial]
-        index = {self.dfa.initial: 0}
-        edges: list[tuple[int, int, Needs]] = []
-        i = 0
-        while i < len(states):
-            for needs, dst in self.cubes.get(states[i], ()):
-                if dst == states[i] or self.dfa.is_rejecting(dst):
-                    continue
-                if dst not in index:
-                    index[dst] = len(states)
-                    states.append(dst)
-                edges.append((i, index[dst], needs))
-            i += 1
-        width = n + size
-        carry = np.full((len(states), m, width), INF)
-        waits = np.full((len(states), m, n), INF)
-        for q, j in index.items():
-            if self.dfa.is_accepting(q):
-                carry[j] = 0.0
-                waits[j] = 0.0
-        asks = [self._asks(needs, m, width) for _, _, needs in edges]
-        for _ in range(len(states)):  # bottleneck Bellman-Ford: at most one pass per state
-            changed = False
-            for (src, dst, _), (c, w) in zip(edges, asks, strict=True):
-                cc = np.maximum(c, carry[dst])
-                ww = np.maximum(w, waits[dst])
-                if (cc < carry[src]).any() or (ww < waits[src]).any():
-                    np.minimum(carry[src], cc, out=carry[src])
-                    np.minimum(waits[src], ww, out=waits[src])
-                    changed = True
-            if not changed:
-                break
+        m = len(self._cubes.bits)
+        index, edges = self._cubes.graph()
+        accepting = [j for q, j in index.items() if self.dfa.is_accepting(q)]
+        asks = [self._asks(needs, m, n + size) for _, _, needs in edges]
+        shapes = [(m, n + size), (m, n)]
+        carry, waits = bottleneck(len(index), accepting, edges, asks, shapes)
         self._row = index
         return carry.tolist(), (waits >= 1.0).tolist()
 

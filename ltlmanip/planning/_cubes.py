@@ -1,0 +1,167 @@
+"""A guarded DFA's cubes as per-object needs, and bottleneck paths over them to acceptance.
+
+A proposition ``obj@label`` depends on one object only, so a guard cube
+(conjunction of literals) splits into one :class:`Need` per object it
+mentions: the locations whose letter bits satisfy the cube on that object's
+bits, and whether being held (no bits) does. The per-object bounds of one
+robot (``_objects.py``) and of several (``_joint_bound.py``) both read
+these, and both take, per object, the least over DFA paths to acceptance of
+the largest thing any cube on the path asks (:func:`bottleneck`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from ltlmanip.abstraction import SearchGraph
+
+INF = math.inf
+
+
+class _Cube(Protocol):
+    @property
+    def pos(self) -> frozenset[str]: ...
+    @property
+    def neg(self) -> frozenset[str]: ...
+
+
+class _Transition(Protocol):
+    @property
+    def src(self) -> int: ...
+    @property
+    def dst(self) -> int: ...
+    @property
+    def guard(self) -> Sequence[_Cube]: ...
+
+
+class GuardedDfa(Protocol):
+    """A DFA whose guards are known: what the per-object bounds read (``automaton.Dfa``)."""
+
+    @property
+    def propositions(self) -> tuple[str, ...]: ...
+    @property
+    def initial(self) -> int: ...
+    @property
+    def transitions(self) -> Sequence[_Transition]: ...
+    def is_accepting(self, state: int) -> bool: ...
+    def is_rejecting(self, state: int) -> bool: ...
+
+
+@dataclass(frozen=True)
+class Need:
+    """What one cube asks of one object."""
+
+    obj: int
+    """Object index (scene order)."""
+    spots: frozenset[int]
+    """Location indices where the object's letter bits satisfy the cube."""
+    held_ok: bool
+    """Whether the object satisfies the cube while held (the cube has no positive literal
+    on it)."""
+
+
+Needs = tuple[Need, ...]
+"""A cube as the needs of the objects it mentions (a cube on no object: ``()``, true)."""
+CubeEdge = tuple[int, int, Needs]
+"""(source row, target row, needs of the cube) of a DFA transition between two states."""
+
+
+class CubeNeeds:
+    """The cubes of a guarded DFA's transitions as per-object needs over an abstraction's
+    objects and locations."""
+
+    def __init__(self, abstraction: SearchGraph, dfa: GuardedDfa):
+        self.dfa = dfa
+        layout, propositions = abstraction.layout, abstraction.propositions
+        owner = {name: i for i, name in enumerate(layout.object_names)}
+        self.bits = [0] * len(layout.object_names)
+        """Letter bits of each object's propositions."""
+        for b, prop in enumerate(propositions):
+            self.bits[owner[prop.partition("@")[0]]] |= 1 << b
+        self._masks = layout.masks
+        self._index = {p: i for i, p in enumerate(dfa.propositions)}
+        self._memo: dict[tuple[int, int, int], Need | None] = {}
+        self.cubes: dict[int, list[tuple[Needs, int]]] = {}
+        """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
+        for t in dfa.transitions:
+            for cube in t.guard:
+                needs = self.needs(cube)
+                if needs is not None:
+                    self.cubes.setdefault(t.src, []).append((needs, t.dst))
+
+    def needs(self, cube: _Cube) -> Needs | None:
+        """The cube as per-object needs; None if some object can satisfy it nowhere."""
+        pos = sum(1 << self._index[p] for p in cube.pos)
+        neg = sum(1 << self._index[p] for p in cube.neg)
+        out = []
+        for i, bits in enumerate(self.bits):
+            p, q = pos & bits, neg & bits
+            if not p and not q:
+                continue
+            key = (i, p, q)
+            if key not in self._memo:
+                spots = frozenset(
+                    loc for loc, m in enumerate(self._masks[i]) if m & p == p and not m & q
+                )
+                ok = not p
+                self._memo[key] = Need(i, spots, ok) if spots or ok else None
+            need = self._memo[key]
+            if need is None:
+                return None
+            out.append(need)
+        return tuple(out)
+
+    def graph(self) -> tuple[dict[int, int], list[CubeEdge]]:
+        """DFA states reachable from the initial one over satisfiable cubes, never through
+        the rejecting sink (state -> row, initial first), and the cube edges between two
+        different states."""
+        dfa = self.dfa
+        states = [dfa.initial]
+        index = {dfa.initial: 0}
+        edges: list[CubeEdge] = []
+        i = 0
+        while i < len(states):
+            for needs, dst in self.cubes.get(states[i], ()):
+                if dst == states[i] or dfa.is_rejecting(dst):
+                    continue
+                if dst not in index:
+                    index[dst] = len(states)
+                    states.append(dst)
+                edges.append((i, index[dst], needs))
+            i += 1
+        return index, edges
+
+
+def bottleneck(
+    rows: int,
+    accepting: Sequence[int],
+    edges: Sequence[CubeEdge],
+    asks: Sequence[tuple],
+    shapes: Sequence[tuple[int, ...]],
+) -> list[np.ndarray]:
+    """Per row (DFA state) and quantity: the least, over paths to an accepting row, of the
+    largest value any edge on the path asks (elementwise; inf where no path exists).
+
+    ``asks[e]`` holds one array per quantity for edge ``edges[e]``, of the quantity's shape
+    in ``shapes``. A bottleneck Bellman-Ford: at most one pass per row.
+    """
+    out = [np.full((rows, *shape), INF) for shape in shapes]
+    for row in accepting:
+        for arr in out:
+            arr[row] = 0.0
+    for _ in range(rows):
+        changed = False
+        for (src, dst, _), ask in zip(edges, asks, strict=True):
+            through = [np.maximum(a, arr[dst]) for a, arr in zip(ask, out, strict=True)]
+            if any((t < arr[src]).any() for t, arr in zip(through, out, strict=True)):
+                for t, arr in zip(through, out, strict=True):
+                    np.minimum(arr[src], t, out=arr[src])
+                changed = True
+        if not changed:
+            break
+    return out
