@@ -153,8 +153,10 @@ class JointAbstraction:
         self._from = tuple(rows)
         """``_from[r][p][l]``: cost for robot r at position value p to go to location l."""
 
-    def _fields(self, node: int) -> tuple[list[int], list[int], list[int]]:
-        """(position of each robot, held object of each robot, location of each object)."""
+    def fields(self, node: int) -> tuple[list[int], list[int], list[int]]:
+        """(position of each robot: a location index, or ``n_locations`` at its start area;
+        held object of each robot: an object index, or ``n_objects``; location of each
+        object: a location index, or ``n_locations`` when held)."""
         pm, hm, om = self._p_mask, self._h_mask, self._o_mask
         pos = [(node >> s) & pm for s in self._p_shift]
         held = [(node >> s) & hm for s in self._h_shift]
@@ -217,7 +219,7 @@ class JointAbstraction:
     def _options(self, node: int) -> list[list[Option]]:
         """Each robot's actions out of ``node`` (before the robots are combined)."""
         n, m, masks, ls = self._n, self._m, self.layout.masks, self.letter_shift
-        pos, held, locs = self._fields(node)
+        pos, held, locs = self.fields(node)
         occ = [-1] * n
         for i, v in enumerate(locs):
             if v < n:
@@ -249,8 +251,8 @@ class JointAbstraction:
     def pairs_of(self, u: int, v: int) -> tuple[int, ...]:
         """Pair ids ``robot * (n_objects * n_locations) + obj * n_locations + loc`` of every
         grasp and place the step u -> v does, in robot order."""
-        pos, held_u, _ = self._fields(u)
-        _, held_v, _ = self._fields(v)
+        pos, held_u, _ = self.fields(u)
+        _, held_v, _ = self.fields(v)
         out = []
         for r, (a, b) in enumerate(zip(held_u, held_v, strict=True)):
             if a != b:
@@ -267,7 +269,7 @@ class JointAbstraction:
 
     def decode(self, node: int) -> JointState:
         lay, n, m = self.layout, self._n, self._m
-        pos, held, locs = self._fields(node)
+        pos, held, locs = self.fields(node)
         holder = {h: name for h, name in zip(held, self.robot_names, strict=True) if h < m}
         robots = tuple(
             RobotPosition(
@@ -298,7 +300,7 @@ class JointAbstraction:
     def step_of(self, u: int, v: int) -> JointStep:
         """The actions of transition u -> v (waits left out) and its initial weight."""
         a, b = self.decode(u), self.decode(v)
-        pos_u = self._fields(u)[0]
+        pos_u = self.fields(u)[0]
         actions = []
         kind: RobotActionKind
         for r, (x, y) in enumerate(zip(a.robots, b.robots, strict=True)):

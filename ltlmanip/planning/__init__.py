@@ -2,6 +2,8 @@
 
 :data:`SEARCHES` maps ``--search`` names to plain functions
 ``search(abstraction, dfa, weights=None, **opts) -> SearchResult``.
+:func:`joint_search` searches the product of a ``JointAbstraction``
+(several robots) with ``mode`` ``astar``, ``dijkstra`` or ``wastar``.
 """
 
 from __future__ import annotations
@@ -15,6 +17,14 @@ from ltlmanip.planning._dijkstra import dijkstra
 from ltlmanip.planning._greedy import gbfs
 from ltlmanip.planning._guide import Guide, GuideAction, actions_of
 from ltlmanip.planning._heuristic import dfa_states
+from ltlmanip.planning._joint import (
+    JOINT_MODES,
+    JOINT_WASTAR_WEIGHT,
+    JointContext,
+    JointMode,
+    joint_search,
+)
+from ltlmanip.planning._joint_bound import JointBound
 from ltlmanip.planning._product import Q_BITS, Product
 from ltlmanip.planning._relaxed import RelaxedGraph
 from ltlmanip.planning._result import SearchResult, SearchStats, SearchStatus, build_guide
@@ -57,11 +67,16 @@ def bind_search(
 
 __all__ = [
     "DEFAULT_MAX_MEMORY",
+    "JOINT_MODES",
+    "JOINT_WASTAR_WEIGHT",
     "Q_BITS",
     "SEARCHES",
     "WASTAR_WEIGHT",
     "Guide",
     "GuideAction",
+    "JointBound",
+    "JointContext",
+    "JointMode",
     "Product",
     "RelaxedGraph",
     "SearchContext",
@@ -78,6 +93,7 @@ __all__ = [
     "dijkstra",
     "format_bytes",
     "gbfs",
+    "joint_search",
     "letter_mask",
     "parse_bytes",
     "plan_task",

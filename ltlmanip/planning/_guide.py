@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Generic, Literal, TypeVar
 
-from ltlmanip.abstraction import AbstractState
+from ltlmanip.abstraction import AbstractState, JointStep
 
 ActionKind = Literal["move", "hold", "grasp", "place"]
+S = TypeVar("S")
+"""A decoded node: :class:`AbstractState` (one robot) or ``JointState`` (several)."""
 
 
 @dataclass(frozen=True)
@@ -37,15 +39,16 @@ class GuideAction:
 
 
 @dataclass(frozen=True)
-class Guide:
+class Guide(Generic[S]):
     """A path through the product from the start to an accepting node."""
 
     product_nodes: tuple[int, ...]
     """Packed product nodes, start first."""
     nodes: tuple[int, ...]
     """Abstraction nodes of the path."""
-    states: tuple[AbstractState, ...]
-    """The abstraction nodes decoded."""
+    states: tuple[S, ...]
+    """The abstraction nodes decoded (``AbstractState``, or ``JointState`` for the joint
+    abstraction)."""
     dfa_states: tuple[int, ...]
     """DFA state of each product node (after reading that node's letter)."""
     letters: tuple[int, ...]
@@ -53,7 +56,9 @@ class Guide:
     cost: float
     """Sum of the transition weights along the path."""
     actions: tuple[GuideAction, ...]
-    """What the path does, in order."""
+    """What the path does, in order (one robot; empty for a joint guide, see ``steps``)."""
+    steps: tuple[JointStep, ...] = ()
+    """What each transition does, per robot (a joint guide; empty for one robot)."""
 
     @property
     def transitions(self) -> tuple[tuple[int, int], ...]:

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Generic, TypeVar
 
+from ltlmanip.abstraction import Abstraction, AbstractState
 from ltlmanip.planning._guide import Guide, actions_of
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product
 
@@ -36,12 +39,15 @@ class SearchStats:
     optimality (exact searches) or its weight (bounded ones)."""
 
 
+S = TypeVar("S")
+
+
 @dataclass(frozen=True)
-class SearchResult:
+class SearchResult(Generic[S]):
     """Outcome of one product search."""
 
     status: SearchStatus
-    guide: Guide | None
+    guide: Guide[S] | None
     """The guide when ``status`` is FOUND, else None."""
     stats: SearchStats
     search: str = "dijkstra"
@@ -63,8 +69,10 @@ def search_result(
     expanded: int,
     elapsed: float,
     lower_bound: float | None = None,
+    build: Callable[[Any, dict[int, int], int, float], Guide] | None = None,
 ) -> SearchResult:
-    """The result of a product search that stopped at ``goal`` (-1: none found)."""
+    """The result of a product search that stopped at ``goal`` (-1: none found); ``build``
+    makes the guide (default :func:`build_guide`)."""
     abstraction = prod.abstraction.name
     found = goal >= 0
     stats = SearchStats(
@@ -76,19 +84,27 @@ def search_result(
     )
     return SearchResult(
         status=SearchStatus.FOUND if found else SearchStatus.UNSATISFIABLE,
-        guide=build_guide(prod, parent, goal, best[goal]) if found else None,
+        guide=(build or build_guide)(prod, parent, goal, best[goal]) if found else None,
         stats=stats,
         search=name,
         abstraction=abstraction,
     )
 
 
-def build_guide(prod: Product, parent: dict[int, int], goal: int, cost: float) -> Guide:
-    """Walk parent links back from ``goal`` and decode the path (shared by every search)."""
+def walk_back(parent: dict[int, int], goal: int) -> list[int]:
+    """The product path from the start to ``goal``, by parent links."""
     path = [goal]
     while path[-1] in parent:
         path.append(parent[path[-1]])
     path.reverse()
+    return path
+
+
+def build_guide(
+    prod: Product[Abstraction], parent: dict[int, int], goal: int, cost: float
+) -> Guide[AbstractState]:
+    """Walk parent links back from ``goal`` and decode the path (shared by every search)."""
+    path = walk_back(parent, goal)
     abstraction = prod.abstraction
     nodes = tuple(p >> Q_BITS for p in path)
     states = tuple(abstraction.decode(u) for u in nodes)
