@@ -49,9 +49,12 @@ def two_arm_scene(
 
 
 def random_two_arm_scene(rng: random.Random) -> Scene:
-    """A random small scene (``random_scene``) with two robots; the second starts at another
-    area when there is one, else at the scene's start."""
+    """A random small scene (``random_scene``) with two robots: the first at the scene's
+    start, the second at another area (when there is one, or when the start is a location)
+    or there too."""
     scene = random_scene(rng)
     areas = scene.graph.areas
     second = areas[-1] if len(areas) > 1 and rng.random() < 0.5 else None
+    if scene.start_area not in areas:
+        second = rng.choice(areas)
     return with_robots(scene, ("left", None), ("right", second))
