@@ -1,26 +1,24 @@
 """An admissible, consistent heuristic for the joint product (proof in ``docs/search.md``).
 
 For a product node (joint node u, DFA state q) it bounds what every
-accepted continuation still costs, from three counts of work:
+accepted continuation still costs, from two counts of work:
 
-- **carry** of object i: the least, over DFA paths from q to acceptance, of
-  the largest cost any cube on the path asks of i: the cheapest grasps,
-  holds and places that take i from where it is to a position satisfying
-  the cube, in a small per-object graph of positions (resting at a
-  location, or held by robot r at a location) whose edges are the grasps
-  and places the bans leave to each robot (``manipulation_cost`` each) and
-  the holds (their move cost);
-- **approach** of a waiting object j (resting at l, and every DFA path has a
-  cube l violates, so j must be grasped): 0 when a robot allowed to grasp
-  it there stands at l with an empty gripper, else the least move into l
-  (``step`` from a location, or the cost from a robot's start area);
+- **carry** of object i (:meth:`JointBound.carry`): the cheapest work on i
+  alone that visits, along some DFA path from q to acceptance, a position
+  satisfying each cube of the path in turn. Work on i: its grasps and
+  places (``manipulation_cost``, only those the bans leave to each robot),
+  its holds (their move cost), and the move that brings a grasping robot
+  to it (at least ``step`` from another location, or the cost from the
+  robot's start area), free only for a robot that already stands there
+  with an empty gripper. Positions: resting at l (no robot there),
+  resting at l with robot r there (empty), held by r at l;
 - **letter changes** (:class:`LetterChanges`): each step changes the letter
   at most once, by a grasp or place costing ``manipulation_cost``.
 
-With ``total`` the sum of carries and approaches and k the acting robots:
-h = max(total, c_m D) for ``cost="sum"``; h = max(max_i (carry_i +
-approach_i), total / k, c_m D) for ``makespan``. A DFA without guards
-(``LazyDfa``) gets the letter-change term alone.
+With ``total`` the sum of the carries and k the acting robots: h = max(total,
+c_m D) for ``cost="sum"``; h = max(max_i carry_i, total / k, c_m D) for
+``makespan``. A DFA without guards (``LazyDfa``) gets the letter-change term
+alone.
 """
 
 from __future__ import annotations
@@ -30,7 +28,7 @@ import math
 import numpy as np
 
 from ltlmanip.abstraction import JointAbstraction
-from ltlmanip.planning._cubes import CubeNeeds, GuardedDfa, Need, Needs, bottleneck
+from ltlmanip.planning._cubes import CubeNeeds, GuardedDfa, Needs
 from ltlmanip.planning._letter_changes import LetterChanges
 from ltlmanip.planning._product import SteppableDfa
 
@@ -53,17 +51,11 @@ class JointBound:
         self._makespan = abstraction.cost == "makespan"
         self.letters = LetterChanges(abstraction, dfa)
         """The letter-change count."""
-        n, m = self._n, self._m
-        self._graspers = [
-            [tuple(r for r in range(self._k) if self._allowed(r, i, loc)) for loc in range(n)]
-            for i in range(m)
-        ]
-        """``_graspers[i][l]``: robots allowed to grasp object i at location l."""
         self._from_start = [
             abstraction.move_costs[abstraction.start_nodes[r]] for r in range(self._k)
         ]
-        self._rows: dict[int, tuple[list, list] | None] = {}
-        self._tables: tuple[dict[int, int], list, list] | None = None
+        self._rows: dict[int, list | None] = {}
+        self._tables: tuple[dict[int, int], list] | None = None
         if isinstance(dfa, Dfa):
             self._tables = self._carries(dfa)
 
@@ -72,50 +64,69 @@ class JointBound:
 
     # -- per-object carries -------------------------------------------------
 
-    def _metric(self, i: int) -> np.ndarray:
-        """All-pairs cheapest work on object i between its positions: resting at l (index
-        l) and held by robot r at l (``n + r n + l``)."""
+    def _moves(self, i: int) -> np.ndarray:
+        """Cheapest work on object i between two of its positions with no DFA step: resting
+        at l (index l), held by robot r at l (``n + r n + l``), resting at l with robot r
+        there (``n + k n + r n + l``); all pairs."""
         n, k, c_m = self._n, self._k, self._c_m
-        size = n + k * n
+        size = n * (1 + 2 * k)
         d = np.full((size, size), INF)
         moves = np.array(self.abstraction.move_costs[:n], dtype=float).reshape(n, n)
-        np.fill_diagonal(moves, 0.0)
+        near = [
+            [min(self.abstraction.step, self._from_start[r][x]) for x in range(n)] for r in range(k)
+        ]
         for r in range(k):
-            block = slice(n + r * n, n + (r + 1) * n)
-            d[block, block] = moves
-            for loc in range(n):
-                if self._allowed(r, i, loc):
-                    d[loc, n + r * n + loc] = d[n + r * n + loc, loc] = c_m
+            held = slice(n + r * n, n + (r + 1) * n)
+            d[held, held] = moves
+            for x in range(n):
+                if not self._allowed(r, i, x):
+                    continue
+                h, there = n + r * n + x, n + k * n + r * n + x
+                d[x, h] = c_m + near[r][x]  # a grasp, after the move that brings r to x
+                d[h, there] = c_m  # a place, r staying at x
+                for r2 in range(k):  # a grasp where r2 stands, or after r2 comes
+                    d[n + k * n + r2 * n + x, h] = c_m + (0.0 if r2 == r else near[r][x])
         np.fill_diagonal(d, 0.0)
         for x in range(size):  # Floyd-Warshall, one numpy row operation per position
             np.minimum(d, d[:, x, None] + d[None, x, :], out=d)
         return d
 
-    def _carries(self, dfa: GuardedDfa) -> tuple[dict[int, int], list, list]:
-        cubes = CubeNeeds(self.abstraction, dfa)
-        index, edges = cubes.graph()
-        metrics = [self._metric(i) for i in range(self._m)]
-        accepting = [j for q, j in index.items() if dfa.is_accepting(q)]
-        asks = [self._asks(needs, metrics) for _, _, needs in edges]
-        size = self._n + self._k * self._n
-        shapes = [(self._m, size), (self._m, self._n)]
-        carry, waits = bottleneck(len(index), accepting, edges, asks, shapes)
-        return index, carry.tolist(), (waits >= 1.0).tolist()
+    def _satisfied(self, needs: Needs, i: int) -> np.ndarray:
+        """Positions of object i at which a cube with these needs holds for i."""
+        n, k = self._n, self._k
+        need = next((x for x in needs if x.obj == i), None)
+        if need is None:
+            return np.ones(n * (1 + 2 * k), dtype=bool)
+        rest = np.array([x in need.spots for x in range(n)])
+        return np.concatenate([rest, np.full(k * n, need.held_ok), np.tile(rest, k)])
 
-    def _asks(self, needs: Needs, metrics: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        """What one cube asks: work per (object, position), leave per (object, location)."""
-        n = self._n
-        carry = np.zeros((self._m, n + self._k * n))
-        leave = np.zeros((self._m, n))
-        for need in needs:
-            carry[need.obj] = metrics[need.obj][:, self._targets(need)].min(axis=1)
-            leave[need.obj] = [0.0 if loc in need.spots else 1.0 for loc in range(n)]
-        return carry, leave
-
-    def _targets(self, need: Need) -> list[int]:
-        """Positions of the object that satisfy the need."""
-        held = range(self._n, self._n + self._k * self._n) if need.held_ok else ()
-        return [*sorted(need.spots), *held]
+    def _carries(self, dfa: GuardedDfa) -> tuple[dict[int, int], list]:
+        """Row of each DFA state, and per row, object and position the carry: the least
+        work on the object along a DFA path to acceptance (a Bellman-Ford over the rows)."""
+        index, edges = CubeNeeds(self.abstraction, dfa).graph()
+        rows, size = len(index), self._n * (1 + 2 * self._k)
+        out = np.full((rows, self._m, size), INF)
+        for q, j in index.items():
+            if dfa.is_accepting(q):
+                out[j] = 0.0
+        for i in range(self._m):
+            d = self._moves(i)
+            steps = [
+                (src, dst, np.flatnonzero(self._satisfied(needs, i))) for src, dst, needs in edges
+            ]
+            value = out[:, i, :]
+            for _ in range(rows):
+                changed = False
+                for src, dst, sat in steps:
+                    if not len(sat):
+                        continue
+                    through = (d[:, sat] + value[dst, sat][None, :]).min(axis=1)
+                    if (through < value[src]).any():
+                        np.minimum(value[src], through, out=value[src])
+                        changed = True
+                if not changed:
+                    break
+        return index, out.tolist()
 
     # -- the heuristic ------------------------------------------------------
 
@@ -126,20 +137,12 @@ class JointBound:
         letter_term = self._c_m * self.letters(state, node >> self.abstraction.letter_shift)
         if self._tables is None:
             return letter_term
-        row = self._row(state)
-        if row is None:
+        carries = self._row(state)
+        if carries is None:
             return INF
-        carries, waits = row
-        n, m = self._n, self._m
-        pos, held, locs = self.abstraction.fields(node)
-        for r, g in enumerate(held):
-            if g < m:
-                locs[g] = n + r * n + pos[r]
         total = chain = 0.0
-        for i, x in enumerate(locs):
+        for i, x in enumerate(self.positions(node)):
             c = carries[i][x]
-            if x < n and waits[i][x]:
-                c += self._approach(i, x, pos, held)
             total += c
             if c > chain:
                 chain = c
@@ -148,24 +151,36 @@ class JointBound:
         h = max(chain, total / self._k) if self._makespan else total
         return h if h >= letter_term else letter_term
 
-    def _row(self, state: int) -> tuple[list, list] | None:
+    def positions(self, node: int) -> list[int]:
+        """Each object's position in the carry tables (see :meth:`_moves`)."""
+        n, m, k = self._n, self._m, self._k
+        pos, held, locs = self.abstraction.fields(node)
+        there = [-1] * n  # location -> the robot standing there with an empty gripper
+        for r, (p, g) in enumerate(zip(pos, held, strict=True)):
+            if g < m:
+                locs[g] = n + r * n + p
+            elif p < n:
+                there[p] = r
+        for i, x in enumerate(locs):
+            if x < n and there[x] >= 0:
+                locs[i] = n + k * n + there[x] * n + x
+        return locs
+
+    def carry(self, node: int, state: int) -> list[float]:
+        """Each object's carry at product node (node, DFA state): inf when no DFA path is
+        left, 0 at an accepting state (a DFA without guards: all 0)."""
+        if self._tables is None or self.dfa.is_accepting(state):
+            return [0.0] * self._m
+        carries = self._row(state)
+        if carries is None:
+            return [INF] * self._m
+        return [carries[i][x] for i, x in enumerate(self.positions(node))]
+
+    def _row(self, state: int) -> list | None:
         found = self._rows.get(state, False)
         if found is False:
             assert self._tables is not None
-            index, carry, waits = self._tables
+            index, carry = self._tables
             j = index.get(state)
-            found = self._rows[state] = None if j is None else (carry[j], waits[j])
+            found = self._rows[state] = None if j is None else carry[j]
         return found  # type: ignore[return-value]
-
-    def _approach(self, i: int, loc: int, pos: list[int], held: list[int]) -> float:
-        """Least cost of the move that brings a robot allowed to grasp object i at ``loc``
-        there with an empty gripper (0 if one stands there already)."""
-        n, m = self._n, self._m
-        best: float = self.abstraction.step
-        for r in self._graspers[i][loc]:
-            p = pos[r]
-            if p == loc and held[r] == m:
-                return 0.0
-            if p == n and self._from_start[r][loc] < best:
-                best = self._from_start[r][loc]
-        return best if self._graspers[i][loc] else INF
