@@ -63,9 +63,9 @@ MANIPULATION_COST: dict[str, float] = {"naive": 0.5, "manip": 1.0}
 """Default cost of a grasp or place, per style: about half a move's time."""
 INF = math.inf
 
-Option = tuple[int, float, int, int, bool, bool]
+Option = tuple[int, float, int, tuple[int, ...], bool, bool]
 """One robot's action out of a node: (node delta, cost, end location or -1 for a start area,
-pair id or -1, whether it changes the letter, whether it is a wait)."""
+its pair id as a 1-tuple or (), whether it changes the letter, whether it is a wait)."""
 Transition = tuple[int, float, tuple[int, ...]]
 """(successor, initial step weight, pair ids of the step's grasps and places)."""
 
@@ -191,30 +191,38 @@ class JointAbstraction:
     def transitions(self, node: int) -> list[Transition]:
         """Successors with their initial step weight and the pair ids of their grasps and
         places (what the joint search expands)."""
+        options = self._options(node)
+        if len(options) == 2:
+            return self._two(node, *options)
         combos: list[tuple[int, float, tuple[int, ...], tuple[int, ...], bool, bool]]
         combos = [(node, 0.0, (), (), False, True)]
         makespan = self.cost == "makespan"
         # v: successor so far, c: its cost, ends: locations taken, pairs: grasps/places,
         # lc: a letter change done, idle: every robot so far waits
-        for options in self._options(node):
+        for opts in options:
             grown = []
             for v, c, ends, pairs, lc, idle in combos:
-                for d, w, end, pid, changes, wait in options:
+                for d, w, end, pid, changes, wait in opts:
                     if (changes and lc) or (end >= 0 and end in ends):
                         continue
                     cost = (w if w > c else c) if makespan else c + w
-                    grown.append(
-                        (
-                            v + d,
-                            cost,
-                            (*ends, end) if end >= 0 else ends,
-                            (*pairs, pid) if pid >= 0 else pairs,
-                            lc or changes,
-                            idle and wait,
-                        )
-                    )
+                    taken = (*ends, end) if end >= 0 else ends
+                    grown.append((v + d, cost, taken, pairs + pid, lc or changes, idle and wait))
             combos = grown
         return [(v, c, pairs) for v, c, _, pairs, _, idle in combos if not idle]
+
+    def _two(self, node: int, first: list[Option], second: list[Option]) -> list[Transition]:
+        """:meth:`transitions` for two robots (the common case, without partial combos)."""
+        makespan = self.cost == "makespan"
+        out = []
+        # d, w, e, p, c, z: node delta, cost, end, pair ids, changes the letter, waits
+        for d0, w0, e0, p0, c0, z0 in first:
+            for d1, w1, e1, p1, c1, z1 in second:
+                if (z0 and z1) or (c0 and c1) or (e0 >= 0 and e0 == e1):
+                    continue
+                w = (w0 if w0 > w1 else w1) if makespan else w0 + w1
+                out.append((node + d0 + d1, w, p0 + p1))
+        return out
 
     def _options(self, node: int) -> list[list[Option]]:
         """Each robot's actions out of ``node`` (before the robots are combined)."""
@@ -228,20 +236,20 @@ class JointAbstraction:
         out = []
         for r in range(self._k):
             p, h, row, ps = pos[r], held[r], self._from[r][pos[r]], self._p_shift[r]
-            opts: list[Option] = [(0, 0.0, p if p < n else -1, -1, False, True)]
+            opts: list[Option] = [(0, 0.0, p if p < n else -1, (), False, True)]
             for loc in range(n):
                 if loc in taken or row[loc] == INF or (h == m and occ[loc] < 0):
                     continue
-                opts.append(((loc - p) << ps, row[loc], loc, -1, False, False))  # move/hold
+                opts.append(((loc - p) << ps, row[loc], loc, (), False, False))  # move/hold
             if p < n and h == m and occ[p] >= 0:  # grasp
                 i = occ[p]
                 mask = masks[i][p]
                 d = ((i - m) << self._h_shift[r]) + ((n - p) << self._o_shift[i]) - (mask << ls)
-                opts.append((d, self.manipulation_cost, p, self._pid(r, i, p), mask != 0, False))
+                opts.append((d, self.manipulation_cost, p, (self._pid(r, i, p),), mask != 0, False))
             elif p < n and h < m and occ[p] < 0:  # place
                 mask = masks[h][p]
                 d = ((m - h) << self._h_shift[r]) - ((n - p) << self._o_shift[h]) + (mask << ls)
-                opts.append((d, self.manipulation_cost, p, self._pid(r, h, p), mask != 0, False))
+                opts.append((d, self.manipulation_cost, p, (self._pid(r, h, p),), mask != 0, False))
             out.append(opts)
         return out
 

@@ -34,28 +34,22 @@ from ltlmanip.planning._weights import Weights
 
 JointMode = Literal["astar", "dijkstra", "wastar"]
 JOINT_MODES: tuple[JointMode, ...] = ("astar", "dijkstra", "wastar")
-JOINT_WASTAR_WEIGHT = 1.5
-"""Default bound of ``mode="wastar"``: cost at most 1.5 x the minimum."""
-
-JointRecord = tuple[int, float, int, tuple[int, ...]]
-"""(successor v << Q_BITS, initial weight, letter of v << Q_BITS, pair ids of the step)."""
+JOINT_WASTAR_WEIGHT = 2.0
+"""Default bound of ``mode="wastar"``: cost at most 2 x the minimum."""
 
 
 class JointContext:
     """What the joint searches of one run share: create one per run, pass it as ``context=``.
 
     It keeps, for the last (abstraction, DFA) pair, the product's DFA-step
-    memo, every expanded node's successor records, the heuristic of the last
-    set of bans, and the overrides already checked against their initial
-    weights.
+    memo, the heuristic of the last set of bans, and the overrides already
+    checked against their initial weights. Successors are not kept: a joint
+    node has about a hundred, and keeping them for every expanded node cost
+    more memory than generating them again costs time.
     """
 
     def __init__(self) -> None:
         self.product: Product[JointAbstraction] | None = None
-        self.successors: dict[int, tuple[JointRecord, ...]] = {}
-        """Expanded joint node -> its successor records."""
-        self.cached = 0
-        """Records held in :attr:`successors` (for the memory budget)."""
         self.bound: JointBound | None = None
         self.checked: set[tuple[int, int]] = set()
         self.searches = 0
@@ -65,8 +59,7 @@ class JointContext:
         prod = self.product
         if prod is None or prod.abstraction is not abstraction or prod.dfa is not dfa:
             prod = self.product = Product(abstraction, dfa)
-            self.successors, self.cached, self.bound = {}, 0, None
-            self.checked = set()
+            self.bound, self.checked = None, set()
         return prod
 
     def bound_for(self, bans: frozenset[int]) -> JointBound:
@@ -76,20 +69,6 @@ class JointContext:
         if self.bound is None or self.bound.bans != bans:
             self.bound = JointBound(prod.abstraction, prod.dfa, bans)
         return self.bound
-
-    def expand(self, u: int) -> tuple[JointRecord, ...]:
-        prod = self.product
-        assert prod is not None
-        shift = prod.abstraction.letter_shift
-        out = tuple(
-            [
-                (v << Q_BITS, w, (v >> shift) << Q_BITS, p)
-                for v, w, p in prod.abstraction.transitions(u)
-            ]
-        )
-        self.successors[u] = out
-        self.cached += len(out)
-        return out
 
 
 def joint_search(
@@ -129,9 +108,7 @@ def joint_search(
         _check_raised(ctx, abstraction, over)
         bound = ctx.bound_for(frozenset(bans))
     name = f"joint-{mode}"
-    goal, best, parent, expanded = _run(
-        ctx, prod, over, bans, bound, wh, name, deadline, max_memory
-    )
+    goal, best, parent, expanded = _run(prod, over, bans, bound, wh, name, deadline, max_memory)
     ctx.searches += 1
     return search_result(
         name, prod, goal, best, parent, expanded, perf_counter() - t0, build=build_joint_guide
@@ -153,8 +130,8 @@ def _check_raised(ctx: JointContext, abstraction: JointAbstraction, over) -> Non
         ctx.checked.add(key)
 
 
-def _run(ctx, prod, over, bans, bound, wh: float, name: str, deadline, max_memory):
-    cache, expand = ctx.successors, ctx.expand
+def _run(prod, over, bans, bound, wh: float, name: str, deadline, max_memory):
+    transitions, shift = prod.abstraction.transitions, prod.abstraction.letter_shift
     accepting, dead, states, steps, step = (
         prod.accepting,
         prod.dead,
@@ -162,18 +139,18 @@ def _run(ctx, prod, over, bans, bound, wh: float, name: str, deadline, max_memor
         prod.steps,
         prod.step,
     )
-    inf = math.inf
+    inf, qb = math.inf, Q_BITS
     reopen = wh == 1.0  # with a consistent h, A* never finds a cheaper path to a closed node
     start = prod.start()
-    h0 = bound(start >> Q_BITS, states[start & Q_MASK]) if bound is not None else 0.0
+    h0 = bound(start >> qb, states[start & Q_MASK]) if bound is not None else 0.0
     best = {start: 0.0}
     parent: dict[int, int] = {}
     closed: set[int] = set()
     heap = [(wh * h0, h0, 0, start, 0.0)] if h0 < inf else []
     counter = 1
     expanded = 0
-    # pn: product node (u << Q_BITS) | q, cost: its g; vs, w, lk, pairs: a successor record
-    # (v << Q_BITS, initial weight, letter << Q_BITS, pair ids); pv, nc: product successor, g
+    # pn: product node (u << Q_BITS) | q, cost: its g; v, w, pairs: a joint successor, its
+    # initial weight and pair ids; q2: its DFA state id; pv, nc: the product successor, its g
     while heap:
         _, _, _, pn, cost = heappop(heap)
         if cost > best[pn]:
@@ -187,33 +164,29 @@ def _run(ctx, prod, over, bans, bound, wh: float, name: str, deadline, max_memor
             closed.add(pn)
         expanded += 1
         if expanded % CHECK_EVERY == 0:
-            check_search(
-                name, prod, deadline, max_memory, len(best), expanded, len(heap), ctx.cached
-            )
-        u = pn >> Q_BITS
-        succ = cache.get(u)
-        if succ is None:
-            succ = expand(u)
-        for vs, w, lk, pairs in succ:
+            check_search(name, prod, deadline, max_memory, len(best), expanded, len(heap))
+        u = pn >> qb
+        for v, w, pairs in transitions(u):
             if over:
-                w = over.get((u, vs >> Q_BITS), w)
+                w = over.get((u, v), w)
                 if w == inf:
                     continue
             if bans and pairs and any(p in bans for p in pairs):
                 continue
-            q2 = steps.get(lk | q)
+            key = ((v >> shift) << qb) | q
+            q2 = steps.get(key)
             if q2 is None:
-                q2 = step(q, lk >> Q_BITS)
+                q2 = step(q, v >> shift)
             if dead[q2]:
                 continue
-            pv = vs | q2
+            pv = (v << qb) | q2
             nc = cost + w
             old = best.get(pv)
             if old is None or nc < old:
                 if not reopen and pv in closed:
                     continue
                 best[pv] = nc
-                h = bound(vs >> Q_BITS, states[q2]) if bound is not None else 0.0
+                h = bound(v, states[q2]) if bound is not None else 0.0
                 if h == inf:
                     continue
                 parent[pv] = pn
