@@ -126,6 +126,10 @@ class JointAbstraction:
         self._n, self._m, self._k = n, m, k
         pb, hb, ob = bits_for(n + 1), bits_for(m + 1), bits_for(n + 1)
         self._p_shift = tuple(r * (pb + hb) for r in range(k))
+        self.position_shifts = self._p_shift
+        """Per robot, the shift of its position field (``n_locations``: at its start area)."""
+        self.position_mask = (1 << pb) - 1
+        """Mask of a position field."""
         self._h_shift = tuple(r * (pb + hb) + pb for r in range(k))
         self._p_mask, self._h_mask, self._o_mask = (1 << pb) - 1, (1 << hb) - 1, (1 << ob) - 1
         self._o_shift = tuple(k * (pb + hb) + i * ob for i in range(m))

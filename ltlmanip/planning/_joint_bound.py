@@ -51,9 +51,15 @@ class JointBound:
         self._makespan = abstraction.cost == "makespan"
         self.letters = LetterChanges(abstraction, dfa)
         """The letter-change count."""
-        self._from_start = [
-            abstraction.move_costs[abstraction.start_nodes[r]] for r in range(self._k)
-        ]
+        step = abstraction.step
+        starts = [abstraction.move_costs[abstraction.start_nodes[r]] for r in range(self._k)]
+        self._approach = [list(row) if step == INF else [step] * self._n for row in starts]
+        """``_approach[r][l]``: what a move of r to location l costs at least, counted in the
+        carries: ``step`` (from another location), or, with one location only, the cost from
+        r's start area."""
+        self._first = [0.0 if step == INF else max(0.0, step - min(row)) for row in starts]
+        """Per robot, how much less than ``step`` its first move (from its start area) may
+        cost: taken off the carries while the robot is at its start area."""
         self._rows: dict[int, list | None] = {}
         self._tables: tuple[dict[int, int], list] | None = None
         if isinstance(dfa, Dfa):
@@ -72,9 +78,7 @@ class JointBound:
         size = n * (1 + 2 * k)
         d = np.full((size, size), INF)
         moves = np.array(self.abstraction.move_costs[:n], dtype=float).reshape(n, n)
-        near = [
-            [min(self.abstraction.step, self._from_start[r][x]) for x in range(n)] for r in range(k)
-        ]
+        near = self._approach
         for r in range(k):
             held = slice(n + r * n, n + (r + 1) * n)
             d[held, held] = moves
@@ -148,6 +152,16 @@ class JointBound:
                 chain = c
         if total == INF:
             return INF
+        first = self._first
+        if any(first):
+            n, shifts, mask = (
+                self._n,
+                self.abstraction.position_shifts,
+                self.abstraction.position_mask,
+            )
+            off = sum(f for f, s in zip(first, shifts, strict=True) if (node >> s) & mask == n)
+            total -= off
+            chain -= off
         h = max(chain, total / self._k) if self._makespan else total
         return h if h >= letter_term else letter_term
 
