@@ -1,7 +1,7 @@
 """Joint (two-arm) task search: exact A* against Dijkstra, and weighted A*. Prints a table.
 
     python bench/bench_joint.py                       # every row
-    python bench/bench_joint.py --tasks sorting --modes astar wastar
+    python bench/bench_joint.py --tasks sorting --modes astar wastar:2 wastar:1.5
     python bench/bench_joint.py --cap 10              # seconds per search (deadline)
 
 Scenes are built in code: two areas ``L`` and ``R`` joined by an edge, the
@@ -19,8 +19,11 @@ one side or both (the ``M`` spots between the arms).
   two spots between the arms and one free spot per side; o1 and o4 start on
   each other's bin (the wrong side), o2/o3 and o5/o6 swapped on their side;
   spec ``F(o1@b1 & ... & o6@b6)``; each arm reaches its side and the middle.
-- ``... one-arm``: the left arm alone (the right parked; reach bans lifted
-  for it), the comparison for the makespan.
+- ``... one-arm`` (``--one-arm``): the left arm alone (the right parked, no
+  reach bans: the one-arm plan of the same table), the comparison for the
+  makespan and for the product's size.
+
+Modes: ``dijkstra``, ``astar`` (exact), ``wastar:W`` (cost <= W x the minimum).
 
 Cells: guide cost (the makespan under ``cost=makespan``), product nodes
 generated and expanded, seconds of search (in process, one run).
@@ -125,26 +128,23 @@ def run(task: str, style: str, cost: str, mode: str, cap: float, one_arm: bool):
     robots = ("left",) if one_arm else None
     if one_arm:
         scene = replace(scene, start_area="L")
-    graph = JointAbstraction(
-        scene, tuple(dfa.propositions), style=style, cost=cost, robots=robots
-    )  # type: ignore[arg-type]
+    graph = JointAbstraction(scene, tuple(dfa.propositions), style=style, cost=cost, robots=robots)  # type: ignore[arg-type]
     weights = Weights(graph)
-    if reach:
+    if reach and not one_arm:
         for arm, side in (("left", "L"), ("right", "R")):
-            if arm not in graph.robot_names:
-                continue
             for loc, on in sides.items():
                 if side not in on:
                     for obj in graph.object_names:
                         weights.ban_pair(obj, loc, robot=arm)
     t0 = perf_counter()
     try:
+        kind, _, w = mode.partition(":")
         r = joint_search(
             graph,
             dfa,
             weights,
-            mode=mode,  # type: ignore[arg-type]
-            weight=1.5 if mode == "wastar" else None,
+            mode=kind,  # type: ignore[arg-type]
+            weight=float(w) if w else None,
             deadline=perf_counter() + cap,
             max_memory=2 * 1024**3,
         )
@@ -165,7 +165,7 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
     parser.add_argument("--styles", nargs="+", default=["manip", "naive"])
     parser.add_argument("--costs", nargs="+", default=["makespan"])
-    parser.add_argument("--modes", nargs="+", default=["dijkstra", "astar", "wastar"])
+    parser.add_argument("--modes", nargs="+", default=["dijkstra", "astar", "wastar:2"])
     parser.add_argument("--cap", type=float, default=20.0, help="seconds per search")
     parser.add_argument("--one-arm", action="store_true", help="add the left-arm-alone rows")
     args = parser.parse_args()
