@@ -199,12 +199,38 @@ def test_bound_is_admissible_and_consistent(key, learned, style, cost, c_m):
         assert h(u, q) <= w + h(v, q2) + 1e-9, (graph.decode(u), graph.decode(v), w)
 
 
-def test_lazy_dfa_gets_the_letter_change_bound_only():
-    scene, formula, _ = random_joint_problem(3)
+@pytest.mark.parametrize("seed", [2, 3, 5, 6, 9])
+def test_lazy_dfa_gets_the_letter_change_bound_only(seed):
+    scene, formula, _ = random_joint_problem(seed)
     dfa = LazyDfa(formula)
     graph = JointAbstraction(scene, tuple(dfa.propositions))
+    weights = Weights(graph)
+    nodes, edges = product_graph(graph, dfa, weights)
+    exact = cost_to_go(nodes, edges, dfa)
+    h = JointBound(graph, dfa, frozenset())
+    assert all(h(u, q) <= exact[(u, q)] for u, q in nodes)
+    assert all(h(u, q) <= w + h(v, q2) for (u, q), (v, q2), w in edges)
+    assert all(h(u, q) == graph.manipulation_cost * h.letters(q, graph.letter(u)) for u, q in nodes)
     want = brute_force(rules_of(graph, scene, dfa), dfa)
     assert joint_search(graph, dfa).stats.cost == want
+
+
+def test_the_bound_counts_both_legs_of_a_handover():
+    """At the start of the handover: the left arm's approach, grasp, hold and place, the right
+    arm's approach, grasp, hold and place (approaches at step = 2, less the first moves' saving
+    of 1 each from the start areas): 12 - 2; the minimum is 12 (the left arm must also leave)."""
+    scene = handover_scene()
+    dfa = build_dfa(ltl.parse("F cup@g"))
+    graph = JointAbstraction(scene, tuple(dfa.propositions), style="manip")
+    weights = Weights(graph)
+    weights.ban_pair("cup", "T1", robot="right")
+    weights.ban_pair("cup", "T3", robot="left")
+    h = JointBound(graph, dfa, weights.banned_ids)
+    start = graph.start()
+    q0 = dfa.step_mask(dfa.initial, graph.letter(start))
+    assert h.carry(start, q0) == [12.0, 0.0]
+    assert h(start, q0) == 10.0
+    assert joint_search(graph, dfa, weights).stats.cost == 12.0
 
 
 def handover_scene():
