@@ -1,7 +1,9 @@
 """Discrete abstractions of a scene: implicit graphs the product search walks.
 
 :data:`ABSTRACTIONS` maps the ``--abstraction`` names to classes built as
-``Cls(scene, propositions)``.
+``Cls(scene, propositions)``. :class:`JointAbstraction` is the several-robot
+one (``style`` 'manip' or 'naive', ``cost`` 'makespan' or 'sum'); both kinds
+offer :class:`SearchGraph`, what the product search needs.
 """
 
 from ltlmanip.abstraction._joint import (

@@ -51,7 +51,8 @@ class JointContext:
     def __init__(self) -> None:
         self.product: Product[JointAbstraction] | None = None
         self.bound: JointBound | None = None
-        self.checked: set[tuple[int, int]] = set()
+        self.checked: set[tuple[tuple[int, int], float]] = set()
+        """(transition, weight) overrides already found at or above the initial weight."""
         self.searches = 0
 
     def get(self, abstraction: JointAbstraction, dfa: SteppableDfa) -> Product[JointAbstraction]:
@@ -118,7 +119,7 @@ def joint_search(
 def _check_raised(ctx: JointContext, abstraction: JointAbstraction, over) -> None:
     """ValueError for an override below its step's initial weight (the bound needs none)."""
     for key, w in over.items():
-        if key in ctx.checked:
+        if (key, w) in ctx.checked:
             continue
         u, v = key
         initial = next((x for s, x in abstraction.successors(u) if s == v), None)
@@ -127,7 +128,7 @@ def _check_raised(ctx: JointContext, abstraction: JointAbstraction, over) -> Non
                 f"joint A* needs weights at or above their initial value: transition "
                 f"{key} has {w:g} < {initial:g} (use mode='dijkstra')"
             )
-        ctx.checked.add(key)
+        ctx.checked.add((key, w))
 
 
 def _run(prod, over, bans, bound, wh: float, name: str, deadline, max_memory):
