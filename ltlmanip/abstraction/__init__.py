@@ -1,9 +1,25 @@
 """Discrete abstractions of a scene: implicit graphs the product search walks.
 
 :data:`ABSTRACTIONS` maps the ``--abstraction`` names to classes built as
-``Cls(scene, propositions)``.
+``Cls(scene, propositions)``. :class:`JointAbstraction` is the several-robot
+one (``style`` 'manip' or 'naive', ``cost`` 'makespan' or 'sum'); both kinds
+offer :class:`SearchGraph`, what the product search needs.
 """
 
+from ltlmanip.abstraction._joint import (
+    MANIPULATION_COST,
+    JointAbstraction,
+    JointStyle,
+    StepCost,
+    joint_steps,
+)
+from ltlmanip.abstraction._joint_state import (
+    JointState,
+    JointStep,
+    RobotAction,
+    RobotPosition,
+    held_by,
+)
 from ltlmanip.abstraction._manipulation import ManipulationAbstraction
 from ltlmanip.abstraction._naive import NaiveAbstraction
 from ltlmanip.abstraction._protocol import (
@@ -12,6 +28,7 @@ from ltlmanip.abstraction._protocol import (
     AbstractState,
     Action,
     Moves,
+    SearchGraph,
 )
 
 ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] = {
@@ -23,10 +40,21 @@ ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] 
 __all__ = [
     "ABSTRACTIONS",
     "GRIPPER",
+    "MANIPULATION_COST",
     "AbstractState",
     "Abstraction",
     "Action",
+    "JointAbstraction",
+    "JointState",
+    "JointStep",
+    "JointStyle",
     "ManipulationAbstraction",
     "Moves",
     "NaiveAbstraction",
+    "RobotAction",
+    "RobotPosition",
+    "SearchGraph",
+    "StepCost",
+    "held_by",
+    "joint_steps",
 ]
