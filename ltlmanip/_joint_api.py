@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 if TYPE_CHECKING:
     from ltlmanip.api import PlanOptions
@@ -27,12 +27,10 @@ def joint_abstraction(problem: Problem, options: PlanOptions, acting: tuple[str,
 
     if options.cost not in ("makespan", "sum"):
         raise UnknownNameError("cost", options.cost, ("makespan", "sum"))
+    style: Literal["manip", "naive"] = "naive" if options.abstraction == "naive" else "manip"
+    cost: Literal["makespan", "sum"] = "sum" if options.cost == "sum" else "makespan"
     return JointAbstraction(
-        problem.scene,
-        tuple(problem.dfa.propositions),
-        style=options.abstraction,
-        cost=options.cost,
-        robots=acting,
+        problem.scene, tuple(problem.dfa.propositions), style=style, cost=cost, robots=acting
     )
 
 
@@ -48,10 +46,16 @@ def joint_search_fn(options: PlanOptions) -> Callable[..., SearchResult]:
             f"--search {options.search} does not search the joint product of several "
             f"robots; use one of {', '.join(JOINT_SEARCHES)}"
         )
-    kwargs: dict[str, object] = {"mode": options.search, "max_memory": options.max_memory}
-    if options.weight is not None:
-        kwargs["weight"] = options.weight
-    return partial(joint_search, **kwargs)
+    from ltlmanip.planning import JointContext
+
+    mode = {"astar": "astar", "dijkstra": "dijkstra", "wastar": "wastar"}[options.search]
+    return partial(
+        joint_search,
+        mode=mode,  # type: ignore[arg-type]
+        weight=options.weight,
+        max_memory=options.max_memory,
+        context=JointContext(),  # the run's: reused by every search of the loop
+    )
 
 
 def plan_joint(
@@ -66,8 +70,9 @@ def plan_joint(
 ) -> Plan:
     """Plan with the ``acting`` robots at once (``backends``: robot -> its motion backend,
     every robot of the scene; unused with ``task_only``)."""
+    from ltlmanip.abstraction import joint_steps
     from ltlmanip.plan import StepTimer, assemble_joint_plan, joint_task_plan
-    from ltlmanip.planning import Weights, joint_steps
+    from ltlmanip.planning import Weights
     from ltlmanip.synergy import JointLoop, LoopConfig
     from ltlmanip.world import World
 

@@ -337,9 +337,9 @@ def task_only_lines(
 def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> list[str]:
     """``plan --task-only`` with several robots: the steps of the first joint guide."""
     from ltlmanip._joint_api import joint_abstraction, joint_search_fn
+    from ltlmanip.abstraction import joint_steps
     from ltlmanip.api import PlanOptions, acting_robots
     from ltlmanip.errors import UnsatisfiableError
-    from ltlmanip.planning import joint_steps
 
     opts = PlanOptions(
         abstraction=abstraction,

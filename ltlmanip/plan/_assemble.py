@@ -273,8 +273,8 @@ def joint_task_plan(
     problem: Problem, abstraction, result: SearchResult, settings: RunSettings, t0: float
 ) -> Plan:
     """The first joint guide as a plan without trajectories: each step's actions."""
+    from ltlmanip.abstraction import joint_steps
     from ltlmanip.errors import UnsatisfiableError
-    from ltlmanip.planning import joint_steps
 
     guide, stats = result.guide, result.stats
     if guide is None:
