@@ -6,9 +6,12 @@ it wires the pieces as ``api`` does for one robot (``docs/two-arms.md``).
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Literal
+
+from ltlmanip.abstraction import Stance
 
 if TYPE_CHECKING:
     from ltlmanip.api import PlanOptions
@@ -20,8 +23,14 @@ JOINT_SEARCHES = ("astar", "dijkstra", "wastar")
 """Searches of the joint product (``--search``)."""
 
 
-def joint_abstraction(problem: Problem, options: PlanOptions, acting: tuple[str, ...]):
-    """The joint abstraction of the scene's robots, ``acting`` among them."""
+def joint_abstraction(
+    problem: Problem,
+    options: PlanOptions,
+    acting: tuple[str, ...],
+    stances: Stances | None = None,
+):
+    """The joint abstraction of the scene's robots, ``acting`` among them; with
+    ``stances`` (:func:`stances_of`), it never puts robots where they cannot be."""
     from ltlmanip.abstraction import JointAbstraction
     from ltlmanip.errors import UnknownNameError
 
@@ -30,7 +39,86 @@ def joint_abstraction(problem: Problem, options: PlanOptions, acting: tuple[str,
     style: Literal["manip", "naive"] = "naive" if options.abstraction == "naive" else "manip"
     cost: Literal["makespan", "sum"] = "sum" if options.cost == "sum" else "makespan"
     return JointAbstraction(
-        problem.scene, tuple(problem.dfa.propositions), style=style, cost=cost, robots=acting
+        problem.scene,
+        tuple(problem.dfa.propositions),
+        style=style,
+        cost=cost,
+        robots=acting,
+        apart=stances.apart if stances is not None else (),
+        unreachable=stances.unreachable if stances is not None else (),
+    )
+
+
+@dataclass(frozen=True)
+class Stances:
+    """What the robots' pre-images say before any search: where each robot has no controller,
+    and which of their rest configurations collide with each other."""
+
+    banned: tuple[tuple[str, str, str], ...]
+    """(robot, object, location) without a controller for any grasp."""
+    unreachable: tuple[Stance, ...]
+    """Stances a robot cannot take (no pre-image)."""
+    apart: tuple[tuple[Stance, Stance], ...]
+    """Pairs of stances of two robots whose configurations collide (or come closer than
+    the clearance) for every grasp either may use there."""
+    seconds: float
+    """Time it took (pre-images and robot-robot checks)."""
+
+
+def stances_of(problem: Problem, acting: tuple[str, ...], backends: dict) -> Stances:
+    """Every acting robot's pre-images (object, location, grasp), checked against each
+    other's and against the other robots' start configurations."""
+    import numpy as np
+
+    from ltlmanip.world import PreimageStatus
+
+    t0 = time.perf_counter()
+    scene = problem.scene
+    banned, unreachable = [], []
+    rests: dict[str, list[tuple[Stance, list]]] = {}
+    for name in scene.robot_names:
+        backend = backends[name]
+        rows: list[tuple[Stance, list]] = [(Stance(name, None), [(backend.start_config, None)])]
+        if name in acting:
+            for o in scene.objects:
+                for loc in scene.locations:
+                    pres = [backend.preimage(o.name, loc.name, g) for g in backend.grasps(o.name)]
+                    ok = [p for p in pres if p.status is PreimageStatus.OK]
+                    if not ok:
+                        banned.append((name, o.name, loc.name))
+                    for holding in (False, True):
+                        stance = Stance(name, loc.name, o.name, holding)
+                        if not ok:
+                            unreachable.append(stance)
+                            continue
+                        held = [(p.config, (o.name, p.grasp) if holding else None) for p in ok]
+                        rows.append((stance, held))
+        rests[name] = rows
+    apart = []
+    names = scene.robot_names
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            if a not in acting and b not in acting:
+                continue
+            backend = backends[a]
+            for sa, configs_a in rests[a]:
+                for sb, configs_b in rests[b]:
+                    if sa.at is not None and sa.at == sb.at:
+                        continue  # never together anyway
+                    if all(
+                        backend.first_robot_contact(
+                            np.asarray([qa]), b, np.asarray([qb]), held=ha, held_other=hb
+                        )
+                        is not None
+                        for qa, ha in configs_a
+                        for qb, hb in configs_b
+                    ):
+                        apart.append((sa, sb))
+    return Stances(
+        banned=tuple(banned),
+        unreachable=tuple(unreachable),
+        apart=tuple(apart),
+        seconds=time.perf_counter() - t0,
     )
 
 
@@ -77,12 +165,17 @@ def plan_joint(
     from ltlmanip.world import World
 
     scene = problem.scene
-    abstraction = joint_abstraction(problem, options, acting)
     search = joint_search_fn(options)
     settings = replace(settings, robots=acting, cost=options.cost)
     if options.task_only:
+        abstraction = joint_abstraction(problem, options, acting)
         result = search(abstraction, problem.dfa)
         return joint_task_plan(problem, abstraction, result, settings, t0)
+    stances = stances_of(problem, acting, backends)
+    abstraction = joint_abstraction(problem, options, acting, stances)
+    weights = Weights(abstraction)
+    for robot, obj, loc in stances.banned:
+        weights.ban_pair(obj, loc, robot=robot)
     for b in backends.values():
         b.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
     first = next(iter(backends.values()))
@@ -93,7 +186,7 @@ def plan_joint(
         abstraction,
         problem.dfa,
         search,
-        Weights(abstraction),
+        weights,
         backends,
         timer,
         replace(
@@ -108,4 +201,11 @@ def plan_joint(
     return assemble_joint_plan(problem, timer, loop.run(), settings, t0)
 
 
-__all__ = ["JOINT_SEARCHES", "joint_abstraction", "joint_search_fn", "plan_joint"]
+__all__ = [
+    "JOINT_SEARCHES",
+    "Stances",
+    "joint_abstraction",
+    "joint_search_fn",
+    "plan_joint",
+    "stances_of",
+]

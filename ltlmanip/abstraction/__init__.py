@@ -18,6 +18,7 @@ from ltlmanip.abstraction._joint_state import (
     JointStep,
     RobotAction,
     RobotPosition,
+    Stance,
     held_by,
 )
 from ltlmanip.abstraction._manipulation import ManipulationAbstraction
@@ -54,6 +55,7 @@ __all__ = [
     "RobotAction",
     "RobotPosition",
     "SearchGraph",
+    "Stance",
     "StepCost",
     "held_by",
     "joint_steps",

@@ -28,6 +28,10 @@ first), which the search never checked. With at most one, the executed
 word changes letter exactly where the abstraction's word does, whatever
 the timing.
 
+Stances that cannot be together (:class:`Stance` pairs, ``apart``): two robots
+whose configurations collide where they rest; no node has both (computed from
+the pre-images by the caller, e.g. ``ltlmanip._joint_api``).
+
 Costs model time. A move or hold from p to l costs 1 (naive style) or the
 number of location-graph edges of a shortest path from p to l, areas
 included (manip style, thesis §4.1); a grasp or place costs
@@ -49,6 +53,7 @@ from ltlmanip.abstraction._joint_state import (
     RobotAction,
     RobotActionKind,
     RobotPosition,
+    Stance,
     held_by,
 )
 from ltlmanip.abstraction._layout import Layout, bits_for, build_layout
@@ -63,9 +68,10 @@ MANIPULATION_COST: dict[str, float] = {"naive": 0.5, "manip": 1.0}
 """Default cost of a grasp or place, per style: about half a move's time."""
 INF = math.inf
 
-Option = tuple[int, float, int, tuple[int, ...], bool, bool]
+Option = tuple[int, float, int, tuple[int, ...], bool, bool, int]
 """One robot's action out of a node: (node delta, cost, end location or -1 for a start area,
-its pair id as a 1-tuple or (), whether it changes the letter, whether it is a wait)."""
+its pair id as a 1-tuple or (), whether it changes the letter, whether it is a wait, its
+stance code after the action: see :attr:`JointAbstraction.apart`)."""
 Transition = tuple[int, float, tuple[int, ...]]
 """(successor, initial step weight, pair ids of the step's grasps and places)."""
 
@@ -83,6 +89,8 @@ class JointAbstraction:
         cost: StepCost = "makespan",
         robots: Sequence[str] | None = None,
         manipulation_cost: float | None = None,
+        apart: Iterable[tuple[Stance, Stance]] = (),
+        unreachable: Iterable[Stance] = (),
     ):
         from ltlmanip.errors import UnknownNameError
 
@@ -117,6 +125,13 @@ class JointAbstraction:
         self.step = min((self.move_costs[a][b] for a in range(n) for b in range(n)), default=INF)
         """Least cost of a move between two distinct locations."""
         self._init_packing(scene, acting)
+        self.apart = frozenset(self._stance_key(a, b) for a, b in apart)
+        """Pairs of robots' stances no node has, as keys (robot, location, code, robot,
+        location, code): location -1 at the start; code -1 there, the object index with an
+        empty gripper, ``n_objects`` + index holding it."""
+        self.unreachable = frozenset(self._stance_key(u, u)[:3] for u in unreachable)
+        """Stances (robot, location, code) a robot cannot take (no pre-image there): no move
+        or hold ends in one."""
 
     # -- packing ------------------------------------------------------------
 
@@ -156,6 +171,21 @@ class JointAbstraction:
             rows.append(tuple(tuple(self.move_costs[a]) for a in starts))
         self._from = tuple(rows)
         """``_from[r][p][l]``: cost for robot r at position value p to go to location l."""
+
+    def _stance_key(self, a: Stance, b: Stance) -> tuple[int, ...]:
+        keys = []
+        lay = self.layout
+        for st in (a, b):
+            r = self.robot_names.index(st.robot)
+            if st.at is None or st.obj is None:
+                keys.append((r, -1, -1))
+            else:
+                i = lay.object_names.index(st.obj)
+                keys.append(
+                    (r, lay.location_names.index(st.at), i + (self._m if st.holding else 0))
+                )
+        keys.sort()
+        return (*keys[0], *keys[1])
 
     def fields(self, node: int) -> tuple[list[int], list[int], list[int]]:
         """(position of each robot: a location index, or ``n_locations`` at its start area;
@@ -198,31 +228,47 @@ class JointAbstraction:
         options = self._options(node)
         if len(options) == 2:
             return self._two(node, *options)
-        combos: list[tuple[int, float, tuple[int, ...], tuple[int, ...], bool, bool]]
-        combos = [(node, 0.0, (), (), False, True)]
+        combos: list[tuple] = [(node, 0.0, (), (), False, True, ())]
         makespan = self.cost == "makespan"
+        apart = self.apart
         # v: successor so far, c: its cost, ends: locations taken, pairs: grasps/places,
-        # lc: a letter change done, idle: every robot so far waits
-        for opts in options:
+        # lc: a letter change done, idle: every robot so far waits, st: (robot, end, stance)
+        for r, opts in enumerate(options):
             grown = []
-            for v, c, ends, pairs, lc, idle in combos:
-                for d, w, end, pid, changes, wait in opts:
+            for v, c, ends, pairs, lc, idle, st in combos:
+                for d, w, end, pid, changes, wait, code in opts:
                     if (changes and lc) or (end >= 0 and end in ends):
+                        continue
+                    if apart and any((*x, r, end, code) in apart for x in st):
                         continue
                     cost = (w if w > c else c) if makespan else c + w
                     taken = (*ends, end) if end >= 0 else ends
-                    grown.append((v + d, cost, taken, pairs + pid, lc or changes, idle and wait))
+                    grown.append(
+                        (
+                            v + d,
+                            cost,
+                            taken,
+                            pairs + pid,
+                            lc or changes,
+                            idle and wait,
+                            (*st, (r, end, code)),
+                        )
+                    )
             combos = grown
-        return [(v, c, pairs) for v, c, _, pairs, _, idle in combos if not idle]
+        return [(v, c, pairs) for v, c, _, pairs, _, idle, _ in combos if not idle]
 
     def _two(self, node: int, first: list[Option], second: list[Option]) -> list[Transition]:
         """:meth:`transitions` for two robots (the common case, without partial combos)."""
         makespan = self.cost == "makespan"
+        apart = self.apart
         out = []
-        # d, w, e, p, c, z: node delta, cost, end, pair ids, changes the letter, waits
-        for d0, w0, e0, p0, c0, z0 in first:
-            for d1, w1, e1, p1, c1, z1 in second:
+        # d, w, e, p, c, z, s: node delta, cost, end, pair ids, changes the letter, waits,
+        # stance code
+        for d0, w0, e0, p0, c0, z0, s0 in first:
+            for d1, w1, e1, p1, c1, z1, s1 in second:
                 if (z0 and z1) or (c0 and c1) or (e0 >= 0 and e0 == e1):
+                    continue
+                if apart and (0, e0, s0, 1, e1, s1) in apart:
                     continue
                 w = (w0 if w0 > w1 else w1) if makespan else w0 + w1
                 out.append((node + d0 + d1, w, p0 + p1))
@@ -237,23 +283,30 @@ class JointAbstraction:
             if v < n:
                 occ[v] = i
         taken = self._blocked.union(p for p in pos if p < n)
+        unreachable = self.unreachable
         out = []
         for r in range(self._k):
             p, h, row, ps = pos[r], held[r], self._from[r][pos[r]], self._p_shift[r]
-            opts: list[Option] = [(0, 0.0, p if p < n else -1, (), False, True)]
+            # stance code where the robot waits: what it holds, or what rests where it is
+            here = -1 if p >= n else (m + h if h < m else occ[p])
+            opts: list[Option] = [(0, 0.0, p if p < n else -1, (), False, True, here)]
             for loc in range(n):
                 if loc in taken or row[loc] == INF or (h == m and occ[loc] < 0):
                     continue
-                opts.append(((loc - p) << ps, row[loc], loc, (), False, False))  # move/hold
+                code = m + h if h < m else occ[loc]
+                if unreachable and (r, loc, code) in unreachable:
+                    continue
+                opts.append(((loc - p) << ps, row[loc], loc, (), False, False, code))  # move/hold
+            c_m = self.manipulation_cost
             if p < n and h == m and occ[p] >= 0:  # grasp
                 i = occ[p]
                 mask = masks[i][p]
                 d = ((i - m) << self._h_shift[r]) + ((n - p) << self._o_shift[i]) - (mask << ls)
-                opts.append((d, self.manipulation_cost, p, (self._pid(r, i, p),), mask != 0, False))
+                opts.append((d, c_m, p, (self._pid(r, i, p),), mask != 0, False, m + i))
             elif p < n and h < m and occ[p] < 0:  # place
                 mask = masks[h][p]
                 d = ((m - h) << self._h_shift[r]) - ((n - p) << self._o_shift[h]) + (mask << ls)
-                opts.append((d, self.manipulation_cost, p, (self._pid(r, h, p),), mask != 0, False))
+                opts.append((d, c_m, p, (self._pid(r, h, p),), mask != 0, False, h))
             out.append(opts)
         return out
 

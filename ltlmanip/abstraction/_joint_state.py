@@ -79,3 +79,18 @@ class JointStep:
     """One action per robot that does not wait, in robot order."""
     cost: float
     """The step's initial weight: the max (makespan) or the sum of the actions' costs."""
+
+
+@dataclass(frozen=True)
+class Stance:
+    """Where one robot rests between steps, as far as its configuration goes: at the
+    pre-image of ``obj`` at ``at`` (holding it or not), or at its start (``at`` None)."""
+
+    robot: str
+    at: str | None
+    """A location, or None for the robot's start configuration."""
+    obj: str | None = None
+    """The object whose pre-image the robot is at (None at the start)."""
+    holding: bool = False
+    """The robot holds ``obj`` (it hangs below the gripper) or has just let it go / is about
+    to grasp it (it rests at ``at``)."""

@@ -491,7 +491,7 @@ class JointLoop:
         grasp = h.grasp if (a.kind == "hold" and h) else None
         return self._motion(k, step, a, configs[a.robot], pre, view(rest, held, grasp), it)
 
-    def _motion(self, k, step, a, start: Config, pre: Preimage, world, it) -> RobotMotion:
+    def _motion(self, k, step, a, start: Config, pre: Preimage, world, it) -> RobotMotion | str:
         assert pre.config is not None
         goal = tuple(pre.config)
         motion = RobotMotion(
@@ -517,12 +517,9 @@ class JointLoop:
         if result.status is MotionStatus.SOLVED:
             _change(it, label, "solved", result.time, step.cost)
             return replace(motion, path=tuple(result.path))
-        if result.status is MotionStatus.INVALID:
-            it.infeasible += 1
-            self.weights.set(*step.transition, math.inf)
-            self.diagnostics.append(f"{label}: {result.message}")
-            _change(it, label, "invalid", result.time, "inf")
-            raise _StepFailed
+        if result.status is MotionStatus.INVALID:  # maybe the others' order: try the other
+            _change(it, label, "invalid", result.time, "-")
+            return f"{a.robot}: {result.message}"
         it.timed_out += 1
         extra = self.config.penalty * result.time / self.config.query_time
         self.weights.add(*step.transition, extra)
