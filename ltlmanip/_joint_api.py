@@ -65,10 +65,32 @@ class Stances:
     """Time it took (pre-images and robot-robot checks)."""
 
 
+def _apart(backend, other: str, mine, theirs) -> list[tuple[Stance, Stance]]:
+    """The pairs of ``mine`` x ``theirs`` (stance, [(config, held)]) whose configurations
+    meet for every grasp, checked in one batch per pair of held objects."""
+    import numpy as np
+
+    groups: dict[tuple, list[tuple[int, int, int, int]]] = {}
+    for x, (sa, ca) in enumerate(mine):
+        for y, (sb, cb) in enumerate(theirs):
+            if sa.at is not None and sa.at == sb.at:
+                continue  # never together anyway
+            for u, (_, ha) in enumerate(ca):
+                for v, (_, hb) in enumerate(cb):
+                    groups.setdefault((ha, hb), []).append((x, y, u, v))
+    meets: dict[tuple[int, int], bool] = {}
+    for (ha, hb), rows in groups.items():
+        QA = np.asarray([mine[x][1][u][0] for x, _, u, _ in rows])
+        QB = np.asarray([theirs[y][1][v][0] for _, y, _, v in rows])
+        hit = backend.robots_meet(QA, other, QB, held=ha, held_other=hb)
+        for (x, y, _, _), h in zip(rows, hit, strict=True):
+            meets[(x, y)] = meets.get((x, y), True) and bool(h)
+    return [(mine[x][0], theirs[y][0]) for (x, y), m in sorted(meets.items()) if m]
+
+
 def stances_of(problem: Problem, acting: tuple[str, ...], backends: dict) -> Stances:
     """Every acting robot's pre-images (object, location, grasp), checked against each
     other's and against the other robots' start configurations."""
-    import numpy as np
 
     from ltlmanip.world import PreimageStatus
 
@@ -98,22 +120,8 @@ def stances_of(problem: Problem, acting: tuple[str, ...], backends: dict) -> Sta
     names = scene.robot_names
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if a not in acting and b not in acting:
-                continue
-            backend = backends[a]
-            for sa, configs_a in rests[a]:
-                for sb, configs_b in rests[b]:
-                    if sa.at is not None and sa.at == sb.at:
-                        continue  # never together anyway
-                    if all(
-                        backend.first_robot_contact(
-                            np.asarray([qa]), b, np.asarray([qb]), held=ha, held_other=hb
-                        )
-                        is not None
-                        for qa, ha in configs_a
-                        for qb, hb in configs_b
-                    ):
-                        apart.append((sa, sb))
+            if a in acting or b in acting:
+                apart += _apart(backends[a], b, rests[a], rests[b])
     return Stances(
         banned=tuple(banned),
         unreachable=tuple(unreachable),

@@ -125,11 +125,27 @@ class JointAbstraction:
         self.step = min((self.move_costs[a][b] for a in range(n) for b in range(n)), default=INF)
         """Least cost of a move between two distinct locations."""
         self._init_packing(scene, acting)
-        self.apart = frozenset(self._stance_key(a, b) for a, b in apart)
+        acting_names = set(self.robot_names)
+        pairs = list(apart)
+        # a robot that does not act stays at its start: what meets it there is out of reach
+        blocked = [
+            b if a.robot not in acting_names else a
+            for a, b in pairs
+            if (a.robot in acting_names) != (b.robot in acting_names)
+            and (a if a.robot not in acting_names else b).at is None
+        ]
+        unreachable = [*unreachable, *blocked]
+        self.apart = frozenset(
+            self._stance_key(a, b)
+            for a, b in pairs
+            if a.robot in acting_names and b.robot in acting_names
+        )
         """Pairs of robots' stances no node has, as keys (robot, location, code, robot,
         location, code): location -1 at the start; code -1 there, the object index with an
         empty gripper, ``n_objects`` + index holding it."""
-        self.unreachable = frozenset(self._stance_key(u, u)[:3] for u in unreachable)
+        self.unreachable = frozenset(
+            self._stance_key(u, u)[:3] for u in unreachable if u.robot in acting_names
+        )
         """Stances (robot, location, code) a robot cannot take (no pre-image there): no move
         or hold ends in one."""
 

@@ -113,6 +113,26 @@ class RobotPairChecker:
                     return s + k
         return None
 
+    def meeting(self, QA, QB) -> np.ndarray:
+        """Per sample, whether A at ``QA[i]`` and B at ``QB[i]`` meet (every sample
+        checked: for many unrelated pairs of configurations at once). Shape: (m,), bool."""
+        QA = np.atleast_2d(np.asarray(QA, dtype=float))
+        QB = np.atleast_2d(np.asarray(QB, dtype=float))
+        if len(QA) != len(QB):
+            raise ValueError(f"{len(QA)} samples of one robot against {len(QB)} of the other")
+        out = np.zeros(len(QA), dtype=bool)
+        for s in range(0, len(QA), CHUNK):
+            FA = frames_batch(self.a.model, QA[s : s + CHUNK])
+            FB = frames_batch(self.b.model, QB[s : s + CHUNK])
+            self.samples += len(FA)
+            i, ja, jb = self._candidates(FA, FB)
+            cuts = np.flatnonzero(np.diff(i)) + 1
+            for rows in np.split(np.arange(len(i)), cuts) if len(i) else ():
+                k = int(i[rows[0]])
+                self.narrow += 1
+                out[s + k] = self._meet(FA[k], FB[k], ja[rows].tolist(), jb[rows].tolist())
+        return out
+
     def _candidates(self, FA: np.ndarray, FB: np.ndarray):
         """(sample, part of A, part of B) of every pair the spheres cannot clear, sample
         first and in order."""

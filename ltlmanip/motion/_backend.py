@@ -418,6 +418,24 @@ class OmplBackend:
         )
         return checker.contact(configs, other_configs)
 
+    def robots_meet(
+        self,
+        configs,
+        other: str,
+        other_configs,
+        *,
+        held: Held | None = None,
+        held_other: Held | None = None,
+        clearance: float | None = None,
+    ):
+        """Per row, whether this robot at ``configs[i]`` and robot ``other`` at
+        ``other_configs[i]`` meet (closer than ``clearance``, None: :attr:`clearance`);
+        every row checked, FCL judging what the spheres cannot clear. Shape: (m,), bool."""
+        checker = self.world.pair_checker(
+            other, held=held, held_other=held_other, margin=clearance, reference=False
+        )
+        return checker.meeting(configs, other_configs)
+
     def check_stats(self) -> tuple[int, int]:
         """(configurations checked, of them sent to FCL) by the planner's checkers so far."""
         return self.world.check_counts()
