@@ -225,3 +225,56 @@ def test_bad_options_name_the_valid_choices():
         JointAbstraction(two_arm_scene([[], []], [("o0", 0)], starts=("T2", "T2")), ())
     with pytest.raises(ValueError, match="manipulation_cost"):
         JointAbstraction(scene, (), manipulation_cost=-1.0)
+
+
+# -- stances: what the pre-images say before the search ----------------------------------------
+def _stance(graph, state: JointState, robot: str):
+    """The stance a decoded node puts ``robot`` in (None at its start area)."""
+    pos = state.robot(robot)
+    if pos.at not in graph.layout.location_names:
+        return None
+    if pos.held is not None:
+        return (pos.at, pos.held, True)
+    resting = [o for o, at in zip(graph.object_names, state.objects, strict=True) if at == pos.at]
+    return (pos.at, resting[0], False) if resting else (pos.at, None, False)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_no_node_has_two_stances_kept_apart_nor_an_unreachable_one(seed):
+    from ltlmanip.abstraction import Stance
+
+    scene, _, dfa = random_joint_problem(seed)
+    plain = JointAbstraction(scene, tuple(dfa.propositions))
+    rng = __import__("random").Random(seed)
+    seen = [plain.decode(u) for u in reachable(plain, 400)]
+    pairs = set()
+    for state in seen:
+        a, b = _stance(plain, state, "left"), _stance(plain, state, "right")
+        if a and b and a[1] and b[1]:
+            pairs.add((a, b))
+    apart = rng.sample(sorted(pairs), min(3, len(pairs)))
+    singles = sorted({_stance(plain, s, "left") for s in seen} - {None})
+    singles = [s for s in singles if s[1]]
+    lonely = rng.sample(singles, min(2, len(singles)))
+    graph = JointAbstraction(
+        scene,
+        tuple(dfa.propositions),
+        apart=[(Stance("left", *a), Stance("right", *b)) for a, b in apart],
+        unreachable=[Stance("left", *s) for s in lonely],
+    )
+    start = graph.decode(graph.start())
+    given = (_stance(graph, start, "left"), _stance(graph, start, "right"))  # where they begin
+    for u in reachable(graph, 3000):
+        state = graph.decode(u)
+        pair = (_stance(graph, state, "left"), _stance(graph, state, "right"))
+        if pair[0] != given[0] and pair[1] != given[1]:
+            assert pair not in set(apart), (seed, state)
+        if pair[0] != given[0]:
+            assert pair[0] not in set(lonely), (seed, state)
+    # the plain graph's nodes with such stances are exactly the ones gone
+    kept = {graph.decode(u) for u in reachable(graph, 100_000)}
+    for state in seen:
+        pair = (_stance(plain, state, "left"), _stance(plain, state, "right"))
+        moved = pair[0] != given[0] and pair[1] != given[1]
+        if (moved and pair in set(apart)) or (pair[0] != given[0] and pair[0] in set(lonely)):
+            assert state not in kept

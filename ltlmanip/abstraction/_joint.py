@@ -146,8 +146,8 @@ class JointAbstraction:
         self.unreachable = frozenset(
             self._stance_key(u, u)[:3] for u in unreachable if u.robot in acting_names
         )
-        """Stances (robot, location, code) a robot cannot take (no pre-image there): no move
-        or hold ends in one."""
+        """Stances (robot, location, code) a robot cannot take (no pre-image there): no
+        action ends in one."""
 
     # -- packing ------------------------------------------------------------
 
@@ -314,13 +314,13 @@ class JointAbstraction:
                     continue
                 opts.append(((loc - p) << ps, row[loc], loc, (), False, False, code))  # move/hold
             c_m = self.manipulation_cost
-            if p < n and h == m and occ[p] >= 0:  # grasp
-                i = occ[p]
+            if p < n and h == m and occ[p] >= 0 and (r, p, m + occ[p]) not in unreachable:
+                i = occ[p]  # grasp
                 mask = masks[i][p]
                 d = ((i - m) << self._h_shift[r]) + ((n - p) << self._o_shift[i]) - (mask << ls)
                 opts.append((d, c_m, p, (self._pid(r, i, p),), mask != 0, False, m + i))
-            elif p < n and h < m and occ[p] < 0:  # place
-                mask = masks[h][p]
+            elif p < n and h < m and occ[p] < 0 and (r, p, h) not in unreachable:
+                mask = masks[h][p]  # place
                 d = ((m - h) << self._h_shift[r]) - ((n - p) << self._o_shift[h]) + (mask << ls)
                 opts.append((d, c_m, p, (self._pid(r, h, p),), mask != 0, False, h))
             out.append(opts)
