@@ -62,3 +62,28 @@ def test_bad_names_are_refused_with_the_valid_names():
     spec = ROOT / "specs" / "bar_phi1.ltl"  # drink1 is not in the serving scene
     result = runner.invoke(cli, ["plan", SERVING, str(spec), "--task-only"])
     assert result.exit_code == EXIT_BAD_INPUT and "drink1" in result.output
+
+
+TWO_ARMS = str(ROOT / "scenes" / "sorting_two_arms.toml")
+TWO_ARMS_SPEC = str(ROOT / "specs" / "sorting_two_arms.ltl")
+
+
+def test_two_arms_print_one_line_per_joint_step_checked():
+    result = CliRunner().invoke(cli, ["plan", TWO_ARMS, TWO_ARMS_SPEC, "--task-only"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0].startswith("1. left: ") and "; right: " in lines[0]
+    assert "joint guide:" in lines[-1] and "robots left, right" in lines[-1]
+    assert lines[-1].endswith("checked")
+
+
+def test_two_arm_searches_and_robots_are_checked_with_a_clear_error():
+    runner = CliRunner()
+    bad = runner.invoke(cli, ["plan", TWO_ARMS, TWO_ARMS_SPEC, "--task-only", "--robots", "up"])
+    assert bad.exit_code == EXIT_BAD_INPUT and "left, right" in bad.output
+    assert "Traceback" not in bad.output
+    gbfs = runner.invoke(cli, ["plan", TWO_ARMS, TWO_ARMS_SPEC, "--task-only", "--search", "gbfs"])
+    assert gbfs.exit_code == EXIT_BAD_INPUT and "joint product" in gbfs.output
+    one = runner.invoke(cli, ["plan", TWO_ARMS, TWO_ARMS_SPEC, "--task-only", "--robots", "left"])
+    # the left arm alone reaches no right-hand bin: nothing it can do satisfies the spec
+    assert one.exit_code in (0, EXIT_NO_PLAN), one.output

@@ -16,7 +16,8 @@ SERVING = (ROOT / "scenes" / "serving_two_arms.toml", ROOT / "specs" / "serving_
 SORTING = (ROOT / "scenes" / "sorting_two_arms.toml", ROOT / "specs" / "sorting_two_arms.ltl")
 
 
-def _plan(files, options: PlanOptions = PlanOptions()):
+def _plan(files, options: PlanOptions | None = None):
+    options = options or PlanOptions()
     problem = load_problem(*files)
     backends = open_backends(problem, options)
     try:

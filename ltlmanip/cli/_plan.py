@@ -359,6 +359,7 @@ def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> li
             f"the whole reachable joint product ({stats.generated} nodes) has no accepting node"
         )
     steps = joint_steps(graph, guide.nodes)
+    _check_joint_guide(problem, graph, result)
     lines = []
     for k, step in enumerate(steps, start=1):
         parts = []
@@ -377,9 +378,32 @@ def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> li
         f"joint guide: {len(steps)} steps, {cost} {stats.cost:g}; |P| = {stats.generated} "
         f"generated, {stats.expanded} expanded in {stats.time * 1000:.1f} ms "
         f"({abstraction}, {_search_name(search, options.get('weight'))}, robots "
-        f"{', '.join(acting)})"
+        f"{', '.join(acting)}); checked"
     )
     return lines
+
+
+def _check_joint_guide(problem, graph, result) -> None:
+    """Replay the joint guide's steps in a world of their own and check the word against
+    the DFA and the formula (the validator's task level): a bug, not bad input, if not."""
+    import time
+
+    from ltlmanip.plan import RunSettings, joint_task_plan, validate_plan
+
+    settings = RunSettings(
+        abstraction=graph.style,
+        search=result.search,
+        planner="",
+        seed=0,
+        query_time=0.0,
+        time_limit=0.0,
+        task_only=True,
+        clearance=0.0,
+    )
+    plan = joint_task_plan(problem, graph, result, settings, time.perf_counter())
+    report = validate_plan(problem.scene, problem.dfa, plan, None, formula=problem.formula)
+    if not report.ok:
+        raise AssertionError(f"the joint guide fails its replay: {'; '.join(report.findings)}")
 
 
 def _search_name(search: str, weight: float | None) -> str:
