@@ -77,7 +77,7 @@ def acting_robots(problem: Problem, options: PlanOptions) -> tuple[str, ...]:
     """The robots that act in this run (``options.robots``, checked against the scene)."""
     from ltlmanip.errors import InputError, UnknownNameError
 
-    names = problem.scene.robot_names
+    names = problem.scene.robot_names or (SOLE_ROBOT,)  # a task-only scene has no robot
     if options.robots is None:
         return names
     for name in options.robots:

@@ -283,6 +283,7 @@ def joint_task_plan(
             f"the whole reachable joint product ({stats.generated} nodes) has no accepting node"
         )
     world = World.initial((o.name, o.initial) for o in problem.scene.objects)
+    locations = {loc.name for loc in problem.scene.locations}
     actions = []
     for k, step in enumerate(joint_steps(abstraction, guide.nodes)):
         after = world
@@ -292,7 +293,7 @@ def joint_task_plan(
                     kind=a.kind,
                     obj=a.obj,
                     location=a.location,
-                    source=a.source,
+                    source=a.source if a.source in locations else None,
                     trajectory=None,
                     placements=_resting(world, a.kind, a.obj),
                     robot=a.robot,

@@ -167,6 +167,7 @@ class JointLoop:
         self.config = config
         self.steps_of = steps_of
         self.initial = initial
+        self.locations = frozenset(abstraction.layout.location_names)
         self.progress = progress or (lambda p: None)
         self.diagnostics: list[str] = []
         self._banned: set[tuple[str, str, str]] = set()
@@ -498,7 +499,8 @@ class JointLoop:
             robot=a.robot,
             kind=a.kind,
             obj=world.held,
-            source=a.source,
+            # a start area is no location: the plan says None (the robot's start), as for one
+            source=a.source if a.source in self.locations else None,
             location=a.location,
             path=(start,),
             world=world,
