@@ -9,18 +9,36 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, Protocol
 
 from ltlmanip.abstraction import Stance
 
 if TYPE_CHECKING:
-    from ltlmanip.api import PlanOptions
     from ltlmanip.plan import Plan, RunSettings
     from ltlmanip.planning import SearchResult
     from ltlmanip.problem import Problem
 
 JOINT_SEARCHES = ("astar", "dijkstra", "wastar")
 """Searches of the joint product (``--search``)."""
+
+
+class PlanOptions(Protocol):
+    """What a joint run reads of :class:`ltlmanip.api.PlanOptions` (the face above this)."""
+
+    @property
+    def abstraction(self) -> str: ...
+    @property
+    def search(self) -> str: ...
+    @property
+    def weight(self) -> float | None: ...
+    @property
+    def max_memory(self) -> float | None: ...
+    @property
+    def cost(self) -> str: ...
+    @property
+    def task_only(self) -> bool: ...
+    @property
+    def loop(self): ...
 
 
 def joint_abstraction(

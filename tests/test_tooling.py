@@ -126,14 +126,14 @@ LAYERS: dict[str, int] = {
     "problem": 4,
     "pddl": 4,
     "plan": 5,
-    # 6-9: faces users meet
-    "api": 6,
-    "_joint_api": 6,
+    # 6-10: faces users meet
+    "_joint_api": 6,  # several robots acting: what api wires for them
     "sim": 6,
     "view": 6,
-    "batch": 7,
-    "cli": 8,
-    "__main__": 9,
+    "api": 7,
+    "batch": 8,
+    "cli": 9,
+    "__main__": 10,
 }
 """Each top-level package or module of ltlmanip and its layer: imports only go down."""
 
