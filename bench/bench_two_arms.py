@@ -1,6 +1,7 @@
 """Two arms against one: the executed plan's length (makespan) and the planning time.
 
-    python bench/bench_two_arms.py [--seeds 0 1 2] [--scene serving_two_arms] [--one left]
+    python bench/bench_two_arms.py [--seeds 0 1 2] [--scene serving_two_arms] [--spec NAME]
+                                   [--one left]
 
 For each seed, interleaved in one run: ``ltlmanip plan`` of the bundled two-arm scene
 with both arms acting, and with one arm acting (``--robots ONE``, the other parked at its
@@ -50,7 +51,7 @@ def one(scene: Path, spec: Path, seed: int, robots: str | None, out: Path) -> di
     cmd = [*CLI, "plan", str(scene), str(spec), "-o", str(out), "--force", "-q"]
     cmd += ["--seed", str(seed)] + (["--robots", robots] if robots else [])
     wall, code, err = run(cmd)
-    row = {"code": code, "process": wall, "error": err}
+    row = {"code": code, "process": wall, "error": [e[:120] for e in err]}
     if code != 0:
         return row
     doc = json.loads(out.read_text())
@@ -64,11 +65,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--scene", default="serving_two_arms")
+    parser.add_argument("--spec", default=None, help="specs/NAME.ltl [default: the scene's]")
     parser.add_argument("--one", default="left", help="the robot of the one-arm plan")
     args = parser.parse_args()
     scene = ROOT / "scenes" / f"{args.scene}.toml"
-    spec = ROOT / "specs" / f"{args.scene}.ltl"
-    print(f"load average {os.getloadavg()[0]:.2f}; {scene.name}, one arm = {args.one}")
+    spec = ROOT / "specs" / f"{args.spec or args.scene}.ltl"
+    print(f"load average {os.getloadavg()[0]:.2f}; {scene.name}, {spec.name}, one arm = {args.one}")
     head = "seed | two arms: length, wall_time, process, physics | one arm: same | ratio"
     print(head)
     ratios, walls = [], []

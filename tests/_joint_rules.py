@@ -150,7 +150,7 @@ class Rules:
                     robots[r] = RobotPosition(robot=me.robot, at=me.at, held=None)
                     manip.append((me.robot, kind, obj, t))
             costs = [c for *_, c in combo]
-            step = max(costs) if self.cost == "makespan" else sum(costs)
+            step = max(costs) + sum(costs) / 64 if self.cost == "makespan" else sum(costs)
             out.append((JointState(objects=tuple(objects), robots=tuple(robots)), step, manip))
         return out
 

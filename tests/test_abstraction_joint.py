@@ -14,6 +14,7 @@ from _tiny_scene import tiny_scene
 
 from ltlmanip.abstraction import (
     MANIPULATION_COST,
+    TIE_BREAK,
     JointAbstraction,
     JointState,
     NaiveAbstraction,
@@ -75,7 +76,8 @@ def test_every_edge_keeps_robots_apart_and_changes_the_letter_at_most_once(seed,
             assert len(at) == len(set(at)), after
             step = graph.step_of(u, v)
             assert step.actions, "a step where every robot waits"
-            assert w == step.cost == max(a.cost for a in step.actions)
+            costs = [a.cost for a in step.actions]
+            assert w == step.cost == max(costs) + TIE_BREAK * sum(costs)  # makespan, ties: work
             manip = [a for a in step.actions if a.kind in ("grasp", "place")]
             changing = [
                 a for a in manip if masks[graph.object_names.index(a.obj)][names.index(a.location)]
@@ -88,7 +90,12 @@ def test_every_edge_keeps_robots_apart_and_changes_the_letter_at_most_once(seed,
 def test_sum_cost_adds_the_actions_and_makespan_takes_the_longest():
     scene = two_arm_scene([["a"], [], ["b"], []], [("o0", 0), ("o1", 1)])
     props = ("o0@b", "o1@a")
-    for cost, combine in (("makespan", max), ("sum", sum)):
+
+    def makespan(costs):  # the longest, then (a tie-break) the least work
+        costs = list(costs)
+        return max(costs) + TIE_BREAK * sum(costs)
+
+    for cost, combine in (("makespan", makespan), ("sum", sum)):
         graph = JointAbstraction(scene, props, cost=cost)
         u = graph.start()
         for v, w in graph.successors(u):

@@ -19,6 +19,7 @@ from ltlmanip import ltl
 from ltlmanip.abstraction import (
     ABSTRACTIONS,
     MANIPULATION_COST,
+    TIE_BREAK,
     JointAbstraction,
     JointState,
     joint_steps,
@@ -230,7 +231,10 @@ def test_the_bound_counts_both_legs_of_a_handover():
     q0 = dfa.step_mask(dfa.initial, graph.letter(start))
     assert h.carry(start, q0) == [12.0, 0.0]
     assert h(start, q0) == 10.0
-    assert joint_search(graph, dfa, weights).stats.cost == 12.0
+    found = joint_search(graph, dfa, weights)
+    steps = joint_steps(graph, found.guide.nodes)
+    assert sum(max(a.cost for a in step.actions) for step in steps) == 12.0  # the makespan
+    assert found.stats.cost == 12.0 + TIE_BREAK * sum(a.cost for s in steps for a in s.actions)
 
 
 def handover_scene():

@@ -8,6 +8,7 @@ offer :class:`SearchGraph`, what the product search needs.
 
 from ltlmanip.abstraction._joint import (
     MANIPULATION_COST,
+    TIE_BREAK,
     JointAbstraction,
     JointStyle,
     StepCost,
@@ -42,6 +43,7 @@ __all__ = [
     "ABSTRACTIONS",
     "GRIPPER",
     "MANIPULATION_COST",
+    "TIE_BREAK",
     "AbstractState",
     "Abstraction",
     "Action",

@@ -36,7 +36,9 @@ Costs model time. A move or hold from p to l costs 1 (naive style) or the
 number of location-graph edges of a shortest path from p to l, areas
 included (manip style, thesis §4.1); a grasp or place costs
 ``manipulation_cost`` (about half a move: 0.5 naive, 1.0 manip); a wait 0.
-A step costs the max of its actions' costs (``makespan``) or their sum.
+A step costs the max of its actions' costs plus :data:`TIE_BREAK` times their sum
+(``makespan``: among guides of one makespan the least work wins, so no robot makes
+a move that only the makespan's slack hides), or their sum.
 """
 
 from __future__ import annotations
@@ -67,6 +69,9 @@ STEP_COSTS: tuple[StepCost, ...] = ("makespan", "sum")
 MANIPULATION_COST: dict[str, float] = {"naive": 0.5, "manip": 1.0}
 """Default cost of a grasp or place, per style: about half a move's time."""
 INF = math.inf
+TIE_BREAK = 1 / 64
+"""Share of a makespan step's summed costs added to its max: small against any action's
+cost, and exact in binary floating point, so equal costs stay equal."""
 
 Option = tuple[int, float, int, tuple[int, ...], bool, bool, int]
 """One robot's action out of a node: (node delta, cost, end location or -1 for a start area,
@@ -257,7 +262,7 @@ class JointAbstraction:
                         continue
                     if apart and any((*x, r, end, code) in apart for x in st):
                         continue
-                    cost = (w if w > c else c) if makespan else c + w
+                    cost = c + w  # the sum; the max is taken below for a makespan
                     taken = (*ends, end) if end >= 0 else ends
                     grown.append(
                         (
@@ -271,7 +276,24 @@ class JointAbstraction:
                         )
                     )
             combos = grown
-        return [(v, c, pairs) for v, c, _, pairs, _, idle, _ in combos if not idle]
+        if not makespan:
+            return [(v, c, pairs) for v, c, _, pairs, _, idle, _ in combos if not idle]
+        out = []
+        for v, c, _, pairs, _, idle, st in combos:
+            if not idle:
+                top = max(self._cost_of(node, v, r) for r, _, _ in st)
+                out.append((v, top + TIE_BREAK * c, pairs))
+        return out
+
+    def _cost_of(self, u: int, v: int, r: int) -> float:
+        """The cost of robot r's action in the step u -> v (0 for a wait)."""
+        pu, hu, _ = self.fields(u)
+        pv, hv, _ = self.fields(v)
+        if hu[r] != hv[r]:
+            return self.manipulation_cost
+        if pu[r] != pv[r]:
+            return self._from[r][pu[r]][pv[r]]
+        return 0.0
 
     def _two(self, node: int, first: list[Option], second: list[Option]) -> list[Transition]:
         """:meth:`transitions` for two robots (the common case, without partial combos)."""
@@ -286,7 +308,9 @@ class JointAbstraction:
                     continue
                 if apart and (0, e0, s0, 1, e1, s1) in apart:
                     continue
-                w = (w0 if w0 > w1 else w1) if makespan else w0 + w1
+                w = w0 + w1
+                if makespan:
+                    w = (w0 if w0 > w1 else w1) + TIE_BREAK * w
                 out.append((node + d0 + d1, w, p0 + p1))
         return out
 
@@ -400,7 +424,9 @@ class JointAbstraction:
                 )
             )
         costs = [act.cost for act in actions]
-        total = max(costs, default=0.0) if self.cost == "makespan" else sum(costs)
+        total = sum(costs)
+        if self.cost == "makespan":
+            total = max(costs, default=0.0) + TIE_BREAK * total
         return JointStep(transition=(u, v), actions=tuple(actions), cost=total)
 
 
