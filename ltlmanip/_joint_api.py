@@ -172,6 +172,19 @@ def joint_search_fn(options: PlanOptions) -> Callable[..., SearchResult]:
     )
 
 
+def joint_graph(problem: Problem, options: PlanOptions, acting: tuple[str, ...], backends):
+    """The joint abstraction with the stances the robots' pre-images give (``backends``:
+    every robot's), and the weights with each robot's pairs without a controller banned."""
+    from ltlmanip.planning import Weights
+
+    stances = stances_of(problem, acting, backends)
+    abstraction = joint_abstraction(problem, options, acting, stances)
+    weights = Weights(abstraction)
+    for robot, obj, loc in stances.banned:
+        weights.ban_pair(obj, loc, robot=robot)
+    return abstraction, weights
+
+
 def plan_joint(
     problem: Problem,
     options: PlanOptions,
@@ -183,25 +196,19 @@ def plan_joint(
     t0: float,
 ) -> Plan:
     """Plan with the ``acting`` robots at once (``backends``: robot -> its motion backend,
-    every robot of the scene; unused with ``task_only``)."""
+    every robot of the scene; with ``task_only`` they give the stances alone)."""
     from ltlmanip.abstraction import joint_steps
     from ltlmanip.plan import StepTimer, assemble_joint_plan, joint_task_plan
-    from ltlmanip.planning import Weights
     from ltlmanip.synergy import JointLoop, LoopConfig
     from ltlmanip.world import World
 
     scene = problem.scene
     search = joint_search_fn(options)
     settings = replace(settings, robots=acting, cost=options.cost)
+    abstraction, weights = joint_graph(problem, options, acting, backends)
     if options.task_only:
-        abstraction = joint_abstraction(problem, options, acting)
-        result = search(abstraction, problem.dfa)
+        result = search(abstraction, problem.dfa, weights)
         return joint_task_plan(problem, abstraction, result, settings, t0)
-    stances = stances_of(problem, acting, backends)
-    abstraction = joint_abstraction(problem, options, acting, stances)
-    weights = Weights(abstraction)
-    for robot, obj, loc in stances.banned:
-        weights.ban_pair(obj, loc, robot=robot)
     for b in backends.values():
         b.acceleration_limits  # noqa: B018  (a clear error now, not after planning)
     first = next(iter(backends.values()))
@@ -231,6 +238,7 @@ __all__ = [
     "JOINT_SEARCHES",
     "Stances",
     "joint_abstraction",
+    "joint_graph",
     "joint_search_fn",
     "plan_joint",
     "stances_of",

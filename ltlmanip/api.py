@@ -184,8 +184,6 @@ def plan_problem(
     if len(acting) > 1:
         from ltlmanip._joint_api import plan_joint
 
-        if options.task_only:
-            return plan_joint(problem, options, settings, acting, {}, progress=progress, t0=t0)
         given = dict(backend) if isinstance(backend, Mapping) else None
         backends = given if given is not None else open_backends(problem, options)
         try:

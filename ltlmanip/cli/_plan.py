@@ -336,9 +336,9 @@ def task_only_lines(
 
 def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> list[str]:
     """``plan --task-only`` with several robots: the steps of the first joint guide."""
-    from ltlmanip._joint_api import joint_abstraction, joint_search_fn
+    from ltlmanip._joint_api import joint_graph, joint_search_fn
     from ltlmanip.abstraction import joint_steps
-    from ltlmanip.api import PlanOptions, acting_robots
+    from ltlmanip.api import PlanOptions, acting_robots, open_backends
     from ltlmanip.errors import UnsatisfiableError
 
     opts = PlanOptions(
@@ -350,8 +350,16 @@ def _joint_task_lines(problem, abstraction, search, robots, cost, options) -> li
         cost=cost,
     )
     acting = acting_robots(problem, opts)
-    graph = joint_abstraction(problem, opts, acting)
-    result = joint_search_fn(opts)(graph, problem.dfa)
+    search = joint_search_fn(opts)  # a search the joint product has not: before the robots load
+    # the robots' reach and where they cannot be together: the guide would mean nothing
+    # without them (IK and robot-robot checks, no motion planning)
+    backends = open_backends(problem, opts)
+    try:
+        graph, weights = joint_graph(problem, opts, acting, backends)
+    finally:
+        for b in backends.values():
+            b.close()
+    result = search(graph, problem.dfa, weights)
     guide, stats = result.guide, result.stats
     if guide is None:
         raise UnsatisfiableError(
