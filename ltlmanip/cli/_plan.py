@@ -313,12 +313,22 @@ def task_only_lines(
     **options,
 ) -> list[str]:
     """The text ``plan --task-only`` prints: numbered actions, then a summary line."""
-    from ltlmanip.problem import load_problem
+    from dataclasses import replace
+
+    from ltlmanip.problem import first_guide, load_problem
 
     problem = load_problem(scene, spec)
     if len(problem.scene.robots) > 1:
-        return _joint_task_lines(problem, abstraction, search, robots, cost, options)
-    result = task_only_plan(scene, spec, abstraction=abstraction, search=search, **options)
+        names = problem.scene.robot_names
+        if robots is None or len(robots) > 1:
+            return _joint_task_lines(problem, abstraction, search, robots, cost, options)
+        from ltlmanip.errors import UnknownNameError
+
+        if robots[0] not in names:
+            raise UnknownNameError("robot", robots[0], names, where="--robots")
+        # one robot acts: the one-robot abstraction from its start area, as plan does
+        problem = replace(problem, scene=problem.scene.one_robot(robots[0]))
+    result = first_guide(problem, abstraction=abstraction, search=search, **options)
     guide, stats = result.guide, result.stats
     assert guide is not None
     lines = [f"{i}. {act.describe()}" for i, act in enumerate(guide.actions, start=1)]
