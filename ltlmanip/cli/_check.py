@@ -55,8 +55,16 @@ def check(scene: str, spec: str | None) -> None:
             click.echo("  |Aφ|: not built, past the size budget; plan steps the DFA lazily")
         else:
             click.echo(f"  |Aφ| = {dfa.size} DFA states (minimal, rejecting sink not counted)")
-    for name, cls in sorted(ABSTRACTIONS.items()):
-        click.echo(f"reachable {name} abstraction: about {cls.reachable_size(loaded):,} nodes")
+    if len(loaded.robots) > 1:
+        # the one-robot sizes would mislead: the joint product is searched on the fly
+        click.echo(
+            f"joint abstraction of {len(loaded.robots)} robots (manip or naive): one action per "
+            "robot and step; plan --task-only prints the product nodes its search generates"
+        )
+    else:
+        for name, cls in sorted(ABSTRACTIONS.items()):
+            size = cls.reachable_size(loaded)
+            click.echo(f"reachable {name} abstraction: about {size:,} nodes")
     for warning in warnings:
         click.echo(f"warning: {warning}", err=True)
 
