@@ -4,6 +4,7 @@ check, on two real Pandas reaching over the same spot of one table."""
 from __future__ import annotations
 
 import pytest
+from _two_arm_scene import START, tcp_config, two_arm_scene
 
 from ltlmanip.automaton import build_dfa
 from ltlmanip.ltl import parse
@@ -19,7 +20,6 @@ from ltlmanip.plan import (
 )
 from ltlmanip.synergy import RobotMotion
 from ltlmanip.world import Parked, World
-from tests._two_arm_scene import START, tcp_config, two_arm_scene
 
 FORMULA = parse("F cup_l@left")
 DFA = build_dfa(FORMULA)
