@@ -116,3 +116,22 @@ def test_the_seed_decides_the_motions(tmp_path):
     assert seed0["path_length"] != seed1["path_length"]
     assert one["per_seed"][0]["path_length"] == seed0["path_length"]
     assert one["per_seed"][0]["generated"] == seed0["generated"]
+
+
+def test_compare_task_only_and_export_pddl_refuse_a_two_arm_scene_clearly(tmp_path):
+    from pathlib import Path
+
+    from click.testing import CliRunner
+
+    from ltlmanip.cli.main import cli
+    from ltlmanip.errors import EXIT_BAD_INPUT
+
+    root = Path(__file__).resolve().parent.parent
+    scene = str(root / "scenes" / "serving_two_arms.toml")
+    spec = str(root / "specs" / "serving_two_arms.ltl")
+    runner = CliRunner()
+    got = runner.invoke(cli, ["compare", scene, spec, "--task-only"])
+    assert got.exit_code == EXIT_BAD_INPUT and "2 robots (left, right)" in got.output
+    out = str(tmp_path / "pddl")
+    got = runner.invoke(cli, ["export-pddl", scene, spec, "-o", out])
+    assert got.exit_code == EXIT_BAD_INPUT and "2 robots (left, right)" in got.output

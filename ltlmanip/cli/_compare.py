@@ -90,6 +90,14 @@ def compare_rows(scene: str, spec: str, *, runs: int, search: str = "dijkstra") 
     from ltlmanip.problem import load_problem
 
     problem = load_problem(scene, spec)
+    if len(problem.scene.robots) > 1:
+        from ltlmanip.errors import InputError
+
+        raise InputError(
+            f"{scene}: compare --task-only searches the one-robot abstractions, and this scene "
+            f"has {len(problem.scene.robots)} robots ({', '.join(problem.scene.robot_names)}); "
+            "plan --task-only [--abstraction naive] prints the joint guide of each"
+        )
     rows: list[dict[str, Any]] = []
     for name, cls in ABSTRACTIONS.items():
         graph = cls(problem.scene, tuple(problem.dfa.propositions))

@@ -36,6 +36,14 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
     from ltlmanip.problem import load_problem
 
     problem = load_problem(scene, spec, minimal=True)
+    if len(problem.scene.robots) > 1:
+        from ltlmanip.errors import InputError
+
+        raise InputError(
+            f"{scene}: export-pddl writes one robot's domain, and this scene has "
+            f"{len(problem.scene.robots)} robots ({', '.join(problem.scene.robot_names)}); "
+            "several robots acting at once are not exported"
+        )
     task = export_pddl(problem.scene, problem.dfa, abstraction=abstraction)
     domain, prob = write_pddl(task, out_dir, force=force)
     reads = "after grasps and places" if task.stutter_invariant else "after every action"
