@@ -63,3 +63,21 @@ def test_motion_subprocess_no_leak_warnings():
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("solved:") and "dense re-validation: ok" in proc.stdout
     assert "leak" not in proc.stderr.lower() and "nanobind" not in proc.stderr.lower()
+
+
+def test_one_robot_of_two_moves_with_the_other_parked():
+    from pathlib import Path
+
+    from click.testing import CliRunner
+
+    from ltlmanip.cli.main import cli
+    from ltlmanip.errors import EXIT_BAD_INPUT
+
+    scene = str(Path(__file__).resolve().parent.parent / "scenes" / "serving_two_arms.toml")
+    runner = CliRunner()
+    ok = runner.invoke(cli, ["motion", scene, "--to", "can@T8", "--robot", "right"])
+    assert ok.exit_code == 0 and "dense re-validation: ok" in ok.output, ok.output
+    far = runner.invoke(cli, ["motion", scene, "--to", "can@T1", "--robot", "right"])
+    assert far.exit_code != 0 and "no pre-image" in far.output  # customer 1: left only
+    bad = runner.invoke(cli, ["motion", scene, "--to", "can@T1", "--robot", "up"])
+    assert bad.exit_code == EXIT_BAD_INPUT and "left, right" in bad.output

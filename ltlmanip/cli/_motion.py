@@ -44,8 +44,14 @@ def _endpoint(scene, text: str, option: str) -> tuple[str, str] | None:
     "--time", "budget", default=5.0, show_default=True, type=float, help="Seconds for the query."
 )
 @click.option("--seed", default=0, show_default=True, type=int)
+@click.option(
+    "--robot",
+    default=None,
+    help="Several robots: the one that moves [default: the first]; the others stay parked "
+    "at their start configurations.",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
-def motion(scene_file, from_, to, held, planner, budget, seed, as_json) -> None:
+def motion(scene_file, from_, to, held, planner, budget, seed, robot, as_json) -> None:
     """Plan one motion between pre-images of SCENE and re-validate it densely.
 
     Objects rest at their initial locations, except the --held one; when the
@@ -65,7 +71,13 @@ def motion(scene_file, from_, to, held, planner, budget, seed, as_json) -> None:
         where[a[0]] = a[1]
     placements = tuple(sorted((o, loc) for o, loc in where.items() if o != held))
     world = WorldState(placements, held)
-    backend = build_backend(scene, planner=planner, seed=seed)
+    if robot is not None and robot not in scene.robot_names:
+        raise UnknownNameError("robot", robot, scene.robot_names, where="--robot")
+    several = len(scene.robots) > 1
+    name = robot or (scene.robot_names[0] if several else None)
+    backend = build_backend(
+        scene, robot=name, parked="start" if several else None, planner=planner, seed=seed
+    )
     try:
         configs = []
         for ep in (a, b):
