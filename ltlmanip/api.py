@@ -12,6 +12,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -89,12 +90,14 @@ def acting_robots(problem: Problem, options: PlanOptions) -> tuple[str, ...]:
 
 
 def open_backends(
-    problem: Problem, options: PlanOptions = PlanOptions()
+    problem: Problem, options: PlanOptions = PlanOptions(), *, compiled: bool = True
 ) -> dict[str, MotionBackend]:
     """A motion backend per robot, by name (close each after use).
 
     One acting robot of several: its backend alone, the others parked at their start
-    configurations in every check it makes.
+    configurations in every check it makes. ``compiled`` False: the backends' checks
+    compute FK with numpy (the same numbers; a process that only validates never loads
+    numba, see :func:`~ltlmanip.motion.build_backend`).
     """
     scene = problem.scene
     if scene.robot is None:
@@ -104,21 +107,22 @@ def open_backends(
     from ltlmanip.motion import build_backend
 
     acting = acting_robots(problem, options)
-    planner, seed, clearance = options.planner or scene.planner.planner, options.seed, None
-    clearance = options.clearance
+    build = partial(
+        build_backend,
+        scene,
+        planner=options.planner or scene.planner.planner,
+        seed=options.seed,
+        clearance=options.clearance,
+        compiled=compiled,
+    )
     if len(scene.robots) == 1:
-        return {acting[0]: build_backend(scene, planner=planner, seed=seed, clearance=clearance)}
+        return {acting[0]: build()}
     if len(acting) == 1:
-        backend = build_backend(
-            scene, robot=acting[0], parked="start", planner=planner, seed=seed, clearance=clearance
-        )
-        return {acting[0]: backend}
+        return {acting[0]: build(robot=acting[0], parked="start")}
     out: dict[str, MotionBackend] = {}
     try:
         for name in scene.robot_names:
-            out[name] = build_backend(
-                scene, robot=name, planner=planner, seed=seed, clearance=clearance
-            )
+            out[name] = build(robot=name)
     except BaseException:
         for b in out.values():
             b.close()

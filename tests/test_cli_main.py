@@ -75,6 +75,45 @@ def test_help_lists_every_command_without_importing_any() -> None:
         assert f"  {name} " in out and summary in " ".join(out.split())
 
 
+HEAVY = ("numpy", "scipy", "numba", "ompl", "fcl", "trimesh", "yourdfpy", "toppra", "viser")
+"""Packages whose import costs a noticeable share of a short run (docs/benchmarks.md)."""
+
+
+def test_help_imports_none_of_the_heavy_packages() -> None:
+    code = (
+        "import sys\n"
+        "from ltlmanip.cli.main import cli\n"
+        "try:\n"
+        "    cli.main(['--help'], standalone_mode=False)\n"
+        "finally:\n"
+        f"    print(sorted(m for m in {HEAVY!r} if m in sys.modules))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_the_console_entry_ends_with_the_exit_code_and_flushed_output(tmp_path) -> None:
+    # main() ends the process itself (atexit handlers run, the interpreter's teardown is
+    # skipped): what it printed and its exit code must still come out, and atexit still runs
+    code = (
+        "import atexit, sys\n"
+        "atexit.register(lambda: print('atexit ran', flush=True))\n"
+        "sys.argv = ['ltlmanip', *sys.argv[1:]]\n"
+        "from ltlmanip.cli.main import main\n"
+        "main()\n"
+    )
+    ok = subprocess.run([sys.executable, "-c", code, "--version"], capture_output=True, text=True)
+    assert ok.returncode == 0 and "ltlmanip" in ok.stdout and "atexit ran" in ok.stdout
+    bad = subprocess.run(
+        [sys.executable, "-c", code, "dfa", str(tmp_path / "missing.ltl")],
+        capture_output=True,
+        text=True,
+    )
+    assert bad.returncode == errors.EXIT_BAD_INPUT and "missing.ltl" in bad.stderr
+
+
 def test_every_command_entry_is_a_click_command() -> None:
     group_ctx = click.Context(cli)
     for name in COMMANDS:

@@ -39,15 +39,25 @@ def test_plan_writes_a_valid_plan_and_refuses_to_overwrite_it(tmp_path, spec):
     again = runner.invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
     assert again.exit_code == EXIT_BAD_INPUT and "--force" in again.output
     assert out.read_bytes() == before
-    # the validate command agrees, as a real subprocess
+    # the validate command agrees, as a real subprocess, without loading numba or scipy
+    # (FK in numpy: the same numbers, without their start-up)
+    code = (
+        "import atexit, sys\n"
+        "heavy = ('numba', 'scipy')\n"
+        "atexit.register(lambda: print(sorted(m for m in heavy if m in sys.modules)))\n"
+        "sys.argv = ['ltlmanip', *sys.argv[1:]]\n"
+        "from ltlmanip.cli.main import main\n"
+        "main()\n"
+    )
     proc = subprocess.run(
-        [sys.executable, "-m", "ltlmanip", "validate", SERVING, spec, str(out)],
+        [sys.executable, "-c", code, "validate", SERVING, spec, str(out)],
         capture_output=True,
         text=True,
         timeout=300,
     )
     assert proc.returncode == EXIT_OK, proc.stderr
     assert "valid" in proc.stdout
+    assert proc.stdout.strip().splitlines()[-1] == "[]", proc.stdout
 
 
 @pytest.mark.slow

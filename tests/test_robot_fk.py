@@ -1,4 +1,5 @@
-"""Compiled FK agrees with yourdfpy and the landed numpy FK; batches agree with single calls;
+"""Compiled FK agrees with yourdfpy and the landed numpy FK, and the numpy engine
+(``compiled=False``) with the compiled one bit for bit; batches agree with single calls;
 Jacobians agree with finite differences."""
 
 import numpy as np
@@ -68,6 +69,28 @@ def test_compiled_fk_equals_the_landed_numpy_fk(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", ROBOTS)
+def test_the_numpy_engine_gives_the_compiled_numbers_bit_for_bit(name, tmp_path):
+    model = kin_robot(name, tmp_path)
+    rng = np.random.default_rng(4)
+    Q = rng.uniform(model.lower - 0.5, model.upper + 0.5, (300, model.n_joints))
+    Q[:7] = np.clip(Q[:7], model.lower, model.upper)
+    Q[0] = model.lower  # the limits exactly, and a row of zeros (sin, cos of 0)
+    Q[1] = model.upper
+    Q[2] = 0.0
+    F = frames_batch(model, Q)
+    assert frames_batch(model, Q, compiled=False).tobytes() == F.tobytes()
+    for link in (None, *sorted(model.link_frame)):
+        P = link_poses_batch(model, Q, link)
+        assert link_poses_batch(model, Q, link, compiled=False).tobytes() == P.tobytes(), link
+    for q in Q[:40]:
+        assert frames(model, q, compiled=False).tobytes() == frames(model, q).tobytes()
+        assert link_pose(model, q, compiled=False).tobytes() == link_pose(model, q).tobytes()
+    ours = all_link_poses(model, Q[5], compiled=False)
+    assert all(np.array_equal(T, ours[k]) for k, T in all_link_poses(model, Q[5]).items())
+    assert frames_batch(model, Q[:0], compiled=False).shape == (0, len(model.A), 4, 4)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
 def test_jacobians_equal_finite_differences_and_batch_equals_single(name, tmp_path):
     model = kin_robot(name, tmp_path)
     rng = np.random.default_rng(3)
@@ -95,3 +118,5 @@ def test_wrong_number_of_joint_values_is_refused():
         frames(model, [0.0] * 6)
     with pytest.raises(ValueError, match="expected a batch of 7"):
         frames_batch(model, np.zeros((3, 8)))
+    with pytest.raises(ValueError, match="expected 7 joint values"):
+        link_pose(model, [0.0] * 8, compiled=False)

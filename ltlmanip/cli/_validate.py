@@ -45,7 +45,9 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
 
         several = len(problem.scene.robots) > 1
         acting = tuple(plan.robots) if several else None
-        checkers = open_backends(problem, PlanOptions(robots=acting))
+        # FK in numpy: the same numbers as the planner's compiled kernels, without loading
+        # numba, which would take most of this process's time (docs/benchmarks.md)
+        checkers = open_backends(problem, PlanOptions(robots=acting), compiled=False)
     try:
         report = validate_plan(
             problem.scene, problem.dfa, plan, checkers or None, formula=problem.formula

@@ -8,10 +8,14 @@ adding its ``"name": ("module:function", "one line of help")`` entry to
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import importlib
 import logging
 import os
 import sys
+import threading
+from typing import NoReturn
 
 import click
 
@@ -87,24 +91,30 @@ def cli() -> None:
 
 
 def main() -> None:
-    """Console-script entry: run the group, map ltlmanip errors to exit codes."""
+    """Console-script entry: run the group, map ltlmanip errors to exit codes, end the
+    process (see :func:`_end`)."""
+    _end(_run())
+
+
+def _run() -> int:
+    """Run the group on ``sys.argv``; the exit code."""
     try:
         code = cli.main(standalone_mode=False)  # returns the code of a ctx.exit(code)
-        sys.exit(code if isinstance(code, int) else 0)
+        return code if isinstance(code, int) else 0
     except LtlManipError as err:
         click.echo(f"error: {err}", err=True)
-        sys.exit(err.exit_code)
+        return err.exit_code
     except click.exceptions.Abort:
         click.echo("interrupted", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+        return EXIT_INTERRUPTED
     except click.ClickException as err:
         err.show()
-        sys.exit(err.exit_code)
+        return err.exit_code
     except click.exceptions.Exit as err:
-        sys.exit(err.exit_code)
+        return err.exit_code
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+        return EXIT_INTERRUPTED
     except Exception as err:  # a bug, not a user mistake: say so, briefly
         logging.getLogger("ltlmanip").debug("internal error", exc_info=True)
         click.echo(
@@ -114,7 +124,25 @@ def main() -> None:
         )
         if os.environ.get("LTLMANIP_DEBUG"):
             raise
-        sys.exit(EXIT_INTERNAL)
+        return EXIT_INTERNAL
+
+
+def _end(code: int) -> NoReturn:
+    """Exit with ``code``, skipping the interpreter's teardown when no other thread runs.
+
+    The atexit handlers still run (closing backends, removing temporary files, flushing
+    logs) and the standard streams are flushed; what is skipped is the garbage collection
+    over every remaining object, which with numba loaded takes a noticeable part of a
+    short ``plan`` (docs/benchmarks.md), and OMPL's bindings' check that nothing leaked.
+    Other threads (a viewer's server) get the ordinary exit, which waits for them.
+    """
+    if threading.active_count() > 1:
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say there
+            stream.flush()
+    os._exit(code)
 
 
 if __name__ == "__main__":

@@ -34,6 +34,8 @@ class StateChecker:
     ):
         m = world.model
         self.world, self.state, self.allow, self.model = world, state, allow, m
+        self.compiled = world.compiled
+        """FK by the compiled kernels, or (False) by numpy: the world's choice."""
         self.margin = float(margin)
         self.objs = world.link_objects()
         self.idx = np.array([s.frame for s in m.shapes], dtype=int)
@@ -82,11 +84,11 @@ class StateChecker:
         """True if configuration ``q`` is within limits and collision-free."""
         if not self.model.within_limits(q):
             return False
-        return self._valid_frames(frames(self.model, q))
+        return self._valid_frames(frames(self.model, q, compiled=self.compiled))
 
     def valid_in_bounds(self, q) -> bool:
         """:meth:`valid` for a ``q`` known to be within limits (the planner's samples)."""
-        return self._valid_frames(frames(self.model, q))
+        return self._valid_frames(frames(self.model, q, compiled=self.compiled))
 
     def _valid_frames(self, F: np.ndarray) -> bool:
         """Collision-free with the frames ``F`` of one configuration (shape (n_frames, 4, 4))."""
@@ -122,7 +124,7 @@ class StateChecker:
             ~np.all((self.model.lower - 1e-9 <= Q) & (self.model.upper + 1e-9 >= Q), axis=1)
         )
         limit = int(bad[0]) if len(bad) else len(Q)
-        F = frames_batch(self.model, Q[:limit])
+        F = frames_batch(self.model, Q[:limit], compiled=self.compiled)
         Fs = F[:, self.idx]
         C = np.einsum("mkij,kj->mki", Fs[..., :3, :3], self.consts[:, :3, 3]) + Fs[..., :3, 3]
         h = None
@@ -240,7 +242,7 @@ class StateChecker:
         for j, name in enumerate(m.joint_names):
             if not m.lower[j] - 1e-9 <= q[j] <= m.upper[j] + 1e-9:
                 return f"joint {name} = {q[j]:.4f} outside [{m.lower[j]:.4f}, {m.upper[j]:.4f}]"
-        F = frames(m, q)
+        F = frames(m, q, compiled=self.compiled)
         P = F[self.idx] @ self.consts
         for o, T in zip(self.objs, P, strict=True):
             o.setRotation(T[:3, :3])

@@ -113,7 +113,7 @@ class SphereChecker(StateChecker):
         limit = int(bad[0]) if len(bad) else len(Q)
         if limit == 0:
             return 0
-        F = frames_batch(self.model, Q[:limit])
+        F = frames_batch(self.model, Q[:limit], compiled=self.compiled)
         rows = self.candidates(F)
         for i in sorted(set().union(*rows)):
             self.narrow += 1

@@ -77,11 +77,14 @@ class RobotPairChecker:
         margin: float = 0.0,
         *,
         fitted: bool = False,
+        compiled: bool = True,
     ):
         self.a, self.b = _Side(*a), _Side(*b)
         self.margin = float(margin)
         self.fitted = fitted
         """Whether the covering spheres refine the bounding spheres' broad phase."""
+        self.compiled = compiled
+        """FK by the compiled kernels, or (False) by numpy (see :mod:`ltlmanip.robot._fk`)."""
         self.reach2 = (self.a.radius[:, None] + self.b.radius[None] + self.margin) ** 2
         """Squared distance of two part origins below which the pair may meet. Shape: (nA, nB)."""
         self._request, self._result = fcl.CollisionRequest(), fcl.CollisionResult()
@@ -99,8 +102,7 @@ class RobotPairChecker:
         if len(QA) != len(QB):
             raise ValueError(f"{len(QA)} samples of one robot against {len(QB)} of the other")
         for s in range(0, len(QA), CHUNK):
-            FA = frames_batch(self.a.model, QA[s : s + CHUNK])
-            FB = frames_batch(self.b.model, QB[s : s + CHUNK])
+            FA, FB = self._frames(QA[s : s + CHUNK], QB[s : s + CHUNK])
             self.samples += len(FA)
             i, ja, jb = self._candidates(FA, FB)
             if len(i) == 0:
@@ -122,8 +124,7 @@ class RobotPairChecker:
             raise ValueError(f"{len(QA)} samples of one robot against {len(QB)} of the other")
         out = np.zeros(len(QA), dtype=bool)
         for s in range(0, len(QA), CHUNK):
-            FA = frames_batch(self.a.model, QA[s : s + CHUNK])
-            FB = frames_batch(self.b.model, QB[s : s + CHUNK])
+            FA, FB = self._frames(QA[s : s + CHUNK], QB[s : s + CHUNK])
             self.samples += len(FA)
             i, ja, jb = self._candidates(FA, FB)
             cuts = np.flatnonzero(np.diff(i)) + 1
@@ -132,6 +133,11 @@ class RobotPairChecker:
                 self.narrow += 1
                 out[s + k] = self._meet(FA[k], FB[k], ja[rows].tolist(), jb[rows].tolist())
         return out
+
+    def _frames(self, QA, QB) -> tuple[np.ndarray, np.ndarray]:
+        """Both robots' frames for a chunk of samples."""
+        a, b, c = self.a.model, self.b.model, self.compiled
+        return frames_batch(a, QA, compiled=c), frames_batch(b, QB, compiled=c)
 
     def _candidates(self, FA: np.ndarray, FB: np.ndarray):
         """(sample, part of A, part of B) of every pair the spheres cannot clear, sample
@@ -181,7 +187,8 @@ class RobotPairChecker:
 
     def _first_pair(self, qa, qb) -> tuple[str, str, str] | None:
         """(part of A, part of B, how they meet) of the first pair that meets, or None."""
-        FA, FB = frames(self.a.model, qa), frames(self.b.model, qb)
+        c = self.compiled
+        FA, FB = frames(self.a.model, qa, compiled=c), frames(self.b.model, qb, compiled=c)
         for x in range(len(self.a.objs)):
             for y in range(len(self.b.objs)):
                 oa, ob = self.a.put(x, FA), self.b.put(y, FB)

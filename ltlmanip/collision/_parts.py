@@ -137,7 +137,7 @@ def held_part(
 
 def posed_bodies(model: RobotModel, parts: tuple[RobotPart, ...], config) -> tuple[Body, ...]:
     """Static bodies of ``parts`` with the robot standing still at ``config``."""
-    F = frames(model, config)
+    F = frames(model, config, compiled=False)  # once per parked robot: no numba
     bodies = []
     for p in parts:
         T = F[p.frame] @ p.T_frame_part

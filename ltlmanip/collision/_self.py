@@ -59,7 +59,7 @@ def sample_contacts(model: RobotModel, n: int, seed: int = 0) -> dict[frozenset[
     """For every pair of links with geometry, in how many of ``n`` samples they touch."""
     rng = np.random.default_rng(seed)
     Q = rng.uniform(model.lower, model.upper, size=(n, model.n_joints))
-    F = frames_batch(model, Q)
+    F = frames_batch(model, Q, compiled=False)  # once per robot (then cached): no numba
     links = sorted({s.link for s in model.shapes})
     objs: dict[str, list[tuple[LinkShape, fcl.CollisionGeometry]]] = {lk: [] for lk in links}
     for s in model.shapes:

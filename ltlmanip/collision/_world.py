@@ -76,8 +76,13 @@ class CollisionWorld:
         name: str = SOLE_ROBOT,
         others: Mapping[str, RobotModel] | None = None,
         parked: tuple[Parked, ...] = (),
+        compiled: bool = True,
     ):
         self.scene, self.model, self.name = scene, model, name
+        self.compiled = compiled
+        """Whether the checkers handed out compute FK with the compiled kernels (numba,
+        loaded at their first call) or with numpy (the same numbers, no numba start-up,
+        slower per call; see :mod:`ltlmanip.robot._fk`)."""
         """The scene, the model of the robot checked, and that robot's name."""
         self.clearance = float(clearance)
         """Default margin (m) of the checkers handed out for free motion (see
@@ -299,6 +304,7 @@ class CollisionWorld:
                 (self.others[other], self.robot_parts(other, held_other)),
                 margin,
                 fitted=not reference,
+                compiled=self.compiled,
             )
         return self._pairs[key]
 

@@ -23,7 +23,7 @@ from ltlmanip.motion._robots import (
     robot_key,
     scene_where,
 )
-from ltlmanip.robot import link_pose, load_robot_spec, solve_ik
+from ltlmanip.robot import link_pose, link_poses_batch, load_robot_spec, solve_ik
 from ltlmanip.scene import RobotSpec, Scene
 from ltlmanip.world import (
     Config,
@@ -62,6 +62,7 @@ def build_backend(
     planner: str = "KPIECE1",
     seed: int = 0,
     clearance: float | None = None,
+    compiled: bool = True,
 ) -> OmplBackend:
     """Load the scene's robots and geometry; raise :class:`RobotError` if it is unusable.
 
@@ -69,10 +70,17 @@ def build_backend(
     are obstacles wherever a world state's ``others`` put them, and the robots of
     ``parked`` (name -> configuration, or ``"start"``: every other robot at its start)
     stand still in every check. ``clearance`` (metres) overrides the scene's
-    ``[planner] clearance``.
+    ``[planner] clearance``. ``compiled`` False computes the checks' FK with numpy (the
+    same numbers, without numba's start-up; for a backend that only validates).
     """
     return OmplBackend(
-        scene, robot=robot, parked=parked, planner=planner, seed=seed, clearance=clearance
+        scene,
+        robot=robot,
+        parked=parked,
+        planner=planner,
+        seed=seed,
+        clearance=clearance,
+        compiled=compiled,
     )
 
 
@@ -97,6 +105,7 @@ class OmplBackend:
         seed: int = 0,
         clearance: float | None = None,
         edge_step: float = EDGE_STEP,
+        compiled: bool = True,
     ):
         if planner not in PLANNERS:
             raise UnknownNameError("planner", planner, PLANNERS)
@@ -132,6 +141,7 @@ class OmplBackend:
             name=spec.name,
             others=others,
             parked=self.parked,
+            compiled=compiled,
         )
         initial = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
         checker = self.world.checker(initial)
@@ -146,6 +156,7 @@ class OmplBackend:
         self._queries: dict[tuple, OmplQuery] = {}
         self._solved: dict[tuple, MotionResult] = {}
         self._vias: tuple[Config, ...] | None = None
+        self._built = 0  # OMPL queries built since the last garbage collection
         _open.add(self)
 
     @property
@@ -305,6 +316,7 @@ class OmplBackend:
 
     def _query(self, checker, start, goal, planner: str, resolution: float | None = None):
         m = self.model
+        self._built += 1
         dims = 3 if not m.revolute[0] else 2
         return OmplQuery(
             m.lower,
@@ -341,6 +353,7 @@ class OmplBackend:
                 return tuple(path), spent, ""
             if attempt == REPAIRS:
                 break
+            self._built += 1
             out = plan_once(
                 self.model.lower,
                 self.model.upper,
@@ -441,13 +454,18 @@ class OmplBackend:
         return self.world.check_counts()
 
     def ee_pose(self, config: Config) -> Pose:
-        return pose_from_matrix(link_pose(self.model, config))
+        return pose_from_matrix(link_pose(self.model, config, compiled=self.world.compiled))
+
+    def ee_poses(self, configs) -> np.ndarray:
+        return link_poses_batch(self.model, configs, compiled=self.world.compiled)
 
     def close(self) -> None:
         for q in self._queries.values():
             q.close(collect=False)
         self._queries.clear()
-        gc.collect()  # once for every query this backend dropped
+        if self._built:  # a full collection takes a while (numba's objects): only if needed
+            gc.collect()  # once for every query this backend dropped
+            self._built = 0
         _open.discard(self)
 
     def __enter__(self) -> OmplBackend:

@@ -395,13 +395,13 @@ class _Replay:
         assert self.checker is not None
         T_object_gripper = self.scene.object(obj).grasp_named(grasp).pose.matrix()
         target = self.scene.location(loc).pose.matrix() @ T_object_gripper
-        best = (math.inf, math.inf, 0)
-        for i, q in enumerate(positions):
-            pose = self.checker.ee_pose(q).matrix()
-            dist = float(np.linalg.norm(pose[:3, 3] - target[:3, 3]))
-            cos = (np.trace(pose[:3, :3].T @ target[:3, :3]) - 1) / 2
-            best = min(best, (dist, math.acos(max(-1.0, min(1.0, cos))), i))
-        return best[2], best[0], best[1]
+        poses = self.checker.ee_poses(np.asarray(positions, dtype=float))
+        dist = np.linalg.norm(poses[:, :3, 3] - target[:3, 3], axis=1)
+        cos = (np.einsum("mij,ij->m", poses[:, :3, :3], target[:3, :3]) - 1) / 2
+        angle = np.arccos(np.clip(cos, -1.0, 1.0))
+        rows = zip(dist.tolist(), angle.tolist(), range(len(dist)), strict=True)
+        d, a, i = min(rows, default=(math.inf, math.inf, 0))
+        return i, d, a
 
 
 def validate_plan(

@@ -1,12 +1,18 @@
-"""Forward kinematics and Jacobians over a :class:`RobotModel`, by the compiled kernels.
+"""Forward kinematics and Jacobians over a :class:`RobotModel`.
 
-Scalar and batched calls run the same kernel, so a batch equals its rows
-computed one at a time. numba is imported at the first call, not with the
-package (loading a URDF or resolving a mesh does not need it).
+Two engines compute the same numbers, bit for bit (``tests/test_robot_fk.py`` holds them
+equal): the compiled kernels of :mod:`ltlmanip.robot._kernels` (numba, imported at their
+first call; loading them costs a process a noticeable start-up, see docs/benchmarks.md),
+and numpy, which does every product of the kernel in the kernel's order and takes
+``sin``/``cos`` from :mod:`math`, as the kernel does. ``compiled=False`` picks numpy: no
+start-up, but slower per call; for a process that only checks a few batches (``validate``).
+Jacobians are compiled only. Scalar and batched calls run the same code, so a batch equals
+its rows computed one at a time.
 """
 
 from __future__ import annotations
 
+import math
 import types
 
 import numpy as np
@@ -40,27 +46,70 @@ def _batch(model: RobotModel, Q) -> np.ndarray:
     return Q
 
 
-def frames(model: RobotModel, q) -> np.ndarray:
+def _numpy_frames(model: RobotModel, Q: np.ndarray) -> np.ndarray:
+    """:func:`frames_batch` in numpy (see the module). Shape: (batch, n_frames, 4, 4).
+
+    The batch is the last axis while the chain is walked (contiguous rows); every entry
+    is summed as the kernel sums it, ``0.0 + p0 m0 + p1 m1 + p2 m2 + p3 m3`` (``@`` may go
+    through BLAS, in another order).
+    """
+    meta, coef, A = model.kin
+    b, n = Q.shape[0], meta.shape[0]
+    V = coef[1:, 0, None] * Q.T[meta[1:, 1]] + coef[1:, 1, None]  # joint values, (n - 1, b)
+    flat = V.ravel().tolist()
+    sin = np.fromiter(map(math.sin, flat), float, len(flat)).reshape(V.shape)
+    cos = np.fromiter(map(math.cos, flat), float, len(flat)).reshape(V.shape)
+    prismatic = meta[1:, 2, None].astype(bool)
+    f1 = np.where(prismatic, V, sin)[:, None, None]
+    f2 = np.where(prismatic, 0.0, 1.0 - cos)[:, None, None]
+    J = A[1:, 0, :, :, None] + f1 * A[1:, 1, :, :, None] + f2 * A[1:, 2, :, :, None]
+    T = np.empty((n, 4, 4, b))
+    T[0] = A[0, 0][:, :, None]
+    T[1:, 3] = np.array([0.0, 0.0, 0.0, 1.0])[:, None]
+    for k in range(1, n):
+        P, M = T[meta[k, 0], :3], J[k - 1]
+        s = 0.0 + P[:, 0, None] * M[None, 0]
+        for m in range(1, 4):
+            s += P[:, m, None] * M[None, m]
+        T[k, :3] = s
+    return np.ascontiguousarray(T.transpose(3, 0, 1, 2))
+
+
+def frames(model: RobotModel, q, *, compiled: bool = True) -> np.ndarray:
     """``T_world_frame`` of every moving frame for one configuration. Shape: (n_frames, 4, 4)."""
+    q = _config(model, q)
+    if not compiled:
+        return _numpy_frames(model, q[None])[0]
     kin = model.kin
     T = np.empty((kin[0].shape[0], 4, 4))
-    kernels().fk_into(_config(model, q), *kin, T)
+    kernels().fk_into(q, *kin, T)
     return T
 
 
-def frames_batch(model: RobotModel, Q) -> np.ndarray:
+def frames_batch(model: RobotModel, Q, *, compiled: bool = True) -> np.ndarray:
     """``T_world_frame`` for a batch of configurations. Shape: (batch, n_frames, 4, 4)."""
-    return kernels().fk_batch(_batch(model, Q), *model.kin)
+    Q = _batch(model, Q)
+    return kernels().fk_batch(Q, *model.kin) if compiled else _numpy_frames(model, Q)
 
 
-def link_pose(model: RobotModel, q, link: str | None = None) -> np.ndarray:
+def link_pose(model: RobotModel, q, link: str | None = None, *, compiled: bool = True):
     """``T_world_link`` for one configuration (default: the end effector). Shape: (4, 4)."""
-    return kernels().link_poses(_config(model, q)[None], *model.kin, *model.link_target(link))[0]
+    return link_poses_batch(model, _config(model, q)[None], link, compiled=compiled)[0]
 
 
-def link_poses_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray:
+def link_poses_batch(
+    model: RobotModel, Q, link: str | None = None, *, compiled: bool = True
+) -> np.ndarray:
     """``T_world_link`` for a batch. Shape: (batch, 4, 4)."""
-    return kernels().link_poses(_batch(model, Q), *model.kin, *model.link_target(link))
+    Q = _batch(model, Q)
+    frame, T_fl = model.link_target(link)
+    if compiled:
+        return kernels().link_poses(Q, *model.kin, frame, T_fl)
+    F = _numpy_frames(model, Q)[:, frame]
+    s = 0.0 + F[:, :, 0, None] * T_fl[0]  # summed as the kernel sums (see _numpy_frames)
+    for m in range(1, 4):
+        s += F[:, :, m, None] * T_fl[m]
+    return s
 
 
 def jacobian(model: RobotModel, q, link: str | None = None) -> np.ndarray:
@@ -77,7 +126,7 @@ def jacobians_batch(model: RobotModel, Q, link: str | None = None) -> np.ndarray
     return kernels().jacobians(_batch(model, Q), *model.kin, *model.link_target(link))
 
 
-def all_link_poses(model: RobotModel, q) -> dict[str, np.ndarray]:
+def all_link_poses(model: RobotModel, q, *, compiled: bool = True) -> dict[str, np.ndarray]:
     """``T_world_link`` of every link for one configuration."""
-    F = frames(model, q)
+    F = frames(model, q, compiled=compiled)
     return {name: F[f] @ T for name, (f, T) in model.link_frame.items()}

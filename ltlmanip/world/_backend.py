@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from ltlmanip.geometry import Pose
 from ltlmanip.world._state import Config, WorldState
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class PreimageStatus(enum.Enum):
@@ -124,6 +127,11 @@ class MotionBackend(Protocol):
 
     def ee_pose(self, config: Config) -> Pose:
         """``T_world_ee`` of the end-effector link at ``config`` (forward kinematics)."""
+        ...
+
+    def ee_poses(self, configs) -> np.ndarray:
+        """``T_world_ee`` at each row of ``configs`` (shape (m, n_joints)), in one batch.
+        Shape: (m, 4, 4)."""
         ...
 
     def grasps(self, obj: str) -> tuple[str, ...]:
