@@ -1,5 +1,9 @@
 """The compiled kernels directly: the rotation vector the IK descends on, and the descent's
-limits handling (the FK and Jacobian kernels are tested through ``test_robot_fk``)."""
+limits handling (the FK and Jacobian kernels are tested through ``test_robot_fk``); and
+the kernels where numba has nowhere to cache them."""
+
+import json
+import os
 
 import numpy as np
 import pytest
@@ -54,3 +58,36 @@ def test_descent_stays_within_the_limits_and_reports_its_true_error():
     )
     assert np.all(q >= lo) and np.all(q <= hi)
     assert perr > POS_TOL or rerr > ROT_TOL
+
+
+@pytest.mark.slow
+def test_kernels_compile_for_the_run_when_numba_has_nowhere_to_cache_them(tmp_path):
+    """A read-only install and an unwritable home: a warning, then the same numbers."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import ltlmanip
+
+    site = tmp_path / "site"
+    shutil.copytree(
+        Path(ltlmanip.__file__).parent, site / "ltlmanip", ignore=shutil.ignore_patterns("*.py[co]")
+    )
+    shutil.rmtree(site / "ltlmanip" / "robot" / "__pycache__", ignore_errors=True)
+    (site / "ltlmanip" / "robot" / "__pycache__").write_text("")  # numba cannot write here
+    (tmp_path / "home").write_text("")  # nor under $HOME/.cache
+    code = (
+        "from ltlmanip.robot import link_pose, load_robot\n"
+        f"m = load_robot({str(PANDA)!r}, ee_link='panda_tcp', joints={JOINTS!r})\n"
+        f"print(link_pose(m, {list(START)!r}).tolist())\n"
+    )
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "XDG_"))}
+    env.update(PYTHONPATH=str(site), HOME=str(tmp_path / "home" / "nowhere"))
+    proc = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "NUMBA_CACHE_DIR" in proc.stderr
+    model = load_robot(PANDA, ee_link="panda_tcp", joints=JOINTS)
+    assert np.array(json.loads(proc.stdout)).tolist() == link_pose(model, START).tolist()

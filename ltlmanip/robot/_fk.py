@@ -12,24 +12,61 @@ its rows computed one at a time.
 
 from __future__ import annotations
 
+import logging
 import math
 import types
+from pathlib import Path
 
 import numpy as np
 
 from ltlmanip.robot._model import RobotModel
 
+log = logging.getLogger(__name__)
 _loaded: types.ModuleType | None = None
 
 
 def kernels() -> types.ModuleType:
-    """:mod:`ltlmanip.robot._kernels`, imported (with numba) on first use."""
+    """:mod:`ltlmanip.robot._kernels`, imported (with numba) on first use.
+
+    numba caches the compiled kernels beside the module, or where that is read-only in
+    the user's cache directory (or ``$NUMBA_CACHE_DIR``), so only a process's first run
+    after an install compiles them. Where none of these is writable, numba refuses to
+    import them; they are then cached in a scratch directory for this process alone
+    (compiled again by every run, with a warning).
+    """
     global _loaded
     if _loaded is None:
-        from ltlmanip.robot import _kernels
-
+        try:
+            from ltlmanip.robot import _kernels
+        except RuntimeError as err:
+            if "no locator available" not in str(err):
+                raise
+            _kernels = _kernels_cached_in_scratch()
         _loaded = _kernels
     return _loaded
+
+
+def _kernels_cached_in_scratch() -> types.ModuleType:
+    """Import the kernels with numba's cache in a scratch directory removed at exit."""
+    import atexit
+    import shutil
+    import tempfile
+
+    import numba
+
+    scratch = tempfile.mkdtemp(prefix="ltlmanip-numba-")
+    atexit.register(shutil.rmtree, scratch, ignore_errors=True)
+    log.warning(
+        "numba has nowhere to cache the compiled kinematics kernels (neither %s nor the "
+        "user cache directory is writable): compiling them for this run alone, a few "
+        "seconds; set NUMBA_CACHE_DIR to a writable directory to compile them once",
+        Path(__file__).parent / "__pycache__",
+    )
+    # numba.config's settings are read from the environment at import, so mypy sees none
+    numba.config.CACHE_DIR = scratch  # type: ignore[attr-defined]
+    from ltlmanip.robot import _kernels
+
+    return _kernels
 
 
 def _config(model: RobotModel, q) -> np.ndarray:
