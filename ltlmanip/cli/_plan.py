@@ -9,6 +9,7 @@ import click
 
 from ltlmanip._output import check_output
 from ltlmanip.abstraction import ABSTRACTIONS
+from ltlmanip.cli._lifetime import long_lived
 from ltlmanip.errors import (
     PlanInvalidError,
     PlanningTimeoutError,
@@ -202,7 +203,8 @@ def plan(
     )
     # One backend per robot (robot, collision world, pre-image cache) serves planning and
     # the validation after it; the validator rebuilds every world from its own replay.
-    backend = open_backends(problem, options)
+    with long_lived():  # the backends load numba's kernels: a million objects for good
+        backend = open_backends(problem, options)
     try:
         reporter = _Reporter(quiet=quiet, verbose=verbose)
         try:

@@ -8,18 +8,14 @@ adding its ``"name": ("module:function", "one line of help")`` entry to
 
 from __future__ import annotations
 
-import atexit
-import contextlib
 import importlib
 import logging
 import os
-import sys
-import threading
-from typing import NoReturn
 
 import click
 
 from ltlmanip import __version__
+from ltlmanip.cli._lifetime import end
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -92,8 +88,8 @@ def cli() -> None:
 
 def main() -> None:
     """Console-script entry: run the group, map ltlmanip errors to exit codes, end the
-    process (see :func:`_end`)."""
-    _end(_run())
+    process (see :func:`ltlmanip.cli._lifetime.end`)."""
+    end(_run())
 
 
 def _run() -> int:
@@ -125,24 +121,6 @@ def _run() -> int:
         if os.environ.get("LTLMANIP_DEBUG"):
             raise
         return EXIT_INTERNAL
-
-
-def _end(code: int) -> NoReturn:
-    """Exit with ``code``, skipping the interpreter's teardown when no other thread runs.
-
-    The atexit handlers still run (closing backends, removing temporary files, flushing
-    logs) and the standard streams are flushed; what is skipped is the garbage collection
-    over every remaining object, which with numba loaded takes a noticeable part of a
-    short ``plan`` (docs/benchmarks.md), and OMPL's bindings' check that nothing leaked.
-    Other threads (a viewer's server) get the ordinary exit, which waits for them.
-    """
-    if threading.active_count() > 1:
-        sys.exit(code)
-    atexit._run_exitfuncs()
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say there
-            stream.flush()
-    os._exit(code)
 
 
 if __name__ == "__main__":

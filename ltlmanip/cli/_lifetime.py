@@ -1,0 +1,54 @@
+"""The ``ltlmanip`` process's housekeeping around the garbage collector and its exit.
+
+Loading numba's kernels builds about a million long-lived objects (its typing and
+lowering registries), none of them garbage. Python's collector would walk all of them at
+every full collection, a few times while they are built and again at the interpreter's
+teardown, a noticeable share of a short ``plan`` (docs/benchmarks.md). The CLI owns its
+process, so it decides: no collection while the long-lived state is built
+(:func:`long_lived`), that state frozen out of later collections, and an exit that
+skips the teardown (:func:`end`). The library itself never touches the collector.
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import gc
+import os
+import sys
+import threading
+from collections.abc import Iterator
+from typing import NoReturn
+
+
+@contextlib.contextmanager
+def long_lived() -> Iterator[None]:
+    """No garbage collection inside the block; what exists after it is frozen (kept out
+    of every later collection, as state that lives until the process ends)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if was:
+            gc.enable()
+
+
+def end(code: int) -> NoReturn:
+    """Exit with ``code``, skipping the interpreter's teardown when no other thread runs.
+
+    The atexit handlers still run (closing backends, removing temporary files, flushing
+    logs) and the standard streams are flushed; what is skipped is the garbage
+    collection over every remaining object (and OMPL's bindings' count of what it
+    left). Other threads (a viewer's server) get the ordinary exit, which waits for
+    them, with the frozen objects given back to the collector first.
+    """
+    if threading.active_count() > 1:
+        gc.unfreeze()
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say there
+            stream.flush()
+    os._exit(code)
