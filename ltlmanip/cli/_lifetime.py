@@ -42,9 +42,11 @@ def end(code: int) -> NoReturn:
     logs) and the standard streams are flushed; what is skipped is the garbage
     collection over every remaining object (and OMPL's bindings' count of what it
     left). Other threads (a viewer's server) get the ordinary exit, which waits for
-    them, with the frozen objects given back to the collector first.
+    them, with the frozen objects given back to the collector first; so does a process
+    under a profiler or debugger (``python -m cProfile -o ...`` writes its file after
+    the program returns).
     """
-    if threading.active_count() > 1:
+    if threading.active_count() > 1 or sys.getprofile() or sys.gettrace():
         gc.unfreeze()
         sys.exit(code)
     atexit._run_exitfuncs()

@@ -148,7 +148,7 @@ def _trajectory_from_dict(doc: dict) -> Trajectory:
 def _config(values, names: tuple[str, ...]) -> tuple[float, ...]:
     if len(values) != len(names):
         raise ValueError(f"a trajectory point has {len(values)} values for {len(names)} joints")
-    return tuple(float(v) for v in values)
+    return tuple(map(float, values))
 
 
 def load_plan(path: str | Path) -> Plan:

@@ -3,8 +3,8 @@
 Two engines compute the same numbers, bit for bit (``tests/test_robot_fk.py`` holds them
 equal): the compiled kernels of :mod:`ltlmanip.robot._kernels` (numba, imported at their
 first call; loading them costs a process a noticeable start-up, see docs/benchmarks.md),
-and numpy, which does every product of the kernel in the kernel's order and takes
-``sin``/``cos`` from :mod:`math`, as the kernel does. ``compiled=False`` picks numpy: no
+and numpy, which does every product of the kernel in the kernel's order (numpy's float64
+``sin`` and ``cos`` call the C library's, as the kernels do). ``compiled=False`` picks numpy: no
 start-up, but slower per call; for a process that only checks a few batches (``validate``).
 Jacobians are compiled only. Scalar and batched calls run the same code, so a batch equals
 its rows computed one at a time.
@@ -13,7 +13,6 @@ its rows computed one at a time.
 from __future__ import annotations
 
 import logging
-import math
 import types
 from pathlib import Path
 
@@ -93,12 +92,9 @@ def _numpy_frames(model: RobotModel, Q: np.ndarray) -> np.ndarray:
     meta, coef, A = model.kin
     b, n = Q.shape[0], meta.shape[0]
     V = coef[1:, 0, None] * Q.T[meta[1:, 1]] + coef[1:, 1, None]  # joint values, (n - 1, b)
-    flat = V.ravel().tolist()
-    sin = np.fromiter(map(math.sin, flat), float, len(flat)).reshape(V.shape)
-    cos = np.fromiter(map(math.cos, flat), float, len(flat)).reshape(V.shape)
     prismatic = meta[1:, 2, None].astype(bool)
-    f1 = np.where(prismatic, V, sin)[:, None, None]
-    f2 = np.where(prismatic, 0.0, 1.0 - cos)[:, None, None]
+    f1 = np.where(prismatic, V, np.sin(V))[:, None, None]
+    f2 = np.where(prismatic, 0.0, 1.0 - np.cos(V))[:, None, None]
     J = A[1:, 0, :, :, None] + f1 * A[1:, 1, :, :, None] + f2 * A[1:, 2, :, :, None]
     T = np.empty((n, 4, 4, b))
     T[0] = A[0, 0][:, :, None]
