@@ -59,13 +59,14 @@ def test_docs_table_has_one_row_per_exit_code_with_the_table_s_words() -> None:
 
 
 def test_help_lists_every_command_without_importing_any() -> None:
+    modules = sorted({target.split(":")[0] for target, _ in COMMANDS.values()})
     code = (
         "import sys\n"
         "from ltlmanip.cli.main import cli\n"
         "try:\n"
         "    cli.main(['--help'], standalone_mode=False)\n"
         "finally:\n"
-        "    print(sorted(m for m in sys.modules if m.startswith('ltlmanip.cli._')))\n"
+        f"    print(sorted(m for m in {modules!r} if m in sys.modules))\n"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import subprocess
 import sys
@@ -35,6 +36,7 @@ def test_plan_writes_a_valid_plan_and_refuses_to_overwrite_it(tmp_path, spec):
     assert doc["format"] == "ltlmanip-plan" and doc["status"] == "complete"
     assert [a["kind"] for a in doc["actions"]] == ["move", "grasp", "hold", "place"]
     assert doc["totals"]["dfa_size"] == 2 and doc["inputs"]["spec_sha256"]
+    assert gc.get_freeze_count() == 0  # only the console program freezes its objects
     before = out.read_bytes()
     again = runner.invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
     assert again.exit_code == EXIT_BAD_INPUT and "--force" in again.output

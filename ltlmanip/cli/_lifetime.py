@@ -6,7 +6,9 @@ every full collection, a few times while they are built and again at the interpr
 teardown, a noticeable share of a short ``plan`` (docs/benchmarks.md). The CLI owns its
 process, so it decides: no collection while the long-lived state is built
 (:func:`long_lived`), that state frozen out of later collections, and an exit that
-skips the teardown (:func:`end`). The library itself never touches the collector.
+skips the teardown (:func:`end`). The library itself never touches the collector, nor
+does a command run in someone else's process (click's ``CliRunner``, a test): only
+:func:`ltlmanip.cli.main.main` marks its run with a :class:`ProcessOwner`.
 """
 
 from __future__ import annotations
@@ -20,11 +22,27 @@ import threading
 from collections.abc import Iterator
 from typing import NoReturn
 
+import click
+
+
+class ProcessOwner:
+    """The root context's ``obj`` of a run of the console program, which owns its process."""
+
+
+def owns_process() -> bool:
+    """Whether the running command is the console program's (see :class:`ProcessOwner`)."""
+    ctx = click.get_current_context(silent=True)
+    return ctx is not None and isinstance(ctx.find_root().obj, ProcessOwner)
+
 
 @contextlib.contextmanager
 def long_lived() -> Iterator[None]:
     """No garbage collection inside the block; what exists after it is frozen (kept out
-    of every later collection, as state that lives until the process ends)."""
+    of every later collection, as state that lives until the process ends). Outside the
+    console program (:func:`owns_process`), the collector is left alone."""
+    if not owns_process():
+        yield
+        return
     was = gc.isenabled()
     gc.disable()
     try:

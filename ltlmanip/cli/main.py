@@ -15,7 +15,7 @@ import os
 import click
 
 from ltlmanip import __version__
-from ltlmanip.cli._lifetime import end
+from ltlmanip.cli._lifetime import ProcessOwner, end
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -95,7 +95,8 @@ def main() -> None:
 def _run() -> int:
     """Run the group on ``sys.argv``; the exit code."""
     try:
-        code = cli.main(standalone_mode=False)  # returns the code of a ctx.exit(code)
+        # returns the code of a ctx.exit(code); the root context's obj marks the run
+        code = cli.main(standalone_mode=False, obj=ProcessOwner())
         return code if isinstance(code, int) else 0
     except LtlManipError as err:
         click.echo(f"error: {err}", err=True)
