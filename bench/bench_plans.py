@@ -36,7 +36,10 @@ USER_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE
 def timed(cmd: list[str], tree: Path) -> tuple[float, int]:
     env = dict(USER_ENV, PYTHONPATH=str(tree))
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
+    # from the output's directory: ``python -m`` puts the current directory first on
+    # sys.path, so run from a checkout it would import that checkout, not ``tree``
+    cwd = Path(cmd[cmd.index("-o") + 1] if "-o" in cmd else cmd[-1]).parent
+    proc = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True, check=False)
     return time.perf_counter() - t0, proc.returncode
 
 

@@ -1,7 +1,7 @@
 """The ``ltlmanip`` process's housekeeping around the garbage collector and its exit.
 
-Loading numba's kernels builds about a million long-lived objects (its typing and
-lowering registries), none of them garbage. Python's collector would walk all of them at
+Loading numba's kernels builds over a hundred thousand long-lived objects (its typing
+and lowering registries), none of them garbage. Python's collector would walk all of them at
 every full collection, a few times while they are built and again at the interpreter's
 teardown, a noticeable share of a short ``plan`` (docs/benchmarks.md). The CLI owns its
 process, so it decides: no collection while the long-lived state is built

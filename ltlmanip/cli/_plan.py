@@ -203,7 +203,7 @@ def plan(
     )
     # One backend per robot (robot, collision world, pre-image cache) serves planning and
     # the validation after it; the validator rebuilds every world from its own replay.
-    with long_lived():  # the backends load numba's kernels: a million objects for good
+    with long_lived():  # the backends load numba's kernels: 10^5 objects, all for good
         backend = open_backends(problem, options)
     try:
         reporter = _Reporter(quiet=quiet, verbose=verbose)
