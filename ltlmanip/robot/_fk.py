@@ -1,13 +1,13 @@
 """Forward kinematics and Jacobians over a :class:`RobotModel`.
 
-Two engines compute the same numbers, bit for bit (``tests/test_robot_fk.py`` holds them
-equal): the compiled kernels of :mod:`ltlmanip.robot._kernels` (numba, imported at their
-first call; loading them costs a process a noticeable start-up, see docs/benchmarks.md),
-and numpy, which does every product of the kernel in the kernel's order (numpy's float64
-``sin`` and ``cos`` call the C library's, as the kernels do). ``compiled=False`` picks numpy: no
-start-up, but slower per call; for a process that only checks a few batches (``validate``).
-Jacobians are compiled only. Scalar and batched calls run the same code, so a batch equals
-its rows computed one at a time.
+Two engines compute the same numbers, bit for bit (``tests/test_robot_fk.py`` holds
+them equal). The compiled kernels of :mod:`ltlmanip.robot._kernels` are the default:
+numba, imported at their first call, which costs a process a noticeable start-up
+(docs/benchmarks.md). ``compiled=False`` runs numpy instead, every product in the
+kernel's order (numpy's float64 ``sin`` and ``cos`` call the C library's, as the kernels
+do): no start-up, slower per call, for a process that only checks a few batches
+(``validate``, the physics replay). Jacobians are compiled only. Scalar and batched
+calls run the same code, so a batch equals its rows computed one at a time.
 """
 
 from __future__ import annotations
@@ -125,7 +125,9 @@ def frames_batch(model: RobotModel, Q, *, compiled: bool = True) -> np.ndarray:
     return kernels().fk_batch(Q, *model.kin) if compiled else _numpy_frames(model, Q)
 
 
-def link_pose(model: RobotModel, q, link: str | None = None, *, compiled: bool = True):
+def link_pose(
+    model: RobotModel, q, link: str | None = None, *, compiled: bool = True
+) -> np.ndarray:
     """``T_world_link`` for one configuration (default: the end effector). Shape: (4, 4)."""
     return link_poses_batch(model, _config(model, q)[None], link, compiled=compiled)[0]
 

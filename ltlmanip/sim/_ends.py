@@ -29,7 +29,7 @@ class Arm:
 
     def ee_end(self) -> np.ndarray:
         """Planned end-effector pose at :attr:`q`. Shape: (4, 4)."""
-        return link_poses_batch(self.fk, self.q[None])[0]
+        return link_poses_batch(self.fk, self.q[None], compiled=False)[0]
 
 
 def object_ends(

@@ -232,7 +232,7 @@ class _Replay:
                 f"{m.moved * 1000:.1f} mm after releasing it "
                 f"(> {self.settings.rest_tolerance * 1000:.1f} mm)"
             )
-        X = link_poses_batch(m.arm.fk, m.Q)[:, :3, 3]
+        X = link_poses_batch(m.arm.fk, m.Q, compiled=False)[:, :3, 3]
         m.arm.q = m.Q[-1]
         return ActionTrack(
             index=m.number,
@@ -265,7 +265,7 @@ class _Replay:
         traj = action.trajectory
         assert traj is not None and action.obj is not None and action.location is not None
         target = self.scene.location(action.location).pose.matrix() @ self.grasp_pose(action)
-        T = link_poses_batch(arm.fk, np.asarray(traj.positions, dtype=float))
+        T = link_poses_batch(arm.fk, np.asarray(traj.positions, dtype=float), compiled=False)
         dist = np.linalg.norm(T[:, :3, 3] - target[:3, 3], axis=1)
         cos = (np.einsum("nij,ij->n", T[:, :3, :3], target[:3, :3]) - 1) / 2
         angle = np.arccos(np.clip(cos, -1.0, 1.0))
