@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import subprocess
 import sys
@@ -35,19 +36,30 @@ def test_plan_writes_a_valid_plan_and_refuses_to_overwrite_it(tmp_path, spec):
     assert doc["format"] == "ltlmanip-plan" and doc["status"] == "complete"
     assert [a["kind"] for a in doc["actions"]] == ["move", "grasp", "hold", "place"]
     assert doc["totals"]["dfa_size"] == 2 and doc["inputs"]["spec_sha256"]
+    assert gc.get_freeze_count() == 0  # only the console program freezes its objects
     before = out.read_bytes()
     again = runner.invoke(cli, ["plan", SERVING, spec, "-o", str(out)])
     assert again.exit_code == EXIT_BAD_INPUT and "--force" in again.output
     assert out.read_bytes() == before
-    # the validate command agrees, as a real subprocess
+    # the validate command agrees, as a real subprocess, without loading numba or scipy
+    # (FK in numpy: the same numbers, without their start-up)
+    code = (
+        "import atexit, sys\n"
+        "heavy = ('numba', 'scipy')\n"
+        "atexit.register(lambda: print(sorted(m for m in heavy if m in sys.modules)))\n"
+        "sys.argv = ['ltlmanip', *sys.argv[1:]]\n"
+        "from ltlmanip.cli.main import main\n"
+        "main()\n"
+    )
     proc = subprocess.run(
-        [sys.executable, "-m", "ltlmanip", "validate", SERVING, spec, str(out)],
+        [sys.executable, "-c", code, "validate", SERVING, spec, str(out)],
         capture_output=True,
         text=True,
         timeout=300,
     )
     assert proc.returncode == EXIT_OK, proc.stderr
     assert "valid" in proc.stdout
+    assert proc.stdout.strip().splitlines()[-1] == "[]", proc.stdout
 
 
 @pytest.mark.slow

@@ -11,11 +11,11 @@ from __future__ import annotations
 import importlib
 import logging
 import os
-import sys
 
 import click
 
 from ltlmanip import __version__
+from ltlmanip.cli._lifetime import ProcessOwner, end
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -87,24 +87,31 @@ def cli() -> None:
 
 
 def main() -> None:
-    """Console-script entry: run the group, map ltlmanip errors to exit codes."""
+    """Console-script entry: run the group, map ltlmanip errors to exit codes, end the
+    process (see :func:`ltlmanip.cli._lifetime.end`)."""
+    end(_run())
+
+
+def _run() -> int:
+    """Run the group on ``sys.argv``; the exit code."""
     try:
-        code = cli.main(standalone_mode=False)  # returns the code of a ctx.exit(code)
-        sys.exit(code if isinstance(code, int) else 0)
+        # returns the code of a ctx.exit(code); the root context's obj marks the run
+        code = cli.main(standalone_mode=False, obj=ProcessOwner())
+        return code if isinstance(code, int) else 0
     except LtlManipError as err:
         click.echo(f"error: {err}", err=True)
-        sys.exit(err.exit_code)
+        return err.exit_code
     except click.exceptions.Abort:
         click.echo("interrupted", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+        return EXIT_INTERRUPTED
     except click.ClickException as err:
         err.show()
-        sys.exit(err.exit_code)
+        return err.exit_code
     except click.exceptions.Exit as err:
-        sys.exit(err.exit_code)
+        return err.exit_code
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+        return EXIT_INTERRUPTED
     except Exception as err:  # a bug, not a user mistake: say so, briefly
         logging.getLogger("ltlmanip").debug("internal error", exc_info=True)
         click.echo(
@@ -114,7 +121,7 @@ def main() -> None:
         )
         if os.environ.get("LTLMANIP_DEBUG"):
             raise
-        sys.exit(EXIT_INTERNAL)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":
