@@ -39,8 +39,10 @@ from ltlmanip.planning._budget import (
 )
 from ltlmanip.planning._expand import Successors, product_step
 from ltlmanip.planning._heuristic import ProductHeuristic
+from ltlmanip.planning._moves import ProductBound
 from ltlmanip.planning._objects import ObjectModel
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
+from ltlmanip.planning._residual import ResidualBound
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
 
@@ -48,9 +50,9 @@ WASTAR_WEIGHT = 2.0
 """Default heuristic weight of ``wastar``: guides cost at most 2x the minimum."""
 RELAXED_CONFIGS = 5_000
 """Bound on (label classes + 1) ** named objects, the relaxed product's configs at most, up
-to which A* uses the relaxed product (:class:`ProductHeuristic`); past it, or for a DFA
-without guards, the per-object bound (:class:`ObjectModel`), whose size does not grow with
-the arrangements. Below it the relaxed product is small and at least as tight."""
+to which A* uses the relaxed product (:class:`ProductHeuristic`); past it the per-object
+bound (:func:`per_object_bound`), whose size does not grow with the arrangements. Below it
+the relaxed product is small and at least as tight."""
 
 
 def relaxed_configs(abstraction: Abstraction) -> int:
@@ -65,14 +67,23 @@ HeuristicChoice = Literal["auto", "relaxed", "objects"]
 """Which heuristic A* uses: chosen by size (:func:`use_objects`), or one forced (tests)."""
 
 
-def use_objects(abstraction: Abstraction, dfa: SteppableDfa, choice: HeuristicChoice) -> bool:
-    """Whether A* takes the per-object bound: forced, or (``auto``) a large relaxed product
-    and a DFA whose guards are known (the minimal ``Dfa``)."""
-    from ltlmanip.automaton import Dfa
-
+def use_objects(abstraction: Abstraction, choice: HeuristicChoice) -> bool:
+    """Whether A* takes the per-object bound: forced, or (``auto``) a large relaxed product."""
     if choice != "auto":
         return choice == "objects"
-    return isinstance(dfa, Dfa) and relaxed_configs(abstraction) > RELAXED_CONFIGS
+    return relaxed_configs(abstraction) > RELAXED_CONFIGS
+
+
+def per_object_bound(abstraction: Abstraction, dfa: SteppableDfa) -> ProductBound:
+    """The per-object bound of this pair, the one place that chooses its source: the minimal
+    DFA's guards (:class:`ObjectModel`) where they are known, else the residual formulas of
+    a lazily stepped DFA's states (:class:`ResidualBound`). Both admissible and consistent;
+    A* and ``gbfs`` both take it."""
+    from ltlmanip.automaton import Dfa
+
+    if isinstance(dfa, Dfa):
+        return ObjectModel(abstraction, dfa)
+    return ResidualBound(abstraction, dfa)  # type: ignore[arg-type]
 
 
 class SharedSearch:
@@ -88,12 +99,12 @@ class SharedSearch:
         self.abstraction = abstraction
         self.dfa = dfa
         self.product = Product(abstraction, dfa)
-        self.objects: ObjectModel | None = None
+        self.objects: ProductBound | None = None
         """The per-object bound, when chosen (:func:`use_objects`), else None."""
         self.heuristic: ProductHeuristic | None = None
         """The relaxed product, when chosen, else None."""
-        if use_objects(abstraction, dfa, choice):
-            self.objects = ObjectModel(abstraction, dfa)  # type: ignore[arg-type]
+        if use_objects(abstraction, choice):
+            self.objects = per_object_bound(abstraction, dfa)
         else:
             self.heuristic = ProductHeuristic(abstraction, dfa, limits)
         self.successors: dict[int, Successors] = {}
@@ -139,7 +150,7 @@ class SearchContext:
         """A*'s heuristic: ``auto`` chooses by size; ``relaxed``/``objects`` force one."""
         self.shared: SharedSearch | None = None
         """The reused state, None until the first search."""
-        self._objects: tuple[ObjectModel, Product] | None = None
+        self._objects: tuple[Abstraction, SteppableDfa, ProductBound, Product] | None = None
         self.searches = 0
         """Searches run with this context."""
 
@@ -153,25 +164,18 @@ class SearchContext:
             shared = self.shared = SharedSearch(abstraction, dfa, limits, self.heuristic)
         return shared
 
-    def objects(self, abstraction: Abstraction, dfa) -> tuple[ObjectModel, Product]:
-        """The per-object model and product of this pair (greedy search), built on first use.
-
-        The model reads the minimal DFA's guards: a spec whose minimal DFA was too large to
-        build (a lazily stepped one) gets :class:`~ltlmanip.errors.SearchMemoryError`.
-        """
-        from ltlmanip.automaton import Dfa
-        from ltlmanip.errors import SearchMemoryError
-
-        if not isinstance(dfa, Dfa):
-            raise SearchMemoryError(
-                "gbfs reads the guards of the spec's minimal DFA, which is past its size "
-                "budget here (it is stepped lazily); use --search astar or dijkstra, which "
-                "step it lazily, or a spec with a smaller automaton"
-            )
+    def objects(self, abstraction: Abstraction, dfa: SteppableDfa) -> tuple[ProductBound, Product]:
+        """The per-object bound (:func:`per_object_bound`) and product of this pair (greedy
+        search), built on first use."""
         found = self._objects
-        if found is None or found[0].abstraction is not abstraction or found[0].dfa is not dfa:
-            found = self._objects = (ObjectModel(abstraction, dfa), Product(abstraction, dfa))
-        return found
+        if found is None or found[0] is not abstraction or found[1] is not dfa:
+            found = self._objects = (
+                abstraction,
+                dfa,
+                per_object_bound(abstraction, dfa),
+                Product(abstraction, dfa),
+            )
+        return found[2], found[3]
 
 
 def astar(

@@ -71,33 +71,24 @@ CubeEdge = tuple[int, int, Needs]
 """(source row, target row, needs of the cube) of a DFA transition between two states."""
 
 
-class CubeNeeds:
-    """The cubes of a guarded DFA's transitions as per-object needs over an abstraction's
-    objects and locations."""
+class NeedTable:
+    """Cubes over an abstraction's propositions as per-object needs, memoised per object."""
 
-    def __init__(self, abstraction: SearchGraph, dfa: GuardedDfa):
-        self.dfa = dfa
+    def __init__(self, abstraction: SearchGraph):
         layout, propositions = abstraction.layout, abstraction.propositions
         owner = {name: i for i, name in enumerate(layout.object_names)}
         self.bits = [0] * len(layout.object_names)
         """Letter bits of each object's propositions."""
         for b, prop in enumerate(propositions):
             self.bits[owner[prop.partition("@")[0]]] |= 1 << b
+        self.index = {p: i for i, p in enumerate(propositions)}
+        """Proposition -> its letter bit."""
         self._masks = layout.masks
-        self._index = {p: i for i, p in enumerate(dfa.propositions)}
         self._memo: dict[tuple[int, int, int], Need | None] = {}
-        self.cubes: dict[int, list[tuple[Needs, int]]] = {}
-        """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
-        for t in dfa.transitions:
-            for cube in t.guard:
-                needs = self.needs(cube)
-                if needs is not None:
-                    self.cubes.setdefault(t.src, []).append((needs, t.dst))
 
-    def needs(self, cube: _Cube) -> Needs | None:
-        """The cube as per-object needs; None if some object can satisfy it nowhere."""
-        pos = sum(1 << self._index[p] for p in cube.pos)
-        neg = sum(1 << self._index[p] for p in cube.neg)
+    def needs(self, pos: int, neg: int) -> Needs | None:
+        """The cube with positive literals ``pos`` and negative ones ``neg`` (letter bit
+        masks) as per-object needs; None if some object can satisfy it nowhere."""
         out = []
         for i, bits in enumerate(self.bits):
             p, q = pos & bits, neg & bits
@@ -115,6 +106,31 @@ class CubeNeeds:
                 return None
             out.append(need)
         return tuple(out)
+
+
+class CubeNeeds:
+    """The cubes of a guarded DFA's transitions as per-object needs over an abstraction's
+    objects and locations."""
+
+    def __init__(self, abstraction: SearchGraph, dfa: GuardedDfa):
+        self.dfa = dfa
+        self._table = NeedTable(abstraction)
+        self.bits = self._table.bits
+        """Letter bits of each object's propositions."""
+        self._index = {p: i for i, p in enumerate(dfa.propositions)}
+        self.cubes: dict[int, list[tuple[Needs, int]]] = {}
+        """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
+        for t in dfa.transitions:
+            for cube in t.guard:
+                needs = self.needs(cube)
+                if needs is not None:
+                    self.cubes.setdefault(t.src, []).append((needs, t.dst))
+
+    def needs(self, cube: _Cube) -> Needs | None:
+        """The cube as per-object needs; None if some object can satisfy it nowhere."""
+        pos = sum(1 << self._index[p] for p in cube.pos)
+        neg = sum(1 << self._index[p] for p in cube.neg)
+        return self._table.needs(pos, neg)
 
     def graph(self) -> tuple[dict[int, int], list[CubeEdge]]:
         """DFA states reachable from the initial one over satisfiable cubes, never through

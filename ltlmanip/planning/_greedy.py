@@ -1,13 +1,15 @@
 """Greedy best-first search over the product: a first guide fast, with a proven cost bound.
 
-``gbfs`` orders the open list by h alone, the per-object bound of
-:meth:`ObjectModel.bound` (ties: smaller g, then generation order), never
-reopens a node, and stops at the first accepting node popped. Ignoring g
-makes it greedy: its guide is not minimal, but the result carries the
-bound at the start (``stats.lower_bound``), so the caller knows how far
-from the minimum it can be at most. Nothing it needs
-grows with the arrangements of the named objects, so it answers specs that
-name many objects, where A*'s relaxed product does not fit.
+``gbfs`` orders the open list by h alone, the per-object bound
+(:func:`~ltlmanip.planning._astar.per_object_bound`: read from the minimal
+DFA's guards, or from a lazily stepped DFA's residual formulas; ties:
+smaller g, then generation order), never reopens a node, and stops at the
+first accepting node popped. Ignoring g makes it greedy: its guide is not
+minimal, but the result carries the bound at the start
+(``stats.lower_bound``), so the caller knows how far from the minimum it
+can be at most. Nothing it needs grows with the arrangements of the named
+objects, nor with the minimal DFA of a lazily stepped spec, so it answers
+specs that name many objects, where A*'s relaxed product does not fit.
 """
 
 from __future__ import annotations
@@ -18,16 +20,15 @@ from time import perf_counter
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import CHECK_EVERY, DEFAULT_MAX_MEMORY, check_search
-from ltlmanip.planning._cubes import GuardedDfa
 from ltlmanip.planning._expand import product_step, successors_of
-from ltlmanip.planning._product import Q_BITS, Q_MASK
+from ltlmanip.planning._product import Q_BITS, Q_MASK, SteppableDfa
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
 
 
 def gbfs(
     abstraction: Abstraction,
-    dfa: GuardedDfa,
+    dfa: SteppableDfa,
     weights: Weights | None = None,
     *,
     deadline: float | None = None,

@@ -1,0 +1,148 @@
+"""The robot's move costs as the per-object bounds see them, and the bound they share.
+
+A proposition ``obj@label`` depends on one object only, so what a spec
+still asks of the world splits into one row per object: the least hold
+moves that carry it from each position to where the spec wants it, and
+whether it must leave each location at least once. :class:`MoveCosts`
+holds the move graph's all-pairs distances under the current weights;
+:func:`object_bound` turns one node's rows into the bound (the formula and
+its proof in ``docs/search.md``, "The bound"). Two models build the rows:
+:class:`~ltlmanip.planning._objects.ObjectModel` from the minimal DFA's
+guards, :class:`~ltlmanip.planning._residual.ResidualBound` from a lazily
+stepped DFA's residual formulas.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Protocol
+
+import numpy as np
+
+from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
+
+INF = math.inf
+
+Row = tuple[int, Sequence[float], Sequence[bool]]
+"""(object index, carry per position, must-leave per location) of one object. Positions:
+resting at location l (index l), held at graph node e (index ``n_loc + e``)."""
+
+
+class ProductBound(Protocol):
+    """An admissible, consistent h of a product node that follows the synergy loop's weights."""
+
+    def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
+        """Take in the weights (only lowered move costs change it); whether it changed."""
+        ...
+
+    def bound(self, node: int, state: int) -> float:
+        """h of product node (abstraction node, DFA state); inf: no accepted continuation."""
+        ...
+
+
+class MoveCosts:
+    """All-pairs move distances of one abstraction under the lowest weights seen."""
+
+    def __init__(self, abstraction: Abstraction):
+        self.abstraction = abstraction
+        lay = abstraction.layout
+        self._node = {name: i for i, name in enumerate(lay.node_names)}
+        self._loc = {name: i for i, name in enumerate(lay.location_names)}
+        self.n_loc = n = len(lay.location_names)
+        """Locations (graph nodes ``0 .. n_loc - 1``; the areas follow)."""
+        self.size = size = len(lay.node_names)
+        """Graph nodes (locations and areas)."""
+        self._cost = np.full((size, size), INF)
+        """Lowest weight seen of a move between two graph nodes (1, or an override below)."""
+        np.fill_diagonal(self._cost, 0.0)
+        if abstraction.moves is Moves.GRAPH:
+            for a, nbs in enumerate(lay.neighbours):
+                self._cost[a, list(nbs)] = 1.0
+        else:  # any location (or the start area) to any other location
+            self._cost[:, :n] = 1.0
+            np.fill_diagonal(self._cost, 0.0)
+        self._seen: dict[tuple[int, int], float] = {}
+        self._carry: dict[frozenset[int], list[float]] = {}
+        self.d: list[list[float]] = []
+        """``d[a][b]``: cheapest moves from graph node a to b under the current weights."""
+        self.step = INF
+        """Least cost between two distinct locations: the least approach to another object."""
+        self._distances()
+
+    def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
+        """Lower move costs to the overrides below them (a solved segment's 0); returns
+        whether the distances changed. Raised weights, inf and bans keep the lower costs."""
+        lowered = False
+        decode = self.abstraction.decode
+        for key, w in overrides.items():
+            if self._seen.get(key) == w:
+                continue
+            self._seen[key] = w
+            a, b = decode(key[0]), decode(key[1])
+            if a.ee == b.ee or a.objects != b.objects:  # not a move
+                continue
+            i, j = self._node[a.ee], self._node[b.ee]
+            if w < self._cost[i, j]:
+                self._cost[i, j] = w
+                lowered = True
+        if lowered:
+            self._distances()
+            self._carry.clear()
+        return lowered
+
+    def _distances(self) -> None:
+        d = self._cost.copy()
+        for k in range(len(d)):  # Floyd-Warshall, one numpy row operation per node
+            np.minimum(d, d[:, k, None] + d[None, k, :], out=d)
+        self.d = d.tolist()
+        n = self.n_loc
+        off = d[:n, :n] + np.diag(np.full(n, INF))
+        self.step = float(off.min()) if n > 1 else INF
+
+    def carry(self, spots: frozenset[int]) -> list[float]:
+        """Per graph node: the cheapest moves from there to one of the locations ``spots``."""
+        found = self._carry.get(spots)
+        if found is None:
+            d, ordered = self.d, sorted(spots)
+            found = self._carry[spots] = [min((row[s] for s in ordered), default=INF) for row in d]
+        return found
+
+    def world(self, node: int) -> tuple[int, bool, list[int]]:
+        """(end-effector graph node, whether something is held, location index of each
+        object or -1 when held) of an abstraction node."""
+        s = self.abstraction.decode(node)
+        loc = self._loc
+        locs = [-1 if w == GRIPPER else loc[w] for w in s.objects]
+        return self._node[s.ee], s.grasped is not None, locs
+
+
+def object_bound(moves: MoveCosts, node: int, rows: Iterable[Row]) -> float:
+    """The per-object bound of an abstraction node from its objects' rows.
+
+    carry = the sum of each object's carry from where it is; W = the objects that rest
+    where they must leave (each needs a grasp); ``near`` = the distance from the end
+    effector to the nearest of them. ``carry + W step`` when something is held, ``carry +
+    (W - 1) step + min(step, near)`` when nothing is and W > 0, else ``carry``.
+    """
+    ee, held, locs = moves.world(node)
+    n = moves.n_loc
+    carry = 0.0
+    waiting = 0  # objects that must be grasped at least once
+    near = INF  # moves from the end effector to the nearest of them
+    row_d = moves.d[ee]
+    for i, carries, waits in rows:
+        loc = locs[i]
+        if loc < 0:
+            carry += carries[n + ee]
+        else:
+            carry += carries[loc]
+            if waits[loc]:
+                waiting += 1
+                near = min(near, row_d[loc])
+    if carry == INF or not waiting:
+        return carry
+    step = moves.step if moves.step < INF else 0.0
+    if held:  # place first, then reach each waiting object from another location
+        return carry + waiting * step
+    return carry + (waiting - 1) * step + min(step, near)
