@@ -82,15 +82,16 @@ def test_help_says_when_to_use_each_search():
     assert "gbfs" in text and "satisficing" in text and "wastar" in text
 
 
-def test_gbfs_on_a_spec_whose_minimal_dfa_is_too_large_says_what_to_use(tmp_path):
+def test_gbfs_plans_a_spec_whose_minimal_dfa_is_too_large(tmp_path):
     """Each of 16 objects eventually on its bin: 2^16 minimal states, stepped lazily; gbfs
-    reads the minimal DFA's guards, so it refuses with exit 7 and names the searches that
-    work, instead of an internal error."""
+    orders by the residual bound and plans (one cycle: the minimum 4k + 3), with the bound at
+    the start printed."""
     scene, spec = tmp_path / "k16.toml", tmp_path / "each16.ltl"
     scene.write_text(rearrangement_scene(16))
     spec.write_text(eventually_spec(16))
     result = CliRunner().invoke(
         cli, ["plan", str(scene), str(spec), "--task-only", "--search", "gbfs"]
     )
-    assert result.exit_code == EXIT_MEMORY, result.output
-    assert "stepped lazily" in result.output and "--search astar or dijkstra" in result.output
+    assert result.exit_code == 0, result.output
+    last = result.output.splitlines()[-1]
+    assert "cost 67;" in last and "(manip, gbfs, minimum >= 63); checked" in last

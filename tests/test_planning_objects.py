@@ -20,7 +20,14 @@ from ltlmanip.planning._product import Q_BITS, Q_MASK, Product
 
 
 def rearrangement(rng: random.Random, k: int, form: str):
-    """k objects on a random derangement of k labelled bins, k free spots; a spec over them."""
+    """k objects on a random derangement of k labelled bins, k free spots; a spec over them
+    (as its minimal DFA)."""
+    scene, formula = rearrangement_formula(rng, k, form)
+    return scene, build_dfa(formula)
+
+
+def rearrangement_formula(rng: random.Random, k: int, form: str):
+    """The scene and formula of :func:`rearrangement`."""
     while True:
         start = list(range(k))
         rng.shuffle(start)
@@ -43,16 +50,22 @@ def rearrangement(rng: random.Random, k: int, form: str):
         formula = ltl.Finally(atoms[-1])
         for a in reversed(atoms[:-1]):
             formula = ltl.Finally(ltl.And(a, formula))
-    return scene, build_dfa(formula)
+    return scene, formula
 
 
 def random_spec_problem(seed: int):
     """A random small scene and a random co-safe spec, as its minimal DFA (with guards)."""
+    scene, formula = random_spec_formula(seed)
+    return scene, build_dfa(formula)
+
+
+def random_spec_formula(seed: int):
+    """The scene and formula of :func:`random_spec_problem`."""
     rng = random.Random(seed)
     scene = random_scene(rng)
     atoms = [f"{o.name}@{lab}" for o in scene.objects for lab in sorted(scene.labels)]
     chosen = rng.sample(atoms, min(len(atoms), rng.randint(1, 4)))
-    return scene, build_dfa(ltl.Finally(random_formula(rng, chosen)))
+    return scene, ltl.Finally(random_formula(rng, chosen))
 
 
 def _compare(scene, dfa, name: str, rng: random.Random, rounds: int = 4) -> None:
