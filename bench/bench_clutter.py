@@ -94,10 +94,13 @@ def run_process(
     return (None if killed.is_set() else proc.returncode), text, seconds, usage.ru_maxrss / 1024
 
 
-def ours(scene: Path, spec: Path, args: list[str], cap: float, cwd: Path) -> Run:
+def ours(
+    scene: Path, spec: Path, args: list[str], cap: float, cwd: Path, env: dict | None = None
+) -> Run:
+    """``plan --task-only`` as a whole process (``env``: as for :func:`run_process`)."""
     cmd = [sys.executable, "-m", "ltlmanip.cli.main", "plan", str(scene), str(spec),
            "--task-only", *args]  # fmt: skip
-    code, text, seconds, peak = run_process(cmd, cap, cwd)
+    code, text, seconds, peak = run_process(cmd, cap, cwd, env)
     if code is None:
         return Run(None, None, math.inf, peak, "cap")
     found = re.search(r"cost ([0-9.]+); \|P\| = (\d+)", text)

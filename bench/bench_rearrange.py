@@ -20,12 +20,17 @@ brackets), and Fast Downward's driver on ``export-pddl``'s files (translator
 included) with ``astar(lmcut())`` and ``lazy_greedy([ff()], preferred=[ff()])``.
 Each is capped by ``--cap`` seconds (the export too); ``cap`` marks a run
 killed there. Cells: cost, |P| (ours), seconds, peak RSS (``os.wait4``).
+``--baseline DIR`` also runs our searches with ``PYTHONPATH=DIR`` (another
+checkout, e.g. the landed tree), in the same run, as columns ``<search> (base)``.
+The export needs the minimal DFA: past its size budget (each-eventually
+from k = 11) it exits 7 and FD has nothing to solve ("no export").
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import random
 import subprocess
 import sys
@@ -118,6 +123,8 @@ def main() -> None:
     ap.add_argument("--fd-max-k", type=int, default=100,
                     help="skip the export and FD above this k (the export is slow)")  # fmt: skip
     ap.add_argument("--write", type=Path, default=None, help="only write the files there")
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="also run our searches from this tree (PYTHONPATH)")  # fmt: skip
     args = ap.parse_args()
     if args.write is not None:
         args.write.mkdir(parents=True, exist_ok=True)
@@ -131,10 +138,17 @@ def main() -> None:
     warm = "import ltlmanip.api, ltlmanip.cli._plan, ltlmanip.pddl"  # byte-code caches
     subprocess.run([sys.executable, "-c", warm], env=USER_ENV, check=True)
     cols = list(args.searches)
+    base_env = None
+    if args.baseline is not None:
+        base_env = {**USER_ENV, "PYTHONPATH": str(args.baseline.resolve())}
+        subprocess.run([sys.executable, "-c", warm], env=base_env, check=True)
+        cols += [f"{name} (base)" for name in args.searches]
+    n_ours = len(cols)
     if args.fd:
         cols += ["export-pddl"] + ["FD LM-cut"] * args.lmcut + ["FD lazy FF"]
     print(f"\n## Rearrangement ({args.abstraction}): whole-process first guide "
-          "(cost [gbfs: proven lower bound], |P|, seconds, peak RSS)\n")  # fmt: skip
+          "(cost [gbfs: proven lower bound], |P|, seconds, peak RSS)")  # fmt: skip
+    print(f"load average at the start: {' / '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| form | order | k | " + " | ".join(cols) + " |")
     print("|---|---|---|" + "---|" * len(cols))
     mem = ["--max-memory", args.max_memory, "--abstraction", args.abstraction]
@@ -151,9 +165,14 @@ def main() -> None:
                         name: ours(scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp)
                         for name in args.searches
                     }
+                    if base_env is not None:
+                        for name in args.searches:
+                            runs[f"{name} (base)"] = ours(
+                                scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp, base_env
+                            )
                     if args.fd and k > args.fd_max_k:
                         skipped = Run(None, None, math.nan, 0.0, "skipped")
-                        runs.update(dict.fromkeys(cols[len(args.searches) :], skipped))
+                        runs.update(dict.fromkeys(cols[n_ours:], skipped))
                     elif args.fd:
                         runs["export-pddl"], out = export(scene, spec, args.cap, tmp)
                         for name, search in (("FD LM-cut", LMCUT), ("FD lazy FF", LAZY_FF)):
@@ -166,6 +185,7 @@ def main() -> None:
                             runs[name] = downward(domain, problem, search, args.cap, tmp)
                     cells = " | ".join(_cell(runs[c]) for c in cols)
                     print(f"| {form} | {order} | {k} | {cells} |", flush=True)
+    print(f"\nload average at the end: {' / '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":

@@ -313,12 +313,12 @@ def task_only_lines(
     **options,
 ) -> list[str]:
     """The text ``plan --task-only`` prints: numbered actions, then a summary line."""
-    from ltlmanip.problem import load_problem
+    from ltlmanip.problem import first_guide, load_problem
 
-    problem = load_problem(scene, spec)
+    problem = load_problem(scene, spec)  # once: its DFA may be the costliest part of the run
     if len(problem.scene.robots) > 1:
         return _joint_task_lines(problem, abstraction, search, robots, cost, options)
-    result = task_only_plan(scene, spec, abstraction=abstraction, search=search, **options)
+    result = first_guide(problem, abstraction=abstraction, search=search, **options)
     guide, stats = result.guide, result.stats
     assert guide is not None
     lines = [f"{i}. {act.describe()}" for i, act in enumerate(guide.actions, start=1)]
