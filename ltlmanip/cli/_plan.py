@@ -157,7 +157,10 @@ def plan(
     most W times the minimum, usually with fewer. For specs that name many
     objects ("put every object on its bin") where neither finishes,
     --search gbfs finds a guide fast and prints a proven lower bound on the
-    minimum ("minimum >= L") (docs/search.md).
+    minimum ("minimum >= L"), also when the spec's minimal DFA is too large
+    to build ("each of 16 objects on its bin at some point": the DFA is
+    stepped lazily and the bound read from its states' residual formulas)
+    (docs/search.md).
     """
     memory = _memory_option(max_memory)
     if weight is not None and search != "wastar":

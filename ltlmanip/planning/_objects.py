@@ -23,7 +23,10 @@ heuristic of a product node (abstraction node u, DFA state q):
   Greedy search (``gbfs``) orders its open list by it too.
 
 It needs the DFA's guards (:class:`GuardedDfa`: the minimal ``Dfa`` has
-them as ``transitions``).
+them as ``transitions``). The move distances are :class:`MoveCosts`, and
+the formula that turns the rows into h is :func:`object_bound`, both
+shared with :class:`~ltlmanip.planning._residual.ResidualBound`, which
+reads the rows from a lazily stepped DFA's residual formulas instead.
 """
 
 from __future__ import annotations
