@@ -15,7 +15,7 @@ stepped DFA's residual formulas.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Protocol
 
 import numpy as np
@@ -24,9 +24,10 @@ from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
 
 INF = math.inf
 
-Row = tuple[int, Sequence[float], Sequence[bool]]
-"""(object index, carry per position, must-leave per location) of one object. Positions:
-resting at location l (index l), held at graph node e (index ``n_loc + e``)."""
+Rows = tuple[Sequence[Sequence[float]], Sequence[Sequence[bool]]]
+"""Per object (scene order): its carry per position, and whether it must leave each
+location. Positions: resting at location l (index l), held at graph node e (index
+``n_loc + e``)."""
 
 
 class ProductBound(Protocol):
@@ -117,7 +118,7 @@ class MoveCosts:
         return self._node[s.ee], s.grasped is not None, locs
 
 
-def object_bound(moves: MoveCosts, node: int, rows: Iterable[Row]) -> float:
+def object_bound(moves: MoveCosts, node: int, rows: Rows) -> float:
     """The per-object bound of an abstraction node from its objects' rows.
 
     carry = the sum of each object's carry from where it is; W = the objects that rest
@@ -131,13 +132,13 @@ def object_bound(moves: MoveCosts, node: int, rows: Iterable[Row]) -> float:
     waiting = 0  # objects that must be grasped at least once
     near = INF  # moves from the end effector to the nearest of them
     row_d = moves.d[ee]
-    for i, carries, waits in rows:
-        loc = locs[i]
+    carries, waits = rows
+    for i, loc in enumerate(locs):
         if loc < 0:
-            carry += carries[n + ee]
+            carry += carries[i][n + ee]
         else:
-            carry += carries[loc]
-            if waits[loc]:
+            carry += carries[i][loc]
+            if waits[i][loc]:
                 waiting += 1
                 near = min(near, row_d[loc])
     if carry == INF or not waiting:

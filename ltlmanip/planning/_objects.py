@@ -76,9 +76,7 @@ class ObjectModel:
         if row is None:
             return INF
         carry_at, waits_at = self._paths
-        carries, waits = carry_at[row], waits_at[row]
-        rows = zip(range(len(carries)), carries, waits, strict=True)
-        return object_bound(self.moves, node, rows)
+        return object_bound(self.moves, node, (carry_at[row], waits_at[row]))
 
     def _bottlenecks(self) -> tuple[list, list]:
         """Per reachable DFA state, object and position: the least, over DFA paths to

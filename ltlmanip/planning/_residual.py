@@ -41,7 +41,7 @@ import numpy as np
 from ltlmanip import ltl
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._cubes import NeedTable
-from ltlmanip.planning._moves import MoveCosts, Row, object_bound
+from ltlmanip.planning._moves import MoveCosts, Rows, object_bound
 
 INF = math.inf
 
@@ -75,11 +75,13 @@ class ResidualBound:
         self.moves = MoveCosts(abstraction)
         """Move distances under the lowest weights seen."""
         self._needs = NeedTable(abstraction)
+        self._m = len(abstraction.layout.object_names)
         self._parts: dict[int, tuple[ltl.Formula, Part]] = {}
         """id of a subformula -> (the subformula, kept alive so its id stays its own; its part)."""
         self._cubes: dict[tuple[int, int], Asks] = {}
-        self._rows: dict[int, list[Row] | None] = {}
-        """DFA state -> rows of the objects its residual asks something of (None: inf)."""
+        self._rows: dict[int, Rows | None] = {}
+        """DFA state -> rows of every object (None: inf)."""
+        self._nothing: tuple[list[float], list[bool]] | None = None
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
         """Lower move costs to the overrides below them (:meth:`MoveCosts.sync`); returns
@@ -103,17 +105,20 @@ class ResidualBound:
             return INF
         return object_bound(self.moves, node, rows)
 
-    def rows(self, state: int) -> list[Row] | None:
-        """Per object the residual of ``state`` asks something of: (object, carry per
-        position, must-leave per location); None when no continuation satisfies it."""
+    def rows(self, state: int) -> Rows | None:
+        """Per object (scene order), what the residual of ``state`` asks: carry per position,
+        must-leave per location (an object it does not name: zeros); None when no
+        continuation satisfies it."""
         asks = self.asks(self.dfa.residual(state))
         if asks is None:
             return None
-        return [
-            (i, carry.tolist(), (leave >= 1.0).tolist())
-            for i, (carry, leave) in sorted(asks.items())
-            if carry.any() or leave.any()
-        ]
+        if self._nothing is None:
+            n_loc = self.moves.n_loc
+            self._nothing = ([0.0] * (n_loc + self.moves.size), [False] * n_loc)
+        carries, waits = [self._nothing[0]] * self._m, [self._nothing[1]] * self._m
+        for i, (carry, leave) in asks.items():
+            carries[i], waits[i] = carry.tolist(), (leave >= 1.0).tolist()
+        return carries, waits
 
     def asks(self, formula: ltl.Formula) -> Asks:
         """What ``formula`` asks of each object (children before parents, no recursion)."""
