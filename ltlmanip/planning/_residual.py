@@ -76,12 +76,14 @@ class ResidualBound:
         """Move distances under the lowest weights seen."""
         self._needs = NeedTable(abstraction)
         self._m = len(abstraction.layout.object_names)
+        n_loc = self.moves.n_loc
+        self._nothing = ([0.0] * (n_loc + self.moves.size), [False] * n_loc)
+        """The rows of an object a residual does not name (shared)."""
         self._parts: dict[int, tuple[ltl.Formula, Part]] = {}
         """id of a subformula -> (the subformula, kept alive so its id stays its own; its part)."""
         self._cubes: dict[tuple[int, int], Asks] = {}
         self._rows: dict[int, Rows | None] = {}
         """DFA state -> rows of every object (None: inf)."""
-        self._nothing: tuple[list[float], list[bool]] | None = None
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
         """Lower move costs to the overrides below them (:meth:`MoveCosts.sync`); returns
@@ -112,9 +114,6 @@ class ResidualBound:
         asks = self.asks(self.dfa.residual(state))
         if asks is None:
             return None
-        if self._nothing is None:
-            n_loc = self.moves.n_loc
-            self._nothing = ([0.0] * (n_loc + self.moves.size), [False] * n_loc)
         carries, waits = [self._nothing[0]] * self._m, [self._nothing[1]] * self._m
         for i, (carry, leave) in asks.items():
             carries[i], waits[i] = carry.tolist(), (leave >= 1.0).tolist()
