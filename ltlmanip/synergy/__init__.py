@@ -4,6 +4,7 @@ The world state and the motion backend's protocol it plans with live below it,
 in :mod:`ltlmanip.world`.
 """
 
+from ltlmanip.synergy._iterate import LoopStatus
 from ltlmanip.synergy._joint import (
     JointLoop,
     JointLoopResult,
@@ -14,7 +15,6 @@ from ltlmanip.synergy._joint import (
 from ltlmanip.synergy._loop import (
     LoopConfig,
     LoopResult,
-    LoopStatus,
     SolvedAction,
     SolvedSegment,
     SynergyLoop,

@@ -32,12 +32,13 @@ import logging
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Protocol
 
-from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.planning import SearchResult
-from ltlmanip.synergy._loop import LoopConfig, LoopStatus, Progress
+from ltlmanip.synergy._iterate import Iteration as _Iteration
+from ltlmanip.synergy._iterate import LoopStatus, iterate
+from ltlmanip.synergy._loop import LoopConfig, Progress
 from ltlmanip.synergy._stats import IterationStats
 from ltlmanip.world import (
     Config,
@@ -121,18 +122,6 @@ class StepScheduler(Protocol):
 SearchFn = Callable[..., SearchResult]
 
 
-@dataclass
-class _Iteration:
-    tried: int = 0
-    solved: int = 0
-    timed_out: int = 0
-    cached: int = 0
-    infeasible: int = 0
-    banned: int = 0
-    motion_time: float = 0.0
-    changes: list[dict] = field(default_factory=list)
-
-
 class _StepFailed(Exception):
     """A step cannot be done as planned; the weights were updated."""
 
@@ -179,83 +168,35 @@ class JointLoop:
     # -- the loop ---------------------------------------------------------------------------
     def run(self) -> JointLoopResult:
         self._start = time.perf_counter()
-        iterations: list[IterationStats] = []
-        task_time = motion_time = 0.0
-        guide, solved = None, ()
-        while True:
-            try:
-                result = self.search(
-                    self.abstraction,
-                    self.dfa,
-                    self.weights,
-                    deadline=self._start + self.config.time_limit,
-                )
-            except PlanningTimeoutError:
-                status = LoopStatus.TIMEOUT
-                self.diagnostics.append(
-                    f"time limit of {self.config.time_limit:g} s reached during the product "
-                    f"search of iteration {len(iterations) + 1}"
-                )
-                break
-            task_time += result.stats.time
-            if result.guide is None:
-                status = LoopStatus.NO_PLAN
-                break
-            guide = result.guide
-            steps = self.steps_of(self.abstraction, guide.nodes)
-            it = _Iteration()
-            self.progress(
-                Progress(
-                    iteration=len(iterations) + 1,
-                    guide_cost=guide.cost,
-                    solved=0,
-                    total=len(steps),
-                    elapsed=self._elapsed(),
-                    message="coordinating steps",
-                )
-            )
-            t0 = time.perf_counter()
-            solved, done = self._solve(steps, it, len(iterations) + 1, guide.cost)
-            it.motion_time = time.perf_counter() - t0
-            motion_time += it.motion_time
-            iterations.append(
-                IterationStats(
-                    iteration=len(iterations) + 1,
-                    guide_cost=guide.cost,
-                    generated=result.stats.generated,
-                    expanded=result.stats.expanded,
-                    task_time=result.stats.time,
-                    motion_time=it.motion_time,
-                    segments=len(steps),
-                    tried=it.tried,
-                    solved=it.solved,
-                    timed_out=it.timed_out,
-                    cached=it.cached,
-                    infeasible=it.infeasible,
-                    weight_changes=tuple(it.changes),
-                    banned_pairs=it.banned,
-                )
-            )
-            if done:
-                status = LoopStatus.COMPLETE
-                break
-            if self._elapsed() >= self.config.time_limit:
-                status = LoopStatus.TIMEOUT
-                self.diagnostics.append(
-                    f"time limit of {self.config.time_limit:g} s reached after "
-                    f"{len(iterations)} iterations"
-                )
-                break
+        done = iterate(self, self._attempt)
         return JointLoopResult(
-            status=status,
-            steps=tuple(solved),
-            guide=guide,
-            iterations=tuple(iterations),
+            status=done.status,
+            steps=done.items,
+            guide=done.guide,
+            iterations=done.iterations,
             diagnostics=tuple(self.diagnostics),
-            task_time=task_time,
-            motion_time=motion_time,
+            task_time=done.task_time,
+            motion_time=done.motion_time,
             banned_pairs=frozenset(self._banned),
         )
+
+    def _attempt(self, guide, it: _Iteration, iteration: int):
+        """Plan and coordinate one guide's steps (:func:`iterate`'s step)."""
+        steps = self.steps_of(self.abstraction, guide.nodes)
+        self.progress(
+            Progress(
+                iteration=iteration,
+                guide_cost=guide.cost,
+                solved=0,
+                total=len(steps),
+                elapsed=self._elapsed(),
+                message="coordinating steps",
+            )
+        )
+        t0 = time.perf_counter()
+        solved, done = self._solve(steps, it, iteration, guide.cost)
+        it.motion_time = time.perf_counter() - t0
+        return tuple(solved), done, len(steps)
 
     def _solve(self, steps, it: _Iteration, iteration: int, cost: float):
         """Plan the guide's steps in order; stop at the first that fails."""
@@ -531,9 +472,7 @@ class JointLoop:
 
 
 def _change(it: _Iteration, what: str, status: str, spent: float, weight) -> None:
-    it.changes.append(
-        {"segment": what, "status": status, "time": spent, "transitions": 1, "weight": weight}
-    )
+    it.change(what, status, spent, 1, weight)  # one joint transition
 
 
 def _describe(k: int, actions) -> str:

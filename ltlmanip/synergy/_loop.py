@@ -6,16 +6,16 @@ table from :mod:`ltlmanip.planning`, and a :class:`MotionBackend`.
 
 from __future__ import annotations
 
-import enum
 import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Literal
 
-from ltlmanip.errors import PlanningTimeoutError
 from ltlmanip.planning import SearchResult
+from ltlmanip.synergy._iterate import Iteration as _Iteration
+from ltlmanip.synergy._iterate import LoopStatus, iterate
 from ltlmanip.synergy._segments import GuideAction, Segment, cut_guide
 from ltlmanip.synergy._stats import IterationStats
 from ltlmanip.world import (
@@ -29,12 +29,6 @@ from ltlmanip.world import (
 )
 
 log = logging.getLogger(__name__)
-
-
-class LoopStatus(enum.Enum):
-    COMPLETE = "complete"
-    NO_PLAN = "no_plan"
-    TIMEOUT = "timeout"
 
 
 @dataclass(frozen=True)
@@ -109,20 +103,6 @@ class LoopResult:
     """(object, location) pairs banned during the run: no controller there for any grasp."""
 
 
-@dataclass
-class _Iteration:
-    """Mutable per-iteration counters, frozen into IterationStats at the end."""
-
-    tried: int = 0
-    solved: int = 0
-    timed_out: int = 0
-    cached: int = 0
-    infeasible: int = 0
-    banned: int = 0
-    motion_time: float = 0.0
-    changes: list[dict] = field(default_factory=list)
-
-
 SearchFn = Callable[..., SearchResult]
 
 PathCheck = Callable[[tuple[Config, ...], WorldState], "str | None"]
@@ -165,82 +145,34 @@ class SynergyLoop:
 
     def run(self) -> LoopResult:
         self._start = time.perf_counter()
-        iterations: list[IterationStats] = []
-        task_time = motion_time = 0.0
-        guide, items = None, ()
-        while True:
-            try:
-                result = self.search(
-                    self.abstraction,
-                    self.dfa,
-                    self.weights,
-                    deadline=self._start + self.config.time_limit,
-                )
-            except PlanningTimeoutError:
-                status = LoopStatus.TIMEOUT
-                self.diagnostics.append(
-                    f"time limit of {self.config.time_limit:g} s reached during the product "
-                    f"search of iteration {len(iterations) + 1}"
-                )
-                break
-            task_time += result.stats.time
-            if result.guide is None:
-                status = LoopStatus.NO_PLAN
-                break
-            guide = result.guide
-            it = _Iteration()
-            cut = cut_guide(self.abstraction.object_names, guide.nodes, guide.states)
-            n_seg = sum(isinstance(x, Segment) for x in cut)
-            self.progress(
-                Progress(
-                    iteration=len(iterations) + 1,
-                    guide_cost=guide.cost,
-                    solved=0,
-                    total=n_seg,
-                    elapsed=self._elapsed(),
-                    message="searching motions",
-                )
-            )
-            items, done = self._solve(cut, it, len(iterations) + 1, guide.cost, n_seg)
-            motion_time += it.motion_time
-            iterations.append(
-                IterationStats(
-                    iteration=len(iterations) + 1,
-                    guide_cost=guide.cost,
-                    generated=result.stats.generated,
-                    expanded=result.stats.expanded,
-                    task_time=result.stats.time,
-                    motion_time=it.motion_time,
-                    segments=n_seg,
-                    tried=it.tried,
-                    solved=it.solved,
-                    timed_out=it.timed_out,
-                    cached=it.cached,
-                    infeasible=it.infeasible,
-                    weight_changes=tuple(it.changes),
-                    banned_pairs=it.banned,
-                )
-            )
-            if done:
-                status = LoopStatus.COMPLETE
-                break
-            if self._elapsed() >= self.config.time_limit:
-                status = LoopStatus.TIMEOUT
-                self.diagnostics.append(
-                    f"time limit of {self.config.time_limit:g} s reached after "
-                    f"{len(iterations)} iterations"
-                )
-                break
+        done = iterate(self, self._attempt)
         return LoopResult(
-            status=status,
-            items=tuple(items),
-            guide=guide,
-            iterations=tuple(iterations),
+            status=done.status,
+            items=done.items,
+            guide=done.guide,
+            iterations=done.iterations,
             diagnostics=tuple(self.diagnostics),
-            task_time=task_time,
-            motion_time=motion_time,
+            task_time=done.task_time,
+            motion_time=done.motion_time,
             banned_pairs=frozenset(self.weights.banned_pairs),
         )
+
+    def _attempt(self, guide, it: _Iteration, iteration: int):
+        """Cut one guide into actions and segments and solve them (:func:`iterate`'s step)."""
+        cut = cut_guide(self.abstraction.object_names, guide.nodes, guide.states)
+        n_seg = sum(isinstance(x, Segment) for x in cut)
+        self.progress(
+            Progress(
+                iteration=iteration,
+                guide_cost=guide.cost,
+                solved=0,
+                total=n_seg,
+                elapsed=self._elapsed(),
+                message="searching motions",
+            )
+        )
+        items, done = self._solve(cut, it, iteration, guide.cost, n_seg)
+        return tuple(items), done, n_seg
 
     def _solve(self, cut, it: _Iteration, iteration: int, cost: float, n_seg: int):
         """Choose the guide's controllers, then plan its segments in order; stop at a failure."""
@@ -448,10 +380,7 @@ class SynergyLoop:
 
 
 def _change(it: _Iteration, segment: str, status: str, spent: float, n: int, weight) -> None:
-    """Record what the loop learned about one segment or action (plan.json weight_changes)."""
-    it.changes.append(
-        {"segment": segment, "status": status, "time": spent, "transitions": n, "weight": weight}
-    )
+    it.change(segment, status, spent, n, weight)
 
 
 def _describe(seg: Segment) -> str:
