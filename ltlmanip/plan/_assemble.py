@@ -29,7 +29,7 @@ from ltlmanip.synergy import (
     LoopStatus,
     SolvedSegment,
 )
-from ltlmanip.world import World
+from ltlmanip.world import SOLE_ROBOT, World
 
 if TYPE_CHECKING:
     from ltlmanip.planning import SearchResult
@@ -89,6 +89,34 @@ def task_only_plan(
     problem: Problem, result: SearchResult, settings: RunSettings, t0: float
 ) -> Plan:
     """The first guide as a plan without trajectories."""
+    guide = result.guide
+    assert guide is not None
+    world = World.initial((o.name, o.initial) for o in problem.scene.objects)
+    actions = []
+    for a in guide.actions:
+        actions.append(
+            PlanAction(
+                kind=a.kind,
+                obj=a.obj,
+                location=a.location,
+                source=a.source,
+                trajectory=None,
+                placements=_resting(world, a.kind, a.obj),
+            )
+        )
+        world = world.apply(a.kind, a.obj, a.location)
+    return _guide_plan(problem, result, settings, t0, actions, (SOLE_ROBOT,))
+
+
+def _guide_plan(
+    problem: Problem,
+    result: SearchResult,
+    settings: RunSettings,
+    t0: float,
+    actions: list[PlanAction],
+    robots: tuple[str, ...],
+) -> Plan:
+    """A task-only plan of ``actions`` (a first guide's), with its one iteration's figures."""
     guide, stats = result.guide, result.stats
     assert guide is not None
     iteration = IterationStats(
@@ -105,20 +133,6 @@ def task_only_plan(
         cached=0,
         infeasible=0,
     )
-    world = World.initial((o.name, o.initial) for o in problem.scene.objects)
-    actions = []
-    for a in guide.actions:
-        actions.append(
-            PlanAction(
-                kind=a.kind,
-                obj=a.obj,
-                location=a.location,
-                source=a.source,
-                trajectory=None,
-                placements=_resting(world, a.kind, a.obj),
-            )
-        )
-        world = world.apply(a.kind, a.obj, a.location)
     word, run = replay_word(problem, actions)
     totals = Totals(
         dfa_size=problem.dfa.size,
@@ -137,6 +151,7 @@ def task_only_plan(
         dfa_run=run,
         iterations=(iteration,),
         totals=totals,
+        robots=robots,
     )
 
 
@@ -174,6 +189,19 @@ def assemble_plan(
             )
         )
         world = after
+    return _motion_plan(problem, timer, result, settings, t0, actions, (SOLE_ROBOT,))
+
+
+def _motion_plan(
+    problem: Problem,
+    timer: MotionTimer | StepTimer,
+    result: LoopResult | JointLoopResult,
+    settings: RunSettings,
+    t0: float,
+    actions: list[PlanAction],
+    robots: tuple[str, ...],
+) -> Plan:
+    """The plan of a loop's timed ``actions``: word, status, totals, diagnostics."""
     word, run = replay_word(problem, actions)
     status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
     totals = Totals(
@@ -201,6 +229,7 @@ def assemble_plan(
         iterations=result.iterations,
         totals=totals,
         diagnostics=diagnostics,
+        robots=robots,
     )
 
 
@@ -302,40 +331,7 @@ def joint_task_plan(
             )
             after = after.apply(a.kind, a.obj, a.location, robot=a.robot)
         world = after
-    word, run = replay_word(problem, actions)
-    iteration = IterationStats(
-        iteration=1,
-        guide_cost=guide.cost,
-        generated=stats.generated,
-        expanded=stats.expanded,
-        task_time=stats.time,
-        motion_time=0.0,
-        segments=0,
-        tried=0,
-        solved=0,
-        timed_out=0,
-        cached=0,
-        infeasible=0,
-    )
-    totals = Totals(
-        dfa_size=problem.dfa.size,
-        generated=stats.generated,
-        task_time=stats.time,
-        motion_time=0.0,
-        iterations=1,
-        wall_time=time.perf_counter() - t0,
-    )
-    return Plan(
-        status=PlanStatus.TASK_ONLY,
-        inputs=problem.inputs,
-        options=settings.options(),
-        actions=tuple(actions),
-        word=word,
-        dfa_run=run,
-        iterations=(iteration,),
-        totals=totals,
-        robots=problem.scene.robot_names,
-    )
+    return _guide_plan(problem, result, settings, t0, actions, problem.scene.robot_names)
 
 
 def assemble_joint_plan(
@@ -373,32 +369,4 @@ def assemble_joint_plan(
                 motion.kind, motion.obj, motion.location, grasp=motion.grasp, robot=motion.robot
             )
         world = after
-    word, run = replay_word(problem, actions)
-    status = PlanStatus.COMPLETE if result.status is LoopStatus.COMPLETE else PlanStatus.PARTIAL
-    totals = Totals(
-        dfa_size=problem.dfa.size,
-        generated=sum(it.generated for it in result.iterations),
-        task_time=result.task_time,
-        motion_time=result.motion_time,
-        iterations=len(result.iterations),
-        wall_time=time.perf_counter() - t0,
-        timing_time=timer.seconds,
-    )
-    diagnostics = result.diagnostics
-    if timer.corners:
-        diagnostics += (
-            f"smoothing would have left the free space near {timer.corners} waypoint(s): "
-            "the robot stops there and follows the validated polyline",
-        )
-    return Plan(
-        status=status,
-        inputs=problem.inputs,
-        options=settings.options(timer.limits_record()),
-        actions=tuple(actions),
-        word=word,
-        dfa_run=run,
-        iterations=result.iterations,
-        totals=totals,
-        diagnostics=diagnostics,
-        robots=scene.robot_names,
-    )
+    return _motion_plan(problem, timer, result, settings, t0, actions, scene.robot_names)
