@@ -65,8 +65,14 @@ def assert_within_limits(traj: Trajectory, velocity, acceleration) -> None:
 
 
 def timed(waypoints, first_invalid=lambda Q: None, **kw) -> Trajectory:
-    m = time_motion([Part(tuple(map(tuple, waypoints)), first_invalid, **kw)], LIMITS)
-    p = m.points
+    return as_trajectory(
+        time_motion([Part(tuple(map(tuple, waypoints)), first_invalid, **kw)], LIMITS)
+    )
+
+
+def as_trajectory(motion) -> Trajectory:
+    """A :class:`~ltlmanip.trajectory.TimedMotion` as the Panda's plan trajectory."""
+    p = motion.points
     return Trajectory(
         JOINTS,
         tuple(map(tuple, p.q.tolist())),

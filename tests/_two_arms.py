@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 from _motion_scene import GRASP, START, robot_spec
-from _timed import JOINTS, LIMITS
+from _timed import LIMITS, as_trajectory
 
 from ltlmanip.geometry import Pose
 from ltlmanip.plan import Plan, PlanAction, PlanStatus, Totals, Trajectory, delayed
@@ -55,14 +55,8 @@ def two_arm_scene() -> Scene:
 
 def timed(*parts) -> Trajectory:
     """Waypoint lists timed one after the other under the Panda's limits, at rest between."""
-    motion = time_motion([Part(tuple(map(tuple, p)), lambda Q: None) for p in parts], LIMITS)
-    p = motion.points
-    return Trajectory(
-        JOINTS,
-        tuple(map(tuple, p.q.tolist())),
-        tuple(p.t.tolist()),
-        tuple(map(tuple, p.v.tolist())),
-        tuple(map(tuple, p.a.tolist())),
+    return as_trajectory(
+        time_motion([Part(tuple(map(tuple, p)), lambda Q: None) for p in parts], LIMITS)
     )
 
 
