@@ -11,12 +11,16 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ltlmanip.automaton import DEFAULT_MAX_SIZE, Dfa, LazyDfa
 from ltlmanip.errors import UnsatisfiableError
 from ltlmanip.ltl import Formula
-from ltlmanip.planning import DEFAULT_MAX_MEMORY, SearchResult
+from ltlmanip.planning import DEFAULT_MAX_MEMORY
 from ltlmanip.scene import Scene
+
+if TYPE_CHECKING:
+    from ltlmanip.planning import SearchResult
 
 
 @dataclass(frozen=True)

@@ -7,13 +7,14 @@ import gc
 import logging
 import time
 import weakref
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ltlmanip.collision import DENSE_RESOLUTION, Allowance, CollisionWorld, Held, checked_pairs
 from ltlmanip.errors import RobotError, UnknownNameError
 from ltlmanip.geometry import Pose, pose_from_matrix
-from ltlmanip.motion._planner import PLANNERS, OmplQuery, extent, plan_once, seed_ompl
+from ltlmanip.motion._names import PLANNER_NAMES
 from ltlmanip.motion._preimage import compute_preimage
 from ltlmanip.motion._robots import (
     ParkedSpec,
@@ -35,6 +36,9 @@ from ltlmanip.world import (
     RobotContact,
     WorldState,
 )
+
+if TYPE_CHECKING:
+    from ltlmanip.motion._planner import OmplQuery
 
 log = logging.getLogger(__name__)
 _open: weakref.WeakSet = weakref.WeakSet()
@@ -107,8 +111,8 @@ class OmplBackend:
         edge_step: float = EDGE_STEP,
         compiled: bool = True,
     ):
-        if planner not in PLANNERS:
-            raise UnknownNameError("planner", planner, PLANNERS)
+        if planner not in PLANNER_NAMES:
+            raise UnknownNameError("planner", planner, PLANNER_NAMES)
         spec = pick_robot(scene, robot)
         where = scene_where(scene)
         self.scene, self.planner_name, self.seed = scene, planner, seed
@@ -150,7 +154,7 @@ class OmplBackend:
                 f"{where}: {robot_key(scene, spec, 'start')} is in collision: "
                 f"{checker.explain(self.start_config)}" + _clearance_hint(self.clearance)
             )
-        seed_ompl(seed)
+        self._seeded = False  # OMPL is imported and seeded at the first query (_ompl)
         self.resolution = scene.planner.resolution
         self._preimages: dict[tuple[str, str, str], Preimage] = {}
         self._queries: dict[tuple, OmplQuery] = {}
@@ -314,11 +318,23 @@ class OmplBackend:
             self._vias = tuple(vias)
         return self._vias
 
+    def _ompl(self):
+        """The OMPL adapter (:mod:`~ltlmanip.motion._planner`), imported and seeded with
+        this backend's seed at its first query: a backend that only checks (the
+        validator's) never imports OMPL. OMPL's RNG exists only once a query does, so
+        seeding here is seeding at construction."""
+        from ltlmanip.motion import _planner
+
+        if not self._seeded:
+            _planner.seed_ompl(self.seed)
+            self._seeded = True
+        return _planner
+
     def _query(self, checker, start, goal, planner: str, resolution: float | None = None):
         m = self.model
         self._built += 1
         dims = 3 if not m.revolute[0] else 2
-        return OmplQuery(
+        return self._ompl().OmplQuery(
             m.lower,
             m.upper,
             checker.valid_in_bounds,
@@ -338,7 +354,8 @@ class OmplBackend:
     def _repair(self, checker, path):
         """Re-plan path segments that fail the dense check, finer each time."""
         spent, path, passed = 0.0, list(path), 0
-        fine = DENSE_RESOLUTION / extent(self.model.lower, self.model.upper)
+        ompl = self._ompl()
+        fine = DENSE_RESOLUTION / ompl.extent(self.model.lower, self.model.upper)
         for attempt in range(REPAIRS + 1):
             # segments before the last repaired one already passed
             bad = next(
@@ -354,7 +371,7 @@ class OmplBackend:
             if attempt == REPAIRS:
                 break
             self._built += 1
-            out = plan_once(
+            out = ompl.plan_once(
                 self.model.lower,
                 self.model.upper,
                 checker.valid_in_bounds,

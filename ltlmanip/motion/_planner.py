@@ -17,19 +17,12 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
+from ltlmanip.motion._names import PLANNER_NAMES
+
 log = logging.getLogger(__name__)
 ou.setLogLevel(ou.LOG_WARN)
 
-PLANNERS: dict[str, Callable] = {
-    "KPIECE1": og.KPIECE1,
-    "BKPIECE1": og.BKPIECE1,
-    "LBKPIECE1": og.LBKPIECE1,
-    "RRT": og.RRT,
-    "RRTConnect": og.RRTConnect,
-    "RRTstar": og.RRTstar,
-    "PRM": og.PRM,
-    "PRMstar": og.PRMstar,
-}
+PLANNERS: dict[str, Callable] = {name: getattr(og, name) for name in PLANNER_NAMES}
 """OMPL geometric planners by name (the CLI's ``--planner`` choices)."""
 
 PROJECTED = ("KPIECE1", "BKPIECE1", "LBKPIECE1")
