@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ltlmanip._output import write_output
 from ltlmanip.errors import OutputExistsError, PlanFileError
+from ltlmanip.plan._indent import dumps_indented
 from ltlmanip.plan._model import (
     ACTION_KINDS,
     PLAN_FORMAT,
@@ -168,4 +169,5 @@ def write_plan(plan: Plan, path: str | Path, *, force: bool = False) -> None:
     path = Path(path)
     if path.exists() and not force:  # refuse before serialising
         raise OutputExistsError(path)
-    write_output(path, json.dumps(plan_to_dict(plan), indent=1) + "\n", force=force)
+    # json.dumps(doc, indent=1) + "\n", character for character, in less time (_indent)
+    write_output(path, dumps_indented(plan_to_dict(plan), indent=1) + "\n", force=force)
