@@ -12,7 +12,7 @@ holds the two equal on generated documents.
 from __future__ import annotations
 
 import json
-from json.encoder import encode_basestring_ascii  # type: ignore[attr-defined]
+from json.encoder import encode_basestring_ascii
 
 _compact = json.JSONEncoder().encode
 """``json.dumps`` without indent (the C encoder), for lists of plain numbers."""
