@@ -183,30 +183,32 @@ def plan(
         for line in lines:
             click.echo(line)
         return
-    from ltlmanip.api import PlanOptions, load_problem, open_backends, plan_problem
-    from ltlmanip.plan import write_plan
+    # The start-up builds what lives until the process ends, without collections: the
+    # modules, the problem, and the backends, which load numba's kernels (10^5 objects).
+    with long_lived():
+        from ltlmanip.api import PlanOptions, load_problem, open_backends, plan_problem
+        from ltlmanip.plan import write_plan
 
-    # Inputs first, then the outputs, both before any planning.
-    problem = load_problem(scene, spec)
-    out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
-    if html is not None:
-        check_output(html, force=force, alternative="--html OTHER.html")
-    options = PlanOptions(
-        abstraction=abstraction,
-        search=search,
-        planner=planner,
-        query_time=query_time,
-        time_limit=time_limit,
-        seed=seed,
-        weight=weight,
-        max_memory=memory,
-        clearance=clearance,
-        robots=acting,
-        cost=cost,
-    )
-    # One backend per robot (robot, collision world, pre-image cache) serves planning and
-    # the validation after it; the validator rebuilds every world from its own replay.
-    with long_lived():  # the backends load numba's kernels: 10^5 objects, all for good
+        # Inputs first, then the outputs, both before any planning.
+        problem = load_problem(scene, spec)
+        out = check_output(output, force=force, alternative="-o OTHER.json to write it elsewhere")
+        if html is not None:
+            check_output(html, force=force, alternative="--html OTHER.html")
+        options = PlanOptions(
+            abstraction=abstraction,
+            search=search,
+            planner=planner,
+            query_time=query_time,
+            time_limit=time_limit,
+            seed=seed,
+            weight=weight,
+            max_memory=memory,
+            clearance=clearance,
+            robots=acting,
+            cost=cost,
+        )
+        # One backend per robot (robot, collision world, pre-image cache) serves planning
+        # and the validation after it; the validator rebuilds every world from its replay.
         backend = open_backends(problem, options)
     try:
         reporter = _Reporter(quiet=quiet, verbose=verbose)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from ltlmanip.cli._lifetime import long_lived
 from ltlmanip.errors import PlanInvalidError
 
 
@@ -30,24 +31,27 @@ def validate(scene: str, spec: str, plan_file: str, physics: bool) -> None:
     within 1 cm of where it should be. Exit 0 only when all of this holds, 5
     otherwise.
     """
-    from ltlmanip.api import load_problem
-    from ltlmanip.plan import PlanStatus, load_plan, validate_plan
+    # the modules, the problem, the plan and the backends live until the process ends
+    with long_lived():
+        from ltlmanip.api import load_problem
+        from ltlmanip.plan import PlanStatus, load_plan, validate_plan
 
-    problem = load_problem(scene, spec)
-    plan = load_plan(plan_file)
-    if physics:
-        from ltlmanip.cli._physics import check_physics_inputs
+        problem = load_problem(scene, spec)
+        plan = load_plan(plan_file)
+        if physics:
+            from ltlmanip.cli._physics import check_physics_inputs
 
-        check_physics_inputs(plan, plan_file)
-    checkers: dict = {}
-    if plan.status is not PlanStatus.TASK_ONLY:
-        from ltlmanip.api import PlanOptions, open_backends
+            check_physics_inputs(plan, plan_file)
+        checkers: dict = {}
+        if plan.status is not PlanStatus.TASK_ONLY:
+            from ltlmanip.api import PlanOptions, open_backends
 
-        several = len(problem.scene.robots) > 1
-        acting = tuple(plan.robots) if several else None
-        # FK in numpy: the same numbers as the planner's compiled kernels, without loading
-        # numba, which would take most of this process's time (docs/benchmarks.md)
-        checkers = open_backends(problem, PlanOptions(robots=acting), compiled=False)
+            several = len(problem.scene.robots) > 1
+            acting = tuple(plan.robots) if several else None
+            # FK in numpy: the same numbers as the planner's compiled kernels, without
+            # loading numba, which would take most of this process's time
+            # (docs/benchmarks.md)
+            checkers = open_backends(problem, PlanOptions(robots=acting), compiled=False)
     try:
         report = validate_plan(
             problem.scene, problem.dfa, plan, checkers or None, formula=problem.formula
