@@ -66,9 +66,20 @@ def _coefficients(p: Points) -> tuple[np.ndarray, np.ndarray]:
 def evaluate(p: Points, interval: np.ndarray, tau: np.ndarray) -> Points:
     """The motion at fraction ``tau`` of point intervals ``interval`` (both shape (m,))."""
     C, h = _coefficients(p)
-    c, hh = C[interval], h[interval][:, None]
-    T = tau[:, None]
-    q = c[:, 0] + T * (c[:, 1] + T * (c[:, 2] + T * (c[:, 3] + T * (c[:, 4] + T * c[:, 5]))))
+    return _points(p, C, h, interval, tau)
+
+
+def _positions(C: np.ndarray, interval: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Positions at ``tau`` of ``interval`` from the coefficients ``C``. Shape: (m, n_joints)."""
+    c, T = C[interval], tau[:, None]
+    return c[:, 0] + T * (c[:, 1] + T * (c[:, 2] + T * (c[:, 3] + T * (c[:, 4] + T * c[:, 5]))))
+
+
+def _points(p: Points, C: np.ndarray, h: np.ndarray, interval: np.ndarray, tau, q=None) -> Points:
+    """:func:`evaluate` with the coefficients ``C`` and interval lengths ``h`` computed (and
+    the positions ``q``, if given)."""
+    c, hh, T = C[interval], h[interval][:, None], tau[:, None]
+    q = _positions(C, interval, tau) if q is None else q
     v = c[:, 1] + T * (2 * c[:, 2] + T * (3 * c[:, 3] + T * (4 * c[:, 4] + T * 5 * c[:, 5])))
     a = 2 * c[:, 2] + T * (6 * c[:, 3] + T * (12 * c[:, 4] + T * 20 * c[:, 5]))
     t = p.t[interval] + tau * h[interval]
@@ -85,15 +96,20 @@ def at_times(p: Points, times) -> np.ndarray:
     interval = np.clip(np.searchsorted(p.t, clipped, side="right") - 1, 0, len(p) - 2)
     h = p.t[interval + 1] - p.t[interval]
     tau = np.clip((clipped - p.t[interval]) / h, 0.0, 1.0)
-    return evaluate(p, interval, tau).q
+    return _positions(_coefficients(p)[0], interval, tau)
 
 
 def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Points:
     """Samples of the motion, every point included, no joint moving more than ``step``
     between consecutive samples and at least ``per_interval`` per point interval
-    (:data:`RATE_SUBSAMPLES` for the velocity and acceleration bounds)."""
+    (:data:`RATE_SUBSAMPLES` for the velocity and acceleration bounds).
+
+    The sample counts are refined on positions alone; velocities and accelerations are
+    computed once, at the samples kept.
+    """
     if len(p) < 2:
         return p
+    C, h = _coefficients(p)
     span = np.max(np.abs(np.diff(p.q, axis=0)), axis=1)
     counts = np.maximum(per_interval, np.ceil(span / step)).astype(int)
     while True:
@@ -101,18 +117,19 @@ def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Poin
         starts = np.cumsum(counts) - counts
         k = np.arange(int(counts.sum())) - np.repeat(starts, counts)
         tau = k / np.repeat(counts, counts)
-        s = evaluate(p, interval, tau)
-        out = Points(
-            np.append(s.t, p.t[-1]),
-            np.vstack([s.q, p.q[-1:]]),
-            np.vstack([s.v, p.v[-1:]]),
-            np.vstack([s.a, p.a[-1:]]),
-        )
-        jumps = np.max(np.abs(np.diff(out.q, axis=0)), axis=1)
+        samples = _positions(C, interval, tau)
+        q = np.vstack([samples, p.q[-1:]])
+        jumps = np.max(np.abs(np.diff(q, axis=0)), axis=1)
         over = np.zeros(len(counts), dtype=bool)
         np.logical_or.at(over, interval, jumps > step * (1 + 1e-9))
         if not over.any():
-            return out
+            s = _points(p, C, h, interval, tau, samples)
+            return Points(
+                np.append(s.t, p.t[-1]),
+                q,
+                np.vstack([s.v, p.v[-1:]]),
+                np.vstack([s.a, p.a[-1:]]),
+            )
         counts[over] = [
             max(2 * c, math.ceil(c * m / step))
             for c, m in zip(counts[over], _max_per_interval(jumps, interval)[over], strict=True)
