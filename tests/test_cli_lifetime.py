@@ -4,12 +4,16 @@ collector is touched only in a run the console program owns; the exit waits for 
 from __future__ import annotations
 
 import gc
+import json
+import os
+import subprocess
+import sys
 import threading
 
 import click
 import pytest
 
-from ltlmanip.cli._lifetime import ProcessOwner, end, long_lived, owns_process
+from ltlmanip.cli._lifetime import BLAS_THREADS, ProcessOwner, end, long_lived, owns_process
 
 
 @pytest.fixture
@@ -49,3 +53,38 @@ def test_the_exit_waits_for_other_threads_with_the_frozen_objects_given_back(unf
         stop.set()
         worker.join()
     assert exited.value.code == 3 and gc.get_freeze_count() == 0
+
+
+BLAS_PROBE = (
+    "import atexit, json, os, sys\n"
+    "def report():\n"
+    "    import numpy\n"
+    "    tasks = os.listdir('/proc/self/task') if os.path.isdir('/proc/self/task') else None\n"
+    "    print(json.dumps([os.environ.get('OPENBLAS_NUM_THREADS'), tasks and len(tasks)]))\n"
+    "atexit.register(report)\n"
+    "sys.argv = ['ltlmanip', '--version']\n"
+    "from ltlmanip.cli.main import main\n"
+    "main()\n"
+)
+"""Runs the console program; at its exit imports numpy and prints the BLAS thread setting
+and the process's thread count (None where the system does not list threads)."""
+
+
+def _blas_probe(**env: str) -> list:
+    clean = {k: v for k, v in os.environ.items() if k not in BLAS_THREADS}
+    proc = subprocess.run(
+        [sys.executable, "-c", BLAS_PROBE],
+        env={**clean, **env},
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_the_console_program_gives_numpys_blas_one_thread_unless_the_user_chose():
+    setting, threads = _blas_probe()
+    assert setting == "1"
+    assert threads in (None, 1)  # numpy imported: no BLAS thread besides the main one
+    assert _blas_probe(OPENBLAS_NUM_THREADS="2")[0] == "2"
+    assert _blas_probe(OMP_NUM_THREADS="2")[0] is None  # the user's choice, by OpenMP

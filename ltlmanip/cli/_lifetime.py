@@ -9,6 +9,10 @@ process, so it decides: no collection while the long-lived state is built
 skips the teardown (:func:`end`). The library itself never touches the collector, nor
 does a command run in someone else's process (click's ``CliRunner``, a test): only
 :func:`ltlmanip.cli.main.main` marks its run with a :class:`ProcessOwner`.
+
+The console program also gives numpy's BLAS a single thread unless the user chose a
+number (:func:`single_threaded_blas`): OpenBLAS starts a thread per core when numpy is
+imported, for matrix products far larger than any ltlmanip computes.
 """
 
 from __future__ import annotations
@@ -51,6 +55,19 @@ def long_lived() -> Iterator[None]:
         gc.freeze()
         if was:
             gc.enable()
+
+
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+"""Environment variables by which a user chooses the BLAS's thread count."""
+
+
+def single_threaded_blas() -> None:
+    """One BLAS thread for this process (and the processes it starts), set before numpy is
+    imported; a count the user set in any of :data:`BLAS_THREADS` is kept. Only the
+    console program calls this, first thing (it owns its process)."""
+    if "numpy" in sys.modules or any(name in os.environ for name in BLAS_THREADS):
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 
 def end(code: int) -> NoReturn:

@@ -15,7 +15,7 @@ import os
 import click
 
 from ltlmanip import __version__
-from ltlmanip.cli._lifetime import ProcessOwner, end
+from ltlmanip.cli._lifetime import ProcessOwner, end, single_threaded_blas
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -87,8 +87,9 @@ def cli() -> None:
 
 
 def main() -> None:
-    """Console-script entry: run the group, map ltlmanip errors to exit codes, end the
-    process (see :func:`ltlmanip.cli._lifetime.end`)."""
+    """Console-script entry: one BLAS thread, run the group, map ltlmanip errors to exit
+    codes, end the process (see :mod:`ltlmanip.cli._lifetime`)."""
+    single_threaded_blas()
     end(_run())
 
 
