@@ -109,6 +109,7 @@ LAYERS: dict[str, int] = {
     # 0: shared by all
     "errors": 0,
     "geometry": 0,
+    "_lazy": 0,  # lazy package faces (imports no ltlmanip package)
     "_output": 1,
     # 1: plain data, formulas, output files
     "ltl": 1,
