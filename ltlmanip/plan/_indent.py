@@ -28,9 +28,10 @@ def dumps_indented(doc: object, indent: int = 1) -> str:
 
 def _floats(items: list | tuple, sep: str) -> str | None:
     """The items' texts joined by ``sep`` if every one is a finite float, else None."""
-    if not all(type(x) is float for x in items):
+    try:
+        text = sep.join(map(float.__repr__, items))  # json's text of a float
+    except TypeError:  # not a float
         return None
-    text = sep.join(map(float.__repr__, items))
     return None if "n" in text else text  # 'nan', 'inf': json writes NaN, Infinity
 
 
@@ -63,7 +64,9 @@ def _encode(obj: object, depth: int, step: str, out: list[str]) -> None:
             out.append(_key(key) + ": ")
             _encode(value, depth + 1, step, out)
         out.append("\n" + step * depth + "}")
-    else:  # a number, a bool, None (or what json refuses, with json's error)
+    elif type(obj) is float and "n" not in (text := float.__repr__(obj)):
+        out.append(text)
+    else:  # another number, a bool, None (or what json refuses, with json's error)
         out.append(_compact(obj))
 
 
