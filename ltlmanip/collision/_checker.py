@@ -126,11 +126,10 @@ class StateChecker:
         limit = int(bad[0]) if len(bad) else len(Q)
         F = frames_batch(self.model, Q[:limit], compiled=self.compiled)
         Fs = F[:, self.idx]
-        C = np.einsum("mkij,kj->mki", Fs[..., :3, :3], self.consts[:, :3, 3]) + Fs[..., :3, 3]
+        C = _moved(Fs, self.consts[:, :3, 3])
         h = None
         if self.held is not None:
-            Fh = F[:, self.held_frame]
-            h = np.einsum("mij,j->mi", Fh[:, :3, :3], self.T_frame_held[:3, 3]) + Fh[:, :3, 3]
+            h = _moved(F[:, self.held_frame], self.T_frame_held[:3, 3])
         m = len(C)
         rows = [_by_row(c, m) for c in self._refine(F, self._pairs(C, h))]
         for i in sorted(set().union(*rows)):
@@ -308,3 +307,12 @@ def interpolate(q0, q1, resolution: float = DENSE_RESOLUTION) -> np.ndarray:
     n = max(1, math.ceil(float(np.max(np.abs(q1 - q0), initial=0.0)) / resolution))
     t = np.linspace(0.0, 1.0, n + 1)[:, None]
     return q0 + t * (q1 - q0)
+
+
+def _moved(T: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Points ``p`` (..., 3) moved by the rigid transforms ``T`` (m, ..., 4, 4): (m, ..., 3).
+    Three multiply-adds, not ``einsum``: a few times quicker on these small trailing axes."""
+    out = T[..., :3, 3].copy()
+    for j in range(3):
+        out += T[..., :3, j] * p[..., j, None]
+    return out
