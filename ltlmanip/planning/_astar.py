@@ -252,7 +252,8 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
         h0 = values[row(start & Q_MASK) + shared.heuristic.alpha(start >> Q_BITS)]
     else:
         assert shared.objects is not None
-        values, bound = [], shared.objects.bound
+        objects = shared.objects  # A* reopens: an admissible h keeps it exact
+        values, bound = [], objects.cycle_bound if reopen else objects.bound
         h0 = bound(start >> Q_BITS, states[start & Q_MASK])
     best = {start: 0.0}
     parent: dict[int, int] = {}

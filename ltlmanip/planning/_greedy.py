@@ -47,7 +47,7 @@ def gbfs(
     over = weights.overrides if weights is not None else {}
     bans = weights.banned_ids if weights is not None else frozenset()
     model.sync(over)
-    h_of, states, accepting = model.bound, prod.states, prod.accepting
+    h_of, states, accepting = model.cycle_bound, prod.states, prod.accepting
     inf = math.inf
     pairs = bool(bans)
     edges = product_step(prod, over, bans)

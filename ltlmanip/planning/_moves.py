@@ -31,7 +31,8 @@ location. Positions: resting at location l (index l), held at graph node e (inde
 
 
 class ProductBound(Protocol):
-    """An admissible, consistent h of a product node that follows the synergy loop's weights."""
+    """An admissible, consistent h of a product node that follows the synergy loop's weights,
+    and a tighter admissible one."""
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
         """Take in the weights (only lowered move costs change it); whether it changed."""
@@ -39,6 +40,11 @@ class ProductBound(Protocol):
 
     def bound(self, node: int, state: int) -> float:
         """h of product node (abstraction node, DFA state); inf: no accepted continuation."""
+        ...
+
+    def cycle_bound(self, node: int, state: int) -> float:
+        """At least :meth:`bound`, raised by the cycle term: admissible, not consistent (for
+        searches that reopen nodes, or make no promise of cost)."""
         ...
 
 

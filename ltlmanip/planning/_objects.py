@@ -32,12 +32,13 @@ reads the rows from a lazily stepped DFA's residual formulas instead.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from ltlmanip.abstraction import Abstraction
-from ltlmanip.planning._cubes import CubeNeeds, GuardedDfa, Needs, bottleneck
+from ltlmanip.planning._cubes import CubeEdge, CubeNeeds, GuardedDfa, Needs, bottleneck
+from ltlmanip.planning._cycles import Musts, cycle_extra
 from ltlmanip.planning._moves import MoveCosts, object_bound
 
 INF = math.inf
@@ -56,6 +57,8 @@ class ObjectModel:
         """DFA state -> (needs, target) of each satisfiable cube of its transitions."""
         self._paths: tuple[list, list] | None = None
         """Bottleneck carries and leaves per DFA state (:meth:`_bottlenecks`), on first use."""
+        self._musts: Sequence[Musts] = ()
+        """Per DFA state row: each object's must-rest set (:func:`must_rest`)."""
         self._row: dict[int, int] = {}
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
@@ -78,6 +81,16 @@ class ObjectModel:
         carry_at, waits_at = self._paths
         return object_bound(self.moves, node, (carry_at[row], waits_at[row]))
 
+    def cycle_bound(self, node: int, state: int) -> float:
+        """:meth:`bound` raised by the cycle term (:mod:`~ltlmanip.planning._cycles`):
+        admissible, not consistent."""
+        h = self.bound(node, state)
+        if h == INF or self.dfa.is_accepting(state):
+            return h
+        row = self._row[state]
+        assert self._paths is not None
+        return h + cycle_extra(self.moves, node, self._paths[0][row], self._musts[row])
+
     def _bottlenecks(self) -> tuple[list, list]:
         """Per reachable DFA state, object and position: the least, over DFA paths to
         acceptance, of the largest carry any cube on the path asks of the object from there
@@ -95,6 +108,8 @@ class ObjectModel:
         shapes = [(m, n + size), (m, n)]
         carry, waits = bottleneck(len(index), accepting, edges, asks, shapes)
         self._row = index
+        if not self._musts:  # they do not depend on the weights
+            self._musts = must_rest(len(index), accepting, edges, m)
         return carry.tolist(), (waits >= 1.0).tolist()
 
     def _asks(self, needs: Needs, m: int, width: int) -> tuple[np.ndarray, np.ndarray]:
@@ -109,3 +124,36 @@ class ObjectModel:
                 carry[need.obj, n:] = to
             leave[need.obj] = [0.0 if loc in need.spots else 1.0 for loc in range(n)]
         return carry, leave
+
+
+def must_rest(rows: int, accepting: list[int], edges: list[CubeEdge], m: int) -> Sequence[Musts]:
+    """Per DFA state row and object: a set of locations it rests at on some later letter of
+    every accepted run from there (None: no such set, e.g. from an accepting row).
+
+    A run leaves a row over a cube edge: a cube with a positive literal on the object puts
+    it in that cube's spots then; otherwise the run goes on from the edge's target. So the
+    union over a row's edges of (the cube's spots, or the target's set) will do, and the
+    least fixpoint (every accepted run is finite) is the smallest such union.
+    """
+    out: list[list[frozenset[int] | None]] = [[frozenset()] * m for _ in range(rows)]
+    done = set(accepting)
+    for row in done:
+        out[row] = [None] * m
+    own = [{need.obj: need.spots for need in needs if not need.held_ok} for _, _, needs in edges]
+    changed = True
+    while changed:
+        changed = False
+        for (src, dst, _), spots in zip(edges, own, strict=True):
+            if src in done:
+                continue
+            row = out[src]
+            for i in range(m):
+                have = row[i]
+                if have is None:
+                    continue
+                add = spots.get(i, out[dst][i])
+                new = None if add is None else have | add
+                if new != have:
+                    row[i] = new
+                    changed = True
+    return out

@@ -41,13 +41,17 @@ import numpy as np
 from ltlmanip import ltl
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._cubes import NeedTable
+from ltlmanip.planning._cycles import Musts, cycle_extra
 from ltlmanip.planning._moves import MoveCosts, Rows, object_bound
 
 INF = math.inf
 
-Asks = dict[int, tuple[np.ndarray, np.ndarray]] | None
-"""Object index -> (carry per position, must-leave 0/1 per location) of what a formula asks
-(objects it does not constrain are left out); None: no world sequence satisfies it."""
+Ask = tuple[np.ndarray, np.ndarray, frozenset[int] | None]
+"""What a formula asks of one object: carry per position, must-leave 0/1 per location, and
+a set of locations it must rest at on some later letter (None: no such set known)."""
+Asks = dict[int, Ask] | None
+"""Object index -> its :data:`Ask` (objects a formula does not constrain are left out);
+None: no world sequence satisfies it."""
 Part = tuple[tuple[tuple[int, bool], ...], Asks]
 """A subformula's literals still open to its enclosing conjunction ((letter bit, positive)
 each: they hold at the same instant), and the asks of the rest."""
@@ -82,8 +86,8 @@ class ResidualBound:
         self._parts: dict[int, tuple[ltl.Formula, Part]] = {}
         """id of a subformula -> (the subformula, kept alive so its id stays its own; its part)."""
         self._cubes: dict[tuple[int, int], Asks] = {}
-        self._rows: dict[int, Rows | None] = {}
-        """DFA state -> rows of every object (None: inf)."""
+        self._rows: dict[int, tuple[Rows, Musts] | None] = {}
+        """DFA state -> rows and must-rest sets of every object (None: inf)."""
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
         """Lower move costs to the overrides below them (:meth:`MoveCosts.sync`); returns
@@ -99,25 +103,40 @@ class ResidualBound:
         """Admissible, consistent h of product node (abstraction node, DFA state)."""
         if self.dfa.is_accepting(state):
             return 0.0
-        if state in self._rows:
-            rows = self._rows[state]
-        else:
-            rows = self._rows[state] = self.rows(state)
-        if rows is None:
+        found = self._found(state)
+        if found is None:
             return INF
-        return object_bound(self.moves, node, rows)
+        return object_bound(self.moves, node, found[0])
 
-    def rows(self, state: int) -> Rows | None:
+    def cycle_bound(self, node: int, state: int) -> float:
+        """:meth:`bound` raised by the cycle term (:mod:`~ltlmanip.planning._cycles`):
+        admissible, not consistent."""
+        h = self.bound(node, state)
+        if h == INF or self.dfa.is_accepting(state):
+            return h
+        found = self._found(state)
+        assert found is not None
+        (carries, _), musts = found
+        return h + cycle_extra(self.moves, node, carries, musts)
+
+    def _found(self, state: int) -> tuple[Rows, Musts] | None:
+        if state in self._rows:
+            return self._rows[state]
+        found = self._rows[state] = self.rows(state)
+        return found
+
+    def rows(self, state: int) -> tuple[Rows, Musts] | None:
         """Per object (scene order), what the residual of ``state`` asks: carry per position,
-        must-leave per location (an object it does not name: zeros); None when no
-        continuation satisfies it."""
+        must-leave per location (an object it does not name: zeros), and its must-rest set;
+        None when no continuation satisfies it."""
         asks = self.asks(self.dfa.residual(state))
         if asks is None:
             return None
         carries, waits = [self._nothing[0]] * self._m, [self._nothing[1]] * self._m
-        for i, (carry, leave) in asks.items():
-            carries[i], waits[i] = carry.tolist(), (leave >= 1.0).tolist()
-        return carries, waits
+        musts: list[frozenset[int] | None] = [None] * self._m
+        for i, (carry, leave, must) in asks.items():
+            carries[i], waits[i], musts[i] = carry.tolist(), (leave >= 1.0).tolist(), must
+        return (carries, waits), musts
 
     def asks(self, formula: ltl.Formula) -> Asks:
         """What ``formula`` asks of each object (children before parents, no recursion)."""
@@ -186,35 +205,42 @@ class ResidualBound:
                     carry[:n_loc] = to[:n_loc]
                     carry[n_loc:] = to
                 leave = np.array([0.0 if loc in need.spots else 1.0 for loc in range(n_loc)])
-                found[need.obj] = (carry, leave)
+                found[need.obj] = (carry, leave, None if need.held_ok else need.spots)
         self._cubes[key] = found
         return found
 
 
 def _meet(a: Asks, b: Asks) -> Asks:
-    """Both must hold: each object's larger ask."""
+    """Both must hold: each object's larger ask, and either must-rest set (the smaller)."""
     if a is None or b is None:
         return None
     if len(a) < len(b):
         a, b = b, a
     out = dict(a)
-    for i, (carry, leave) in b.items():
+    for i, (carry, leave, must) in b.items():
         if i in out:
-            out[i] = (np.maximum(out[i][0], carry), np.maximum(out[i][1], leave))
+            c, w, m = out[i]
+            if m is None or (must is not None and len(must) < len(m)):
+                m = must
+            out[i] = (np.maximum(c, carry), np.maximum(w, leave), m)
         else:
-            out[i] = (carry, leave)
+            out[i] = (carry, leave, must)
     return out
 
 
 def _join(a: Asks, b: Asks) -> Asks:
-    """One must hold: each object's smaller ask (nothing, for an object one side leaves out)."""
+    """One must hold: each object's smaller ask (nothing, for an object one side leaves out),
+    and the union of the must-rest sets (None if either side has none)."""
     if a is None:
         return b
     if b is None:
         return a
-    return {
-        i: (np.minimum(a[i][0], b[i][0]), np.minimum(a[i][1], b[i][1])) for i in a.keys() & b.keys()
-    }
+    out = {}
+    for i in a.keys() & b.keys():
+        (ca, la, ma), (cb, lb, mb) = a[i], b[i]
+        must = None if ma is None or mb is None else ma | mb
+        out[i] = (np.minimum(ca, cb), np.minimum(la, lb), must)
+    return out
 
 
 def _placeable(spots: list[frozenset[int]]) -> bool:
