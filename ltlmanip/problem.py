@@ -43,21 +43,35 @@ up to which a problem's minimal DFA is built; past it the product steps a ``Lazy
 The same budget as ``ltlmanip dfa``'s: the per-object bound and ``gbfs`` read the minimal
 DFA's guards, so it is built wherever it can be (the in-order spec of 30 objects, 31
 states, needs more exploring than a smaller budget allows). The build stops after work
-proportional to the budget: ``F a1 & … & F ak`` is built up to k = 10 and stepped lazily
-from k = 11 (2^k minimal states)."""
+proportional to the budget. :data:`LAZY_STATES` bounds the states as well: ``F a1 & … &
+F ak`` (2^k minimal states) is built up to k = 6 and stepped lazily from k = 7."""
+
+
+LAZY_STATES = 64
+"""Most states (residuals found while exploring) of a minimal DFA a problem builds; past it
+the product steps a ``LazyDfa``. The guarded per-object bound's first pass costs the DFA's
+states times its cubes (``F a1 & … & F ak``: 2^k states, 3^k cubes), while on such specs
+the residual bound of the lazy DFA is as tight and costs nothing up front (measured in
+``docs/benchmarks.md``, "Rearrangement"); the ordered specs, whose guarded bound is the
+tighter one, have few states (k + 1 for k objects in order)."""
 
 
 def problem_dfa(
-    formula: Formula, *, source: str, lazy_above: int | None = LAZY_ABOVE
+    formula: Formula,
+    *,
+    source: str,
+    lazy_above: int | None = LAZY_ABOVE,
+    lazy_states: int | None = LAZY_STATES,
 ) -> Dfa | LazyDfa:
-    """The minimal DFA of ``formula`` if it fits ``lazy_above``, else a :class:`LazyDfa`."""
+    """The minimal DFA of ``formula`` if it fits ``lazy_above`` and ``lazy_states``, else a
+    :class:`LazyDfa`."""
     import logging
 
     from ltlmanip.automaton import build_dfa
     from ltlmanip.errors import DfaTooLargeError
 
     try:
-        return build_dfa(formula, source=source, max_size=lazy_above)
+        return build_dfa(formula, source=source, max_size=lazy_above, max_states=lazy_states)
     except DfaTooLargeError as err:
         logging.getLogger(__name__).info("%s: stepping the DFA lazily (%s)", source, err)
         return LazyDfa(formula, source=source)

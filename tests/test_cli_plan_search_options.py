@@ -84,8 +84,8 @@ def test_help_says_when_to_use_each_search():
 
 def test_gbfs_plans_a_spec_whose_minimal_dfa_is_too_large(tmp_path):
     """Each of 16 objects eventually on its bin: 2^16 minimal states, stepped lazily; gbfs
-    orders by the residual bound and plans (one cycle: the minimum 4k + 3), with the bound at
-    the start printed."""
+    orders by the residual bound with its cycle term and plans (one cycle: the minimum
+    4k + 3), with the bound at the start printed: the same, so the guide is proven minimal."""
     scene, spec = tmp_path / "k16.toml", tmp_path / "each16.ltl"
     scene.write_text(rearrangement_scene(16))
     spec.write_text(eventually_spec(16))
@@ -94,4 +94,4 @@ def test_gbfs_plans_a_spec_whose_minimal_dfa_is_too_large(tmp_path):
     )
     assert result.exit_code == 0, result.output
     last = result.output.splitlines()[-1]
-    assert "cost 67;" in last and "(manip, gbfs, minimum >= 63); checked" in last
+    assert "cost 67;" in last and "(manip, gbfs, minimum >= 67); checked" in last

@@ -21,7 +21,11 @@ budget: before the cubes can be counted, the work is what grows."""
 
 
 def build_dfa(
-    formula: ltl.Formula, *, source: str = "<formula>", max_size: int | None = DEFAULT_MAX_SIZE
+    formula: ltl.Formula,
+    *,
+    source: str = "<formula>",
+    max_size: int | None = DEFAULT_MAX_SIZE,
+    max_states: int | None = None,
 ) -> Dfa:
     """The minimal DFA of a co-safe formula (raises NotCoSafeError otherwise).
 
@@ -33,13 +37,16 @@ def build_dfa(
     cubes; while exploring, states plus the work units spent on their
     transition diagrams may reach :data:`WORK_PER_SIZE` times it. Past either,
     :class:`~ltlmanip.errors.DfaTooLargeError` is raised, after work
-    proportional to the budget, not to the automaton.
+    proportional to the budget, not to the automaton. ``max_states`` (None: no
+    limit) also stops the exploration once it has found more residuals than that
+    (at least as many as the minimal DFA's states).
     """
     nnf = ltl.check_cosafe(formula, source=source)
     props = tuple(sorted(ltl.atoms(formula)))
     terms, diagrams = Terms(props), Diagrams()
     budget = _Budget(max_size, source, len(props))
-    states, functions = _explore(terms, diagrams, terms.dnf(terms.from_nnf(nnf)), budget)
+    initial = terms.dnf(terms.from_nnf(nnf))
+    states, functions = _explore(terms, diagrams, initial, budget, max_states)
     blocks = coarsest_partition(diagrams, functions, [t.kind == TRUE for t in states])
     return _quotient(terms, diagrams, states, functions, blocks, budget)
 
@@ -69,7 +76,7 @@ def _count(n: int, noun: str) -> str:
 
 
 def _explore(
-    terms: Terms, diagrams: Diagrams, initial: Term, budget: _Budget
+    terms: Terms, diagrams: Diagrams, initial: Term, budget: _Budget, max_states: int | None
 ) -> tuple[list[Term], list[int]]:
     """Reachable residuals (breadth-first) and their diagrams over state numbers."""
     states, number, on_uids = [initial], {initial.uid: 0}, []
@@ -78,6 +85,15 @@ def _explore(
         work = symbolic.work
         what = f"{_count(len(states), 'state')} and {work:,} work units"
         budget.check(len(states) + work, what, WORK_PER_SIZE)
+        if max_states is not None and len(states) > max_states:
+            from ltlmanip.errors import DfaTooLargeError
+
+            raise DfaTooLargeError(
+                f"{budget.source}: the DFA has more than {max_states:,} states "
+                f"({_count(len(states), 'residual')} found so far)",
+                size=len(states),
+                budget=max_states,
+            )
 
     symbolic = SymbolicStep(terms, diagrams, check)
     i = 0

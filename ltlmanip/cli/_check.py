@@ -45,14 +45,17 @@ def check(scene: str, spec: str | None) -> None:
             warnings = physics_warnings(loaded, backend.world)
     if spec is not None:
         from ltlmanip.automaton import LazyDfa
-        from ltlmanip.problem import load_problem
+        from ltlmanip.problem import LAZY_STATES, load_problem
 
         problem = load_problem(scene, spec)
         dfa = problem.dfa
         click.echo(f"spec {spec}: {problem.formula}")
         click.echo(f"  propositions: {', '.join(dfa.propositions) or '(none)'}")
         if isinstance(dfa, LazyDfa):
-            click.echo("  |Aφ|: not built, past the size budget; plan steps the DFA lazily")
+            click.echo(
+                f"  |Aφ|: not built (more than {LAZY_STATES} states, or past the size budget); "
+                "plan steps the DFA lazily"
+            )
         else:
             click.echo(f"  |Aφ| = {dfa.size} DFA states (minimal, rejecting sink not counted)")
     if len(loaded.robots) > 1:
