@@ -5,11 +5,13 @@ Heap entries are (f, h, counter, node, g): among equal f the deeper node
 With the consistent :class:`ProductHeuristic` the first accepting node
 popped has minimum cost, the same as :func:`dijkstra`'s.
 
-With ``weight`` w > 1 (``f = g + w h``) each node is expanded at most once:
-a cheaper path found to an already expanded node is ignored, not reopened.
-With a consistent h this still returns a guide of cost <= w x the minimum
-(Likhachev et al., ARA*, 2003; proof in ``docs/search.md``), and it bounds
-the work by the number of distinct nodes, which reopening did not.
+With ``weight`` w > 1 (``f = g + w h``) on the relaxed product each node
+is expanded at most once: a cheaper path found to an already expanded node
+is ignored, not reopened. With a consistent h this still returns a guide of
+cost <= w x the minimum (Likhachev et al., ARA*, 2003; proof in
+``docs/search.md``), and it bounds the work by the number of distinct
+nodes. On the per-object bound, whose cycle term is admissible but not
+consistent, every search reopens, which keeps the same guarantee.
 
 Reuse: the caller that owns a run (the synergy loop, a CLI invocation)
 creates one :class:`SearchContext` and passes it as ``context=`` to every
@@ -243,7 +245,10 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
     accepting, states = prod.accepting, prod.states
     edges = product_step(prod, over, bans)
     inf = math.inf
-    reopen = wh == 1.0  # with consistent h, A* never finds a cheaper path to a closed node
+    # A*, and any search on the per-object bound with its cycle term (admissible, not
+    # consistent), reopens a node when a cheaper path to it turns up: that keeps A* exact and
+    # weighted A* within its weight. Weighted A* on the consistent relaxed product does not.
+    reopen = wh == 1.0 or shared.objects is not None
 
     start = prod.start()
     if shared.heuristic is not None:
@@ -252,8 +257,7 @@ def _run(shared: SharedSearch, over, bans, wh: float, deadline, max_memory, name
         h0 = values[row(start & Q_MASK) + shared.heuristic.alpha(start >> Q_BITS)]
     else:
         assert shared.objects is not None
-        objects = shared.objects  # A* reopens: an admissible h keeps it exact
-        values, bound = [], objects.cycle_bound if reopen else objects.bound
+        values, bound = [], shared.objects.cycle_bound
         h0 = bound(start >> Q_BITS, states[start & Q_MASK])
     best = {start: 0.0}
     parent: dict[int, int] = {}
