@@ -85,13 +85,14 @@ def _explore(
         work = symbolic.work
         what = f"{_count(len(states), 'state')} and {work:,} work units"
         budget.check(len(states) + work, what, WORK_PER_SIZE)
-        if max_states is not None and len(states) > max_states:
+        found = max(len(states), len(symbolic.residuals))  # residuals of a split so far too
+        if max_states is not None and found > max_states:
             from ltlmanip.errors import DfaTooLargeError
 
             raise DfaTooLargeError(
                 f"{budget.source}: the DFA has more than {max_states:,} states "
-                f"({_count(len(states), 'residual')} found so far)",
-                size=len(states),
+                f"({_count(found, 'residual')} found so far)",
+                size=found,
                 budget=max_states,
             )
 
