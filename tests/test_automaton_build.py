@@ -157,3 +157,21 @@ def test_size_budget_stops_early():
     assert time.perf_counter() - t0 < 10  # proportional to the budget, not to 2^30
     assert err.value.exit_code == 7 and err.value.budget == 10_000
     assert build_dfa(parse_text("F a@x & F b@x"), max_size=13).size == 4
+
+
+def test_state_cap_stops_at_once():
+    """``max_states``: F o1@b1 & … & F o20@b20 (2^20 states) is given up within the first
+    state's split, long before the size budget would stop it; what fits is built."""
+    import time
+
+    from ltlmanip.errors import DfaTooLargeError
+    from ltlmanip.ltl import parse as parse_text
+
+    spec = parse_text(" & ".join(f"F o{i}@b{i}" for i in range(1, 21)))
+    t0 = time.perf_counter()
+    with pytest.raises(DfaTooLargeError, match="more than 64 states") as err:
+        build_dfa(spec, max_states=64)
+    assert time.perf_counter() - t0 < 2
+    assert err.value.budget == 64 and err.value.size > 64
+    six = parse_text(" & ".join(f"F o{i}@b{i}" for i in range(1, 7)))
+    assert build_dfa(six, max_states=64).size == 64

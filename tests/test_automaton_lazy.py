@@ -73,6 +73,13 @@ def test_a_problem_steps_a_large_dfa_lazily():
     assert dfa.size < 2**k  # only the visited residuals
     small = problem_dfa(parse("F o1@b1 & F o2@b2"), source="two.ltl")
     assert not isinstance(small, LazyDfa) and small.size == 4
+    seven = " & ".join(f"F o{i}@b{i}" for i in range(1, 8))  # 128 states: past LAZY_STATES
+    assert isinstance(problem_dfa(parse(seven), source="seven.ltl"), LazyDfa)
+    order = "o10@b10"
+    for i in range(9, 0, -1):
+        order = f"o{i}@b{i} & F({order})"
+    in_order = problem_dfa(parse(f"F({order})"), source="order.ltl")  # 11 states: built
+    assert not isinstance(in_order, LazyDfa) and in_order.size == 11
 
 
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
