@@ -137,8 +137,8 @@ def must_rest(rows: int, accepting: list[int], edges: list[CubeEdge], m: int) ->
     """
     out: list[list[frozenset[int] | None]] = [[frozenset()] * m for _ in range(rows)]
     done = set(accepting)
-    for row in done:
-        out[row] = [None] * m
+    for j in done:
+        out[j] = [None] * m
     own = [{need.obj: need.spots for need in needs if not need.held_ok} for _, _, needs in edges]
     changed = True
     while changed:
@@ -146,14 +146,14 @@ def must_rest(rows: int, accepting: list[int], edges: list[CubeEdge], m: int) ->
         for (src, dst, _), spots in zip(edges, own, strict=True):
             if src in done:
                 continue
-            row = out[src]
+            sets = out[src]
             for i in range(m):
-                have = row[i]
+                have = sets[i]
                 if have is None:
                     continue
                 add = spots.get(i, out[dst][i])
                 new = None if add is None else have | add
                 if new != have:
-                    row[i] = new
+                    sets[i] = new
                     changed = True
     return out
