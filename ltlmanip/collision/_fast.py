@@ -10,17 +10,29 @@ at once; the rest are evaluated per configuration. A sphere farther than the mar
 from what it is tested against proves that part of the shape clear, because the
 spheres cover the shapes; every pair a sphere cannot clear goes to FCL, which
 stays the judge. The spheres only ever *clear* pairs.
+
+With compiled kinematics (the world's ``compiled``), the same tests run first in one
+numba kernel per batch, fused with FK (:mod:`ltlmanip.collision._sphere_kernel`): it
+clears exactly the states this numpy path clears (``tests/test_collision_sphere_kernel.py``
+holds the two equal), and only the states it cannot clear go through the numpy
+candidates to FCL. Its slack per state (a lower bound of the clearance) lets
+:meth:`SphereChecker.motion_valid` certify stretches of an edge without sampling them
+(docs/collision.md, "Adaptive edge stepping").
 """
 
 from __future__ import annotations
 
+import math
+import types
+
 import numpy as np
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
+from ltlmanip.collision._lipschitz import motion_bounds
 from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
-from ltlmanip.robot import frames_batch
+from ltlmanip.robot import frames_batch, import_compiled
 from ltlmanip.world import WorldState
 
 COARSE_STRIDE = 8
@@ -62,14 +74,14 @@ class SphereChecker(StateChecker):
         """Radius of every fitted sphere (the robot's, then the held object's)."""
         n_robot = int(ok.sum())
         self._held_ids = np.arange(n_robot, len(self.sph_radius))
-        pts, frames = np.concatenate(local), np.concatenate(frame)
+        pts, frame_of = np.concatenate(local), np.concatenate(frame)
         self._n_points = len(pts)
         self._by_frame = []
         """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame
         (one small product per frame: a single product over all frames would be mostly
         zeros, and large enough for a multi-threaded BLAS, slow on a busy machine)."""
-        for f in np.unique(frames).tolist():
-            on = frames == f
+        for f in np.unique(frame_of).tolist():
+            on = frame_of == f
             self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
         env = self.env
         self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
@@ -80,31 +92,129 @@ class SphereChecker(StateChecker):
         """Configurations checked by :meth:`first_invalid` (counter for benchmarks)."""
         self.narrow = 0
         """Of those, the ones the spheres could not clear (sent to FCL)."""
+        self.samples = 0
+        """Samples of the edges :meth:`motion_valid` and :meth:`edge_valid` took (each
+        certified by a probe's slack or checked; for benchmarks)."""
+        n_fit = len(self.sph_radius)
+        sph = np.ascontiguousarray(np.c_[pts[:n_fit], self.sph_radius])
+        self.lipschitz = motion_bounds(self.model, sph, frame_of[:n_fit])
+        """Per joint: how far (m) any point of the robot and the held object moves, at
+        most, per unit change of that joint (see :func:`motion_bounds`)."""
+        self._kernel: types.ModuleType | None = None
+        self._geo: tuple = ()
+        if self.compiled:
+            self._kernel = import_compiled("ltlmanip.collision._sphere_kernel")
+            self._geo = self._kernel_arrays(self._kernel.pack, sph, frame_of[:n_fit], ok)
+
+    def _kernel_arrays(self, pack, sph: np.ndarray, sfr: np.ndarray, ok: np.ndarray) -> tuple:
+        """The geometry arguments of the compiled kernels, packed by ``pack`` (see
+        :mod:`ltlmanip.collision._sphere_kernel`)."""
+        ends = np.cumsum(ok.sum(axis=1))
+        shi = np.stack([self.idx, ends - ok.sum(axis=1), ends], axis=1)
+        shp = np.c_[self.consts[:, :3, 3], self.radii]
+        env = self.env
+        bod = np.zeros((len(env), 22))
+        for i, b in enumerate(env):
+            bod[i, :18] = np.r_[
+                self.env_lo[i], self.env_hi[i], b.pose[:3, 3], b.pose[:3, :3].ravel()
+            ]
+            bod[i, 18:] = np.r_[b.dims, b.form]
+        held_ok = np.ones(len(env), dtype=np.uint8)
+        hinfo = np.zeros(3, dtype=np.int64)
+        hloc = np.zeros(4)
+        if self.held is not None:
+            assert self.state.held is not None
+            held_ok = self.held_allowed.astype(np.uint8)
+            hinfo[:] = self.held_frame, self._held_ids[0], self._held_ids[-1] + 1
+            hloc[:] = *self.T_frame_held[:3, 3], self.world.object_geom[self.state.held][1]
+        pairs = np.stack([self.sa, self.sb], axis=1) if len(self.sa) else np.zeros((0, 2))
+        floats, ints = pack(
+            sph, sfr, shp, shi, pairs, self.arm_ids, bod, self.env_allowed, held_ok, hinfo, hloc
+        )
+        return floats, ints, self.margin
 
     # -- the planner's entry points ----------------------------------------------------------
-    # One configuration at a time, the reference's scalar path is quicker than a batch of
-    # one; valid() and valid_in_bounds() stay the inherited ones.
+    def valid(self, q) -> bool:
+        return self.model.within_limits(q) and self.valid_in_bounds(q)
+
+    def valid_in_bounds(self, q) -> bool:
+        """A configuration within limits (the planner's samples): cleared by the compiled
+        spheres, or judged by the reference's scalar path (quicker than a batch of one)."""
+        k = self._kernel
+        if k is not None:
+            Q = np.ascontiguousarray(q, dtype=np.float64)[None]
+            if k.batch_slack(Q, *self.model.kin, *self._geo)[0] >= 0.0:
+                return True
+        return super().valid_in_bounds(q)
 
     def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
-        """The edge from ``q0`` (already known valid) to ``q1``, sampled every ``step``
-        (max joint change), checked in batches (see :meth:`all_valid`)."""
-        return self.all_valid(interpolate(q0, q1, step)[1:])
+        """The edge from ``q0`` (already known valid) to ``q1`` valid at every sample
+        ``step`` (max joint change) apart, certified by the spheres' slack where it is
+        large (:meth:`edge_walk`), each sample checked otherwise."""
+        return self._walk_valid(q0, q1, step, 1)
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
-        return self.all_valid(interpolate(q0, q1, resolution))
+        return self._walk_valid(q0, q1, resolution, 0)
 
-    def all_valid(self, Q: np.ndarray) -> bool:
+    def _walk_valid(self, q0, q1, step: float, first: int) -> bool:
+        q0 = np.ascontiguousarray(q0, dtype=np.float64)
+        q1 = np.ascontiguousarray(q1, dtype=np.float64)
+        if self._kernel is None or not (
+            self.model.within_limits(q0) and self.model.within_limits(q1)
+        ):
+            return self.all_valid(interpolate(q0, q1, step)[first:])
+        left, n = self.edge_walk(q0, q1, step, first)
+        if len(left) == 0:
+            return True
+        t = np.linspace(0.0, 1.0, n + 1)[left][:, None]
+        return self.all_valid(q0 + t * (q1 - q0), cleared=False)
+
+    def edge_walk(self, q0, q1, step: float, first: int = 0) -> tuple[np.ndarray, int]:
+        """Samples ``first..n`` of the edge (``n`` steps of at most ``step`` per joint, as
+        :func:`interpolate` takes them) that the spheres' slack does not certify (sorted:
+        FCL must judge them), and ``n``. A certified sample, and the motion around it that
+        its slack covers, is free (docs/collision.md, "Adaptive edge stepping")."""
+        assert self._kernel is not None, "the walk is compiled"
+        d = q1 - q0
+        n = max(1, math.ceil(float(np.max(np.abs(d), initial=0.0)) / step))
+        h = float(self.lipschitz @ np.abs(d)) / n
+        left, probes = self._kernel.edge_walk(q0, q1, n, first, h, *self.model.kin, *self._geo)
+        self.states += probes
+        self.samples += n + 1 - first
+        return left, n
+
+    def slack(self, Q) -> np.ndarray:
+        """Per configuration of ``Q`` (within limits): the compiled spheres' slack, a lower
+        bound (m) of the distance to everything checked minus the margin (self pairs and
+        the held object against the arm: half of it), or -1 where they cannot clear it."""
+        assert self._kernel is not None, "the slack is compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        return self._kernel.batch_slack(Q, *self.model.kin, *self._geo)
+
+    def numpy_clears(self, Q) -> np.ndarray:
+        """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
+        (the reference of the compiled one). Shape: (m,)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        rows = self.candidates(frames_batch(self.model, Q, compiled=self.compiled))
+        out = np.ones(len(Q), dtype=bool)
+        out[sorted(set().union(*rows))] = False
+        return out
+
+    def all_valid(self, Q: np.ndarray, *, cleared: bool = True) -> bool:
         """Every configuration of ``Q`` valid: a sparse batch first (most colliding edges
-        fail there), then the configurations in between as a second batch."""
+        fail there), then the configurations in between as a second batch. ``cleared``
+        False: the compiled spheres already failed to clear them (FCL's turn)."""
+        check = self.first_invalid if cleared else self._judged_invalid
         if len(Q) <= 4 * COARSE_STRIDE:
-            return self.first_invalid(Q) is None
+            return check(Q) is None
         coarse = np.zeros(len(Q), dtype=bool)
         coarse[COARSE_STRIDE - 1 :: COARSE_STRIDE] = True
         coarse[-1] = True
-        return self.first_invalid(Q[coarse]) is None and self.first_invalid(Q[~coarse]) is None
+        return check(Q[coarse]) is None and check(Q[~coarse]) is None
 
     def first_invalid(self, Q) -> int | None:
-        """Index of the first invalid configuration of ``Q``, or None (see the module)."""
+        """Index of the first invalid configuration of ``Q``, or None (see the module):
+        the compiled spheres clear what they can, FCL judges the rest."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         self.states += len(Q)
         bad = np.flatnonzero(
@@ -113,7 +223,18 @@ class SphereChecker(StateChecker):
         limit = int(bad[0]) if len(bad) else len(Q)
         if limit == 0:
             return 0
-        F = frames_batch(self.model, Q[:limit], compiled=self.compiled)
+        rows = np.arange(limit)
+        if self._kernel is not None:
+            rows = np.flatnonzero(self.slack(Q[:limit]) < 0.0)
+        i = self._judged_invalid(Q[rows]) if len(rows) else None
+        if i is not None:
+            return int(rows[i])
+        return None if limit == len(Q) else limit
+
+    def _judged_invalid(self, Q) -> int | None:
+        """Index of the first invalid configuration of ``Q`` (within limits) by the numpy
+        spheres' candidates and FCL."""
+        F = frames_batch(self.model, Q, compiled=self.compiled)
         rows = self.candidates(F)
         for i in sorted(set().union(*rows)):
             self.narrow += 1
@@ -121,7 +242,7 @@ class SphereChecker(StateChecker):
             H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
             if not self._valid_candidates(P, H, [r.get(i, ()) for r in rows]):
                 return i
-        return None if limit == len(Q) else limit
+        return None
 
     def centres(self, F: np.ndarray) -> np.ndarray:
         """World centres of every sphere for frames ``F`` (m, n_frames, 4, 4): (m, S, 3),

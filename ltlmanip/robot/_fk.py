@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import logging
 import types
-from pathlib import Path
 
 import numpy as np
 
@@ -31,41 +30,52 @@ def kernels() -> types.ModuleType:
     the user's cache directory (or ``$NUMBA_CACHE_DIR``), so only a process's first run
     after an install compiles them. Where none of these is writable, numba refuses to
     import them; they are then cached in a scratch directory for this process alone
-    (compiled again by every run, with a warning).
+    (compiled again by every run, with a warning). See :func:`import_compiled`.
     """
     global _loaded
     if _loaded is None:
-        try:
-            from ltlmanip.robot import _kernels
-        except RuntimeError as err:
-            if "no locator available" not in str(err):
-                raise
-            _kernels = _kernels_cached_in_scratch()
-        _loaded = _kernels
+        _loaded = import_compiled("ltlmanip.robot._kernels")
     return _loaded
 
 
-def _kernels_cached_in_scratch() -> types.ModuleType:
-    """Import the kernels with numba's cache in a scratch directory removed at exit."""
+def import_compiled(name: str) -> types.ModuleType:
+    """Import the module ``name`` of numba kernels cached on disk (``cache=True``), as
+    :func:`kernels` does: where numba has nowhere to cache them, in a scratch directory
+    for this process alone (removed at exit, with a warning)."""
+    import importlib
+
+    try:
+        return importlib.import_module(name)
+    except RuntimeError as err:
+        if "no locator available" not in str(err):
+            raise
+    _cache_in_scratch(name)
+    return importlib.import_module(name)
+
+
+_scratch: list[str] = []
+
+
+def _cache_in_scratch(name: str) -> None:
+    """Point numba's cache at a scratch directory removed at exit (once per process)."""
     import atexit
     import shutil
     import tempfile
 
     import numba
 
-    scratch = tempfile.mkdtemp(prefix="ltlmanip-numba-")
-    atexit.register(shutil.rmtree, scratch, ignore_errors=True)
+    if not _scratch:
+        _scratch.append(tempfile.mkdtemp(prefix="ltlmanip-numba-"))
+        atexit.register(shutil.rmtree, _scratch[0], ignore_errors=True)
     log.warning(
-        "numba has nowhere to cache the compiled kinematics kernels (neither %s nor the "
-        "user cache directory is writable): compiling them for this run alone, a few "
-        "seconds; set NUMBA_CACHE_DIR to a writable directory to compile them once",
-        Path(__file__).parent / "__pycache__",
+        "numba has nowhere to cache the compiled kernels of %s (neither the package's "
+        "__pycache__ nor the user cache directory is writable): compiling them for this "
+        "run alone, a few seconds; set NUMBA_CACHE_DIR to a writable directory to compile "
+        "them once",
+        name,
     )
     # numba.config's settings are read from the environment at import, so mypy sees none
-    numba.config.CACHE_DIR = scratch  # type: ignore[attr-defined]
-    from ltlmanip.robot import _kernels
-
-    return _kernels
+    numba.config.CACHE_DIR = _scratch[0]  # type: ignore[attr-defined]
 
 
 def _config(model: RobotModel, q) -> np.ndarray:

@@ -27,18 +27,22 @@ def fk_into(q, meta, coef, A, T):
     for i in range(4):
         for j in range(4):
             T[0, i, j] = A[0, 0, i, j]
+    M = np.empty((4, 4))  # the joint's transform, then the product with the parent's
     for k in range(1, n):
         v = coef[k, 0] * q[meta[k, 1]] + coef[k, 1]
         if meta[k, 2]:
             f1, f2 = v, 0.0
         else:
             f1, f2 = math.sin(v), 1.0 - math.cos(v)
+        for m in range(4):
+            for j in range(4):
+                M[m, j] = A[k, 0, m, j] + f1 * A[k, 1, m, j] + f2 * A[k, 2, m, j]
         P = T[meta[k, 0]]
         for i in range(3):
             for j in range(4):
                 s = 0.0
                 for m in range(4):
-                    s += P[i, m] * (A[k, 0, m, j] + f1 * A[k, 1, m, j] + f2 * A[k, 2, m, j])
+                    s += P[i, m] * M[m, j]
                 T[k, i, j] = s
         T[k, 3, 0] = 0.0
         T[k, 3, 1] = 0.0

@@ -1,0 +1,64 @@
+"""How far a robot's points can move for a joint change: the bound of adaptive edge stepping.
+
+A point ``p`` rigidly attached to moving frame ``f`` moves, while the joints move
+at rates ``dq``, at the speed of the kinematic chain's Jacobian::
+
+    |v_p| <= sum over frames k on the chain from f to the base of
+             |multiplier_k| |axis_k| |dq_{j(k)}| * (|p - o_k| if k rotates, else 1)
+
+where ``o_k`` is frame ``k``'s origin, which lies on its joint axis (the model's
+Jacobian relies on the same fact), and ``j(k)`` the planning joint driving it.
+``|p - o_k|`` is bounded independently of the configuration by the triangle
+inequality along the chain: ``|p - o_f|`` is fixed (``p`` is fixed in frame ``f``),
+and each frame ``c``'s origin sits in its parent's frame at ``A0 t + f1 A1 t + f2 A2 t``
+(the translation columns of the joint constants, ``f1 = sin``, ``f2 = 1 - cos`` for a
+rotation, ``f1`` the joint value and ``f2 = 0`` for a translation), whose length is
+at most ``|A0 t| + |A1 t| + 2 |A2 t|`` or ``|A0 t| + max |f1| |A1 t|``.
+
+Summing per planning joint and taking the largest over points gives ``L`` with
+``|v_p| <= sum_j L_j |dq_j|`` for every point; over a straight joint-space motion
+``dq``, no point travels farther than ``L @ |dq|``. For a sphere (centre ``c``,
+radius ``r``) every point of it is covered by using ``|c - o_f| + r``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ltlmanip.robot import RobotModel
+
+
+def origin_offsets(model: RobotModel) -> np.ndarray:
+    """Per moving frame, an upper bound (m) of the distance between its origin and its
+    parent's origin over the joint limits (frame 0: 0). Shape: (n_frames,)."""
+    meta, coef, A = model.kin
+    out = np.zeros(len(meta))
+    for k in range(1, len(meta)):
+        t0, t1, t2 = (float(np.linalg.norm(A[k, i, :3, 3])) for i in range(3))
+        if meta[k, 2]:  # translation: f1 = multiplier * q + offset over the limits
+            j = meta[k, 1]
+            ends = coef[k, 0] * np.array([model.lower[j], model.upper[j]]) + coef[k, 1]
+            out[k] = t0 + float(np.max(np.abs(ends))) * t1
+        else:
+            out[k] = t0 + t1 + 2.0 * t2
+    return out
+
+
+def motion_bounds(model: RobotModel, spheres: np.ndarray, sphere_frames: np.ndarray) -> np.ndarray:
+    """Per planning joint ``j``, the most any point of the ``spheres`` (rows: centre in its
+    moving frame, radius; frames ``sphere_frames``) moves per unit change of ``j``
+    (see the module). Shape: (n_joints,)."""
+    meta, coef, _ = model.kin
+    offsets = origin_offsets(model)
+    speed = np.abs(coef[:, 0]) * np.linalg.norm(coef[:, 2:5], axis=1)
+    out = np.zeros(model.n_joints)
+    for c, f in zip(spheres, np.asarray(sphere_frames).tolist(), strict=True):
+        per_joint = np.zeros(model.n_joints)
+        reach = float(np.linalg.norm(c[:3])) + float(c[3])  # |p - o_k| for k = f, then up
+        k = int(f)
+        while k > 0:
+            per_joint[meta[k, 1]] += speed[k] * (1.0 if meta[k, 2] else reach)
+            reach += offsets[k]
+            k = int(meta[k, 0])
+        out = np.maximum(out, per_joint)
+    return out

@@ -1,0 +1,346 @@
+"""Compiled sphere broad phase (numba, cached on disk): FK fused with the sphere tests.
+
+For one configuration, :func:`state_slack` runs the robot's FK (the kinematics
+kernel :func:`~ltlmanip.robot._kernels.fk_into`), places every fitted sphere and
+runs the tests of :class:`~ltlmanip.collision._fast.SphereChecker`'s numpy path,
+in the same order of refinement and with the same comparisons: per (shape, body)
+pair the shape's bounding sphere (padded by the margin) against the body's box,
+then the shape's fitted spheres against the body's exact box, cylinder or sphere;
+per self pair the two bounding spheres, then the fitted spheres pairwise; the
+held object's bounding sphere against each body's box, then its fitted spheres
+against the exact body; an arm shape's bounding sphere against the held object's
+origin, then the fitted spheres of both. A pair is a *candidate* (FCL must judge
+it) when both of its tests find spheres within reach; a state without candidates
+is *cleared*.
+
+A cleared state also gets a *slack* (metres): a lower bound, over all checked
+pairs, of the real geometry's distance minus the margin (each pair's bound is the
+larger of its two tests' bounds: the shapes lie inside their bounding spheres and
+inside the union of their fitted spheres; bodies inside their box and their
+form). Pairs of two moving pieces (self pairs, held object against the arm) count
+half their bound, since both of their pieces move (see docs/collision.md,
+"Adaptive edge stepping"). A state not cleared gets :data:`NOT_CLEARED`.
+
+:func:`edge_walk` certifies an edge with those slacks (see there). numba does not
+track a cached kernel's callees: after editing ``fk_into``, delete this package's
+``__pycache__/_sphere_kernel*.nb?`` files (a fresh install compiles afresh).
+
+The geometry of one checker comes packed in two arrays (numba's dispatch costs per
+argument), unpacked by :func:`_unpack` into: ``sph`` (S, 4) fitted spheres: local
+centre in its moving frame, radius (the robot's, then the held object's); ``sfr``
+(S,) their frames; ``shp`` (n_shapes, 4) bounding sphere of each shape: local centre,
+radius; ``shi`` (n_shapes, 3): frame, first and end index of its fitted spheres;
+``pairs`` (P, 2) self pairs (shape indices); ``arm`` arm shapes (checked against the
+held object); ``bod`` (n_bodies, 22): box lo (3), hi (3), form centre (3), form
+rotation (9, row-major), form dimensions (3), form; ``env_ok`` (n_shapes, n_bodies)
+and ``held_ok`` (n_bodies,): pair checked (1) or allowed (0); ``hinfo``: held frame,
+first and end index of its spheres (equal: nothing held); ``hloc`` (1, 4): the held
+object's origin in the held frame, its bounding radius; ``box`` (6, n_bodies): the
+bodies' boxes again, lo and hi as rows (loops over them vectorise). :func:`pack` builds them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from ltlmanip.robot import kernels
+
+_fk_into = kernels().fk_into
+
+NOT_CLEARED = -1.0
+"""Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
+
+_BOX, _CYLINDER = 0, 1  # the forms of ltlmanip.collision._shapes (SPHERE: any other)
+
+
+@numba.njit(cache=True, nogil=True)
+def _aabb_d2(x, y, z, bod, b):
+    """Squared distance from point (x, y, z) to body ``b``'s world box (rows of ``bod`` are
+    indexed in place: a row view would cost a reference count per call)."""
+    o0 = max(max(bod[b, 0] - x, x - bod[b, 3]), 0.0)
+    o1 = max(max(bod[b, 1] - y, y - bod[b, 4]), 0.0)
+    o2 = max(max(bod[b, 2] - z, z - bod[b, 5]), 0.0)
+    return o0 * o0 + o1 * o1 + o2 * o2
+
+
+@numba.njit(cache=True, nogil=True)
+def _form_d2(x, y, z, bod, b):
+    """Squared distance from point (x, y, z) to body ``b``'s exact form (as
+    ``SphereChecker._body_near`` computes it)."""
+    d0, d1, d2 = x - bod[b, 6], y - bod[b, 7], z - bod[b, 8]
+    p0 = d0 * bod[b, 9] + d1 * bod[b, 12] + d2 * bod[b, 15]
+    p1 = d0 * bod[b, 10] + d1 * bod[b, 13] + d2 * bod[b, 16]
+    p2 = d0 * bod[b, 11] + d1 * bod[b, 14] + d2 * bod[b, 17]
+    q0 = max(abs(p0) - bod[b, 18], 0.0)
+    q1 = max(abs(p1) - bod[b, 19], 0.0)
+    q2 = max(abs(p2) - bod[b, 20], 0.0)
+    form = int(bod[b, 21])
+    if form == _BOX:
+        return q0 * q0 + q1 * q1 + q2 * q2
+    if form == _CYLINDER:
+        radial = max(math.sqrt(p0 * p0 + p1 * p1) - bod[b, 18], 0.0)
+        return radial * radial + q2 * q2
+    ball = max(math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - bod[b, 18], 0.0)
+    return ball * ball
+
+
+@numba.njit(cache=True, nogil=True)
+def _place(T, f, src, row, out, at):
+    """``out[at] = T[f] @ (src[row, :3], 1)``: a local point placed in the world."""
+    c0, c1, c2 = src[row, 0], src[row, 1], src[row, 2]
+    for i in range(3):
+        out[at, i] = T[f, i, 0] * c0 + T[f, i, 1] * c1 + T[f, i, 2] * c2 + T[f, i, 3]
+
+
+@numba.njit(cache=True, nogil=True)
+def _spheres_to_body(X, sph, first, end, bod, b, margin):
+    """Lower bound of spheres ``first:end`` (centres ``X``) to body row ``b`` minus the
+    margin; ``NOT_CLEARED`` if one is within reach (the numpy path's ``d2 <= reach**2``)."""
+    low = np.inf
+    for s in range(first, end):
+        reach = sph[s, 3] + margin
+        d2 = _form_d2(X[s, 0], X[s, 1], X[s, 2], bod, b)
+        if d2 <= reach * reach:
+            return NOT_CLEARED
+        v = math.sqrt(d2) - reach
+        if v < low:
+            low = v
+    return low
+
+
+@numba.njit(cache=True, nogil=True)
+def _spheres_apart(X, sph, a0, a1, b0, b1, pad):
+    """Lower bound of the distance between spheres ``a0:a1`` and ``b0:b1`` minus ``pad``;
+    ``NOT_CLEARED`` if two are within reach."""
+    low = np.inf
+    for i in range(a0, a1):
+        for j in range(b0, b1):
+            reach = sph[i, 3] + sph[j, 3] + pad
+            e0, e1, e2 = X[i, 0] - X[j, 0], X[i, 1] - X[j, 1], X[i, 2] - X[j, 2]
+            d2 = e0 * e0 + e1 * e1 + e2 * e2
+            if d2 <= reach * reach:
+                return NOT_CLEARED
+            v = math.sqrt(d2) - reach
+            if v < low:
+                low = v
+    return low
+
+
+HEADER = 8
+"""Leading entries of the packed ints: S, n_shapes, P, n_arm, n_bodies, held frame, first
+and end index of the held object's spheres."""
+
+
+def pack(sph, sfr, shp, shi, pairs, arm, bod, env_ok, held_ok, hinfo, hloc):
+    """The packed (floats, ints) of one checker's geometry (see the module)."""
+    box = np.asarray(bod)[:, :6].T
+    reals = (sph, shp, bod, hloc, box)
+    floats = np.concatenate([np.ravel(x) for x in reals]).astype(np.float64)
+    head = [len(sph), len(shp), len(pairs), len(arm), len(bod), *hinfo]
+    counts = [head, sfr, shi, pairs, arm, env_ok, held_ok]
+    ints = np.concatenate([np.ravel(np.asarray(x, dtype=np.int64)) for x in counts])
+    return np.ascontiguousarray(floats), np.ascontiguousarray(ints)
+
+
+@numba.njit(cache=True, nogil=True)
+def _unpack(F, N):
+    """The geometry arrays of (floats ``F``, ints ``N``) as views (see the module)."""
+    S, n, P, na, nb = N[0], N[1], N[2], N[3], N[4]
+    sph = F[: 4 * S].reshape((S, 4))
+    o = 4 * S
+    shp = F[o : o + 4 * n].reshape((n, 4))
+    o += 4 * n
+    bod = F[o : o + 22 * nb].reshape((nb, 22))
+    o += 22 * nb
+    hloc = F[o : o + 4].reshape((1, 4))
+    box = F[o + 4 : o + 4 + 6 * nb].reshape((6, nb))
+    hinfo = N[5:HEADER]
+    o = HEADER
+    sfr = N[o : o + S]
+    o += S
+    shi = N[o : o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    pairs = N[o : o + 2 * P].reshape((P, 2))
+    o += 2 * P
+    arm = N[o : o + na]
+    o += na
+    env_ok = N[o : o + n * nb].reshape((n, nb))
+    held_ok = N[o + n * nb : o + n * nb + nb]
+    return sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc
+
+
+@numba.njit(cache=True, nogil=True)
+def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, L):
+    """Bounding-sphere bound of every checked pair into ``L`` (-inf: within reach, the
+    fitted spheres must decide; nan: not checked), in the order shape-body, self pair,
+    held-body, held-arm; returns the index of the smallest finite one (-1: none)."""
+    n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    at, arg, low_min = 0, -1, np.inf
+    for k in range(n_shapes):  # branch-free over the bodies' boxes (box: rows lo, hi)
+        R = shp[k, 3] + margin
+        x, y, z = C[k, 0], C[k, 1], C[k, 2]
+        for b in range(n_bodies):
+            o0 = max(max(box[0, b] - x, x - box[3, b]), 0.0)
+            o1 = max(max(box[1, b] - y, y - box[4, b]), 0.0)
+            o2 = max(max(box[2, b] - z, z - box[5, b]), 0.0)
+            d2 = o0 * o0 + o1 * o1 + o2 * o2
+            v = math.sqrt(d2) - R
+            v = v if d2 > R * R else -np.inf
+            L[at + b] = v if env_ok[k, b] != 0 else np.nan
+        at += n_bodies
+    for p in range(pairs.shape[0]):
+        a, c = pairs[p, 0], pairs[p, 1]
+        R = shp[a, 3] + shp[c, 3]
+        e0, e1, e2 = C[a, 0] - C[c, 0], C[a, 1] - C[c, 1], C[a, 2] - C[c, 2]
+        d2 = e0 * e0 + e1 * e1 + e2 * e2
+        L[at] = (math.sqrt(d2) - R) / 2 if d2 > R * R else -np.inf
+        at += 1
+    if hinfo[2] > hinfo[1]:
+        hx, hy, hz = C[n_shapes, 0], C[n_shapes, 1], C[n_shapes, 2]
+        R = hloc[0, 3] + margin
+        for b in range(n_bodies):
+            if held_ok[b] == 0:
+                L[at] = np.nan
+            else:
+                d2 = _aabb_d2(hx, hy, hz, bod, b)
+                L[at] = math.sqrt(d2) - R if d2 > R * R else -np.inf
+            at += 1
+        for a in arm:
+            R = shp[a, 3] + hloc[0, 3] + margin
+            e0, e1, e2 = C[a, 0] - hx, C[a, 1] - hy, C[a, 2] - hz
+            d2 = e0 * e0 + e1 * e1 + e2 * e2
+            L[at] = (math.sqrt(d2) - R) / 2 if d2 > R * R else -np.inf
+            at += 1
+    for i in range(at):
+        if L[i] < low_min and L[i] > -np.inf:
+            low_min, arg = L[i], i
+    return arg
+
+
+@numba.njit(cache=True, nogil=True)
+def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i):
+    """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order), halved for
+    two moving pieces; ``NOT_CLEARED`` if spheres are within reach."""
+    n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    if i < n_shapes * n_bodies:
+        k, b = i // n_bodies, i % n_bodies
+        return _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin)
+    i -= n_shapes * n_bodies
+    if i < pairs.shape[0]:
+        a, c = pairs[i, 0], pairs[i, 1]
+        fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0)
+        return fit if fit == NOT_CLEARED else fit / 2
+    i -= pairs.shape[0]
+    if i < n_bodies:
+        return _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, i, margin)
+    a = arm[i - n_bodies]
+    fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin)
+    return fit if fit == NOT_CLEARED else fit / 2
+
+
+@numba.njit(cache=True, nogil=True)
+def _slack_at(T, X, C, L, geo, margin):
+    """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``
+    and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
+    the held origin) and the pairs' bounds; ``geo`` is :func:`_unpack`'s."""
+    sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
+    for s in range(sph.shape[0]):
+        _place(T, sfr[s], sph, s, X, s)
+    n_shapes = shp.shape[0]
+    for k in range(n_shapes):
+        _place(T, shi[k, 0], shp, k, C, k)
+    if hinfo[2] > hinfo[1]:
+        _place(T, hinfo[0], hloc, 0, C, n_shapes)
+    arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, L)
+    n_pairs = n_shapes * bod.shape[0] + pairs.shape[0]
+    if hinfo[2] > hinfo[1]:
+        n_pairs += bod.shape[0] + arm.shape[0]
+    best = np.inf  # the state's slack so far
+    for i in range(n_pairs):  # pairs within reach of their bounding spheres first
+        if L[i] == -np.inf:
+            fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i)
+            if fit == NOT_CLEARED:
+                return NOT_CLEARED
+            best = min(best, max(fit, 0.0))
+    if arg >= 0 and L[arg] < best:  # the likely closest pair, then the others that may be
+        best = min(
+            best, max(L[arg], _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, arg), 0.0)
+        )
+        for i in range(n_pairs):
+            if L[i] < best and i != arg:  # false for nan
+                fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i)
+                best = min(best, max(L[i], fit, 0.0))
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _scratch(meta, F, N):
+    T = np.empty((meta.shape[0], 4, 4))
+    X = np.empty((N[0], 3))
+    C = np.empty((N[1] + 1, 3))
+    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
+    return T, X, C, L
+
+
+@numba.njit(cache=True, nogil=True)
+def batch_slack(Q, meta, coef, A, F, N, margin):
+    """Slack of every configuration of ``Q`` (see the module). Shape: (m,)."""
+    T, X, C, L = _scratch(meta, F, N)
+    geo = _unpack(F, N)
+    out = np.empty(Q.shape[0])
+    for i in range(Q.shape[0]):
+        _fk_into(Q[i], meta, coef, A, T)
+        out[i] = _slack_at(T, X, C, L, geo, margin)
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def edge_walk(q0, q1, n, first, h, meta, coef, A, F, N, margin):
+    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; ``h`` bounds how
+    far any point of the robot and held object moves between neighbouring samples.
+
+    A sample ``p`` with slack ``s`` certifies every sample ``i`` with ``|i - p| h < s``
+    (and the whole motion in between). Probes walk from ``first``: the next probe goes
+    as far past the first uncertified sample as the last probe reached, and closer when
+    it falls short, down to probing every sample where the slack is small. Returns the
+    samples the spheres could not clear (sorted; FCL must judge them) and the number
+    of probes.
+    """
+    T, X, C, L = _scratch(meta, F, N)
+    geo = _unpack(F, N)
+    q = np.empty(q0.shape[0])
+    done = np.zeros(n + 1, dtype=np.bool_)
+    left = np.empty(n + 1, dtype=np.int64)
+    n_left, probes, u, k_est = 0, 0, first, 0
+    step = 1.0 / n
+    while True:
+        while u <= n and done[u]:
+            u += 1
+        if u > n:
+            break
+        p = min(u + k_est, n)
+        t = 1.0 if p == n else p * step  # as numpy's linspace
+        for j in range(q0.shape[0]):
+            q[j] = q0[j] + t * (q1[j] - q0[j])
+        _fk_into(q, meta, coef, A, T)
+        s = _slack_at(T, X, C, L, geo, margin)
+        probes += 1
+        if s < 0.0:
+            if not done[p]:
+                left[n_left] = p
+                n_left += 1
+                done[p] = True
+            k = 0
+        else:
+            r = s * (1.0 - 1e-9) / h if h > 0.0 else np.inf
+            k = n if r >= n else int(r)
+            if k * h >= s:  # strictly inside the certified motion
+                k = max(k - 1, 0)
+            for i in range(max(first, p - k), min(n, p + k) + 1):
+                done[i] = True
+        k_est = k if done[u] else min(k, p - u - 1)
+        k_est = max(k_est, 0)
+    return np.sort(left[:n_left]), probes

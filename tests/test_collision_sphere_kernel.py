@@ -1,0 +1,171 @@
+"""The compiled sphere broad phase clears exactly the states the numpy one clears, and never
+one FCL rejects: every bundled scene (nothing held, objects held, a grasp's allowed touch),
+the mesh robot, a robot beside a parked one; margins 0 and 5 mm."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from _two_arm_scene import SIDEWAYS, tcp_config, two_arm_scene
+from test_collision_fast import SCENES, near_contact, near_contact_from, worlds
+from test_robot_urdf import mesh_robot_spec, write_mesh_robot
+
+from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.geometry import Pose
+from ltlmanip.robot import load_robot_spec
+from ltlmanip.scene import (
+    Box,
+    Cylinder,
+    Grasp,
+    Location,
+    LocationGraph,
+    Obstacle,
+    Scene,
+    SceneObject,
+    Sphere,
+    load_scene,
+)
+from ltlmanip.world import Parked, WorldState
+
+
+def assert_kernel_matches(world: CollisionWorld, state, allow, Q: np.ndarray, margin: float):
+    """Kernel and numpy masks equal on ``Q``; every cleared state valid under FCL."""
+    ref = world.checker(state, allow, margin=margin)
+    fast = world.fast_checker(state, allow, margin=margin)
+    slack = fast.slack(Q)
+    cleared = slack >= 0.0
+    assert np.all((slack >= 0.0) | (slack == -1.0))
+    np.testing.assert_array_equal(cleared, fast.numpy_clears(Q))
+    for q in Q[cleared]:
+        assert ref.first_invalid(q[None]) is None, f"kernel cleared {list(q)}: {ref.explain(q)}"
+    assert fast.first_invalid(Q) == ref.first_invalid(Q)
+    return int(cleared.sum())
+
+
+def near_and_random(world, state, allow, rng, n: int) -> np.ndarray:
+    m = world.model
+    ref = world.checker(state, allow, margin=0.0)
+    Q = near_contact(ref, m.lower, m.upper, rng, n)
+    return np.vstack([Q.reshape(-1, m.n_joints), rng.uniform(m.lower, m.upper, (n, m.n_joints))])
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
+def test_kernel_clears_what_numpy_clears_in_bundled_scenes(path):
+    scene = load_scene(path)
+    if scene.robot is None:
+        pytest.skip("task-only scene")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(abs(hash(path.stem)) % 2**32)
+    cleared = 0
+    for state, allow in worlds(scene):
+        Q = near_and_random(world, state, allow, rng, 10)
+        for margin in (0.0, 0.005):
+            cleared += assert_kernel_matches(world, state, allow, Q, margin)
+    assert cleared > 0
+
+
+def mesh_scene(tmp_path):
+    urdf, pkgs = write_mesh_robot(tmp_path)
+    spec = mesh_robot_spec(urdf, pkgs)
+    obstacles = (
+        Obstacle("wall", Box((0.02, 0.02, 0.4)), Pose((0.2, 0.2, 0.2))),
+        Obstacle("post", Cylinder(0.02, 0.3), Pose((-0.15, 0.1, 0.3), (0.9239, 0.3827, 0, 0))),
+        Obstacle("ball", Sphere(0.03), Pose((0.0, -0.25, 0.35))),
+    )
+    locs = (Location("a", Pose((0.3, 0, 0.3)), frozenset()),)
+    cube = SceneObject("cube", Box((0.04, 0.04, 0.04)), "a", (Grasp("top", Pose((0, 0, 0.03))),))
+    return Scene(
+        "mesh", "", None, spec, obstacles, locs, (cube,), LocationGraph(("I",), (("I", "a"),)), "I"
+    )
+
+
+def test_kernel_clears_what_numpy_clears_on_a_mesh_robot(tmp_path, monkeypatch):
+    monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))
+    scene = mesh_scene(tmp_path)
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(7)
+    cleared = 0
+    for state, allow in worlds(scene):
+        Q = near_and_random(world, state, allow, rng, 30)
+        for margin in (0.0, 0.005):
+            cleared += assert_kernel_matches(world, state, allow, Q, margin)
+    assert cleared > 20
+
+
+@pytest.mark.parametrize("case", ["beside", "holding a cup beside"])
+def test_kernel_clears_what_numpy_clears_beside_a_parked_robot(case):
+    scene = two_arm_scene()
+    left, right = (load_robot_spec(s) for s in scene.robots)
+    world = CollisionWorld(scene, right, checked_pairs(right), name="right", others={"left": left})
+    q_left = tcp_config(left, (0.5, 0.2, 0.3), rotation=SIDEWAYS)
+    mine = "cup_r" if case.startswith("holding") else None
+    placed = tuple(sorted((o.name, o.initial) for o in scene.objects if o.name != mine))
+    state = WorldState(placed, mine, None, (Parked("left", q_left),))
+    blocked = np.array(tcp_config(right, (0.5, 0.15, 0.3)))  # into the left gripper
+    rng = np.random.default_rng(23)
+    ref = world.checker(state, margin=0.0)
+    Q = near_contact_from(ref, blocked, right.lower, right.upper, rng, 30)
+    for margin in (0.0, 0.005):
+        assert_kernel_matches(world, state, None, Q, margin)
+
+
+def test_a_margin_lowers_the_slack_by_at_most_itself():
+    scene = load_scene(SCENES[0].parent / "shelf.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    start = np.asarray(scene.robot.start)[None]
+    s0 = world.fast_checker(state, margin=0.0).slack(start)[0]
+    s5 = world.fast_checker(state, margin=0.005).slack(start)[0]
+    assert s0 > 0.0
+    assert s0 - 0.005 - 1e-12 <= s5 <= s0
+    big = world.fast_checker(state, margin=0.3).slack(start)[0]
+    assert big < s0  # a body within reach of the margin: cleared no more, or closer
+
+
+@pytest.mark.slow
+def test_kernel_compiles_for_the_run_when_numba_has_nowhere_to_cache_it(tmp_path):
+    """A read-only install and an unwritable home: a warning, then the same slacks."""
+    import shutil
+
+    import ltlmanip
+
+    site = tmp_path / "site"
+    shutil.copytree(
+        Path(ltlmanip.__file__).parent, site / "ltlmanip", ignore=shutil.ignore_patterns("*.py[co]")
+    )
+    for sub in ("robot", "collision"):
+        shutil.rmtree(site / "ltlmanip" / sub / "__pycache__", ignore_errors=True)
+        (site / "ltlmanip" / sub / "__pycache__").write_text("")  # numba cannot write here
+    (tmp_path / "home").write_text("")  # nor under $HOME/.cache
+    shelf = SCENES[0].parent / "shelf.toml"
+    code = (
+        "from ltlmanip.collision import CollisionWorld, checked_pairs\n"
+        "from ltlmanip.robot import load_robot_spec\n"
+        "from ltlmanip.scene import load_scene\n"
+        "from ltlmanip.world import WorldState\n"
+        f"s = load_scene({str(shelf)!r})\n"
+        "m = load_robot_spec(s.robot)\n"
+        "w = CollisionWorld(s, m, checked_pairs(m, use_cache=False))\n"
+        "st = WorldState(tuple(sorted((o.name, o.initial) for o in s.objects)), None)\n"
+        "print(w.fast_checker(st).slack([list(s.robot.start)]).tolist())\n"
+    )
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "XDG_"))}
+    env.update(PYTHONPATH=str(site), HOME=str(tmp_path / "home" / "nowhere"))
+    proc = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "NUMBA_CACHE_DIR" in proc.stderr
+    scene = load_scene(shelf)
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    here = world.fast_checker(state).slack([list(scene.robot.start)]).tolist()
+    assert json.loads(proc.stdout) == here
