@@ -8,7 +8,7 @@ import pytest
 from _two_arm_scene import SIDEWAYS, tcp_config, two_arm_scene
 from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
-from ltlmanip.collision import CollisionWorld, checked_pairs
+from ltlmanip.collision import DENSE_RESOLUTION, CollisionWorld, checked_pairs, interpolate
 from ltlmanip.collision._world import Allowance
 from ltlmanip.geometry import Pose
 from ltlmanip.robot import load_robot_spec
@@ -176,3 +176,76 @@ def test_spheres_never_clear_a_state_fcl_rejects_beside_a_parked_robot(case):
         assert ref.first_invalid(Q) == fast.first_invalid(Q)
         at_left = [ref.explain(q) for q, r in zip(Q, verdicts, strict=True) if not r]
         assert sum("left/" in why for why in at_left) >= 10, at_left
+
+
+def edges_near_contact(ref, model, rng, n: int):
+    """Edges from valid configurations within millimetres of contact to nearby ones (most
+    graze or cross the boundary), and longer edges between random valid configurations."""
+    lower, upper = model.lower, model.upper
+    Q = near_contact(ref, lower, upper, rng, n)
+    starts = [q for q in Q if ref.first_invalid(q[None]) is None]
+    free = [q for q in rng.uniform(lower, upper, (8 * n, len(lower))) if ref.valid(q)]
+    edges = [(q, np.clip(q + rng.normal(0, 0.15, len(q)), lower, upper)) for q in starts]
+    edges += [(q, np.clip(q + rng.normal(0, 0.6, len(q)), lower, upper)) for q in free[:n]]
+    return edges
+
+
+def assert_adaptive_edges_agree(world, state, allow, rng, n: int) -> tuple[int, int]:
+    """motion_valid and edge_valid give the dense FCL verdict on every edge; returns (edges
+    certified valid, edges rejected)."""
+    counts = [0, 0]
+    for margin in (0.0, 0.005):
+        ref = world.checker(state, allow, margin=margin)
+        fast = world.fast_checker(state, allow, margin=margin)
+        for q0, q1 in edges_near_contact(ref, world.model, rng, n):
+            dense = interpolate(q0, q1, DENSE_RESOLUTION)
+            expect = ref.first_invalid(dense[1:]) is None
+            assert fast.motion_valid(q0, q1, DENSE_RESOLUTION) == expect, (list(q0), list(q1))
+            assert fast.edge_valid(q0, q1) == expect
+            assert fast.motion_valid(q0, q1, 0.01) == (
+                ref.first_invalid(interpolate(q0, q1, 0.01)[1:]) is None
+            )
+            counts[0 if expect else 1] += 1
+    return counts[0], counts[1]
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
+def test_adaptive_edge_stepping_gives_the_dense_verdict_in_bundled_scenes(path):
+    """A certified edge is valid at every 0.002-rad sample under FCL, and an edge with an
+    invalid sample is rejected: edges near contact, with and without a held object."""
+    scene = load_scene(path)
+    if scene.robot is None:
+        pytest.skip("task-only scene")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(abs(hash(path.stem)) % 2**32 + 1)
+    valid = rejected = 0
+    for state, allow in worlds(scene):
+        v, r = assert_adaptive_edges_agree(world, state, allow, rng, 6)
+        valid, rejected = valid + v, rejected + r
+    assert valid > 0 and rejected > 0
+
+
+def test_adaptive_edge_stepping_gives_the_dense_verdict_on_a_mesh_robot(tmp_path, monkeypatch):
+    from test_collision_sphere_kernel import mesh_scene
+
+    monkeypatch.setenv("LTLMANIP_CACHE_DIR", str(tmp_path / "cache"))
+    scene = mesh_scene(tmp_path)
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(8)
+    for state, allow in worlds(scene):
+        assert_adaptive_edges_agree(world, state, allow, rng, 15)
+
+
+def test_adaptive_edge_stepping_skips_most_samples_of_a_free_edge():
+    scene = load_scene(SCENES[0].parent / "shelf.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model), clearance=0.005)
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    fast = world.fast_checker(state)
+    start = np.asarray(scene.robot.start)
+    goal = start + np.r_[0.3, np.zeros(model.n_joints - 1)]
+    assert fast.motion_valid(start, goal, DENSE_RESOLUTION)
+    assert fast.samples == 150
+    assert fast.states < fast.samples / 3
