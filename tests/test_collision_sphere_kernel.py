@@ -16,7 +16,7 @@ from test_robot_urdf import mesh_robot_spec, write_mesh_robot
 
 from ltlmanip.collision import CollisionWorld, checked_pairs
 from ltlmanip.geometry import Pose
-from ltlmanip.robot import load_robot_spec
+from ltlmanip.robot import frames_batch, load_robot_spec
 from ltlmanip.scene import (
     Box,
     Cylinder,
@@ -33,13 +33,19 @@ from ltlmanip.world import Parked, WorldState
 
 
 def assert_kernel_matches(world: CollisionWorld, state, allow, Q: np.ndarray, margin: float):
-    """Kernel and numpy masks equal on ``Q``; every cleared state valid under FCL."""
+    """Kernel and numpy masks and candidate pairs equal on ``Q``; every cleared state valid
+    under FCL."""
     ref = world.checker(state, allow, margin=margin)
     fast = world.fast_checker(state, allow, margin=margin)
     slack = fast.slack(Q)
     cleared = slack >= 0.0
     assert np.all((slack >= 0.0) | (slack == -1.0))
     np.testing.assert_array_equal(cleared, fast.numpy_clears(Q))
+    rows = fast.candidates(frames_batch(world.model, Q))
+    mine, _ = fast.kernel_candidates(Q)
+    for i, c in enumerate(mine):
+        expect = [sorted(r.get(i, [])) for r in rows]
+        assert c == expect + [[]] * (4 - len(expect)), i
     for q in Q[cleared]:
         assert ref.first_invalid(q[None]) is None, f"kernel cleared {list(q)}: {ref.explain(q)}"
     assert fast.first_invalid(Q) == ref.first_invalid(Q)

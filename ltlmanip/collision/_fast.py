@@ -28,7 +28,7 @@ import types
 import numpy as np
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
-from ltlmanip.collision._lipschitz import motion_bounds
+from ltlmanip.collision._lipschitz import common_ancestor, motion_bounds
 from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
@@ -100,11 +100,44 @@ class SphereChecker(StateChecker):
         self.lipschitz = motion_bounds(self.model, sph, frame_of[:n_fit])
         """Per joint: how far (m) any point of the robot and the held object moves, at
         most, per unit change of that joint (see :func:`motion_bounds`)."""
+        self.pair_rates = self._pair_rates(sph, frame_of[:n_fit], shape_of)
+        """Per weight of the compiled kernels (robot shapes against the bodies, self pairs,
+        the held object against the bodies, arm shapes against the held object): how fast
+        (m per unit joint change, per joint) that kind of pair's distance can change.
+        Shape: (n_weights, n_joints)."""
+        n_pairs, n_arm = len(self.sa), len(self.arm_ids)
+        self._metres = np.r_[np.ones(n_shapes), np.full(n_pairs, 0.5), 1.0, np.full(n_arm, 0.5)]
+        """Weights for a slack in metres (see :meth:`slack`)."""
         self._kernel: types.ModuleType | None = None
         self._geo: tuple = ()
         if self.compiled:
             self._kernel = import_compiled("ltlmanip.collision._sphere_kernel")
             self._geo = self._kernel_arrays(self._kernel.pack, sph, frame_of[:n_fit], ok)
+
+    def _pair_rates(self, sph: np.ndarray, sfr: np.ndarray, shape_of: np.ndarray) -> np.ndarray:
+        """:attr:`pair_rates`: a shape's own motion bound against the static bodies; for
+        two pieces, the sum of their bounds relative to their deepest common frame
+        (docs/collision.md, "Adaptive edge stepping")."""
+        m = self.model
+        n_robot = len(shape_of)
+        held = slice(n_robot, len(sph))
+
+        def rate(rows, below: int = 0) -> np.ndarray:
+            return motion_bounds(m, sph[rows], sfr[rows], below=below)
+
+        shapes = [np.flatnonzero(shape_of == k) for k in range(len(self.idx))]
+        out = [rate(r) for r in shapes]
+        for a, b in zip(self.sa.tolist(), self.sb.tolist(), strict=True):
+            c = common_ancestor(m, int(self.idx[a]), int(self.idx[b]))
+            out.append(rate(shapes[a], c) + rate(shapes[b], c))
+        if self.held is None:
+            out.append(np.zeros(m.n_joints))
+            return np.array(out)
+        out.append(rate(held))
+        for a in self.arm_ids.tolist():
+            c = common_ancestor(m, int(self.idx[a]), int(self.held_frame))
+            out.append(rate(shapes[a], c) + rate(held, c))
+        return np.array(out)
 
     def _kernel_arrays(self, pack, sph: np.ndarray, sfr: np.ndarray, ok: np.ndarray) -> tuple:
         """The geometry arguments of the compiled kernels, packed by ``pack`` (see
@@ -143,7 +176,7 @@ class SphereChecker(StateChecker):
         k = self._kernel
         if k is not None:
             Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-            if k.batch_slack(Q, *self.model.kin, *self._geo)[0] >= 0.0:
+            if k.batch_slack(Q, *self.model.kin, *self._geo, self._metres)[0] >= 0.0:
                 return True
         return super().valid_in_bounds(q)
 
@@ -159,9 +192,9 @@ class SphereChecker(StateChecker):
     def _walk_valid(self, q0, q1, step: float, first: int) -> bool:
         q0 = np.ascontiguousarray(q0, dtype=np.float64)
         q1 = np.ascontiguousarray(q1, dtype=np.float64)
-        if self._kernel is None or not (
-            self.model.within_limits(q0) and self.model.within_limits(q1)
-        ):
+        m = self.model
+        ends = np.stack([q0, q1])
+        if self._kernel is None or not np.all((m.lower - 1e-9 <= ends) & (ends <= m.upper + 1e-9)):
             return self.all_valid(interpolate(q0, q1, step)[first:])
         left, n = self.edge_walk(q0, q1, step, first)
         if len(left) == 0:
@@ -175,10 +208,11 @@ class SphereChecker(StateChecker):
         FCL must judge them), and ``n``. A certified sample, and the motion around it that
         its slack covers, is free (docs/collision.md, "Adaptive edge stepping")."""
         assert self._kernel is not None, "the walk is compiled"
-        d = q1 - q0
-        n = max(1, math.ceil(float(np.max(np.abs(d), initial=0.0)) / step))
-        h = float(self.lipschitz @ np.abs(d)) / n
-        left, probes = self._kernel.edge_walk(q0, q1, n, first, h, *self.model.kin, *self._geo)
+        d = np.abs(q1 - q0)
+        n = max(1, math.ceil(float(np.max(d, initial=0.0)) / step))
+        w = n / np.maximum(self.pair_rates @ d, n * 1e-12)  # a pair at rest: 1e12 samples
+        kin, (floats, ints, margin) = self.model.kin, self._geo
+        left, probes = self._kernel.edge_walk(q0, q1, n, first, *kin, floats, ints, margin, w)
         self.states += probes
         self.samples += n + 1 - first
         return left, n
@@ -189,7 +223,7 @@ class SphereChecker(StateChecker):
         the held object against the arm: half of it), or -1 where they cannot clear it."""
         assert self._kernel is not None, "the slack is compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        return self._kernel.batch_slack(Q, *self.model.kin, *self._geo)
+        return self._kernel.batch_slack(Q, *self.model.kin, *self._geo, self._metres)
 
     def numpy_clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
@@ -204,7 +238,9 @@ class SphereChecker(StateChecker):
         """Every configuration of ``Q`` valid: a sparse batch first (most colliding edges
         fail there), then the configurations in between as a second batch. ``cleared``
         False: the compiled spheres already failed to clear them (FCL's turn)."""
-        check = self.first_invalid if cleared else self._judged_invalid
+        check = self.first_invalid
+        if not cleared:
+            check = self._judged_invalid if self._kernel is None else self._kernel_judged
         if len(Q) <= 4 * COARSE_STRIDE:
             return check(Q) is None
         coarse = np.zeros(len(Q), dtype=bool)
@@ -226,10 +262,37 @@ class SphereChecker(StateChecker):
         rows = np.arange(limit)
         if self._kernel is not None:
             rows = np.flatnonzero(self.slack(Q[:limit]) < 0.0)
-        i = self._judged_invalid(Q[rows]) if len(rows) else None
+        judge = self._judged_invalid if self._kernel is None else self._kernel_judged
+        i = judge(Q[rows]) if len(rows) else None
         if i is not None:
             return int(rows[i])
         return None if limit == len(Q) else limit
+
+    def kernel_candidates(self, Q) -> tuple[list[list[list]], np.ndarray]:
+        """Per configuration of ``Q`` (within limits), the pairs the compiled spheres cannot
+        clear, per check kind as :meth:`candidates` lists them ([shape, body] pairs, self
+        pairs, bodies near the held object, arm shapes near it), and the frames."""
+        assert self._kernel is not None, "the candidates are compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo)
+        out: list[list[list]] = [[[], [], [], []] for _ in range(len(Q))]
+        for i, kind, a, b in rows.tolist():
+            out[i][kind].append([a, b] if kind == 0 else a)
+        return out, F
+
+    def _kernel_judged(self, Q) -> int | None:
+        """Index of the first invalid configuration of ``Q`` (within limits): FCL on the
+        pairs the compiled spheres cannot clear (the same pairs as :meth:`candidates`)."""
+        cands, F = self.kernel_candidates(Q)
+        for i, c in enumerate(cands):
+            if not (c[0] or c[1] or c[2] or c[3]):
+                continue
+            self.narrow += 1
+            P = F[i, self.idx] @ self.consts
+            H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
+            if not self._valid_candidates(P, H, c):
+                return i
+        return None
 
     def _judged_invalid(self, Q) -> int | None:
         """Index of the first invalid configuration of ``Q`` (within limits) by the numpy

@@ -19,6 +19,11 @@ Summing per planning joint and taking the largest over points gives ``L`` with
 ``|v_p| <= sum_j L_j |dq_j|`` for every point; over a straight joint-space motion
 ``dq``, no point travels farther than ``L @ |dq|``. For a sphere (centre ``c``,
 radius ``r``) every point of it is covered by using ``|c - o_f| + r``.
+
+Two pieces on one robot keep their distance under any motion of the joints above
+their deepest common ancestor frame (it moves both rigidly), so their distance
+changes no faster than the sum of both pieces' bounds *relative to that frame*: the
+same sum over the joint frames strictly below it.
 """
 
 from __future__ import annotations
@@ -44,10 +49,14 @@ def origin_offsets(model: RobotModel) -> np.ndarray:
     return out
 
 
-def motion_bounds(model: RobotModel, spheres: np.ndarray, sphere_frames: np.ndarray) -> np.ndarray:
+def motion_bounds(
+    model: RobotModel, spheres: np.ndarray, sphere_frames: np.ndarray, *, below: int = 0
+) -> np.ndarray:
     """Per planning joint ``j``, the most any point of the ``spheres`` (rows: centre in its
     moving frame, radius; frames ``sphere_frames``) moves per unit change of ``j``
-    (see the module). Shape: (n_joints,)."""
+    (see the module). With ``below`` a moving frame that is an ancestor of (or equal to)
+    every sphere's frame, the motion relative to that frame: only the joint frames
+    strictly below it count. Shape: (n_joints,)."""
     meta, coef, _ = model.kin
     offsets = origin_offsets(model)
     speed = np.abs(coef[:, 0]) * np.linalg.norm(coef[:, 2:5], axis=1)
@@ -56,9 +65,22 @@ def motion_bounds(model: RobotModel, spheres: np.ndarray, sphere_frames: np.ndar
         per_joint = np.zeros(model.n_joints)
         reach = float(np.linalg.norm(c[:3])) + float(c[3])  # |p - o_k| for k = f, then up
         k = int(f)
-        while k > 0:
+        while k > 0 and k != below:
             per_joint[meta[k, 1]] += speed[k] * (1.0 if meta[k, 2] else reach)
             reach += offsets[k]
             k = int(meta[k, 0])
+        assert k == below or below == 0, "below is an ancestor of every sphere's frame"
         out = np.maximum(out, per_joint)
     return out
+
+
+def common_ancestor(model: RobotModel, a: int, b: int) -> int:
+    """The deepest moving frame that is an ancestor of (or equal to) both frames."""
+    parent = model.kin[0][:, 0]
+    chain = {a}
+    while a > 0:
+        a = int(parent[a])
+        chain.add(a)
+    while b not in chain:
+        b = int(parent[b])
+    return int(b)

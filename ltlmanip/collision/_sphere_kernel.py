@@ -17,8 +17,10 @@ A cleared state also gets a *slack* (metres): a lower bound, over all checked
 pairs, of the real geometry's distance minus the margin (each pair's bound is the
 larger of its two tests' bounds: the shapes lie inside their bounding spheres and
 inside the union of their fitted spheres; bodies inside their box and their
-form). Pairs of two moving pieces (self pairs, held object against the arm) count
-half their bound, since both of their pieces move (see docs/collision.md,
+form), each pair's bound times a weight the caller gives: 1/2 for two moving pieces
+(self pairs, the held object against the arm) and 1 otherwise give a slack in metres
+that no motion moving every point less than it can use up; an edge walk weighs each
+pair by how fast its distance can change along the edge (docs/collision.md,
 "Adaptive edge stepping"). A state not cleared gets :data:`NOT_CLEARED`.
 
 :func:`edge_walk` certifies an edge with those slacks (see there). numba does not
@@ -96,26 +98,29 @@ def _place(T, f, src, row, out, at):
 
 
 @numba.njit(cache=True, nogil=True)
-def _spheres_to_body(X, sph, first, end, bod, b, margin):
-    """Lower bound of spheres ``first:end`` (centres ``X``) to body row ``b`` minus the
-    margin; ``NOT_CLEARED`` if one is within reach (the numpy path's ``d2 <= reach**2``)."""
-    low = np.inf
+def _spheres_to_body(X, sph, first, end, bod, b, margin, cap):
+    """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b`` minus the margin,
+    or any value of at least ``cap`` when it is no lower (a square root only for a sphere
+    that may set it); ``NOT_CLEARED`` if one is within reach (the numpy path's
+    ``d2 <= reach**2``)."""
+    low = cap
     for s in range(first, end):
         reach = sph[s, 3] + margin
         d2 = _form_d2(X[s, 0], X[s, 1], X[s, 2], bod, b)
         if d2 <= reach * reach:
             return NOT_CLEARED
-        v = math.sqrt(d2) - reach
-        if v < low:
-            low = v
+        t = low + reach
+        if d2 < t * t:
+            low = math.sqrt(d2) - reach
     return low
 
 
 @numba.njit(cache=True, nogil=True)
-def _spheres_apart(X, sph, a0, a1, b0, b1, pad):
-    """Lower bound of the distance between spheres ``a0:a1`` and ``b0:b1`` minus ``pad``;
-    ``NOT_CLEARED`` if two are within reach."""
-    low = np.inf
+def _spheres_apart(X, sph, a0, a1, b0, b1, pad, cap):
+    """Lower bound of the distance between spheres ``a0:a1`` and ``b0:b1`` minus ``pad``
+    (or a value of at least ``cap``, as :func:`_spheres_to_body`); ``NOT_CLEARED`` if two
+    are within reach."""
+    low = cap
     for i in range(a0, a1):
         for j in range(b0, b1):
             reach = sph[i, 3] + sph[j, 3] + pad
@@ -123,9 +128,9 @@ def _spheres_apart(X, sph, a0, a1, b0, b1, pad):
             d2 = e0 * e0 + e1 * e1 + e2 * e2
             if d2 <= reach * reach:
                 return NOT_CLEARED
-            v = math.sqrt(d2) - reach
-            if v < low:
-                low = v
+            t = low + reach
+            if d2 < t * t:
+                low = math.sqrt(d2) - reach
     return low
 
 
@@ -173,10 +178,11 @@ def _unpack(F, N):
 
 
 @numba.njit(cache=True, nogil=True)
-def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, L):
-    """Bounding-sphere bound of every checked pair into ``L`` (-inf: within reach, the
-    fitted spheres must decide; nan: not checked), in the order shape-body, self pair,
-    held-body, held-arm; returns the index of the smallest finite one (-1: none)."""
+def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L):
+    """Bounding-sphere bound of every checked pair, times its weight, into ``L`` (-inf:
+    within reach, the fitted spheres must decide; nan: not checked), in the order
+    shape-body, self pair, held-body, held-arm; returns the index of the smallest finite
+    one (-1: none)."""
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     at, arg, low_min = 0, -1, np.inf
     for k in range(n_shapes):  # branch-free over the bodies' boxes (box: rows lo, hi)
@@ -187,7 +193,7 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
             o1 = max(max(box[1, b] - y, y - box[4, b]), 0.0)
             o2 = max(max(box[2, b] - z, z - box[5, b]), 0.0)
             d2 = o0 * o0 + o1 * o1 + o2 * o2
-            v = math.sqrt(d2) - R
+            v = (math.sqrt(d2) - R) * w[k]
             v = v if d2 > R * R else -np.inf
             L[at + b] = v if env_ok[k, b] != 0 else np.nan
         at += n_bodies
@@ -196,9 +202,10 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
         R = shp[a, 3] + shp[c, 3]
         e0, e1, e2 = C[a, 0] - C[c, 0], C[a, 1] - C[c, 1], C[a, 2] - C[c, 2]
         d2 = e0 * e0 + e1 * e1 + e2 * e2
-        L[at] = (math.sqrt(d2) - R) / 2 if d2 > R * R else -np.inf
+        L[at] = (math.sqrt(d2) - R) * w[n_shapes + p] if d2 > R * R else -np.inf
         at += 1
     if hinfo[2] > hinfo[1]:
+        wh = w[n_shapes + pairs.shape[0]]
         hx, hy, hz = C[n_shapes, 0], C[n_shapes, 1], C[n_shapes, 2]
         R = hloc[0, 3] + margin
         for b in range(n_bodies):
@@ -206,13 +213,15 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
                 L[at] = np.nan
             else:
                 d2 = _aabb_d2(hx, hy, hz, bod, b)
-                L[at] = math.sqrt(d2) - R if d2 > R * R else -np.inf
+                L[at] = (math.sqrt(d2) - R) * wh if d2 > R * R else -np.inf
             at += 1
-        for a in arm:
+        for i in range(arm.shape[0]):
+            a = arm[i]
+            wa = w[n_shapes + pairs.shape[0] + 1 + i]
             R = shp[a, 3] + hloc[0, 3] + margin
             e0, e1, e2 = C[a, 0] - hx, C[a, 1] - hy, C[a, 2] - hz
             d2 = e0 * e0 + e1 * e1 + e2 * e2
-            L[at] = (math.sqrt(d2) - R) / 2 if d2 > R * R else -np.inf
+            L[at] = (math.sqrt(d2) - R) * wa if d2 > R * R else -np.inf
             at += 1
     for i in range(at):
         if L[i] < low_min and L[i] > -np.inf:
@@ -221,31 +230,38 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
 
 
 @numba.njit(cache=True, nogil=True)
-def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i):
-    """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order), halved for
-    two moving pieces; ``NOT_CLEARED`` if spheres are within reach."""
-    n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
+    """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order) times its
+    weight, or a value of at least ``cap`` when it is no lower; ``NOT_CLEARED`` if
+    spheres are within reach."""
+    n_shapes, n_bodies, P = shp.shape[0], bod.shape[0], pairs.shape[0]
     if i < n_shapes * n_bodies:
         k, b = i // n_bodies, i % n_bodies
-        return _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin)
-    i -= n_shapes * n_bodies
-    if i < pairs.shape[0]:
-        a, c = pairs[i, 0], pairs[i, 1]
-        fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0)
-        return fit if fit == NOT_CLEARED else fit / 2
-    i -= pairs.shape[0]
-    if i < n_bodies:
-        return _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, i, margin)
-    a = arm[i - n_bodies]
-    fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin)
-    return fit if fit == NOT_CLEARED else fit / 2
+        wk = w[k]
+        fit = _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, cap / wk)
+    elif i < n_shapes * n_bodies + P:
+        p = i - n_shapes * n_bodies
+        a, c = pairs[p, 0], pairs[p, 1]
+        wk = w[n_shapes + p]
+        fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, cap / wk)
+    elif i < n_shapes * n_bodies + P + n_bodies:
+        wk = w[n_shapes + P]
+        b = i - n_shapes * n_bodies - P
+        fit = _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, cap / wk)
+    else:
+        j = i - n_shapes * n_bodies - P - n_bodies
+        a = arm[j]
+        wk = w[n_shapes + P + 1 + j]
+        fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, cap / wk)
+    return fit if fit == NOT_CLEARED else fit * wk
 
 
 @numba.njit(cache=True, nogil=True)
-def _slack_at(T, X, C, L, geo, margin):
+def _slack_at(T, X, C, L, geo, margin, w):
     """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``
-    and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
-    the held origin) and the pairs' bounds; ``geo`` is :func:`_unpack`'s."""
+        and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
+        the held origin) and the pairs' bounds; ``geo`` is :func:`_unpack`'s, ``w`` the
+    weights (see :func:`batch_slack`)."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     for s in range(sph.shape[0]):
         _place(T, sfr[s], sph, s, X, s)
@@ -254,24 +270,23 @@ def _slack_at(T, X, C, L, geo, margin):
         _place(T, shi[k, 0], shp, k, C, k)
     if hinfo[2] > hinfo[1]:
         _place(T, hinfo[0], hloc, 0, C, n_shapes)
-    arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, L)
+    arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L)
     n_pairs = n_shapes * bod.shape[0] + pairs.shape[0]
     if hinfo[2] > hinfo[1]:
         n_pairs += bod.shape[0] + arm.shape[0]
     best = np.inf  # the state's slack so far
     for i in range(n_pairs):  # pairs within reach of their bounding spheres first
         if L[i] == -np.inf:
-            fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i)
+            fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best)
             if fit == NOT_CLEARED:
                 return NOT_CLEARED
             best = min(best, max(fit, 0.0))
     if arg >= 0 and L[arg] < best:  # the likely closest pair, then the others that may be
-        best = min(
-            best, max(L[arg], _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, arg), 0.0)
-        )
+        fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, arg, best)
+        best = min(best, max(L[arg], fit, 0.0))
         for i in range(n_pairs):
             if L[i] < best and i != arg:  # false for nan
-                fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, i)
+                fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best)
                 best = min(best, max(L[i], fit, 0.0))
     return best
 
@@ -286,23 +301,27 @@ def _scratch(meta, F, N):
 
 
 @numba.njit(cache=True, nogil=True)
-def batch_slack(Q, meta, coef, A, F, N, margin):
-    """Slack of every configuration of ``Q`` (see the module). Shape: (m,)."""
+def batch_slack(Q, meta, coef, A, F, N, margin, w):
+    """Slack of every configuration of ``Q``: the smallest over checked pairs of the pair's
+    bound times its weight ``w`` (per robot shape against the bodies, per self pair, the
+    held object against the bodies, per arm shape against the held object; 1/2 for two
+    moving pieces gives the module's slack in metres). Shape: (m,)."""
     T, X, C, L = _scratch(meta, F, N)
     geo = _unpack(F, N)
     out = np.empty(Q.shape[0])
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T)
-        out[i] = _slack_at(T, X, C, L, geo, margin)
+        out[i] = _slack_at(T, X, C, L, geo, margin, w)
     return out
 
 
 @numba.njit(cache=True, nogil=True)
-def edge_walk(q0, q1, n, first, h, meta, coef, A, F, N, margin):
-    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; ``h`` bounds how
-    far any point of the robot and held object moves between neighbouring samples.
+def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
+    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; the weights ``w``
+    are ``n / D`` per pair, where ``D`` bounds how fast (m per unit of edge) the pair's
+    distance changes along this edge, so a slack counts in samples.
 
-    A sample ``p`` with slack ``s`` certifies every sample ``i`` with ``|i - p| h < s``
+    A sample ``p`` with slack ``s`` certifies every sample ``i`` with ``|i - p| < s``
     (and the whole motion in between). Probes walk from ``first``: the next probe goes
     as far past the first uncertified sample as the last probe reached, and closer when
     it falls short, down to probing every sample where the slack is small. Returns the
@@ -326,7 +345,7 @@ def edge_walk(q0, q1, n, first, h, meta, coef, A, F, N, margin):
         for j in range(q0.shape[0]):
             q[j] = q0[j] + t * (q1[j] - q0[j])
         _fk_into(q, meta, coef, A, T)
-        s = _slack_at(T, X, C, L, geo, margin)
+        s = _slack_at(T, X, C, L, geo, margin, w)
         probes += 1
         if s < 0.0:
             if not done[p]:
@@ -335,12 +354,90 @@ def edge_walk(q0, q1, n, first, h, meta, coef, A, F, N, margin):
                 done[p] = True
             k = 0
         else:
-            r = s * (1.0 - 1e-9) / h if h > 0.0 else np.inf
+            r = s * (1.0 - 1e-9)
             k = n if r >= n else int(r)
-            if k * h >= s:  # strictly inside the certified motion
+            if k >= s:  # strictly inside the certified motion
                 k = max(k - 1, 0)
             for i in range(max(first, p - k), min(n, p + k) + 1):
                 done[i] = True
         k_est = k if done[u] else min(k, p - u - 1)
         k_est = max(k_est, 0)
     return np.sort(left[:n_left]), probes
+
+
+@numba.njit(cache=True, nogil=True)
+def _candidates_at(T, X, C, geo, margin, out, n):
+    """Append to ``out`` (from row ``n``; columns: kind, first, second index) every pair of
+    the configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
+    body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
+    as ``SphereChecker.candidates`` lists them. Returns the new row count."""
+    sph, sfr, shp, shi, pairs, arm, bod, _, env_ok, held_ok, hinfo, hloc = geo
+    for s in range(sph.shape[0]):
+        _place(T, sfr[s], sph, s, X, s)
+    n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    for k in range(n_shapes):
+        _place(T, shi[k, 0], shp, k, C, k)
+        R = shp[k, 3] + margin
+        for b in range(n_bodies):
+            if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
+                continue
+            if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
+                out[n, 0], out[n, 1], out[n, 2] = 0, k, b
+                n += 1
+    for p in range(pairs.shape[0]):
+        a, c = pairs[p, 0], pairs[p, 1]
+        R = shp[a, 3] + shp[c, 3]
+        e0, e1, e2 = C[a, 0] - C[c, 0], C[a, 1] - C[c, 1], C[a, 2] - C[c, 2]
+        if e0 * e0 + e1 * e1 + e2 * e2 > R * R:
+            continue
+        if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, 0.0) < 0.0:
+            out[n, 0], out[n, 1], out[n, 2] = 1, p, 0
+            n += 1
+    if hinfo[2] == hinfo[1]:
+        return n
+    _place(T, hinfo[0], hloc, 0, C, n_shapes)
+    hx, hy, hz = C[n_shapes, 0], C[n_shapes, 1], C[n_shapes, 2]
+    R = hloc[0, 3] + margin
+    for b in range(n_bodies):
+        if held_ok[b] == 0 or _aabb_d2(hx, hy, hz, bod, b) > R * R:
+            continue
+        if _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, 0.0) < 0.0:
+            out[n, 0], out[n, 1], out[n, 2] = 2, b, 0
+            n += 1
+    for j in range(arm.shape[0]):
+        a = arm[j]
+        R = shp[a, 3] + hloc[0, 3] + margin
+        e0, e1, e2 = C[a, 0] - hx, C[a, 1] - hy, C[a, 2] - hz
+        if e0 * e0 + e1 * e1 + e2 * e2 > R * R:
+            continue
+        if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, 0.0) < 0.0:
+            out[n, 0], out[n, 1], out[n, 2] = 3, j, 0
+            n += 1
+    return n
+
+
+@numba.njit(cache=True, nogil=True)
+def batch_candidates(Q, meta, coef, A, F, N, margin):
+    """The pairs FCL must judge for every configuration of ``Q`` (see
+    :func:`_candidates_at`), and the configurations' frames (for FCL's poses). Returns
+    rows (state, kind, first, second index), sorted by state, and the frames."""
+    T = np.empty((Q.shape[0], meta.shape[0], 4, 4))
+    X = np.empty((N[0], 3))
+    C = np.empty((N[1] + 1, 3))
+    geo = _unpack(F, N)
+    per_state = N[1] * N[4] + N[2] + N[4] + N[3]
+    out = np.empty((per_state, 3), dtype=np.int64)
+    rows = np.empty((max(16, 4 * Q.shape[0]), 4), dtype=np.int64)
+    total = 0
+    for i in range(Q.shape[0]):
+        _fk_into(Q[i], meta, coef, A, T[i])
+        n = _candidates_at(T[i], X, C, geo, margin, out, 0)
+        if total + n > rows.shape[0]:
+            grown = np.empty((2 * (total + n), 4), dtype=np.int64)
+            grown[:total] = rows[:total]
+            rows = grown
+        for r in range(n):
+            rows[total, 0] = i
+            rows[total, 1:] = out[r]
+            total += 1
+    return rows[:total], T
