@@ -54,3 +54,30 @@ def test_offsets_bound_the_distance_between_neighbouring_origins(tmp_path):
     offsets = origin_offsets(model)
     assert np.all(gap <= offsets + 1e-12)
     assert offsets[0] == 0.0
+
+
+@pytest.mark.parametrize("name", ["panda", "panda_rail", "mimicbot"])
+def test_relative_to_an_ancestor_frame_only_the_joints_below_it_count(name, tmp_path):
+    """A point's path in the coordinates of an ancestor frame is no longer than the bound
+    ``below`` that frame, which leaves out every joint above it."""
+    model = kin_robot(name, tmp_path)
+    rng = np.random.default_rng(5)
+    leaf = len(model.parent) - 1
+    chain = [leaf]
+    while chain[-1] > 0:
+        chain.append(int(model.parent[chain[-1]]))
+    for below in chain[1:-1]:
+        local = rng.normal(0.0, 0.1, (5, 3))
+        L = motion_bounds(model, np.c_[local, np.zeros(5)], np.full(5, leaf), below=below)
+        above = {int(model.qindex[k]) for k in chain if k <= below and k > 0}
+        below_joints = {int(model.qindex[k]) for k in chain if k > below}
+        assert all(L[j] == 0 for j in above - below_joints)
+        for _ in range(10):
+            q0 = rng.uniform(model.lower, model.upper)
+            q1 = np.clip(q0 + rng.normal(0.0, 0.4, model.n_joints), model.lower, model.upper)
+            t = np.linspace(0.0, 1.0, 301)[:, None]
+            F = frames_batch(model, q0 + t * (q1 - q0))
+            rel = np.linalg.inv(F[:, below]) @ F[:, leaf]
+            P = np.einsum("mij,kj->mki", rel[:, :3, :3], local) + rel[:, None, :3, 3]
+            moved = np.linalg.norm(np.diff(P, axis=0), axis=2).sum(axis=0)
+            assert moved.max() <= L @ np.abs(q1 - q0) * (1 + 1e-9) + 1e-12
