@@ -493,8 +493,15 @@ def main() -> None:
                 )
             )
             if "rates" in out:
+                got = out["rates"]
                 rate_rows.append(
-                    (name, label, out["rates"]["states_per_s"], out["rates"]["edges_per_s"])
+                    (
+                        name,
+                        label,
+                        got["states_per_s"],
+                        got["edges_per_s"],
+                        got.get("free_batch_states_per_s", float("nan")),
+                    )
                 )
     head = ("scene", "run", "queries", "solved", "dense fail", "median ms", "total s", "x mplib")
     if rows:

@@ -28,7 +28,13 @@ import types
 import numpy as np
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
-from ltlmanip.collision._lipschitz import common_ancestor, motion_bounds
+from ltlmanip.collision._lipschitz import (
+    common_ancestor,
+    contributions,
+    joint_of,
+    motion_bounds,
+    strictly_below,
+)
 from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
@@ -120,11 +126,13 @@ class SphereChecker(StateChecker):
         (docs/collision.md, "Adaptive edge stepping")."""
         m = self.model
         n_robot = len(shape_of)
-        held = slice(n_robot, len(sph))
+        per_frame = contributions(m, sph, sfr)
+        below, onehot = strictly_below(m), joint_of(m)
 
-        def rate(rows, below: int = 0) -> np.ndarray:
-            return motion_bounds(m, sph[rows], sfr[rows], below=below)
+        def rate(rows, c: int = 0) -> np.ndarray:
+            return ((per_frame[rows] * below[c]) @ onehot).max(axis=0, initial=0.0)
 
+        held = np.arange(n_robot, len(sph))
         shapes = [np.flatnonzero(shape_of == k) for k in range(len(self.idx))]
         out = [rate(r) for r in shapes]
         for a, b in zip(self.sa.tolist(), self.sb.tolist(), strict=True):
@@ -172,13 +180,15 @@ class SphereChecker(StateChecker):
 
     def valid_in_bounds(self, q) -> bool:
         """A configuration within limits (the planner's samples): cleared by the compiled
-        spheres, or judged by the reference's scalar path (quicker than a batch of one)."""
+        spheres, or FCL on the pairs they cannot clear (without compiled FK: the
+        reference's scalar path, quicker than a numpy batch of one)."""
         k = self._kernel
-        if k is not None:
-            Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-            if k.batch_slack(Q, *self.model.kin, *self._geo, self._metres)[0] >= 0.0:
-                return True
-        return super().valid_in_bounds(q)
+        if k is None:
+            return super().valid_in_bounds(q)
+        Q = np.ascontiguousarray(q, dtype=np.float64)[None]
+        if k.batch_slack(Q, *self.model.kin, *self._geo, self._metres)[0] >= 0.0:
+            return True
+        return self._kernel_judged(Q) is None
 
     def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
         """The edge from ``q0`` (already known valid) to ``q1`` valid at every sample

@@ -49,6 +49,50 @@ def origin_offsets(model: RobotModel) -> np.ndarray:
     return out
 
 
+def contributions(model: RobotModel, spheres: np.ndarray, sphere_frames) -> np.ndarray:
+    """Per sphere (rows: centre in its moving frame, radius) and moving frame ``k``: the
+    most the sphere's points move per unit change of the joint driving ``k`` through
+    ``k`` alone (0 for a frame not on the sphere's chain; see the module). Shape:
+    (n_spheres, n_frames)."""
+    meta, coef, _ = model.kin
+    offsets = origin_offsets(model).tolist()
+    speed = (np.abs(coef[:, 0]) * np.linalg.norm(coef[:, 2:5], axis=1)).tolist()
+    parent, prismatic = meta[:, 0].tolist(), meta[:, 2].tolist()
+    out = np.zeros((len(spheres), len(meta)))
+    reaches = (np.linalg.norm(spheres[:, :3], axis=1) + spheres[:, 3]).tolist()
+    for i, (reach, f) in enumerate(zip(reaches, np.asarray(sphere_frames).tolist(), strict=True)):
+        k = int(f)  # reach: |p - o_k| for k = f, then up the chain
+        while k > 0:
+            out[i, k] = speed[k] * (1.0 if prismatic[k] else reach)
+            reach += offsets[k]
+            k = parent[k]
+    return out
+
+
+def strictly_below(model: RobotModel) -> np.ndarray:
+    """``out[c, k]``: moving frame ``k`` is a descendant of ``c`` (not ``c`` itself).
+    Shape: (n_frames, n_frames)."""
+    parent = model.kin[0][:, 0].tolist()
+    n = len(parent)
+    out = np.zeros((n, n), dtype=bool)
+    for k in range(1, n):
+        c = parent[k]
+        while c >= 0:
+            out[c, k] = True
+            c = parent[c] if c > 0 else -1
+    return out
+
+
+def joint_of(model: RobotModel) -> np.ndarray:
+    """One-hot map from moving frames to the planning joint that drives each (frame 0:
+    none). Shape: (n_frames, n_joints)."""
+    meta = model.kin[0]
+    out = np.zeros((len(meta), model.n_joints))
+    for k in range(1, len(meta)):
+        out[k, meta[k, 1]] = 1.0
+    return out
+
+
 def motion_bounds(
     model: RobotModel, spheres: np.ndarray, sphere_frames: np.ndarray, *, below: int = 0
 ) -> np.ndarray:
@@ -57,21 +101,12 @@ def motion_bounds(
     (see the module). With ``below`` a moving frame that is an ancestor of (or equal to)
     every sphere's frame, the motion relative to that frame: only the joint frames
     strictly below it count. Shape: (n_joints,)."""
-    meta, coef, _ = model.kin
-    offsets = origin_offsets(model)
-    speed = np.abs(coef[:, 0]) * np.linalg.norm(coef[:, 2:5], axis=1)
-    out = np.zeros(model.n_joints)
-    for c, f in zip(spheres, np.asarray(sphere_frames).tolist(), strict=True):
-        per_joint = np.zeros(model.n_joints)
-        reach = float(np.linalg.norm(c[:3])) + float(c[3])  # |p - o_k| for k = f, then up
-        k = int(f)
-        while k > 0 and k != below:
-            per_joint[meta[k, 1]] += speed[k] * (1.0 if meta[k, 2] else reach)
-            reach += offsets[k]
-            k = int(meta[k, 0])
-        assert k == below or below == 0, "below is an ancestor of every sphere's frame"
-        out = np.maximum(out, per_joint)
-    return out
+    spheres = np.asarray(spheres, dtype=float).reshape(-1, 4)
+    frames_ = np.asarray(sphere_frames, dtype=int)
+    mask = strictly_below(model)[below]
+    assert below == 0 or bool(np.all(mask[frames_] | (frames_ == below))), "below an ancestor"
+    per = (contributions(model, spheres, frames_) * mask) @ joint_of(model)
+    return per.max(axis=0, initial=0.0)
 
 
 def common_ancestor(model: RobotModel, a: int, b: int) -> int:
