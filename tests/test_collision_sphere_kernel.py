@@ -41,6 +41,7 @@ def assert_kernel_matches(world: CollisionWorld, state, allow, Q: np.ndarray, ma
     cleared = slack >= 0.0
     assert np.all((slack >= 0.0) | (slack == -1.0))
     np.testing.assert_array_equal(cleared, fast.numpy_clears(Q))
+    np.testing.assert_array_equal(cleared, fast.clears(Q))
     rows = fast.candidates(frames_batch(world.model, Q))
     mine, _ = fast.kernel_candidates(Q)
     for i, c in enumerate(mine):

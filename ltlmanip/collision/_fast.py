@@ -186,7 +186,7 @@ class SphereChecker(StateChecker):
         if k is None:
             return super().valid_in_bounds(q)
         Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-        if k.batch_slack(Q, *self.model.kin, *self._geo, self._metres)[0] >= 0.0:
+        if k.batch_clear(Q, *self.model.kin, *self._geo)[0]:
             return True
         return self._kernel_judged(Q) is None
 
@@ -235,6 +235,13 @@ class SphereChecker(StateChecker):
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
         return self._kernel.batch_slack(Q, *self.model.kin, *self._geo, self._metres)
 
+    def clears(self, Q) -> np.ndarray:
+        """Which configurations of ``Q`` (within limits) the compiled spheres clear (those
+        with a slack, without computing it). Shape: (m,)."""
+        assert self._kernel is not None, "compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        return self._kernel.batch_clear(Q, *self.model.kin, *self._geo)
+
     def numpy_clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
         (the reference of the compiled one). Shape: (m,)."""
@@ -271,7 +278,7 @@ class SphereChecker(StateChecker):
             return 0
         rows = np.arange(limit)
         if self._kernel is not None:
-            rows = np.flatnonzero(self.slack(Q[:limit]) < 0.0)
+            rows = np.flatnonzero(~self.clears(Q[:limit]))
         judge = self._judged_invalid if self._kernel is None else self._kernel_judged
         i = judge(Q[rows]) if len(rows) else None
         if i is not None:

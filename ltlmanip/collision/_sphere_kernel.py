@@ -366,11 +366,12 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
 
 
 @numba.njit(cache=True, nogil=True)
-def _candidates_at(T, X, C, geo, margin, out, n):
+def _candidates_at(T, X, C, geo, margin, out, n, first_only):
     """Append to ``out`` (from row ``n``; columns: kind, first, second index) every pair of
     the configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
     body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
-    as ``SphereChecker.candidates`` lists them. Returns the new row count."""
+    as ``SphereChecker.candidates`` lists them. Returns the new row count (with
+    ``first_only``, right after the first such pair)."""
     sph, sfr, shp, shi, pairs, arm, bod, _, env_ok, held_ok, hinfo, hloc = geo
     for s in range(sph.shape[0]):
         _place(T, sfr[s], sph, s, X, s)
@@ -384,6 +385,8 @@ def _candidates_at(T, X, C, geo, margin, out, n):
             if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
                 out[n, 0], out[n, 1], out[n, 2] = 0, k, b
                 n += 1
+                if first_only:
+                    return n
     for p in range(pairs.shape[0]):
         a, c = pairs[p, 0], pairs[p, 1]
         R = shp[a, 3] + shp[c, 3]
@@ -393,6 +396,8 @@ def _candidates_at(T, X, C, geo, margin, out, n):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 1, p, 0
             n += 1
+            if first_only:
+                return n
     if hinfo[2] == hinfo[1]:
         return n
     _place(T, hinfo[0], hloc, 0, C, n_shapes)
@@ -404,6 +409,8 @@ def _candidates_at(T, X, C, geo, margin, out, n):
         if _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 2, b, 0
             n += 1
+            if first_only:
+                return n
     for j in range(arm.shape[0]):
         a = arm[j]
         R = shp[a, 3] + hloc[0, 3] + margin
@@ -413,6 +420,8 @@ def _candidates_at(T, X, C, geo, margin, out, n):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 3, j, 0
             n += 1
+            if first_only:
+                return n
     return n
 
 
@@ -431,7 +440,7 @@ def batch_candidates(Q, meta, coef, A, F, N, margin):
     total = 0
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T[i])
-        n = _candidates_at(T[i], X, C, geo, margin, out, 0)
+        n = _candidates_at(T[i], X, C, geo, margin, out, 0, False)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
             grown[:total] = rows[:total]
@@ -441,3 +450,19 @@ def batch_candidates(Q, meta, coef, A, F, N, margin):
             rows[total, 1:] = out[r]
             total += 1
     return rows[:total], T
+
+
+@numba.njit(cache=True, nogil=True)
+def batch_clear(Q, meta, coef, A, F, N, margin):
+    """Whether the spheres clear each configuration of ``Q`` (no slack computed: the
+    cheapest test, for a batch that only needs the verdict). Shape: (m,)."""
+    T = np.empty((meta.shape[0], 4, 4))
+    X = np.empty((N[0], 3))
+    C = np.empty((N[1] + 1, 3))
+    geo = _unpack(F, N)
+    out = np.empty((1, 3), dtype=np.int64)
+    clear = np.empty(Q.shape[0], dtype=np.bool_)
+    for i in range(Q.shape[0]):
+        _fk_into(Q[i], meta, coef, A, T)
+        clear[i] = _candidates_at(T, X, C, geo, margin, out, 0, True) == 0
+    return clear
