@@ -366,22 +366,33 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
 
 
 @numba.njit(cache=True, nogil=True)
-def _candidates_at(T, X, C, geo, margin, out, n, first_only):
+def _ensure(T, X, sph, sfr, first, end, done, k):
+    """Place spheres ``first:end`` (piece ``k``) unless ``done[k]`` says they are."""
+    if not done[k]:
+        for s in range(first, end):
+            _place(T, sfr[s], sph, s, X, s)
+        done[k] = True
+
+
+@numba.njit(cache=True, nogil=True)
+def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
     """Append to ``out`` (from row ``n``; columns: kind, first, second index) every pair of
     the configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
     body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
     as ``SphereChecker.candidates`` lists them. Returns the new row count (with
-    ``first_only``, right after the first such pair)."""
+    ``first_only``, right after the first such pair). A shape's fitted spheres are
+    placed the first time a pair needs them (``done``: per shape, then the held object,
+    whether they are)."""
     sph, sfr, shp, shi, pairs, arm, bod, _, env_ok, held_ok, hinfo, hloc = geo
-    for s in range(sph.shape[0]):
-        _place(T, sfr[s], sph, s, X, s)
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    done[:] = False
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
         R = shp[k, 3] + margin
         for b in range(n_bodies):
             if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
                 continue
+            _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
             if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
                 out[n, 0], out[n, 1], out[n, 2] = 0, k, b
                 n += 1
@@ -393,6 +404,8 @@ def _candidates_at(T, X, C, geo, margin, out, n, first_only):
         e0, e1, e2 = C[a, 0] - C[c, 0], C[a, 1] - C[c, 1], C[a, 2] - C[c, 2]
         if e0 * e0 + e1 * e1 + e2 * e2 > R * R:
             continue
+        _ensure(T, X, sph, sfr, shi[a, 1], shi[a, 2], done, a)
+        _ensure(T, X, sph, sfr, shi[c, 1], shi[c, 2], done, c)
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 1, p, 0
             n += 1
@@ -406,6 +419,7 @@ def _candidates_at(T, X, C, geo, margin, out, n, first_only):
     for b in range(n_bodies):
         if held_ok[b] == 0 or _aabb_d2(hx, hy, hz, bod, b) > R * R:
             continue
+        _ensure(T, X, sph, sfr, hinfo[1], hinfo[2], done, n_shapes)
         if _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 2, b, 0
             n += 1
@@ -417,6 +431,8 @@ def _candidates_at(T, X, C, geo, margin, out, n, first_only):
         e0, e1, e2 = C[a, 0] - hx, C[a, 1] - hy, C[a, 2] - hz
         if e0 * e0 + e1 * e1 + e2 * e2 > R * R:
             continue
+        _ensure(T, X, sph, sfr, shi[a, 1], shi[a, 2], done, a)
+        _ensure(T, X, sph, sfr, hinfo[1], hinfo[2], done, n_shapes)
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 3, j, 0
             n += 1
@@ -436,11 +452,12 @@ def batch_candidates(Q, meta, coef, A, F, N, margin):
     geo = _unpack(F, N)
     per_state = N[1] * N[4] + N[2] + N[4] + N[3]
     out = np.empty((per_state, 3), dtype=np.int64)
+    done = np.zeros(N[1] + 1, dtype=np.bool_)
     rows = np.empty((max(16, 4 * Q.shape[0]), 4), dtype=np.int64)
     total = 0
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T[i])
-        n = _candidates_at(T[i], X, C, geo, margin, out, 0, False)
+        n = _candidates_at(T[i], X, C, done, geo, margin, out, 0, False)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
             grown[:total] = rows[:total]
@@ -461,8 +478,9 @@ def batch_clear(Q, meta, coef, A, F, N, margin):
     C = np.empty((N[1] + 1, 3))
     geo = _unpack(F, N)
     out = np.empty((1, 3), dtype=np.int64)
+    done = np.zeros(N[1] + 1, dtype=np.bool_)
     clear = np.empty(Q.shape[0], dtype=np.bool_)
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T)
-        clear[i] = _candidates_at(T, X, C, geo, margin, out, 0, True) == 0
+        clear[i] = _candidates_at(T, X, C, done, geo, margin, out, 0, True) == 0
     return clear
