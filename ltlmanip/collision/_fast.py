@@ -22,7 +22,6 @@ candidates to FCL. Its slack per state (a lower bound of the clearance) lets
 
 from __future__ import annotations
 
-import math
 import types
 
 import numpy as np
@@ -103,14 +102,21 @@ class SphereChecker(StateChecker):
         certified by a probe's slack or checked; for benchmarks)."""
         n_fit = len(self.sph_radius)
         sph = np.ascontiguousarray(np.c_[pts[:n_fit], self.sph_radius])
-        self.lipschitz = motion_bounds(self.model, sph, frame_of[:n_fit])
+        key = (state.held, state.grasp if state.held is not None else None)
+        if key not in world.motion_rates:  # the same for every world state holding that
+            world.motion_rates[key] = (
+                motion_bounds(self.model, sph, frame_of[:n_fit]),
+                self._pair_rates(sph, frame_of[:n_fit], shape_of),
+            )
+        self.lipschitz, self.pair_rates = world.motion_rates[key]
         """Per joint: how far (m) any point of the robot and the held object moves, at
-        most, per unit change of that joint (see :func:`motion_bounds`)."""
-        self.pair_rates = self._pair_rates(sph, frame_of[:n_fit], shape_of)
-        """Per weight of the compiled kernels (robot shapes against the bodies, self pairs,
-        the held object against the bodies, arm shapes against the held object): how fast
-        (m per unit joint change, per joint) that kind of pair's distance can change.
-        Shape: (n_weights, n_joints)."""
+        most, per unit change of that joint (see :func:`motion_bounds`); and per weight of
+        the compiled kernels (robot shapes against the bodies, self pairs, the held object
+        against the bodies, arm shapes against the held object), how fast (m per unit
+        joint change, per joint) that kind of pair's distance can change. Shapes:
+        (n_joints,) and (n_weights, n_joints)."""
+        self._lims = np.stack([self.model.lower - 1e-9, self.model.upper + 1e-9])
+        """Joint limits with first_invalid's tolerance (rows: lower, upper)."""
         n_pairs, n_arm = len(self.sa), len(self.arm_ids)
         self._metres = np.r_[np.ones(n_shapes), np.full(n_pairs, 0.5), 1.0, np.full(n_arm, 0.5)]
         """Weights for a slack in metres (see :meth:`slack`)."""
@@ -202,11 +208,11 @@ class SphereChecker(StateChecker):
     def _walk_valid(self, q0, q1, step: float, first: int) -> bool:
         q0 = np.ascontiguousarray(q0, dtype=np.float64)
         q1 = np.ascontiguousarray(q1, dtype=np.float64)
-        m = self.model
-        ends = np.stack([q0, q1])
-        if self._kernel is None or not np.all((m.lower - 1e-9 <= ends) & (ends <= m.upper + 1e-9)):
+        n = -1
+        if self._kernel is not None:
+            left, n = self.edge_walk(q0, q1, step, first)
+        if n < 0:  # not compiled, or an end outside the limits
             return self.all_valid(interpolate(q0, q1, step)[first:])
-        left, n = self.edge_walk(q0, q1, step, first)
         if len(left) == 0:
             return True
         t = np.linspace(0.0, 1.0, n + 1)[left][:, None]
@@ -215,16 +221,16 @@ class SphereChecker(StateChecker):
     def edge_walk(self, q0, q1, step: float, first: int = 0) -> tuple[np.ndarray, int]:
         """Samples ``first..n`` of the edge (``n`` steps of at most ``step`` per joint, as
         :func:`interpolate` takes them) that the spheres' slack does not certify (sorted:
-        FCL must judge them), and ``n``. A certified sample, and the motion around it that
-        its slack covers, is free (docs/collision.md, "Adaptive edge stepping")."""
+        FCL must judge them), and ``n`` (-1: an end outside the joint limits, nothing
+        walked). A certified sample, and the motion around it that its slack covers, is
+        free (docs/collision.md, "Adaptive edge stepping")."""
         assert self._kernel is not None, "the walk is compiled"
-        d = np.abs(q1 - q0)
-        n = max(1, math.ceil(float(np.max(d, initial=0.0)) / step))
-        w = n / np.maximum(self.pair_rates @ d, n * 1e-12)  # a pair at rest: 1e12 samples
         kin, (floats, ints, margin) = self.model.kin, self._geo
-        left, probes = self._kernel.edge_walk(q0, q1, n, first, *kin, floats, ints, margin, w)
+        left, n, probes = self._kernel.walk_edge(
+            q0, q1, step, first, self._lims, self.pair_rates, *kin, floats, ints, margin
+        )
         self.states += probes
-        self.samples += n + 1 - first
+        self.samples += max(n + 1 - first, 0)
         return left, n
 
     def slack(self, Q) -> np.ndarray:

@@ -316,6 +316,32 @@ def batch_slack(Q, meta, coef, A, F, N, margin, w):
 
 
 @numba.njit(cache=True, nogil=True)
+def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
+    """:func:`edge_walk` over ``n`` steps of at most ``step`` per joint (as
+    ``interpolate`` takes them), each pair weighted by ``n`` over its distance's rate
+    along the edge (``rates`` @ |q1 - q0|; rows as the kernel's weights). Returns the
+    samples FCL must judge, ``n`` and the number of probes; ``n`` is -1 (and nothing
+    walked) if an end lies outside ``lims`` (rows: lower, upper bounds)."""
+    nj = q0.shape[0]
+    d = np.empty(nj)
+    dmax = 0.0
+    for j in range(nj):
+        if not (lims[0, j] <= q0[j] <= lims[1, j] and lims[0, j] <= q1[j] <= lims[1, j]):
+            return np.empty(0, dtype=np.int64), -1, 0
+        d[j] = abs(q1[j] - q0[j])
+        dmax = max(dmax, d[j])
+    n = max(1, math.ceil(dmax / step))
+    w = np.empty(rates.shape[0])
+    for r in range(rates.shape[0]):
+        D = 0.0
+        for j in range(nj):
+            D += rates[r, j] * d[j]
+        w[r] = n / max(D, n * 1e-12)  # a pair at rest: 1e12 samples
+    left, probes = edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w)
+    return left, n, probes
+
+
+@numba.njit(cache=True, nogil=True)
 def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
     """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; the weights ``w``
     are ``n / D`` per pair, where ``D`` bounds how fast (m per unit of edge) the pair's

@@ -114,6 +114,9 @@ class CollisionWorld:
         self._parts: dict[tuple[str, Held | None], tuple[RobotPart, ...]] = {}
         self._parked_bodies: dict[Parked, tuple[Body, ...]] = {}
         self._pairs: dict[tuple, RobotPairChecker] = {}
+        self.motion_rates: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+        """(held object, grasp) -> the fast checkers' motion bounds (see
+        :class:`~ltlmanip.collision._fast.SphereChecker`), shared by every world state."""
         for p in parked:
             self.parked_bodies(p)  # a parked robot that is unknown or misconfigured fails here
         self.parked = tuple(sorted(parked, key=lambda p: p.robot))
