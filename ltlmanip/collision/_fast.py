@@ -13,11 +13,11 @@ stays the judge. The spheres only ever *clear* pairs.
 
 With compiled kinematics (the world's ``compiled``), the same tests run first in one
 numba kernel per batch, fused with FK (:mod:`ltlmanip.collision._sphere_kernel`): it
-clears exactly the states this numpy path clears (``tests/test_collision_sphere_kernel.py``
-holds the two equal), and only the states it cannot clear go through the numpy
-candidates to FCL. Its slack per state (a lower bound of the clearance) lets
-:meth:`SphereChecker.motion_valid` certify stretches of an edge without sampling them
-(docs/collision.md, "Adaptive edge stepping").
+clears exactly the states this numpy path clears and lists exactly its candidate
+pairs (``tests/test_collision_sphere_kernel.py`` holds the two equal); FCL judges
+those pairs of the states it cannot clear. Its slack per state (a lower bound of the
+clearance) lets :meth:`SphereChecker.motion_valid` certify stretches of an edge
+without sampling them (docs/collision.md, "Adaptive edge stepping").
 """
 
 from __future__ import annotations
