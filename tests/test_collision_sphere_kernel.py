@@ -46,7 +46,7 @@ def assert_kernel_matches(world: CollisionWorld, state, allow, Q: np.ndarray, ma
     mine, _ = fast.kernel_candidates(Q)
     for i, c in enumerate(mine):
         expect = [sorted(r.get(i, [])) for r in rows]
-        assert c == expect + [[]] * (4 - len(expect)), i
+        assert [sorted(x) for x in c] == expect + [[]] * (4 - len(expect)), i
     for q in Q[cleared]:
         assert ref.first_invalid(q[None]) is None, f"kernel cleared {list(q)}: {ref.explain(q)}"
     assert fast.first_invalid(Q) == ref.first_invalid(Q)

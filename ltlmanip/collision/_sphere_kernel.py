@@ -409,13 +409,28 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
     ``first_only``, right after the first such pair). A shape's fitted spheres are
     placed the first time a pair needs them (``done``: per shape, then the held object,
     whether they are)."""
-    sph, sfr, shp, shi, pairs, arm, bod, _, env_ok, held_ok, hinfo, hloc = geo
+    sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     done[:] = False
+    lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
+    hi0 = hi1 = hi2 = -np.inf
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
         R = shp[k, 3] + margin
-        for b in range(n_bodies):
+        lo0, lo1, lo2 = min(lo0, C[k, 0] - R), min(lo1, C[k, 1] - R), min(lo2, C[k, 2] - R)
+        hi0, hi1, hi2 = max(hi0, C[k, 0] + R), max(hi1, C[k, 1] + R), max(hi2, C[k, 2] + R)
+    for b in range(n_bodies):  # a body outside that box is farther than reach from all
+        if (
+            box[0, b] > hi0
+            or box[3, b] < lo0
+            or box[1, b] > hi1
+            or box[4, b] < lo1
+            or box[2, b] > hi2
+            or box[5, b] < lo2
+        ):
+            continue
+        for k in range(n_shapes):
+            R = shp[k, 3] + margin
             if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
                 continue
             _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
