@@ -10,17 +10,34 @@ at once; the rest are evaluated per configuration. A sphere farther than the mar
 from what it is tested against proves that part of the shape clear, because the
 spheres cover the shapes; every pair a sphere cannot clear goes to FCL, which
 stays the judge. The spheres only ever *clear* pairs.
+
+With compiled kinematics (the world's ``compiled``), the same tests run first in one
+numba kernel per batch, fused with FK (:mod:`ltlmanip.collision._sphere_kernel`): it
+clears exactly the states this numpy path clears and lists exactly its candidate
+pairs (``tests/test_collision_sphere_kernel.py`` holds the two equal); FCL judges
+those pairs of the states it cannot clear. Its slack per state (a lower bound of the
+clearance) lets :meth:`SphereChecker.motion_valid` certify stretches of an edge
+without sampling them (docs/collision.md, "Adaptive edge stepping").
 """
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
+from ltlmanip.collision._lipschitz import (
+    common_ancestor,
+    contributions,
+    joint_of,
+    motion_bounds,
+    strictly_below,
+)
 from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
-from ltlmanip.robot import frames_batch
+from ltlmanip.robot import frames_batch, import_compiled
 from ltlmanip.world import WorldState
 
 COARSE_STRIDE = 8
@@ -62,14 +79,14 @@ class SphereChecker(StateChecker):
         """Radius of every fitted sphere (the robot's, then the held object's)."""
         n_robot = int(ok.sum())
         self._held_ids = np.arange(n_robot, len(self.sph_radius))
-        pts, frames = np.concatenate(local), np.concatenate(frame)
+        pts, frame_of = np.concatenate(local), np.concatenate(frame)
         self._n_points = len(pts)
         self._by_frame = []
         """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame
         (one small product per frame: a single product over all frames would be mostly
         zeros, and large enough for a multi-threaded BLAS, slow on a busy machine)."""
-        for f in np.unique(frames).tolist():
-            on = frames == f
+        for f in np.unique(frame_of).tolist():
+            on = frame_of == f
             self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
         env = self.env
         self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
@@ -80,31 +97,183 @@ class SphereChecker(StateChecker):
         """Configurations checked by :meth:`first_invalid` (counter for benchmarks)."""
         self.narrow = 0
         """Of those, the ones the spheres could not clear (sent to FCL)."""
+        self.samples = 0
+        """Samples of the edges :meth:`motion_valid` and :meth:`edge_valid` took (each
+        certified by a probe's slack or checked; for benchmarks)."""
+        n_fit = len(self.sph_radius)
+        sph = np.ascontiguousarray(np.c_[pts[:n_fit], self.sph_radius])
+        key = (state.held, state.grasp if state.held is not None else None)
+        if key not in world.motion_rates:  # the same for every world state holding that
+            world.motion_rates[key] = (
+                motion_bounds(self.model, sph, frame_of[:n_fit]),
+                self._pair_rates(sph, frame_of[:n_fit], shape_of),
+            )
+        self.lipschitz, self.pair_rates = world.motion_rates[key]
+        """Per joint: how far (m) any point of the robot and the held object moves, at
+        most, per unit change of that joint (see :func:`motion_bounds`); and per weight of
+        the compiled kernels (robot shapes against the bodies, self pairs, the held object
+        against the bodies, arm shapes against the held object), how fast (m per unit
+        joint change, per joint) that kind of pair's distance can change. Shapes:
+        (n_joints,) and (n_weights, n_joints)."""
+        self._lims = np.stack([self.model.lower - 1e-9, self.model.upper + 1e-9])
+        """Joint limits with first_invalid's tolerance (rows: lower, upper)."""
+        n_pairs, n_arm = len(self.sa), len(self.arm_ids)
+        self._metres = np.r_[np.ones(n_shapes), np.full(n_pairs, 0.5), 1.0, np.full(n_arm, 0.5)]
+        """Weights for a slack in metres (see :meth:`slack`)."""
+        self._kernel: types.ModuleType | None = None
+        self._geo: tuple = ()
+        if self.compiled:
+            self._kernel = import_compiled("ltlmanip.collision._sphere_kernel")
+            self._geo = self._kernel_arrays(self._kernel.pack, sph, frame_of[:n_fit], ok)
+
+    def _pair_rates(self, sph: np.ndarray, sfr: np.ndarray, shape_of: np.ndarray) -> np.ndarray:
+        """:attr:`pair_rates`: a shape's own motion bound against the static bodies; for
+        two pieces, the sum of their bounds relative to their deepest common frame
+        (docs/collision.md, "Adaptive edge stepping")."""
+        m = self.model
+        n_robot = len(shape_of)
+        per_frame = contributions(m, sph, sfr)
+        below, onehot = strictly_below(m), joint_of(m)
+
+        def rate(rows, c: int = 0) -> np.ndarray:
+            return ((per_frame[rows] * below[c]) @ onehot).max(axis=0, initial=0.0)
+
+        held = np.arange(n_robot, len(sph))
+        shapes = [np.flatnonzero(shape_of == k) for k in range(len(self.idx))]
+        out = [rate(r) for r in shapes]
+        for a, b in zip(self.sa.tolist(), self.sb.tolist(), strict=True):
+            c = common_ancestor(m, int(self.idx[a]), int(self.idx[b]))
+            out.append(rate(shapes[a], c) + rate(shapes[b], c))
+        if self.held is None:
+            out.append(np.zeros(m.n_joints))
+            return np.array(out)
+        out.append(rate(held))
+        for a in self.arm_ids.tolist():
+            c = common_ancestor(m, int(self.idx[a]), int(self.held_frame))
+            out.append(rate(shapes[a], c) + rate(held, c))
+        return np.array(out)
+
+    def _kernel_arrays(self, pack, sph: np.ndarray, sfr: np.ndarray, ok: np.ndarray) -> tuple:
+        """The geometry arguments of the compiled kernels, packed by ``pack`` (see
+        :mod:`ltlmanip.collision._sphere_kernel`)."""
+        ends = np.cumsum(ok.sum(axis=1))
+        shi = np.stack([self.idx, ends - ok.sum(axis=1), ends], axis=1)
+        shp = np.c_[self.consts[:, :3, 3], self.radii]
+        env = self.env
+        bod = np.zeros((len(env), 22))
+        for i, b in enumerate(env):
+            bod[i, :18] = np.r_[
+                self.env_lo[i], self.env_hi[i], b.pose[:3, 3], b.pose[:3, :3].ravel()
+            ]
+            bod[i, 18:] = np.r_[b.dims, b.form]
+        held_ok = np.ones(len(env), dtype=np.uint8)
+        hinfo = np.zeros(3, dtype=np.int64)
+        hloc = np.zeros(4)
+        if self.held is not None:
+            assert self.state.held is not None
+            held_ok = self.held_allowed.astype(np.uint8)
+            hinfo[:] = self.held_frame, self._held_ids[0], self._held_ids[-1] + 1
+            hloc[:] = *self.T_frame_held[:3, 3], self.world.object_geom[self.state.held][1]
+        pairs = np.stack([self.sa, self.sb], axis=1) if len(self.sa) else np.zeros((0, 2))
+        floats, ints = pack(
+            sph, sfr, shp, shi, pairs, self.arm_ids, bod, self.env_allowed, held_ok, hinfo, hloc
+        )
+        return floats, ints, self.margin
 
     # -- the planner's entry points ----------------------------------------------------------
-    # One configuration at a time, the reference's scalar path is quicker than a batch of
-    # one; valid() and valid_in_bounds() stay the inherited ones.
+    def valid(self, q) -> bool:
+        return self.model.within_limits(q) and self.valid_in_bounds(q)
+
+    def valid_in_bounds(self, q) -> bool:
+        """A configuration within limits (the planner's samples): cleared by the compiled
+        spheres, or FCL on the pairs they cannot clear (without compiled FK: the
+        reference's scalar path, quicker than a numpy batch of one)."""
+        k = self._kernel
+        if k is None:
+            return super().valid_in_bounds(q)
+        Q = np.ascontiguousarray(q, dtype=np.float64)[None]
+        if k.batch_clear(Q, *self.model.kin, *self._geo)[0]:
+            return True
+        return self._kernel_judged(Q) is None
 
     def motion_valid(self, q0, q1, step: float = DENSE_RESOLUTION) -> bool:
-        """The edge from ``q0`` (already known valid) to ``q1``, sampled every ``step``
-        (max joint change), checked in batches (see :meth:`all_valid`)."""
-        return self.all_valid(interpolate(q0, q1, step)[1:])
+        """The edge from ``q0`` (already known valid) to ``q1`` valid at every sample
+        ``step`` (max joint change) apart, certified by the spheres' slack where it is
+        large (:meth:`edge_walk`), each sample checked otherwise."""
+        return self._walk_valid(q0, q1, step, 1)
 
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
-        return self.all_valid(interpolate(q0, q1, resolution))
+        return self._walk_valid(q0, q1, resolution, 0)
 
-    def all_valid(self, Q: np.ndarray) -> bool:
+    def _walk_valid(self, q0, q1, step: float, first: int) -> bool:
+        q0 = np.ascontiguousarray(q0, dtype=np.float64)
+        q1 = np.ascontiguousarray(q1, dtype=np.float64)
+        n = -1
+        if self._kernel is not None:
+            left, n = self.edge_walk(q0, q1, step, first)
+        if n < 0:  # not compiled, or an end outside the limits
+            return self.all_valid(interpolate(q0, q1, step)[first:])
+        if len(left) == 0:
+            return True
+        t = np.linspace(0.0, 1.0, n + 1)[left][:, None]
+        return self.all_valid(q0 + t * (q1 - q0), cleared=False)
+
+    def edge_walk(self, q0, q1, step: float, first: int = 0) -> tuple[np.ndarray, int]:
+        """Samples ``first..n`` of the edge (``n`` steps of at most ``step`` per joint, as
+        :func:`interpolate` takes them) that the spheres' slack does not certify (sorted:
+        FCL must judge them), and ``n`` (-1: an end outside the joint limits, nothing
+        walked). A certified sample, and the motion around it that its slack covers, is
+        free (docs/collision.md, "Adaptive edge stepping")."""
+        assert self._kernel is not None, "the walk is compiled"
+        kin, (floats, ints, margin) = self.model.kin, self._geo
+        left, n, probes = self._kernel.walk_edge(
+            q0, q1, step, first, self._lims, self.pair_rates, *kin, floats, ints, margin
+        )
+        self.states += probes
+        self.samples += max(n + 1 - first, 0)
+        return left, n
+
+    def slack(self, Q) -> np.ndarray:
+        """Per configuration of ``Q`` (within limits): the compiled spheres' slack, a lower
+        bound (m) of the distance to everything checked minus the margin (self pairs and
+        the held object against the arm: half of it), or -1 where they cannot clear it."""
+        assert self._kernel is not None, "the slack is compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        return self._kernel.batch_slack(Q, *self.model.kin, *self._geo, self._metres)
+
+    def clears(self, Q) -> np.ndarray:
+        """Which configurations of ``Q`` (within limits) the compiled spheres clear (those
+        with a slack, without computing it). Shape: (m,)."""
+        assert self._kernel is not None, "compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        return self._kernel.batch_clear(Q, *self.model.kin, *self._geo)
+
+    def numpy_clears(self, Q) -> np.ndarray:
+        """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
+        (the reference of the compiled one). Shape: (m,)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        rows = self.candidates(frames_batch(self.model, Q, compiled=self.compiled))
+        out = np.ones(len(Q), dtype=bool)
+        out[sorted(set().union(*rows))] = False
+        return out
+
+    def all_valid(self, Q: np.ndarray, *, cleared: bool = True) -> bool:
         """Every configuration of ``Q`` valid: a sparse batch first (most colliding edges
-        fail there), then the configurations in between as a second batch."""
+        fail there), then the configurations in between as a second batch. ``cleared``
+        False: the compiled spheres already failed to clear them (FCL's turn)."""
+        check = self.first_invalid
+        if not cleared:
+            check = self._judged_invalid if self._kernel is None else self._kernel_judged
         if len(Q) <= 4 * COARSE_STRIDE:
-            return self.first_invalid(Q) is None
+            return check(Q) is None
         coarse = np.zeros(len(Q), dtype=bool)
         coarse[COARSE_STRIDE - 1 :: COARSE_STRIDE] = True
         coarse[-1] = True
-        return self.first_invalid(Q[coarse]) is None and self.first_invalid(Q[~coarse]) is None
+        return check(Q[coarse]) is None and check(Q[~coarse]) is None
 
     def first_invalid(self, Q) -> int | None:
-        """Index of the first invalid configuration of ``Q``, or None (see the module)."""
+        """Index of the first invalid configuration of ``Q``, or None (see the module):
+        the compiled spheres clear what they can, FCL judges the rest."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         self.states += len(Q)
         bad = np.flatnonzero(
@@ -113,7 +282,45 @@ class SphereChecker(StateChecker):
         limit = int(bad[0]) if len(bad) else len(Q)
         if limit == 0:
             return 0
-        F = frames_batch(self.model, Q[:limit], compiled=self.compiled)
+        rows = np.arange(limit)
+        if self._kernel is not None:
+            rows = np.flatnonzero(~self.clears(Q[:limit]))
+        judge = self._judged_invalid if self._kernel is None else self._kernel_judged
+        i = judge(Q[rows]) if len(rows) else None
+        if i is not None:
+            return int(rows[i])
+        return None if limit == len(Q) else limit
+
+    def kernel_candidates(self, Q) -> tuple[list[list[list]], np.ndarray]:
+        """Per configuration of ``Q`` (within limits), the pairs the compiled spheres cannot
+        clear, per check kind as :meth:`candidates` lists them ([shape, body] pairs, self
+        pairs, bodies near the held object, arm shapes near it), and the frames."""
+        assert self._kernel is not None, "the candidates are compiled"
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo)
+        out: list[list[list]] = [[[], [], [], []] for _ in range(len(Q))]
+        for i, kind, a, b in rows.tolist():
+            out[i][kind].append([a, b] if kind == 0 else a)
+        return out, F
+
+    def _kernel_judged(self, Q) -> int | None:
+        """Index of the first invalid configuration of ``Q`` (within limits): FCL on the
+        pairs the compiled spheres cannot clear (the same pairs as :meth:`candidates`)."""
+        cands, F = self.kernel_candidates(Q)
+        for i, c in enumerate(cands):
+            if not (c[0] or c[1] or c[2] or c[3]):
+                continue
+            self.narrow += 1
+            P = F[i, self.idx] @ self.consts
+            H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
+            if not self._valid_candidates(P, H, c):
+                return i
+        return None
+
+    def _judged_invalid(self, Q) -> int | None:
+        """Index of the first invalid configuration of ``Q`` (within limits) by the numpy
+        spheres' candidates and FCL."""
+        F = frames_batch(self.model, Q, compiled=self.compiled)
         rows = self.candidates(F)
         for i in sorted(set().union(*rows)):
             self.narrow += 1
@@ -121,7 +328,7 @@ class SphereChecker(StateChecker):
             H = None if self.held is None else F[i, self.held_frame] @ self.T_frame_held
             if not self._valid_candidates(P, H, [r.get(i, ()) for r in rows]):
                 return i
-        return None if limit == len(Q) else limit
+        return None
 
     def centres(self, F: np.ndarray) -> np.ndarray:
         """World centres of every sphere for frames ``F`` (m, n_frames, 4, 4): (m, S, 3),
