@@ -70,8 +70,8 @@ def _cache_in_scratch(name: str) -> None:
     log.warning(
         "numba has nowhere to cache the compiled kernels of %s (neither the package's "
         "__pycache__ nor the user cache directory is writable): compiling them for this "
-        "run alone, a few seconds; set NUMBA_CACHE_DIR to a writable directory to compile "
-        "them once",
+        "run alone, up to half a minute; set NUMBA_CACHE_DIR to a writable directory to "
+        "compile them once",
         name,
     )
     # numba.config's settings are read from the environment at import, so mypy sees none
