@@ -2,10 +2,10 @@
 
 Location A (labels goal, pocket) sits behind a 50 cm wall with another
 beside it, so its grasp/place controller is collision-free but carrying an
-object there means going over the walls: KPIECE1 needs seconds for it, so
-with the scene's short query budget (0.05 s) those queries time out, while
-every motion to the other 'goal' location, B, is a free straight
-joint-space edge.
+object there means going over the walls: with the scene's short query
+budget (0.01 s) those queries time out, while every motion to the other
+'goal' location, B, is a free straight joint-space edge. (At 0.05 s the
+compiled collision checks of issue 19 let KPIECE1 solve it in time.)
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ approach = 0.08
 fixed_joints = {{ panda_finger_joint1 = 0.04 }}
 
 [planner]
-query_time = 0.05
+query_time = 0.01
 time_limit = 60.0
 
 {table}{walls}{goals}[[locations]]

@@ -144,7 +144,7 @@ def test_time_limit_writes_the_partial_plan_and_exits_4(tmp_path):
         "-o",
         str(out),
         "--time-limit",
-        "0.4",
+        "0.05",  # shorter than the pre-images and the first queries take
         "--seed",
         "0",
     ]
