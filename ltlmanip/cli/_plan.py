@@ -153,15 +153,17 @@ def plan(
     ran out (the partial plan is still written), 7 if a product search hit
     --max-memory.
 
-    The default search, astar, returns a minimum-cost guide. Where it
-    expands many nodes, --search wastar --weight W returns one costing at
-    most W times the minimum, usually with fewer. For specs that name many
-    objects ("put every object on its bin") where neither finishes,
-    --search gbfs finds a guide fast and prints a proven lower bound on the
-    minimum ("minimum >= L"), also when the spec's minimal DFA is too large
-    to build ("each of 16 objects on its bin at some point": the DFA is
-    stepped lazily and the bound read from its states' residual formulas)
-    (docs/search.md).
+    The default search, astar, returns a minimum-cost guide; on specs that
+    name many objects ("put every object on its bin", up to 30 objects on
+    each other's bins) it is exact and fast too, since its bound counts the
+    relocation each cycle of blocking objects needs. Where it expands many
+    nodes, --search wastar --weight W returns a guide costing at most W
+    times the minimum, usually with fewer. Where neither finishes, --search
+    gbfs finds a guide fast and prints a proven lower bound on the minimum
+    ("minimum >= L"; equal to the cost: proven minimal). Specs whose
+    minimal DFA has more than 64 states ("each of 16 objects on its bin at
+    some point") are stepped lazily, the bounds read from the states'
+    residual formulas (docs/search.md).
     """
     memory = _memory_option(max_memory)
     if weight is not None and search != "wastar":
