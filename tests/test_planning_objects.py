@@ -8,6 +8,7 @@ import math
 import random
 
 import pytest
+from _bound_checks import assert_consistent
 from _random_problems import perturb, random_formula, random_scene, reachable_edges
 from _tiny_scene import tiny_scene
 
@@ -123,22 +124,7 @@ def test_bound_is_admissible_and_consistent(seed, name):
     h = lambda pn: model.bound(pn >> Q_BITS, prod.states[pn & Q_MASK])  # noqa: E731
     want = dijkstra(graph, dfa, weights).stats.cost
     assert h(start) <= want + 1e-9
-    seen, stack = {start}, [start]
-    while stack and len(seen) < 3000:
-        pn = stack.pop()
-        u, q = pn >> Q_BITS, pn & Q_MASK
-        if prod.accepting[q]:
-            assert h(pn) == 0.0
-            continue
-        for v, w in graph.successors(u):
-            w = weights.weight(u, v)
-            if w == math.inf:
-                continue
-            pv = (v << Q_BITS) | prod.step(q, graph.letter(v))
-            assert h(pn) <= w + h(pv) + 1e-9, (graph.decode(u), graph.decode(v))
-            if pv not in seen:
-                seen.add(pv)
-                stack.append(pv)
+    assert_consistent(graph, prod, weights, h)
 
 
 def test_a_cube_no_location_satisfies_gives_inf():

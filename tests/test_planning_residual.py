@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import pytest
+from _bound_checks import assert_consistent
 from _random_problems import perturb, reachable_edges
 from _rearrangement import eventually_spec, rearrangement_scene
 from _tiny_scene import tiny_scene
@@ -69,22 +70,7 @@ def test_bound_is_admissible_consistent_and_zero_on_acceptance(seed, name):
     start = prod.start()
     h = lambda pn: model.bound(pn >> Q_BITS, prod.states[pn & Q_MASK])  # noqa: E731
     assert h(start) <= dijkstra(graph, dfa, weights).stats.cost + 1e-9
-    seen, stack = {start}, [start]
-    while stack and len(seen) < 3000:
-        pn = stack.pop()
-        u, q = pn >> Q_BITS, pn & Q_MASK
-        if prod.accepting[q]:
-            assert h(pn) == 0.0
-            continue
-        for v, w in graph.successors(u):
-            w = weights.weight(u, v)
-            if w == math.inf:
-                continue
-            pv = (v << Q_BITS) | prod.step(q, graph.letter(v))
-            assert h(pn) <= w + h(pv) + 1e-9, (dfa.residual(prod.states[q]), graph.decode(v))
-            if pv not in seen:
-                seen.add(pv)
-                stack.append(pv)
+    assert_consistent(graph, prod, weights, h)
 
 
 def _free_to_accept(graph, prod, pn) -> bool:
