@@ -107,6 +107,36 @@ def _cell(run: Run) -> str:
     return f"{run.cost:g}{note}{size}, {run.seconds:.2f} s, {run.peak_mb:.0f} MB"
 
 
+def _round(scene, spec, mem, args, tmp, base_env, fd_cols, k) -> dict[str, Run]:
+    """One run of every configuration of a row, in a fixed order."""
+    runs = {
+        name: ours(scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp) for name in args.searches
+    }
+    if base_env is not None:
+        for name in args.searches:
+            runs[f"{name} (base)"] = ours(
+                scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp, base_env
+            )
+    if args.fd and k > args.fd_max_k:
+        runs.update(dict.fromkeys(fd_cols, Run(None, None, math.nan, 0.0, "skipped")))
+    elif args.fd:
+        runs["export-pddl"], out = export(scene, spec, args.cap, tmp)
+        for name, search in (("FD LM-cut", LMCUT), ("FD lazy FF", LAZY_FF)):
+            if name == "FD LM-cut" and not args.lmcut:
+                continue
+            if out is None:
+                runs[name] = Run(None, None, math.nan, 0.0, "no export")
+                continue
+            domain, problem = out / "domain.pddl", out / "problem.pddl"
+            runs[name] = downward(domain, problem, search, args.cap, tmp)
+    return runs
+
+
+def _median(runs: list[Run]) -> Run:
+    """The run of median seconds (a capped run counts as infinitely slow)."""
+    return sorted(runs, key=lambda r: (math.isnan(r.seconds), r.seconds))[(len(runs) - 1) // 2]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -125,6 +155,8 @@ def main() -> None:
     ap.add_argument("--write", type=Path, default=None, help="only write the files there")
     ap.add_argument("--baseline", type=Path, default=None,
                     help="also run our searches from this tree (PYTHONPATH)")  # fmt: skip
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="rounds per row, interleaved; each cell is the median run")  # fmt: skip
     args = ap.parse_args()
     if args.write is not None:
         args.write.mkdir(parents=True, exist_ok=True)
@@ -148,6 +180,8 @@ def main() -> None:
         cols += ["export-pddl"] + ["FD LM-cut"] * args.lmcut + ["FD lazy FF"]
     print(f"\n## Rearrangement ({args.abstraction}): whole-process first guide "
           "(cost [gbfs: proven lower bound], |P|, seconds, peak RSS)")  # fmt: skip
+    if args.repeat > 1:
+        print(f"median of {args.repeat} interleaved rounds per row")
     print(f"load average at the start: {' / '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| form | order | k | " + " | ".join(cols) + " |")
     print("|---|---|---|" + "---|" * len(cols))
@@ -161,28 +195,11 @@ def main() -> None:
                     scene.write_text(rearrange_scene(k, order), encoding="utf-8")
                     spec = tmp / f"rearrange_{form}_{k}.ltl"
                     spec.write_text(spec_text(k, form), encoding="utf-8")
-                    runs = {
-                        name: ours(scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp)
-                        for name in args.searches
-                    }
-                    if base_env is not None:
-                        for name in args.searches:
-                            runs[f"{name} (base)"] = ours(
-                                scene, spec, [*mem, *SEARCHES[name]], args.cap, tmp, base_env
-                            )
-                    if args.fd and k > args.fd_max_k:
-                        skipped = Run(None, None, math.nan, 0.0, "skipped")
-                        runs.update(dict.fromkeys(cols[n_ours:], skipped))
-                    elif args.fd:
-                        runs["export-pddl"], out = export(scene, spec, args.cap, tmp)
-                        for name, search in (("FD LM-cut", LMCUT), ("FD lazy FF", LAZY_FF)):
-                            if name == "FD LM-cut" and not args.lmcut:
-                                continue
-                            if out is None:
-                                runs[name] = Run(None, None, math.nan, 0.0, "no export")
-                                continue
-                            domain, problem = out / "domain.pddl", out / "problem.pddl"
-                            runs[name] = downward(domain, problem, search, args.cap, tmp)
+                    rounds = [
+                        _round(scene, spec, mem, args, tmp, base_env, cols[n_ours:], k)
+                        for _ in range(args.repeat)
+                    ]
+                    runs = {c: _median([r[c] for r in rounds]) for c in cols}
                     cells = " | ".join(_cell(runs[c]) for c in cols)
                     print(f"| {form} | {order} | {k} | {cells} |", flush=True)
     print(f"\nload average at the end: {' / '.join(f'{x:.2f}' for x in os.getloadavg())}")

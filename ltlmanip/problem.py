@@ -8,7 +8,6 @@ about a third of a small ``plan --task-only`` run's start-up.
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -38,6 +37,8 @@ class Problem:
 
 
 def _sha256(path: Path) -> str:
+    import hashlib  # here, not at the top: a task-only run has no other use for it
+
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 

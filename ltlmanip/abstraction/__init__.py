@@ -4,24 +4,14 @@
 ``Cls(scene, propositions)``. :class:`JointAbstraction` is the several-robot
 one (``style`` 'manip' or 'naive', ``cost`` 'makespan' or 'sum'); both kinds
 offer :class:`SearchGraph`, what the product search needs.
+
+A lazy face (:mod:`ltlmanip._lazy`): the several-robot names are imported at their
+first use, so a one-robot run never builds the joint abstraction's classes.
 """
 
-from ltlmanip.abstraction._joint import (
-    MANIPULATION_COST,
-    TIE_BREAK,
-    JointAbstraction,
-    JointStyle,
-    StepCost,
-    joint_steps,
-)
-from ltlmanip.abstraction._joint_state import (
-    JointState,
-    JointStep,
-    RobotAction,
-    RobotPosition,
-    Stance,
-    held_by,
-)
+from typing import TYPE_CHECKING
+
+from ltlmanip._lazy import lazy_face
 from ltlmanip.abstraction._manipulation import ManipulationAbstraction
 from ltlmanip.abstraction._naive import NaiveAbstraction
 from ltlmanip.abstraction._protocol import (
@@ -31,6 +21,46 @@ from ltlmanip.abstraction._protocol import (
     Action,
     Moves,
     SearchGraph,
+)
+
+if TYPE_CHECKING:
+    from ltlmanip.abstraction._joint import (
+        MANIPULATION_COST,
+        TIE_BREAK,
+        JointAbstraction,
+        JointStyle,
+        StepCost,
+        joint_steps,
+    )
+    from ltlmanip.abstraction._joint_state import (
+        JointState,
+        JointStep,
+        RobotAction,
+        RobotPosition,
+        Stance,
+        held_by,
+    )
+
+__getattr__, __dir__ = lazy_face(
+    __name__,
+    {
+        "_joint": (
+            "MANIPULATION_COST",
+            "TIE_BREAK",
+            "JointAbstraction",
+            "JointStyle",
+            "StepCost",
+            "joint_steps",
+        ),
+        "_joint_state": (
+            "JointState",
+            "JointStep",
+            "RobotAction",
+            "RobotPosition",
+            "Stance",
+            "held_by",
+        ),
+    },
 )
 
 ABSTRACTIONS: dict[str, type[ManipulationAbstraction] | type[NaiveAbstraction]] = {

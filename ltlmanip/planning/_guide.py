@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Generic, Literal, TypeVar
+from typing import TYPE_CHECKING, Generic, Literal, TypeVar
 
-from ltlmanip.abstraction import AbstractState, JointStep
+from ltlmanip.abstraction import AbstractState
+
+if TYPE_CHECKING:
+    from ltlmanip.abstraction import JointStep
 
 ActionKind = Literal["move", "hold", "grasp", "place"]
 S = TypeVar("S")
