@@ -7,7 +7,6 @@ repository holds identical copies for the bundled scenes
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 from ltlmanip.errors import RobotError
@@ -20,6 +19,8 @@ def bundled_urdf(name: str) -> Path:
     """Path of a bundled robot's URDF (primitive geometry only, no meshes)."""
     if name not in BUNDLED_ROBOTS:
         raise RobotError(f"unknown bundled robot {name!r}; choose from {', '.join(BUNDLED_ROBOTS)}")
+    from importlib import resources  # here: it imports tempfile, which most runs never use
+
     path = Path(str(resources.files("ltlmanip") / "robots" / f"{name}.urdf"))
     if not path.is_file():  # a broken install, not a user mistake
         raise FileNotFoundError(f"bundled robot file missing from the installation: {path}")
