@@ -88,3 +88,19 @@ def test_the_console_program_gives_numpys_blas_one_thread_unless_the_user_chose(
     assert threads in (None, 1)  # numpy imported: no BLAS thread besides the main one
     assert _blas_probe(OPENBLAS_NUM_THREADS="2")[0] == "2"
     assert _blas_probe(OMP_NUM_THREADS="2")[0] is None  # the user's choice, by OpenMP
+
+
+def test_the_console_program_imports_its_command_without_collections_and_freezes_it():
+    """``LazyGroup.get_command`` imports the command's modules inside :func:`long_lived`:
+    ``check`` itself builds nothing long-lived, so what is frozen is its modules."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    code = (
+        "import gc, json, sys\n"
+        "from ltlmanip.cli.main import _run\n"
+        f"sys.argv = ['ltlmanip', 'check', {os.path.join(root, 'scenes', 'bar_k3.toml')!r}]\n"
+        "code = _run()\n"
+        "print(json.dumps([code, gc.isenabled(), gc.get_freeze_count()]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    code_, enabled, frozen = json.loads(out.stdout.strip().splitlines()[-1])
+    assert code_ == 0 and enabled and frozen > 10_000

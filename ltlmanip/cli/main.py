@@ -15,7 +15,7 @@ import os
 import click
 
 from ltlmanip import __version__
-from ltlmanip.cli._lifetime import ProcessOwner, end, single_threaded_blas
+from ltlmanip.cli._lifetime import ProcessOwner, end, long_lived, single_threaded_blas
 from ltlmanip.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, LtlManipError, exit_code_summary
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -55,7 +55,8 @@ class LazyGroup(click.Group):
         if found is None:
             return None
         module_name, attr = found[0].split(":")
-        return getattr(importlib.import_module(module_name), attr)
+        with long_lived():  # modules live until the process ends: no collection among them
+            return getattr(importlib.import_module(module_name), attr)
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         """The command list from :data:`COMMANDS`, without importing the commands (some
