@@ -4,10 +4,11 @@ A motion is a sequence of rest-to-rest :class:`Part` s (a grasp stops at its
 contact). Each part starts as one piece: its polyline with blended corners
 (:class:`~ltlmanip.trajectory._blend.BlendedPath`), or, for a part re-checked
 in full, a spline through its thinned waypoints. The piece is timed by
-TOPP-RA, sampled densely (:func:`~ltlmanip.trajectory._quintic.dense`) and
-checked by the part's ``first_invalid``; where a sample fails, the piece is
-split at the corner whose blend it belongs to (the robot stops there, on the
-polyline) and both halves are retried. Straight pieces are the polyline.
+TOPP-RA (:mod:`~ltlmanip.trajectory._reach`), sampled densely
+(:func:`~ltlmanip.trajectory._quintic.dense`) and checked by the part's
+``first_invalid``; where a sample fails, the piece is split at the corner whose
+blend it belongs to (the robot stops there, on the polyline) and both halves are
+retried. Straight pieces are the polyline.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from ltlmanip.errors import TimingError
 from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits
 from ltlmanip.trajectory._quintic import RATE_SUBSAMPLES, Points, dense
+from ltlmanip.trajectory._reach import TimeOptimal
 from ltlmanip.trajectory._spline import SplinePath
 
 log = logging.getLogger(__name__)
@@ -105,10 +107,9 @@ ON_LINE = 1e-9
 
 
 def piece_timer(limits: Limits) -> TopP:
-    """TOPP-RA for ``limits`` (toppra imported here, on first use); reuse it across motions."""
-    from ltlmanip.trajectory._toppra import ToppRA
-
-    return ToppRA(limits)
+    """TOPP-RA for ``limits`` (:class:`~ltlmanip.trajectory._reach.TimeOptimal`, numpy
+    only); reuse it across motions."""
+    return TimeOptimal(limits)
 
 
 def _corners(waypoints) -> np.ndarray:

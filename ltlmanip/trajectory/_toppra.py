@@ -1,5 +1,10 @@
 """toppra adapter: the only module that imports toppra (and scipy's splines).
 
+The reference of :class:`~ltlmanip.trajectory._reach.TimeOptimal`, which times the
+plans (``tests/test_trajectory_reach.py`` holds the two equal, ``bench/bench_timing.py``
+compares their speed): the same algorithm through toppra, whose import brings
+``scipy.interpolate`` and ``scipy.optimize`` into the process (docs/benchmarks.md).
+
 :class:`ToppRA` builds the joint velocity and acceleration constraints for one
 set of limits once, then times rest-to-rest pieces under them: TOPP-RA's
 time-optimal parameterisation of a piece's blended (or spline) path, then a
@@ -10,7 +15,6 @@ acceleration) at both ends.
 from __future__ import annotations
 
 import logging
-import math
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
@@ -20,6 +24,7 @@ from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import Limits
 from ltlmanip.trajectory._pyplot import deferred_pyplot
 from ltlmanip.trajectory._quintic import Points
+from ltlmanip.trajectory._reach import grid
 from ltlmanip.trajectory._spline import SplinePath
 
 with deferred_pyplot():  # toppra imports pyplot for plots we never draw (docs/benchmarks.md)
@@ -29,33 +34,6 @@ with deferred_pyplot():  # toppra imports pyplot for plots we never draw (docs/b
     import toppra.interpolator
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
-
-GRID_STEP = 0.01
-"""Path parameter (joint-space length, rad) between TOPP-RA grid points."""
-STRAIGHT_STEP = 0.05
-"""Grid step on straight stretches away from the ends of a piece."""
-EASE_STEP = 0.02
-"""Grid step on the straight stretches where a piece starts and stops."""
-GRID_POINTS = 40
-"""Least TOPP-RA grid points per piece."""
-
-
-def _grid(path: BlendedPath | SplinePath) -> np.ndarray:
-    """TOPP-RA grid: :data:`GRID_STEP` on blends, coarser on straight stretches (the
-    optimal profile there is a constant-acceleration ramp or a cruise)."""
-    if not path.elements:  # a spline: uniform
-        n = max(GRID_POINTS, math.ceil(path.length / GRID_STEP))
-        return np.linspace(0.0, path.length, n + 1)
-    parts = []
-    for e in path.elements:
-        straight = len(e.control) == 2
-        step = GRID_STEP if not straight else EASE_STEP if e.ease else STRAIGHT_STEP
-        n = max(2, math.ceil(e.length / step))
-        parts.append(np.linspace(e.start, e.start + e.length, n + 1))
-    grid = np.unique(np.concatenate(parts))
-    if len(grid) < GRID_POINTS:
-        grid = np.unique(np.concatenate([grid, np.linspace(0.0, path.length, GRID_POINTS)]))
-    return grid
 
 
 class _Path(toppra.interpolator.AbstractGeometricPath):
@@ -109,11 +87,10 @@ class ToppRA:
 
 def _topp(path: BlendedPath | SplinePath, constraints) -> tuple[Points, np.ndarray]:
     length = path.length
-    grid = _grid(path)
     algo = toppra.algorithm.TOPPRA(
         constraints,
         _Path(path),
-        gridpoints=grid,
+        gridpoints=grid(path),
         solver_wrapper="seidel",
         parametrizer="ParametrizeConstAccel",
     )
