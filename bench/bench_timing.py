@@ -8,9 +8,9 @@ Tmotion (the loop's motion-planning time), Ttiming (blending + TOPP-RA +
 dense re-check of every timed trajectory, measured in the same run) and their
 ratio, with the plan's trajectory points and executed duration. The last
 columns split Ttiming into TOPP-RA, the dense collision re-check, and the
-rest (sampling, limit checks). toppra is imported before the runs; the last
-line measures that import in a fresh interpreter (a cold ``ltlmanip plan``
-pays it once, inside Ttiming).
+rest (sampling, limit checks). TOPP-RA is ltlmanip's numpy one
+(``trajectory/_reach.py``); the last line measures what importing toppra, which
+plans no longer do, costs a fresh interpreter.
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import ltlmanip.trajectory._reach as reach  # noqa: E402
 import ltlmanip.trajectory._timing as timing  # noqa: E402
-import ltlmanip.trajectory._toppra as topp  # noqa: E402
 from ltlmanip.api import PlanOptions, plan_files  # noqa: E402
 
 SPENT: dict[str, float] = {}
@@ -60,9 +60,7 @@ def main() -> None:
     ap.add_argument("--spec", default=str(ROOT / "specs" / "serving_phi4.ltl"))
     ap.add_argument("--runs", type=int, default=3)
     args = ap.parse_args()
-    import toppra  # noqa: F401  (measured separately below)
-
-    instrument(topp, "_topp", "topp")  # looked up at call time by ToppRA
+    instrument(reach.TimeOptimal, "__call__", "topp")
     instrument(timing, "_first_invalid", "check")
 
     print(f"{Path(args.scene).name} + {Path(args.spec).name}")
