@@ -249,3 +249,26 @@ def test_adaptive_edge_stepping_skips_most_samples_of_a_free_edge():
     assert fast.motion_valid(start, goal, DENSE_RESOLUTION)
     assert fast.samples == 150
     assert fast.states < fast.samples / 3
+
+
+@pytest.mark.parametrize("name", ["serving", "cabinet", "roof"])
+def test_check_path_gives_the_reference_verdict_and_message_near_contact(name):
+    """The planner's check_path walks each edge with certified steps; the verdict and the
+    message (segment, state, what collides) are the reference's dense check's."""
+    scene = load_scene(SCENES[0].parent / f"{name}.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    rng = np.random.default_rng(19)
+    verdicts = set()
+    for state, allow in worlds(scene):
+        for margin in (0.0, 0.005):
+            ref = world.checker(state, allow, margin=margin)
+            fast = world.fast_checker(state, allow, margin=margin)
+            edges = edges_near_contact(ref, model, rng, 4)
+            for (q0, q1), (_, q2) in zip(edges, edges[1:] + edges[:1], strict=True):
+                path = (tuple(q0), tuple(q1), tuple(q2))
+                expect = ref.check_path(path)
+                assert fast.check_path(path) == expect, path
+                assert fast.check_path(path[:2]) == ref.check_path(path[:2])
+                verdicts.add(expect is None)
+    assert verdicts == {True, False}

@@ -66,10 +66,13 @@ def compute_preimage(
     else:
         T_pre[2, 3] += approach
     held = WorldState((), obj, g.name)
-    free = (world.checker(WorldState(((obj, loc),), None)), world.checker(held))
+    # the planner's checkers: the same verdicts as the reference's (the spheres only clear,
+    # FCL judges the rest), the approach's edges walked with certified steps
+    check = world.fast_checker
+    free = (check(WorldState(((obj, loc),), None)), check(held))
     touch = (
-        world.checker(WorldState(((obj, loc),), None), Allowance(gripper_touches=obj)),
-        world.checker(held, Allowance(held_support=loc)),
+        check(WorldState(((obj, loc),), None), Allowance(gripper_touches=obj)),
+        check(held, Allowance(held_support=loc)),
     )
 
     pre = solve_ik(
