@@ -124,32 +124,42 @@ def path_speeds(
         down = E < 0
         slope, offset = F / np.where(down, -E, 1.0), g / np.where(down, -E, 1.0)
     x_only = F <= 0
+    # only the lines that can bind: a line through the next stage's bound starts at its
+    # offset and rises, so one whose offset is no lower than the fixed bound never does
+    st, lines = _grouped(down & (offset < fixed[:, None]), slope, offset)
     reach = np.zeros(n_stages + 1)  # the controllable sets are [0, reach]: rest is always
-    h = 0.0
     fixed_l = fixed.tolist()
-    through = [
-        list(zip(a[m].tolist(), b[m].tolist(), strict=True))
-        for a, b, m in zip(slope, offset, down, strict=True)
-    ]
+    h = 0.0
     for i in range(n_stages - 1, -1, -1):
-        h = max(0.0, min([fixed_l[i], *(a * h + b for a, b in through[i])]))
+        m = fixed_l[i]
+        for j in range(st[i], st[i + 1]):
+            a, b = lines[j]
+            m = min(m, a * h + b)
+        h = max(m, 0.0)
         reach[i] = h
     # the forward pass: |E x + F y| <= g bounds y to [(-g - E x) / F, (g - E x) / F], F > 0;
-    # a row with F = 0 bounds x alone (|E| x <= g)
+    # a row with F = 0 bounds x alone (|E| x <= g). With x in [0, reach_i], only the rows
+    # whose bound can cross [0, reach_{i+1}] there can bind.
     with np.errstate(divide="ignore", invalid="ignore"):
-        top, lean = g / F, E / F
+        safe = np.where(x_only, 1.0, F)
+        top, lean = g / safe, E / safe
         x_cap = np.where(x_only, g / np.abs(E), np.inf).min(axis=1).tolist()
-    rows = [
-        list(zip(c[m].tolist(), k[m].tolist(), strict=True))
-        for c, k, m in zip(top, lean, ~x_only, strict=True)
-    ]
+    far = (lean * reach[:-1, None])[..., None] * [0.0, 1.0]  # lean x at x = 0, reach_i
+    upper = ~x_only & ((top[..., None] - far).min(axis=2) < reach[1:, None])
+    lower = ~x_only & ((-top[..., None] - far).max(axis=2) > 0.0)
+    su, tops = _grouped(upper, top, lean)
+    sl, bottoms = _grouped(lower, -top, lean)
     x = np.zeros(n_stages + 1)
     reach_l = reach.tolist()
     xi, tries, i = 0.0, 0, 0
     while i < n_stages:
-        ys = rows[i]
-        hi = min([reach_l[i + 1], *(c - k * xi for c, k in ys)])
-        lo = max([0.0, *(-c - k * xi for c, k in ys)])
+        hi, lo = reach_l[i + 1], 0.0
+        for j in range(su[i], su[i + 1]):
+            c, k = tops[j]
+            hi = min(hi, c - k * xi)
+        for j in range(sl[i], sl[i + 1]):
+            c, k = bottoms[j]
+            lo = max(lo, c - k * xi)
         if hi < lo or xi > x_cap[i]:  # just infeasible by rounding: lower ṡ² a little (toppra)
             if tries >= MAX_TRIES:
                 return None
@@ -163,6 +173,14 @@ def path_speeds(
         x[i + 1] = xi
         i += 1
     return x
+
+
+def _grouped(keep: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[list, list]:
+    """The kept entries of ``a`` and ``b`` (shape (N, m)) as (a, b) pairs, stage by stage:
+    stage ``i``'s are ``pairs[starts[i]:starts[i + 1]]``."""
+    stage, _ = np.nonzero(keep)
+    starts = np.searchsorted(stage, np.arange(len(keep) + 1)).tolist()
+    return starts, list(zip(a[keep].tolist(), b[keep].tolist(), strict=True))
 
 
 def rest_quintic(t: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
