@@ -55,39 +55,30 @@ class SphereChecker(StateChecker):
         margin: float = 0.0,
     ):
         super().__init__(world, state, allow, margin)
-        C, R = world.link_spheres()
-        n_shapes, k = R.shape
-        ok = np.isfinite(R)
-        self._sph_ok = ok
-        """Which of the (n_shapes, k) padded sphere slots are real spheres."""
-        table = np.cumsum(ok.ravel()).reshape(n_shapes, k) - 1
-        self._sph_table = np.where(ok, table, 0)
-        """Index of each shape's spheres in the sphere list (padding: 0, masked)."""
-        shape_of = np.repeat(np.arange(n_shapes), k)[ok.ravel()]
-        local = [C[ok], self.consts[:, :3, 3]]
-        radius = [R[ok]]
-        frame = [self.idx[shape_of], self.idx]
-        if self.held is not None:
-            assert state.held is not None
-            hc, hr = world.object_spheres(state.held)
-            local.insert(1, transformed(hc, self.T_frame_held))
-            radius.append(hr)
-            frame.insert(1, np.full(len(hr), self.held_frame))
-            local.append(self.T_frame_held[None, :3, 3])
-            frame.append(np.array([self.held_frame]))
-        self.sph_radius = np.concatenate(radius)
-        """Radius of every fitted sphere (the robot's, then the held object's)."""
-        n_robot = int(ok.sum())
-        self._held_ids = np.arange(n_robot, len(self.sph_radius))
-        pts, frame_of = np.concatenate(local), np.concatenate(frame)
-        self._n_points = len(pts)
-        self._by_frame = []
-        """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame
-        (one small product per frame: a single product over all frames would be mostly
-        zeros, and large enough for a multi-threaded BLAS, slow on a busy machine)."""
-        for f in np.unique(frame_of).tolist():
-            on = frame_of == f
-            self._by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
+        key = (state.held, state.grasp if state.held is not None else None)
+        if key not in world.sphere_sets:  # the same for every world state holding that
+            world.sphere_sets[key] = self._sphere_set(world, state)
+        (
+            self._sph_ok,
+            self._sph_table,
+            shape_of,
+            self.sph_radius,
+            self._held_ids,
+            self._n_points,
+            self._by_frame,
+            sph,
+            frame_of,
+        ) = world.sphere_sets[key]
+        """Which of the (n_shapes, k) padded sphere slots are real spheres; the index of
+        each shape's spheres in the sphere list (padding: 0, masked); the shape of each
+        fitted robot sphere; the radius of every fitted sphere (the robot's, then the held
+        object's); the held object's sphere indices; the number of centres; per moving
+        frame, sphere indices, their homogeneous local centres (4, n) and the frame (one
+        small product per frame: a single product over all frames would be mostly zeros,
+        and large enough for a multi-threaded BLAS, slow on a busy machine); the fitted
+        spheres (centre, radius) and the frame of each centre."""
+        n_shapes = len(self._sph_ok)
+        ok = self._sph_ok
         env = self.env
         self.body_R = np.array([x.pose[:3, :3] for x in env]).reshape(-1, 3, 3)
         self.body_c = np.array([x.pose[:3, 3] for x in env]).reshape(-1, 3)
@@ -101,8 +92,6 @@ class SphereChecker(StateChecker):
         """Samples of the edges :meth:`motion_valid` and :meth:`edge_valid` took (each
         certified by a probe's slack or checked; for benchmarks)."""
         n_fit = len(self.sph_radius)
-        sph = np.ascontiguousarray(np.c_[pts[:n_fit], self.sph_radius])
-        key = (state.held, state.grasp if state.held is not None else None)
         if key not in world.motion_rates:  # the same for every world state holding that
             world.motion_rates[key] = (
                 motion_bounds(self.model, sph, frame_of[:n_fit]),
@@ -125,6 +114,35 @@ class SphereChecker(StateChecker):
         if self.compiled:
             self._kernel = import_compiled("ltlmanip.collision._sphere_kernel")
             self._geo = self._kernel_arrays(self._kernel.pack, sph, frame_of[:n_fit], ok)
+
+    def _sphere_set(self, world: CollisionWorld, state: WorldState) -> tuple:
+        """The robot's and the held object's fitted spheres (see ``__init__``)."""
+        C, R = world.link_spheres()
+        n_shapes, k = R.shape
+        ok = np.isfinite(R)
+        table = np.where(ok, np.cumsum(ok.ravel()).reshape(n_shapes, k) - 1, 0)
+        shape_of = np.repeat(np.arange(n_shapes), k)[ok.ravel()]
+        local = [C[ok], self.consts[:, :3, 3]]
+        radius = [R[ok]]
+        frame = [self.idx[shape_of], self.idx]
+        if self.held is not None:
+            assert state.held is not None
+            hc, hr = world.object_spheres(state.held)
+            local.insert(1, transformed(hc, self.T_frame_held))
+            radius.append(hr)
+            frame.insert(1, np.full(len(hr), self.held_frame))
+            local.append(self.T_frame_held[None, :3, 3])
+            frame.append(np.array([self.held_frame]))
+        sph_radius = np.concatenate(radius)
+        held_ids = np.arange(int(ok.sum()), len(sph_radius))
+        pts, frame_of = np.concatenate(local), np.concatenate(frame)
+        by_frame = []
+        for f in np.unique(frame_of).tolist():
+            on = frame_of == f
+            by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
+        n_fit = len(sph_radius)
+        sph = np.ascontiguousarray(np.c_[pts[:n_fit], sph_radius])
+        return ok, table, shape_of, sph_radius, held_ids, len(pts), by_frame, sph, frame_of
 
     def _pair_rates(self, sph: np.ndarray, sfr: np.ndarray, shape_of: np.ndarray) -> np.ndarray:
         """:attr:`pair_rates`: a shape's own motion bound against the static bodies; for
@@ -158,14 +176,19 @@ class SphereChecker(StateChecker):
         :mod:`ltlmanip.collision._sphere_kernel`)."""
         ends = np.cumsum(ok.sum(axis=1))
         shi = np.stack([self.idx, ends - ok.sum(axis=1), ends], axis=1)
-        shp = np.c_[self.consts[:, :3, 3], self.radii]
+        shp = np.column_stack([self.consts[:, :3, 3], self.radii])
         env = self.env
-        bod = np.zeros((len(env), 22))
-        for i, b in enumerate(env):
-            bod[i, :18] = np.r_[
-                self.env_lo[i], self.env_hi[i], b.pose[:3, 3], b.pose[:3, :3].ravel()
-            ]
-            bod[i, 18:] = np.r_[b.dims, b.form]
+        bod = np.concatenate(  # per body: box lo, hi, centre, rotation, dims, form
+            [
+                self.env_lo,
+                self.env_hi,
+                self.body_c,
+                self.body_R.reshape(-1, 9),
+                self.body_dims,
+                self.body_form[:, None].astype(float),
+            ],
+            axis=1,
+        )
         held_ok = np.ones(len(env), dtype=np.uint8)
         hinfo = np.zeros(3, dtype=np.int64)
         hloc = np.zeros(4)

@@ -117,6 +117,9 @@ class CollisionWorld:
         self.motion_rates: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         """(held object, grasp) -> the fast checkers' motion bounds (see
         :class:`~ltlmanip.collision._fast.SphereChecker`), shared by every world state."""
+        self.sphere_sets: dict[tuple, tuple] = {}
+        """(held object, grasp) -> the fast checkers' fitted spheres of the robot and the
+        held object, grouped by moving frame (the same for every world state)."""
         for p in parked:
             self.parked_bodies(p)  # a parked robot that is unknown or misconfigured fails here
         self.parked = tuple(sorted(parked, key=lambda p: p.robot))

@@ -134,8 +134,10 @@ def path_speeds(
         m = fixed_l[i]
         for j in range(st[i], st[i + 1]):
             a, b = lines[j]
-            m = min(m, a * h + b)
-        h = max(m, 0.0)
+            v = a * h + b
+            if v < m:
+                m = v
+        h = m if m > 0.0 else 0.0
         reach[i] = h
     # the forward pass: |E x + F y| <= g bounds y to [(-g - E x) / F, (g - E x) / F], F > 0;
     # a row with F = 0 bounds x alone (|E| x <= g). With x in [0, reach_i], only the rows
@@ -156,10 +158,14 @@ def path_speeds(
         hi, lo = reach_l[i + 1], 0.0
         for j in range(su[i], su[i + 1]):
             c, k = tops[j]
-            hi = min(hi, c - k * xi)
+            v = c - k * xi
+            if v < hi:
+                hi = v
         for j in range(sl[i], sl[i + 1]):
             c, k = bottoms[j]
-            lo = max(lo, c - k * xi)
+            v = c - k * xi
+            if v > lo:
+                lo = v
         if hi < lo or xi > x_cap[i]:  # just infeasible by rounding: lower ṡ² a little (toppra)
             if tries >= MAX_TRIES:
                 return None
