@@ -16,7 +16,7 @@ from ltlmanip.scene import Scene
 from ltlmanip.world import Config, MotionBackend, WorldState
 
 if TYPE_CHECKING:
-    from ltlmanip.trajectory import PieceMemo
+    from ltlmanip.trajectory import PieceMemo, Points
 
 
 class MotionTimer:
@@ -75,16 +75,14 @@ class MotionTimer:
         return self._segment(path, world)[0]
 
     def _segment(self, path, world: WorldState) -> tuple[Trajectory, str | None]:
-        from ltlmanip.trajectory import Part, Points, dense
+        from ltlmanip.trajectory import Part, dense
 
         key = (tuple(path), world)
         if key not in self._segments:
             # the loop checked every edge of this path densely in this world
-            traj = self._time([Part(tuple(path), self._check(world), validated=True)])
+            traj, points = self._timed([Part(tuple(path), self._check(world), validated=True)])
             t0 = time.perf_counter()
-            samples = dense(
-                Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
-            )
+            samples = dense(points)  # the trajectory's own values: the validator's samples
             bad = self.backend.first_invalid(samples.q, world)
             why = None
             if bad is not None:
@@ -117,6 +115,10 @@ class MotionTimer:
         return lambda Q: self.backend.first_invalid(Q, world, **allowance)
 
     def _time(self, parts) -> Trajectory:
+        return self._timed(parts)[0]
+
+    def _timed(self, parts) -> tuple[Trajectory, Points]:
+        """The timed trajectory of ``parts``, and its points as arrays."""
         from ltlmanip.trajectory import time_motion
 
         t0 = time.perf_counter()
@@ -128,13 +130,14 @@ class MotionTimer:
         self.seconds += time.perf_counter() - t0
         self.corners += timed.corners
         p = timed.points
-        return Trajectory(
+        traj = Trajectory(
             joint_names=self.names,
             positions=tuple(map(tuple, p.q.tolist())),
             times=tuple(p.t.tolist()),
             velocities=tuple(map(tuple, p.v.tolist())),
             accelerations=tuple(map(tuple, p.a.tolist())),
         )
+        return traj, p
 
 
 def _allowance(resting: bool, action) -> dict:

@@ -126,7 +126,10 @@ def path_speeds(
     x_only = F <= 0
     # only the lines that can bind: a line through the next stage's bound starts at its
     # offset and rises, so one whose offset is no lower than the fixed bound never does
-    st, lines = _grouped(down & (offset < fixed[:, None]), slope, offset)
+    # nor one above another binding line over all of h in [0, cap_{i+1}] (linear: at both ends)
+    binds = down & (offset < fixed[:, None])
+    binds = _envelope(offset, slope * cap[1:, None] + offset, binds)
+    st, lines = _grouped(binds, slope, offset)
     reach = np.zeros(n_stages + 1)  # the controllable sets are [0, reach]: rest is always
     fixed_l = fixed.tolist()
     h = 0.0
@@ -146,9 +149,11 @@ def path_speeds(
         safe = np.where(x_only, 1.0, F)
         top, lean = g / safe, E / safe
         x_cap = np.where(x_only, g / np.abs(E), np.inf).min(axis=1).tolist()
-    far = (lean * reach[:-1, None])[..., None] * [0.0, 1.0]  # lean x at x = 0, reach_i
-    upper = ~x_only & ((top[..., None] - far).min(axis=2) < reach[1:, None])
-    lower = ~x_only & ((-top[..., None] - far).max(axis=2) > 0.0)
+    far = lean * reach[:-1, None]  # lean x at x = reach_i (0 at x = 0)
+    upper = ~x_only & (np.minimum(top, top - far) < reach[1:, None])
+    upper = _envelope(top, top - far, upper)
+    lower = ~x_only & (np.maximum(-top, -top - far) > 0.0)
+    lower = _envelope(top, top + far, lower)  # the upper envelope of the lower bounds
     su, tops = _grouped(upper, top, lean)
     sl, bottoms = _grouped(lower, -top, lean)
     x = np.zeros(n_stages + 1)
@@ -179,6 +184,20 @@ def path_speeds(
         x[i + 1] = xi
         i += 1
     return x
+
+
+def _envelope(start: np.ndarray, end: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    """Of the kept lines (values at an interval's ``start`` and ``end``, shape (N, m) for N
+    intervals), those no other kept line is below at both ends (below everywhere between,
+    as both are straight; of equal lines the first): the only ones a minimum can take."""
+    m = keep.shape[1]
+    a = np.where(keep, start, np.inf)
+    b = np.where(keep, end, np.inf)
+    at_most = (a[:, :, None] <= a[:, None, :]) & (b[:, :, None] <= b[:, None, :])
+    below = (a[:, :, None] < a[:, None, :]) | (b[:, :, None] < b[:, None, :])
+    first = np.arange(m)[:, None] < np.arange(m)[None, :]
+    beaten = (at_most & (below | first) & keep[:, :, None]).any(axis=1)
+    return keep & ~beaten
 
 
 def _grouped(keep: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[list, list]:
