@@ -67,3 +67,43 @@ def test_the_loop_plans_a_refused_segment_again_and_the_plan_validates(problem, 
     with build_backend(problem.scene) as checker:
         report = validate_plan(problem.scene, problem.dfa, plan, checker, formula=problem.formula)
     assert report.ok, report.findings
+
+
+def test_the_timed_re_check_gives_the_reference_verdict_near_contact(problem):
+    """Segments that end (or bend) within millimetres of the table: the timer refuses
+    exactly those whose timed trajectory has a dense sample the reference check (FCL
+    behind one bounding sphere per shape, none of the planner's sphere phase) rejects."""
+    from ltlmanip.trajectory import Points, dense
+
+    world = _world(problem)
+    rng = np.random.default_rng(19)
+    verdicts = []
+    with build_backend(problem.scene) as backend:
+        timer = MotionTimer(problem.scene, backend)
+        start = np.asarray(backend.start_config)
+        lower, upper = (np.asarray(x) for x in zip(*backend.joint_limits, strict=True))
+
+        def free(q) -> bool:
+            return backend.first_invalid(q[None], world, reference=True) is None
+
+        for _ in range(6):
+            d = rng.normal(size=len(start))
+            d[1] = abs(d[1]) + 1.0  # shoulder forward: towards the table
+            far = np.clip(start + 1.5 * d / np.abs(d).max(), lower, upper)
+            if free(far):
+                continue
+            good, bad = start, far
+            for _ in range(16):  # the boundary along the line, to well under a millimetre
+                mid = (good + bad) / 2
+                good, bad = (mid, bad) if free(mid) else (good, mid)
+            side = rng.normal(scale=0.05, size=len(start))
+            for goal in (good, bad):
+                for path in ((start, goal), (start, (start + goal) / 2 + side, goal)):
+                    path = tuple(tuple(map(float, np.clip(q, lower, upper))) for q in path)
+                    why = timer.accept(path, world)
+                    t = timer.segment(path, world)
+                    samples = dense(Points.of(t.times, t.positions, t.velocities, t.accelerations))
+                    ref = backend.first_invalid(samples.q, world, reference=True)
+                    assert (why is None) == (ref is None), (path, why, ref)
+                    verdicts.append(why is None)
+    assert True in verdicts and False in verdicts
