@@ -272,3 +272,19 @@ def test_check_path_gives_the_reference_verdict_and_message_near_contact(name):
                 assert fast.check_path(path[:2]) == ref.check_path(path[:2])
                 verdicts.add(expect is None)
     assert verdicts == {True, False}
+
+
+def test_check_path_gives_the_reference_message_on_degenerate_and_out_of_limit_paths():
+    scene = load_scene(SCENES[0].parent / "serving.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model), clearance=0.005)
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    ref, fast = world.checker(state), world.fast_checker(state)
+    q = tuple(scene.robot.start)
+    down = (q[0], 1.4, *q[2:])  # the hand in the table
+    out = (99.0, *q[1:])  # outside joint 1's limits
+    paths = [(), (q,), (down,), (q, q), (down, down), (q, down), (out,), (q, out)]
+    messages = [ref.check_path(p) for p in paths]
+    assert [fast.check_path(p) for p in paths] == messages
+    assert messages[1] is None and messages[3] is None
+    assert all(m is not None for i, m in enumerate(messages) if i not in (1, 3))
