@@ -32,7 +32,7 @@ def _paths():
 @pytest.mark.parametrize("path", list(_paths()), ids=lambda p: f"{type(p).__name__}")
 def test_the_parameterisation_is_toppras(path):
     """Same grid, same algorithm: toppra's times and points, to rounding."""
-    from ltlmanip.trajectory._toppra import ToppRA
+    from _toppra_reference import ToppRA
 
     ours, s = TimeOptimal(LIMITS)(path, LIMITS)
     ref, s_ref = ToppRA(LIMITS)(path, LIMITS)

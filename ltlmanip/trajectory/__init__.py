@@ -1,7 +1,7 @@
 """Timed joint trajectories: smoothing, time-optimal parameterisation, dense sampling.
 
-The core of this package is numpy only; TOPP-RA (toppra) is imported by
-``_toppra`` alone, when a motion is first timed.
+Numpy only: TOPP-RA is ltlmanip's own (``_reach``); toppra, which it follows, is its
+reference in the tests (``tests/_toppra_reference.py``).
 """
 
 from ltlmanip.trajectory._limits import LIMIT_TOLERANCE, Limits

@@ -1,15 +1,11 @@
-"""toppra adapter: the only module that imports toppra (and scipy's splines).
+"""toppra as the reference of ltlmanip's own TOPP-RA (``ltlmanip/trajectory/_reach.py``).
 
-The reference of :class:`~ltlmanip.trajectory._reach.TimeOptimal`, which times the
-plans (``tests/test_trajectory_reach.py`` holds the two equal, ``bench/bench_timing.py``
-compares their speed): the same algorithm through toppra, whose import brings
-``scipy.interpolate`` and ``scipy.optimize`` into the process (docs/benchmarks.md).
-
-:class:`ToppRA` builds the joint velocity and acceleration constraints for one
-set of limits once, then times rest-to-rest pieces under them: TOPP-RA's
-time-optimal parameterisation of a piece's blended (or spline) path, then a
-quintic spline in time through the TOPP-RA samples, at rest (zero velocity and
-acceleration) at both ends.
+Plans are timed by ``_reach.TimeOptimal``, numpy only; toppra (a test dependency, no
+longer the package's) times the same rest-to-rest pieces through the same grid here,
+and ``tests/test_trajectory_reach.py`` holds the two equal. :class:`ToppRA` builds the
+joint velocity and acceleration constraints for one set of limits once, then times a
+piece's blended (or spline) path: TOPP-RA, then a quintic spline in time through its
+samples, at rest at both ends.
 """
 
 from __future__ import annotations
@@ -17,21 +13,17 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+import toppra.interpolator
 from scipy.interpolate import make_interp_spline
 
 from ltlmanip.errors import TimingError
+from ltlmanip.trajectory import Limits, Points
 from ltlmanip.trajectory._blend import BlendedPath
-from ltlmanip.trajectory._limits import Limits
-from ltlmanip.trajectory._pyplot import deferred_pyplot
-from ltlmanip.trajectory._quintic import Points
 from ltlmanip.trajectory._reach import grid
 from ltlmanip.trajectory._spline import SplinePath
-
-with deferred_pyplot():  # toppra imports pyplot for plots we never draw (docs/benchmarks.md)
-    import toppra
-    import toppra.algorithm
-    import toppra.constraint
-    import toppra.interpolator
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
