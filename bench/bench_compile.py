@@ -7,7 +7,9 @@ trees alternate): one ``ltlmanip plan SCENE SPEC`` process with an empty numba c
 (``NUMBA_CACHE_DIR`` pointed at a fresh directory, so neither tree's own cache is read
 or touched), then a second one on the cache the first filled (the next run's start).
 Each process times every numba compilation from the inside (``Dispatcher.compile``,
-nested calls included: a kernel compiles the callees it calls on its first call).
+nested calls included: a kernel compiles the callees it calls on its first call), in
+CPU seconds of the process (numba compiles on one thread; CPU seconds move less than
+wall seconds on a busy machine).
 
 Tables: per entry point (a kernel the Python code calls; the order of their first calls),
 the seconds of its first call's compilation, callees included (cold), or of loading it
@@ -36,7 +38,7 @@ SPECS = {"serving": "serving_phi4", "shelf": "shelf", "cabinet": "cabinet", "clu
 
 def child(argv: list[str], report: Path) -> None:
     """Run ``ltlmanip`` with ``argv`` in this process, timing every numba compilation;
-    write the events (depth, kernel, signature, seconds) and the total to ``report``."""
+    write the events (depth, kernel, signature, CPU seconds) and the total to ``report``."""
     from numba.core.dispatcher import Dispatcher
 
     events: list[tuple[int, str, str, float] | None] = []
@@ -44,7 +46,7 @@ def child(argv: list[str], report: Path) -> None:
     compile_ = Dispatcher.compile
 
     def timed(self, sig):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         at = len(events)
         events.append(None)
         depth[0] += 1
@@ -54,7 +56,7 @@ def child(argv: list[str], report: Path) -> None:
             depth[0] -= 1
             f = self.py_func
             events[at] = (depth[0], f"{f.__module__}.{f.__qualname__}", str(sig),
-                          time.perf_counter() - t0)  # fmt: skip
+                          time.process_time() - t0)  # fmt: skip
 
     Dispatcher.compile = timed
     from ltlmanip.cli._lifetime import ProcessOwner, single_threaded_blas
@@ -141,15 +143,15 @@ def main() -> None:
         cold, warm = runs[name][-1]
         ce, we = per_entry(cold["events"]), per_entry(warm["events"])
         print(f"{name} ({trees[name]}), last round, scene {args.scene}\n")
-        print("| entry point | cold compile s | warm load s |\n|---|---|---|")
+        print("| entry point | cold compile CPU s | warm load CPU s |\n|---|---|---|")
         for k, v in ce.items():
             print(f"| {short(k)} | {v:.2f} | {we.get(k, 0.0):.2f} |")
-        print("\n| kernel | signatures | own cold s |\n|---|---|---|")
+        print("\n| kernel | signatures | own cold CPU s |\n|---|---|---|")
         for k, (n, t) in sorted(per_kernel(cold["events"]).items(), key=lambda kv: -kv[1][1]):
             print(f"| {short(k)} | {n}{' (!)' if n > 1 else ''} | {t:.2f} |")
         print()
-    head = ("tree", "cold: compile s", "cold: process s", "cold: wall_time",
-            "warm: load s", "warm: process s", "warm: wall_time")  # fmt: skip
+    head = ("tree", "cold: compile CPU s", "cold: process s", "cold: wall_time",
+            "warm: load CPU s", "warm: process s", "warm: wall_time")  # fmt: skip
     print("| " + " | ".join(head) + " |\n|" + "---|" * len(head))
     for name in trees:
         rs = runs[name]

@@ -23,7 +23,7 @@ that no motion moving every point less than it can use up; an edge walk weighs e
 pair by how fast its distance can change along the edge (docs/collision.md,
 "Adaptive edge stepping"). A state not cleared gets :data:`NOT_CLEARED`.
 
-:func:`edge_walk` certifies an edge with those slacks (see there). numba does not
+:func:`walk_edge` certifies an edge with those slacks (see there). numba does not
 track a cached kernel's callees: after editing ``fk_into``, delete this package's
 ``__pycache__/_sphere_kernel*.nb?`` files (a fresh install compiles afresh).
 
@@ -55,10 +55,16 @@ _fk_into = kernels().fk_into
 NOT_CLEARED = -1.0
 """Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
 
+_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True)
+"""An entry point (called from Python; no C callback wrapper, which nothing uses)."""
+_inner = numba.njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+"""A kernel called only by kernels: without the wrappers a call from Python (or C) needs,
+which would be compiled for nothing (boxing a tuple of arrays is much code)."""
+
 _BOX, _CYLINDER = 0, 1  # the forms of ltlmanip.collision._shapes (SPHERE: any other)
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _aabb_d2(x, y, z, bod, b):
     """Squared distance from point (x, y, z) to body ``b``'s world box (rows of ``bod`` are
     indexed in place: a row view would cost a reference count per call)."""
@@ -68,7 +74,7 @@ def _aabb_d2(x, y, z, bod, b):
     return o0 * o0 + o1 * o1 + o2 * o2
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _form_d2(x, y, z, bod, b):
     """Squared distance from point (x, y, z) to body ``b``'s exact form (as
     ``SphereChecker._body_near`` computes it)."""
@@ -89,7 +95,7 @@ def _form_d2(x, y, z, bod, b):
     return ball * ball
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _place(T, f, src, row, out, at):
     """``out[at] = T[f] @ (src[row, :3], 1)``: a local point placed in the world."""
     c0, c1, c2 = src[row, 0], src[row, 1], src[row, 2]
@@ -97,7 +103,17 @@ def _place(T, f, src, row, out, at):
         out[at, i] = T[f, i, 0] * c0 + T[f, i, 1] * c1 + T[f, i, 2] * c2 + T[f, i, 3]
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
+def _place_origin(T, hinfo, hloc, out, at):
+    """``out[at]``: the held object's origin placed in the world (as :func:`_place`; its
+    own kernel, as a literal row 0 would compile a second :func:`_place`)."""
+    f = hinfo[0]
+    c0, c1, c2 = hloc[0, 0], hloc[0, 1], hloc[0, 2]
+    for i in range(3):
+        out[at, i] = T[f, i, 0] * c0 + T[f, i, 1] * c1 + T[f, i, 2] * c2 + T[f, i, 3]
+
+
+@_inner
 def _spheres_to_body(X, sph, first, end, bod, b, margin, cap):
     """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b`` minus the margin,
     or any value of at least ``cap`` when it is no lower (a square root only for a sphere
@@ -115,7 +131,7 @@ def _spheres_to_body(X, sph, first, end, bod, b, margin, cap):
     return low
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _spheres_apart(X, sph, a0, a1, b0, b1, pad, cap):
     """Lower bound of the distance between spheres ``a0:a1`` and ``b0:b1`` minus ``pad``
     (or a value of at least ``cap``, as :func:`_spheres_to_body`); ``NOT_CLEARED`` if two
@@ -150,7 +166,7 @@ def pack(sph, sfr, shp, shi, pairs, arm, bod, env_ok, held_ok, hinfo, hloc):
     return np.ascontiguousarray(floats), np.ascontiguousarray(ints)
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _unpack(F, N):
     """The geometry arrays of (floats ``F``, ints ``N``) as views (see the module)."""
     S, n, P, na, nb = N[0], N[1], N[2], N[3], N[4]
@@ -177,7 +193,7 @@ def _unpack(F, N):
     return sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L):
     """Bounding-sphere bound of every checked pair, times its weight, into ``L`` (-inf:
     within reach, the fitted spheres must decide; nan: not checked), in the order
@@ -229,7 +245,7 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
     return arg
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
     """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order) times its
     weight, or a value of at least ``cap`` when it is no lower; ``NOT_CLEARED`` if
@@ -256,7 +272,7 @@ def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
     return fit if fit == NOT_CLEARED else fit * wk
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _slack_at(T, X, C, L, geo, margin, w):
     """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``
         and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
@@ -269,7 +285,7 @@ def _slack_at(T, X, C, L, geo, margin, w):
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
     if hinfo[2] > hinfo[1]:
-        _place(T, hinfo[0], hloc, 0, C, n_shapes)
+        _place_origin(T, hinfo, hloc, C, n_shapes)
     arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L)
     n_pairs = n_shapes * bod.shape[0] + pairs.shape[0]
     if hinfo[2] > hinfo[1]:
@@ -291,7 +307,7 @@ def _slack_at(T, X, C, L, geo, margin, w):
     return best
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _scratch(meta, F, N):
     T = np.empty((meta.shape[0], 4, 4))
     X = np.empty((N[0], 3))
@@ -300,7 +316,7 @@ def _scratch(meta, F, N):
     return T, X, C, L
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def batch_slack(Q, meta, coef, A, F, N, margin, w):
     """Slack of every configuration of ``Q``: the smallest over checked pairs of the pair's
     bound times its weight ``w`` (per robot shape against the bodies, per self pair, the
@@ -315,13 +331,22 @@ def batch_slack(Q, meta, coef, A, F, N, margin, w):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
-    """:func:`edge_walk` over ``n`` steps of at most ``step`` per joint (as
-    ``interpolate`` takes them), each pair weighted by ``n`` over its distance's rate
-    along the edge (``rates`` @ |q1 - q0|; rows as the kernel's weights). Returns the
-    samples FCL must judge, ``n`` and the number of probes; ``n`` is -1 (and nothing
-    walked) if an end lies outside ``lims`` (rows: lower, upper bounds)."""
+    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``, ``n`` steps of at
+    most ``step`` per joint (as ``interpolate`` takes them). Returns the samples the
+    spheres could not clear (sorted; FCL must judge them), ``n`` and the number of
+    probes; ``n`` is -1 (and nothing walked) if an end lies outside ``lims`` (rows:
+    lower, upper bounds).
+
+    Each pair is weighted by ``n / D``, where ``D`` (``rates`` @ |q1 - q0|; rows as the
+    kernel's weights) bounds how fast (m per unit of edge) the pair's distance changes
+    along this edge, so a slack counts in samples. A sample ``p`` with slack ``s``
+    certifies every sample ``i`` with ``|i - p| < s`` (and the whole motion in between).
+    Probes walk from ``first``: the next probe goes as far past the first uncertified
+    sample as the last probe reached, and closer when it falls short, down to probing
+    every sample where the slack is small.
+    """
     nj = q0.shape[0]
     d = np.empty(nj)
     dmax = 0.0
@@ -337,28 +362,11 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
         for j in range(nj):
             D += rates[r, j] * d[j]
         w[r] = n / max(D, n * 1e-12)  # a pair at rest: 1e12 samples
-    left, probes = edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w)
-    return left, n, probes
-
-
-@numba.njit(cache=True, nogil=True)
-def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
-    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; the weights ``w``
-    are ``n / D`` per pair, where ``D`` bounds how fast (m per unit of edge) the pair's
-    distance changes along this edge, so a slack counts in samples.
-
-    A sample ``p`` with slack ``s`` certifies every sample ``i`` with ``|i - p| < s``
-    (and the whole motion in between). Probes walk from ``first``: the next probe goes
-    as far past the first uncertified sample as the last probe reached, and closer when
-    it falls short, down to probing every sample where the slack is small. Returns the
-    samples the spheres could not clear (sorted; FCL must judge them) and the number
-    of probes.
-    """
     T, X, C, L = _scratch(meta, F, N)
     geo = _unpack(F, N)
-    q = np.empty(q0.shape[0])
+    q = np.empty(nj)
     done = np.zeros(n + 1, dtype=np.bool_)
-    left = np.empty(n + 1, dtype=np.int64)
+    judge = np.zeros(n + 1, dtype=np.bool_)  # the samples left to FCL
     n_left, probes, u, k_est = 0, 0, first, 0
     step = 1.0 / n
     while True:
@@ -368,14 +376,14 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
             break
         p = min(u + k_est, n)
         t = 1.0 if p == n else p * step  # as numpy's linspace
-        for j in range(q0.shape[0]):
+        for j in range(nj):
             q[j] = q0[j] + t * (q1[j] - q0[j])
         _fk_into(q, meta, coef, A, T)
         s = _slack_at(T, X, C, L, geo, margin, w)
         probes += 1
         if s < 0.0:
             if not done[p]:
-                left[n_left] = p
+                judge[p] = True
                 n_left += 1
                 done[p] = True
             k = 0
@@ -388,10 +396,16 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
                 done[i] = True
         k_est = k if done[u] else min(k, p - u - 1)
         k_est = max(k_est, 0)
-    return np.sort(left[:n_left]), probes
+    left = np.empty(n_left, dtype=np.int64)
+    at = 0
+    for i in range(n + 1):  # in order (np.sort would compile a sort for this alone)
+        if judge[i]:
+            left[at] = i
+            at += 1
+    return left, n, probes
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _ensure(T, X, sph, sfr, first, end, done, k):
     """Place spheres ``first:end`` (piece ``k``) unless ``done[k]`` says they are."""
     if not done[k]:
@@ -400,17 +414,18 @@ def _ensure(T, X, sph, sfr, first, end, done, k):
         done[k] = True
 
 
-@numba.njit(cache=True, nogil=True)
-def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
-    """Append to ``out`` (from row ``n``; columns: kind, first, second index) every pair of
-    the configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
+@_inner
+def _candidates_at(T, X, C, done, geo, margin, out):
+    """Write to ``out`` (columns: kind, first, second index) every pair of the
+    configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
     body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
-    as ``SphereChecker.candidates`` lists them. Returns the new row count (with
-    ``first_only``, right after the first such pair). A shape's fitted spheres are
-    placed the first time a pair needs them (``done``: per shape, then the held object,
-    whether they are)."""
+    as ``SphereChecker.candidates`` lists them, until ``out`` is full (one row: whether
+    there is any). Returns the row count. A shape's fitted spheres are placed the first
+    time a pair needs them (``done``: per shape, then the held object, whether they
+    are)."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    n, full = 0, out.shape[0]
     done[:] = False
     lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
     hi0 = hi1 = hi2 = -np.inf
@@ -437,7 +452,7 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
             if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
                 out[n, 0], out[n, 1], out[n, 2] = 0, k, b
                 n += 1
-                if first_only:
+                if n == full:
                     return n
     for p in range(pairs.shape[0]):
         a, c = pairs[p, 0], pairs[p, 1]
@@ -450,11 +465,11 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 1, p, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     if hinfo[2] == hinfo[1]:
         return n
-    _place(T, hinfo[0], hloc, 0, C, n_shapes)
+    _place_origin(T, hinfo, hloc, C, n_shapes)
     hx, hy, hz = C[n_shapes, 0], C[n_shapes, 1], C[n_shapes, 2]
     R = hloc[0, 3] + margin
     for b in range(n_bodies):
@@ -464,7 +479,7 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 2, b, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     for j in range(arm.shape[0]):
         a = arm[j]
@@ -477,12 +492,12 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 3, j, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     return n
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def batch_candidates(Q, meta, coef, A, F, N, margin):
     """The pairs FCL must judge for every configuration of ``Q`` (see
     :func:`_candidates_at`), and the configurations' frames (for FCL's poses). Returns
@@ -498,19 +513,22 @@ def batch_candidates(Q, meta, coef, A, F, N, margin):
     total = 0
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T[i])
-        n = _candidates_at(T[i], X, C, done, geo, margin, out, 0, False)
+        n = _candidates_at(T[i], X, C, done, geo, margin, out)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
-            grown[:total] = rows[:total]
+            for r in range(total):  # element-wise: a slice copy compiles numba's shape errors
+                for c in range(4):
+                    grown[r, c] = rows[r, c]
             rows = grown
         for r in range(n):
             rows[total, 0] = i
-            rows[total, 1:] = out[r]
+            for c in range(3):
+                rows[total, 1 + c] = out[r, c]
             total += 1
     return rows[:total], T
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def batch_clear(Q, meta, coef, A, F, N, margin):
     """Whether the spheres clear each configuration of ``Q`` (no slack computed: the
     cheapest test, for a batch that only needs the verdict). Shape: (m,)."""
@@ -523,5 +541,5 @@ def batch_clear(Q, meta, coef, A, F, N, margin):
     clear = np.empty(Q.shape[0], dtype=np.bool_)
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T)
-        clear[i] = _candidates_at(T, X, C, done, geo, margin, out, 0, True) == 0
+        clear[i] = _candidates_at(T, X, C, done, geo, margin, out) == 0
     return clear

@@ -14,13 +14,18 @@ import math
 import numba
 import numpy as np
 
+_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True)
+"""A kernel Python calls (no C callback wrapper, which nothing uses: less to compile)."""
+_inner = numba.njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+"""A kernel only kernels call: without the wrappers a call from Python (or C) needs."""
+
 STALL_ITERS = 6
 """The IK descent stops when its cost fell less than :data:`STALL_RATIO` over this many steps."""
 STALL_RATIO = 0.9
 """See :data:`STALL_ITERS`; a converging descent shrinks its cost far faster."""
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def fk_into(q, meta, coef, A, T):
     """``T_world_frame`` of every moving frame of one configuration, written into ``T``."""
     n = meta.shape[0]
@@ -50,7 +55,7 @@ def fk_into(q, meta, coef, A, T):
         T[k, 3, 3] = 1.0
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def fk_batch(Q, meta, coef, A):
     """:func:`fk_into` over a batch. Shape: (batch, n_frames, 4, 4)."""
     out = np.empty((Q.shape[0], meta.shape[0], 4, 4))
@@ -59,7 +64,7 @@ def fk_batch(Q, meta, coef, A):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _link_pose(T, frame, T_fl, out):
     """``out = T[frame] @ T_fl`` (4x4)."""
     for i in range(4):
@@ -70,7 +75,7 @@ def _link_pose(T, frame, T_fl, out):
             out[i, j] = s
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def link_poses(Q, meta, coef, A, frame, T_fl):
     """``T_world_link`` of one link for a batch. Shape: (batch, 4, 4)."""
     T = np.empty((meta.shape[0], 4, 4))
@@ -81,7 +86,7 @@ def link_poses(Q, meta, coef, A, frame, T_fl):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _jacobian_into(T, L, meta, coef, frame, J):
     """Geometric Jacobian at the origin of link pose ``L`` (rows: its linear velocity, the
     angular velocity; world frame)."""
@@ -111,7 +116,7 @@ def _jacobian_into(T, L, meta, coef, frame, J):
         k = meta[k, 0]
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def jacobians(Q, meta, coef, A, frame, T_fl):
     """Geometric Jacobians of one link for a batch. Shape: (batch, 6, n_joints)."""
     n = Q.shape[1]
@@ -125,7 +130,7 @@ def jacobians(Q, meta, coef, A, frame, T_fl):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def rotvec(R_target, R, out, at):
     """Rotation vector ``w`` (world frame) with ``exp(w) R = R_target``, written to
     ``out[at:at + 3]``; returns its angle. Reads the top-left 3x3 of both matrices."""
@@ -162,7 +167,7 @@ def rotvec(R_target, R, out, at):
     return angle
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _pose_error(T, frame, T_fl, T_target, L, e):
     """Fill ``e`` with (position error, rotation vector) of the link; return (|ep|, angle)."""
     _link_pose(T, frame, T_fl, L)
@@ -172,7 +177,7 @@ def _pose_error(T, frame, T_fl, T_target, L, e):
     return math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), angle
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _solve_spd(H, g, x):
     """``x = H^-1 g`` for a symmetric positive definite ``H`` (Cholesky, in place on H)."""
     n = H.shape[0]
@@ -201,12 +206,12 @@ def _solve_spd(H, g, x):
         x[i] = t / H[i, i]
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _clamp(x, lo, hi):
     return lo if x < lo else (hi if x > hi else x)
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def ik_solve(
     q0,
     lo,
