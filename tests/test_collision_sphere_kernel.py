@@ -176,3 +176,76 @@ def test_kernel_compiles_for_the_run_when_numba_has_nowhere_to_cache_it(tmp_path
     state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
     here = world.fast_checker(state).slack([list(scene.robot.start)]).tolist()
     assert json.loads(proc.stdout) == here
+
+
+SIGNATURES = """
+import json, sys
+import numba
+from ltlmanip.cli._lifetime import ProcessOwner
+from ltlmanip.cli.main import cli
+code = cli.main(sys.argv[1:], standalone_mode=False, obj=ProcessOwner())
+from ltlmanip.collision import _sphere_kernel
+from ltlmanip.robot import _kernels
+out = {}
+for mod in (_kernels, _sphere_kernel):
+    for name, f in vars(mod).items():
+        if isinstance(f, numba.core.registry.CPUDispatcher):
+            out[f"{mod.__name__}.{name}"] = [str(s) for s in f.signatures]
+print(json.dumps({"code": code or 0, "signatures": out}))
+"""
+"""Runs ``ltlmanip`` (the arguments) in a process, then prints every kernel's signatures."""
+
+ENTRY_POINTS = (
+    "ltlmanip.robot._kernels.fk_into",
+    "ltlmanip.robot._kernels.ik_solve",
+    "ltlmanip.collision._sphere_kernel.batch_candidates",
+    "ltlmanip.collision._sphere_kernel.walk_edge",
+)
+"""Kernels every plan with a pick and place calls from Python."""
+
+
+def plan_signatures(tmp_path, env: dict[str, str]) -> dict[str, list[str]]:
+    """Every kernel's compiled signatures after a serving plan (grasp, hold, place)."""
+    import ltlmanip
+
+    spec = tmp_path / "trash.ltl"
+    spec.write_text("F can@trash\n")
+    serving = SCENES[0].parent / "serving.toml"
+    argv = ["plan", str(serving), str(spec), "-o", str(tmp_path / "p.json"), "-q"]
+    env = dict(os.environ, PYTHONPATH=str(Path(ltlmanip.__file__).parents[1]), **env)
+    proc = subprocess.run(
+        [sys.executable, "-c", SIGNATURES, *argv],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads(proc.stdout.splitlines()[-1])
+    assert got["code"] == 0
+    return got["signatures"]
+
+
+def test_a_plan_calls_each_kernel_with_one_argument_layout(tmp_path):
+    """Every kernel a plan calls from Python is compiled (or loaded) for one signature: a
+    second argument layout (a strided view, a read-only array, an int for a float) would
+    compile the kernel and everything it calls a second time."""
+    sigs = plan_signatures(tmp_path, {})
+    for name in ENTRY_POINTS:
+        assert len(sigs[name]) == 1, (name, sigs[name])
+    assert all(len(s) <= 1 for s in sigs.values()), {k: s for k, s in sigs.items() if len(s) > 1}
+
+
+@pytest.mark.slow
+def test_a_cold_plan_compiles_each_kernel_once(tmp_path):
+    """With an empty cache every kernel a plan needs is compiled for one signature, the
+    ones only kernels call included (a literal argument, e.g. ``True`` or ``0``, would
+    compile a second one), and the kernels only tests and benchmarks call are not."""
+    sigs = plan_signatures(tmp_path, {"NUMBA_CACHE_DIR": str(tmp_path / "numba")})
+    compiled = {k for k, s in sigs.items() if s}
+    assert {k for k, s in sigs.items() if len(s) > 1} == set()
+    inner = ("_candidates_at", "_slack_at", "_pair_lows", "_spheres_to_body", "_unpack")
+    assert {f"ltlmanip.collision._sphere_kernel.{k}" for k in inner} <= compiled
+    assert set(ENTRY_POINTS) <= compiled
+    assert "ltlmanip.collision._sphere_kernel.batch_slack" not in compiled

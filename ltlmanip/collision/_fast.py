@@ -192,7 +192,7 @@ class SphereChecker(StateChecker):
         if k is None:
             return super().valid_in_bounds(q)
         Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-        if k.batch_clear(Q, *self.model.kin, *self._geo)[0]:
+        if len(k.batch_candidates(Q, *self.model.kin, *self._geo, True)[0]) == 0:
             return True
         return self._kernel_judged(Q) is None
 
@@ -246,7 +246,10 @@ class SphereChecker(StateChecker):
         with a slack, without computing it). Shape: (m,)."""
         assert self._kernel is not None, "compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        return self._kernel.batch_clear(Q, *self.model.kin, *self._geo)
+        rows, _ = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo, True)
+        out = np.ones(len(Q), dtype=bool)
+        out[rows[:, 0]] = False
+        return out
 
     def numpy_clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
@@ -297,7 +300,7 @@ class SphereChecker(StateChecker):
         pairs, bodies near the held object, arm shapes near it), and the frames."""
         assert self._kernel is not None, "the candidates are compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo)
+        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo, False)
         out: list[list[list]] = [[[], [], [], []] for _ in range(len(Q))]
         for i, kind, a, b in rows.tolist():
             out[i][kind].append([a, b] if kind == 0 else a)

@@ -55,9 +55,11 @@ _fk_into = kernels().fk_into
 NOT_CLEARED = -1.0
 """Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
 
-_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True)
+_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True, error_model="numpy")
 """An entry point (called from Python; no C callback wrapper, which nothing uses)."""
-_inner = numba.njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+_inner = numba.njit(
+    cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True, error_model="numpy"
+)
 """A kernel called only by kernels: without the wrappers a call from Python (or C) needs,
 which would be compiled for nothing (boxing a tuple of arrays is much code)."""
 
@@ -498,22 +500,27 @@ def _candidates_at(T, X, C, done, geo, margin, out):
 
 
 @_kernel
-def batch_candidates(Q, meta, coef, A, F, N, margin):
+def batch_candidates(Q, meta, coef, A, F, N, margin, first):
     """The pairs FCL must judge for every configuration of ``Q`` (see
     :func:`_candidates_at`), and the configurations' frames (for FCL's poses). Returns
-    rows (state, kind, first, second index), sorted by state, and the frames."""
-    T = np.empty((Q.shape[0], meta.shape[0], 4, 4))
+    rows (state, kind, first, second index), sorted by state, and the frames. With
+    ``first``, only the first such pair of each state (a state without a row is
+    cleared: the cheapest test, for a batch that only needs the verdict) and no frames
+    (an empty array)."""
+    m = Q.shape[0]
+    T = np.empty((0 if first else m, meta.shape[0], 4, 4))
+    Ti = np.empty((meta.shape[0], 4, 4))
     X = np.empty((N[0], 3))
     C = np.empty((N[1] + 1, 3))
     geo = _unpack(F, N)
-    per_state = N[1] * N[4] + N[2] + N[4] + N[3]
-    out = np.empty((per_state, 3), dtype=np.int64)
+    out = np.empty((1 if first else N[1] * N[4] + N[2] + N[4] + N[3], 3), dtype=np.int64)
     done = np.zeros(N[1] + 1, dtype=np.bool_)
-    rows = np.empty((max(16, 4 * Q.shape[0]), 4), dtype=np.int64)
+    rows = np.empty((max(16, (1 if first else 4) * m), 4), dtype=np.int64)
     total = 0
-    for i in range(Q.shape[0]):
-        _fk_into(Q[i], meta, coef, A, T[i])
-        n = _candidates_at(T[i], X, C, done, geo, margin, out)
+    for i in range(m):
+        Fi = Ti if first else T[i]
+        _fk_into(Q[i], meta, coef, A, Fi)
+        n = _candidates_at(Fi, X, C, done, geo, margin, out)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
             for r in range(total):  # element-wise: a slice copy compiles numba's shape errors
@@ -526,20 +533,3 @@ def batch_candidates(Q, meta, coef, A, F, N, margin):
                 rows[total, 1 + c] = out[r, c]
             total += 1
     return rows[:total], T
-
-
-@_kernel
-def batch_clear(Q, meta, coef, A, F, N, margin):
-    """Whether the spheres clear each configuration of ``Q`` (no slack computed: the
-    cheapest test, for a batch that only needs the verdict). Shape: (m,)."""
-    T = np.empty((meta.shape[0], 4, 4))
-    X = np.empty((N[0], 3))
-    C = np.empty((N[1] + 1, 3))
-    geo = _unpack(F, N)
-    out = np.empty((1, 3), dtype=np.int64)
-    done = np.zeros(N[1] + 1, dtype=np.bool_)
-    clear = np.empty(Q.shape[0], dtype=np.bool_)
-    for i in range(Q.shape[0]):
-        _fk_into(Q[i], meta, coef, A, T)
-        clear[i] = _candidates_at(T, X, C, done, geo, margin, out) == 0
-    return clear

@@ -14,9 +14,11 @@ import math
 import numba
 import numpy as np
 
-_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True)
+_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True, error_model="numpy")
 """A kernel Python calls (no C callback wrapper, which nothing uses: less to compile)."""
-_inner = numba.njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+_inner = numba.njit(
+    cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True, error_model="numpy"
+)
 """A kernel only kernels call: without the wrappers a call from Python (or C) needs."""
 
 STALL_ITERS = 6
