@@ -192,7 +192,7 @@ class SphereChecker(StateChecker):
         if k is None:
             return super().valid_in_bounds(q)
         Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-        if len(k.batch_candidates(Q, *self.model.kin, *self._geo, True)[0]) == 0:
+        if len(k.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)[0]) == 0:
             return True
         return self._kernel_judged(Q) is None
 
@@ -246,9 +246,10 @@ class SphereChecker(StateChecker):
         with a slack, without computing it). Shape: (m,)."""
         assert self._kernel is not None, "compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        rows, _ = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo, True)
+        rows, _, m = self._kernel.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)
         out = np.ones(len(Q), dtype=bool)
         out[rows[:, 0]] = False
+        out[m:] = False  # outside the limits: not cleared
         return out
 
     def numpy_clears(self, Q) -> np.ndarray:
@@ -277,6 +278,20 @@ class SphereChecker(StateChecker):
     def first_invalid(self, Q) -> int | None:
         """Index of the first invalid configuration of ``Q``, or None (see the module):
         the compiled spheres clear what they can, FCL judges the rest."""
+        k = self._kernel
+        if k is None:
+            return self._numpy_first_invalid(Q)
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        self.states += len(Q)
+        rows, _, limit = k.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)
+        if len(rows):  # one row per state the spheres cannot clear, in order
+            i = self._kernel_judged(Q[rows[:, 0]])
+            if i is not None:
+                return int(rows[i, 0])
+        return None if limit == len(Q) else limit
+
+    def _numpy_first_invalid(self, Q) -> int | None:
+        """:meth:`first_invalid` without compiled FK: the numpy spheres, then FCL."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         self.states += len(Q)
         bad = np.flatnonzero(
@@ -285,13 +300,9 @@ class SphereChecker(StateChecker):
         limit = int(bad[0]) if len(bad) else len(Q)
         if limit == 0:
             return 0
-        rows = np.arange(limit)
-        if self._kernel is not None:
-            rows = np.flatnonzero(~self.clears(Q[:limit]))
-        judge = self._judged_invalid if self._kernel is None else self._kernel_judged
-        i = judge(Q[rows]) if len(rows) else None
+        i = self._judged_invalid(Q[:limit])
         if i is not None:
-            return int(rows[i])
+            return i
         return None if limit == len(Q) else limit
 
     def kernel_candidates(self, Q) -> tuple[list[list[list]], np.ndarray]:
@@ -300,7 +311,10 @@ class SphereChecker(StateChecker):
         pairs, bodies near the held object, arm shapes near it), and the frames."""
         assert self._kernel is not None, "the candidates are compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo, False)
+        rows, F, m = self._kernel.batch_candidates(
+            Q, self._lims, *self.model.kin, *self._geo, False
+        )
+        assert m == len(Q), "configurations within the joint limits"
         out: list[list[list]] = [[[], [], [], []] for _ in range(len(Q))]
         for i, kind, a, b in rows.tolist():
             out[i][kind].append([a, b] if kind == 0 else a)

@@ -500,14 +500,15 @@ def _candidates_at(T, X, C, done, geo, margin, out):
 
 
 @_kernel
-def batch_candidates(Q, meta, coef, A, F, N, margin, first):
-    """The pairs FCL must judge for every configuration of ``Q`` (see
-    :func:`_candidates_at`), and the configurations' frames (for FCL's poses). Returns
-    rows (state, kind, first, second index), sorted by state, and the frames. With
-    ``first``, only the first such pair of each state (a state without a row is
-    cleared: the cheapest test, for a batch that only needs the verdict) and no frames
-    (an empty array)."""
-    m = Q.shape[0]
+def batch_candidates(Q, lims, meta, coef, A, F, N, margin, first):
+    """The pairs FCL must judge for the configurations of ``Q`` before the first one outside
+    ``lims`` (rows: lower, upper bounds; see :func:`_candidates_at`), and their frames
+    (for FCL's poses). Returns rows (state, kind, first, second index), sorted by state,
+    the frames and how many configurations were checked (``Q``'s length if all lie
+    within ``lims``). With ``first``, only the first such pair of each state (a state
+    without a row is cleared: the cheapest test, for a batch that only needs the
+    verdict) and no frames (an empty array)."""
+    m, nj = Q.shape[0], Q.shape[1]
     T = np.empty((0 if first else m, meta.shape[0], 4, 4))
     Ti = np.empty((meta.shape[0], 4, 4))
     X = np.empty((N[0], 3))
@@ -518,6 +519,9 @@ def batch_candidates(Q, meta, coef, A, F, N, margin, first):
     rows = np.empty((max(16, (1 if first else 4) * m), 4), dtype=np.int64)
     total = 0
     for i in range(m):
+        for j in range(nj):
+            if not (lims[0, j] <= Q[i, j] <= lims[1, j]):
+                return rows[:total], T, i
         Fi = Ti if first else T[i]
         _fk_into(Q[i], meta, coef, A, Fi)
         n = _candidates_at(Fi, X, C, done, geo, margin, out)
@@ -532,4 +536,4 @@ def batch_candidates(Q, meta, coef, A, F, N, margin, first):
             for c in range(3):
                 rows[total, 1 + c] = out[r, c]
             total += 1
-    return rows[:total], T
+    return rows[:total], T, m
