@@ -39,6 +39,15 @@ and ``held_ok`` (n_bodies,): pair checked (1) or allowed (0); ``hinfo``: held fr
 first and end index of its spheres (equal: nothing held); ``hloc`` (1, 4): the held
 object's origin in the held frame, its bounding radius; ``box`` (6, n_bodies): the
 bodies' boxes again, lo and hi as rows (loops over them vectorise). :func:`pack` builds them.
+
+Compile time (a fresh install's first plan compiles everything here; see
+``bench/bench_compile.py`` and docs/collision.md, "Compile time"): the planner calls two
+kernels, :func:`batch_candidates` and :func:`walk_edge`, each with one argument layout
+(C-contiguous float64 and int64 arrays, made so at the Python boundary); the kernels
+they call are :data:`_inner` (no wrappers for calls from Python) and get no literal
+arguments (``True``, ``0``: numba would compile them once more for those); there are no
+slice copies between arrays (numba compiles string formatting for their shape errors)
+and no ``np.sort``.
 """
 
 from __future__ import annotations
@@ -151,6 +160,10 @@ def _spheres_apart(X, sph, a0, a1, b0, b1, pad, cap):
                 low = math.sqrt(d2) - reach
     return low
 
+
+GROUP = 4
+"""Shapes (consecutive, so mostly along the chain) sharing a box against which
+:func:`_candidates_at` skips distant bodies before testing the shapes one by one."""
 
 HEADER = 8
 """Leading entries of the packed ints: S, n_shapes, P, n_arm, n_bodies, held frame, first
@@ -417,26 +430,32 @@ def _ensure(T, X, sph, sfr, first, end, done, k):
 
 
 @_inner
-def _candidates_at(T, X, C, done, geo, margin, out):
+def _candidates_at(T, X, C, G, done, geo, margin, out):
     """Write to ``out`` (columns: kind, first, second index) every pair of the
     configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
     body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
     as ``SphereChecker.candidates`` lists them, until ``out`` is full (one row: whether
     there is any). Returns the row count. A shape's fitted spheres are placed the first
     time a pair needs them (``done``: per shape, then the held object, whether they
-    are)."""
+    are). ``G`` is scratch for the boxes around each :data:`GROUP` of shapes."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     n, full = 0, out.shape[0]
     done[:] = False
-    lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
-    hi0 = hi1 = hi2 = -np.inf
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
-        R = shp[k, 3] + margin
-        lo0, lo1, lo2 = min(lo0, C[k, 0] - R), min(lo1, C[k, 1] - R), min(lo2, C[k, 2] - R)
-        hi0, hi1, hi2 = max(hi0, C[k, 0] + R), max(hi1, C[k, 1] + R), max(hi2, C[k, 2] + R)
-    for b in range(n_bodies):  # a body outside that box is farther than reach from all
+    lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
+    hi0 = hi1 = hi2 = -np.inf
+    for g in range(G.shape[0]):  # and around each group's (rows of G: lo, hi)
+        g0, g1, g2, h0, h1, h2 = np.inf, np.inf, np.inf, -np.inf, -np.inf, -np.inf
+        for k in range(g * GROUP, min(g * GROUP + GROUP, n_shapes)):
+            R = shp[k, 3] + margin
+            g0, g1, g2 = min(g0, C[k, 0] - R), min(g1, C[k, 1] - R), min(g2, C[k, 2] - R)
+            h0, h1, h2 = max(h0, C[k, 0] + R), max(h1, C[k, 1] + R), max(h2, C[k, 2] + R)
+        G[g, 0], G[g, 1], G[g, 2], G[g, 3], G[g, 4], G[g, 5] = g0, g1, g2, h0, h1, h2
+        lo0, lo1, lo2 = min(lo0, g0), min(lo1, g1), min(lo2, g2)
+        hi0, hi1, hi2 = max(hi0, h0), max(hi1, h1), max(hi2, h2)
+    for b in range(n_bodies):  # a body outside a box is farther than reach from its shapes
         if (
             box[0, b] > hi0
             or box[3, b] < lo0
@@ -446,16 +465,26 @@ def _candidates_at(T, X, C, done, geo, margin, out):
             or box[5, b] < lo2
         ):
             continue
-        for k in range(n_shapes):
-            R = shp[k, 3] + margin
-            if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
+        for g in range(G.shape[0]):
+            if (
+                box[0, b] > G[g, 3]
+                or box[3, b] < G[g, 0]
+                or box[1, b] > G[g, 4]
+                or box[4, b] < G[g, 1]
+                or box[2, b] > G[g, 5]
+                or box[5, b] < G[g, 2]
+            ):
                 continue
-            _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
-            if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
-                out[n, 0], out[n, 1], out[n, 2] = 0, k, b
-                n += 1
-                if n == full:
-                    return n
+            for k in range(g * GROUP, min(g * GROUP + GROUP, n_shapes)):
+                R = shp[k, 3] + margin
+                if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
+                    continue
+                _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
+                if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
+                    out[n, 0], out[n, 1], out[n, 2] = 0, k, b
+                    n += 1
+                    if n == full:
+                        return n
     for p in range(pairs.shape[0]):
         a, c = pairs[p, 0], pairs[p, 1]
         R = shp[a, 3] + shp[c, 3]
@@ -513,6 +542,7 @@ def batch_candidates(Q, lims, meta, coef, A, F, N, margin, first):
     Ti = np.empty((meta.shape[0], 4, 4))
     X = np.empty((N[0], 3))
     C = np.empty((N[1] + 1, 3))
+    G = np.empty(((N[1] + GROUP - 1) // GROUP, 6))
     geo = _unpack(F, N)
     out = np.empty((1 if first else N[1] * N[4] + N[2] + N[4] + N[3], 3), dtype=np.int64)
     done = np.zeros(N[1] + 1, dtype=np.bool_)
@@ -524,7 +554,7 @@ def batch_candidates(Q, lims, meta, coef, A, F, N, margin, first):
                 return rows[:total], T, i
         Fi = Ti if first else T[i]
         _fk_into(Q[i], meta, coef, A, Fi)
-        n = _candidates_at(Fi, X, C, done, geo, margin, out)
+        n = _candidates_at(Fi, X, C, G, done, geo, margin, out)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
             for r in range(total):  # element-wise: a slice copy compiles numba's shape errors
