@@ -86,27 +86,6 @@ def _aabb_d2(x, y, z, bod, b):
 
 
 @_inner
-def _form_d2(x, y, z, bod, b):
-    """Squared distance from point (x, y, z) to body ``b``'s exact form (as
-    ``SphereChecker._body_near`` computes it)."""
-    d0, d1, d2 = x - bod[b, 6], y - bod[b, 7], z - bod[b, 8]
-    p0 = d0 * bod[b, 9] + d1 * bod[b, 12] + d2 * bod[b, 15]
-    p1 = d0 * bod[b, 10] + d1 * bod[b, 13] + d2 * bod[b, 16]
-    p2 = d0 * bod[b, 11] + d1 * bod[b, 14] + d2 * bod[b, 17]
-    q0 = max(abs(p0) - bod[b, 18], 0.0)
-    q1 = max(abs(p1) - bod[b, 19], 0.0)
-    q2 = max(abs(p2) - bod[b, 20], 0.0)
-    form = int(bod[b, 21])
-    if form == _BOX:
-        return q0 * q0 + q1 * q1 + q2 * q2
-    if form == _CYLINDER:
-        radial = max(math.sqrt(p0 * p0 + p1 * p1) - bod[b, 18], 0.0)
-        return radial * radial + q2 * q2
-    ball = max(math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - bod[b, 18], 0.0)
-    return ball * ball
-
-
-@_inner
 def _place(T, f, src, row, out, at):
     """``out[at] = T[f] @ (src[row, :3], 1)``: a local point placed in the world."""
     c0, c1, c2 = src[row, 0], src[row, 1], src[row, 2]
@@ -126,19 +105,36 @@ def _place_origin(T, hinfo, hloc, out, at):
 
 @_inner
 def _spheres_to_body(X, sph, first, end, bod, b, margin, cap):
-    """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b`` minus the margin,
-    or any value of at least ``cap`` when it is no lower (a square root only for a sphere
-    that may set it); ``NOT_CLEARED`` if one is within reach (the numpy path's
-    ``d2 <= reach**2``)."""
+    """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b``'s exact form minus
+    the margin, or any value of at least ``cap`` when it is no lower (a square root only
+    for a sphere that may set it); ``NOT_CLEARED`` if one is within reach (the numpy
+    path's ``d2 <= reach**2``, its squared distances computed as
+    ``SphereChecker._body_near`` computes them)."""
+    form = int(bod[b, 21])
+    o0, o1, o2 = bod[b, 6], bod[b, 7], bod[b, 8]
     low = cap
     for s in range(first, end):
         reach = sph[s, 3] + margin
-        d2 = _form_d2(X[s, 0], X[s, 1], X[s, 2], bod, b)
-        if d2 <= reach * reach:
+        d0, d1, d2 = X[s, 0] - o0, X[s, 1] - o1, X[s, 2] - o2  # in the form's frame: p
+        p0 = d0 * bod[b, 9] + d1 * bod[b, 12] + d2 * bod[b, 15]
+        p1 = d0 * bod[b, 10] + d1 * bod[b, 13] + d2 * bod[b, 16]
+        p2 = d0 * bod[b, 11] + d1 * bod[b, 14] + d2 * bod[b, 17]
+        q2 = max(abs(p2) - bod[b, 20], 0.0)
+        if form == _BOX:
+            q0 = max(abs(p0) - bod[b, 18], 0.0)
+            q1 = max(abs(p1) - bod[b, 19], 0.0)
+            e2 = q0 * q0 + q1 * q1 + q2 * q2
+        elif form == _CYLINDER:
+            radial = max(math.sqrt(p0 * p0 + p1 * p1) - bod[b, 18], 0.0)
+            e2 = radial * radial + q2 * q2
+        else:
+            ball = max(math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - bod[b, 18], 0.0)
+            e2 = ball * ball
+        if e2 <= reach * reach:
             return NOT_CLEARED
         t = low + reach
-        if d2 < t * t:
-            low = math.sqrt(d2) - reach
+        if e2 < t * t:
+            low = math.sqrt(e2) - reach
     return low
 
 
@@ -322,22 +318,16 @@ def _slack_at(T, X, C, L, geo, margin, w):
     return best
 
 
-@_inner
-def _scratch(meta, F, N):
-    T = np.empty((meta.shape[0], 4, 4))
-    X = np.empty((N[0], 3))
-    C = np.empty((N[1] + 1, 3))
-    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
-    return T, X, C, L
-
-
 @_kernel
 def batch_slack(Q, meta, coef, A, F, N, margin, w):
     """Slack of every configuration of ``Q``: the smallest over checked pairs of the pair's
     bound times its weight ``w`` (per robot shape against the bodies, per self pair, the
     held object against the bodies, per arm shape against the held object; 1/2 for two
     moving pieces gives the module's slack in metres). Shape: (m,)."""
-    T, X, C, L = _scratch(meta, F, N)
+    T = np.empty((meta.shape[0], 4, 4))  # scratch: frames, centres, bounds as in walk_edge
+    X = np.empty((N[0], 3))
+    C = np.empty((N[1] + 1, 3))
+    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
     geo = _unpack(F, N)
     out = np.empty(Q.shape[0])
     for i in range(Q.shape[0]):
@@ -377,7 +367,10 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
         for j in range(nj):
             D += rates[r, j] * d[j]
         w[r] = n / max(D, n * 1e-12)  # a pair at rest: 1e12 samples
-    T, X, C, L = _scratch(meta, F, N)
+    T = np.empty((meta.shape[0], 4, 4))  # scratch: the frames, the sphere centres, the
+    X = np.empty((N[0], 3))  # bounding centres (and the held origin), the pairs' bounds
+    C = np.empty((N[1] + 1, 3))
+    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
     geo = _unpack(F, N)
     q = np.empty(nj)
     done = np.zeros(n + 1, dtype=np.bool_)
