@@ -53,6 +53,7 @@ and no ``np.sort``.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
@@ -64,11 +65,19 @@ _fk_into = kernels().fk_into
 NOT_CLEARED = -1.0
 """Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
 
-_kernel = numba.njit(cache=True, nogil=True, no_cfunc_wrapper=True, error_model="numpy")
-"""An entry point (called from Python; no C callback wrapper, which nothing uses)."""
-_inner = numba.njit(
-    cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True, error_model="numpy"
-)
+_OPTIONS: dict[str, Any] = {
+    "cache": True,
+    "nogil": True,
+    "error_model": "numpy",
+    "no_cfunc_wrapper": True,
+}
+"""Every kernel's: cached on disk; no ZeroDivisionError paths (no divisor here is ever
+zero); no C callback wrapper, which nothing uses (a dict: numba's type stubs do not know
+the wrapper options)."""
+_kernel = numba.njit(**_OPTIONS)
+"""An entry point (called from Python)."""
+_INNER: dict[str, Any] = {**_OPTIONS, "no_cpython_wrapper": True}
+_inner = numba.njit(**_INNER)
 """A kernel called only by kernels: without the wrappers a call from Python (or C) needs,
 which would be compiled for nothing (boxing a tuple of arrays is much code)."""
 
