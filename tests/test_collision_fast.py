@@ -249,3 +249,18 @@ def test_adaptive_edge_stepping_skips_most_samples_of_a_free_edge():
     assert fast.motion_valid(start, goal, DENSE_RESOLUTION)
     assert fast.samples == 150
     assert fast.states < fast.samples / 3
+
+
+def test_the_walk_refuses_a_step_that_is_not_positive():
+    """The compiled walk divides by the step without raising (numpy's error model): a
+    zero or negative step is refused before it, not walked as one sample."""
+    scene = load_scene(SCENES[0].parent / "serving.toml")
+    model = load_robot_spec(scene.robot)
+    world = CollisionWorld(scene, model, checked_pairs(model))
+    state = WorldState(tuple(sorted((o.name, o.initial) for o in scene.objects)), None)
+    fast = world.fast_checker(state)
+    q = np.asarray(scene.robot.start, dtype=float)
+    assert fast.motion_valid(q, q + 0.05, 0.01)
+    for step in (0.0, -0.01, float("nan")):
+        with pytest.raises(ValueError, match="edge step must be positive"):
+            fast.motion_valid(q, q + 0.05, step)

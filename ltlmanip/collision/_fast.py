@@ -225,6 +225,8 @@ class SphereChecker(StateChecker):
         walked). A certified sample, and the motion around it that its slack covers, is
         free (docs/collision.md, "Adaptive edge stepping")."""
         assert self._kernel is not None, "the walk is compiled"
+        if not step > 0.0:  # the kernel divides by it (error_model numpy: no exception)
+            raise ValueError(f"edge step must be positive, got {step}")
         kin, (floats, ints, margin) = self.model.kin, self._geo
         left, n, probes = self._kernel.walk_edge(
             q0, q1, step, first, self._lims, self.pair_rates, *kin, floats, ints, margin
@@ -243,7 +245,8 @@ class SphereChecker(StateChecker):
 
     def clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` (within limits) the compiled spheres clear (those
-        with a slack, without computing it). Shape: (m,)."""
+        with a slack, without computing it; none from the first one outside the joint
+        limits on). Shape: (m,)."""
         assert self._kernel is not None, "compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
         rows, _, m = self._kernel.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)
