@@ -227,6 +227,7 @@ def plan_signatures(tmp_path, env: dict[str, str]) -> dict[str, list[str]]:
     return got["signatures"]
 
 
+@pytest.mark.slow
 def test_a_plan_calls_each_kernel_with_one_argument_layout(tmp_path):
     """Every kernel a plan calls from Python is compiled (or loaded) for one signature: a
     second argument layout (a strided view, a read-only array, an int for a float) would
