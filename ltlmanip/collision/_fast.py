@@ -215,7 +215,7 @@ class SphereChecker(StateChecker):
         if k is None:
             return super().valid_in_bounds(q)
         Q = np.ascontiguousarray(q, dtype=np.float64)[None]
-        if k.batch_clear(Q, *self.model.kin, *self._geo)[0]:
+        if len(k.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)[0]) == 0:
             return True
         return self._kernel_judged(Q) is None
 
@@ -264,6 +264,8 @@ class SphereChecker(StateChecker):
         walked). A certified sample, and the motion around it that its slack covers, is
         free (docs/collision.md, "Adaptive edge stepping")."""
         assert self._kernel is not None, "the walk is compiled"
+        if not step > 0.0:  # the kernel divides by it (error_model numpy: no exception)
+            raise ValueError(f"edge step must be positive, got {step}")
         kin, (floats, ints, margin) = self.model.kin, self._geo
         left, n, probes = self._kernel.walk_edge(
             q0, q1, step, first, self._lims, self.pair_rates, *kin, floats, ints, margin
@@ -282,10 +284,15 @@ class SphereChecker(StateChecker):
 
     def clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` (within limits) the compiled spheres clear (those
-        with a slack, without computing it). Shape: (m,)."""
+        with a slack, without computing it; none from the first one outside the joint
+        limits on). Shape: (m,)."""
         assert self._kernel is not None, "compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        return self._kernel.batch_clear(Q, *self.model.kin, *self._geo)
+        rows, _, m = self._kernel.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)
+        out = np.ones(len(Q), dtype=bool)
+        out[rows[:, 0]] = False
+        out[m:] = False  # outside the limits: not cleared
+        return out
 
     def numpy_clears(self, Q) -> np.ndarray:
         """Which configurations of ``Q`` the numpy sphere path leaves no candidate pair
@@ -313,6 +320,20 @@ class SphereChecker(StateChecker):
     def first_invalid(self, Q) -> int | None:
         """Index of the first invalid configuration of ``Q``, or None (see the module):
         the compiled spheres clear what they can, FCL judges the rest."""
+        k = self._kernel
+        if k is None:
+            return self._numpy_first_invalid(Q)
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        self.states += len(Q)
+        rows, _, limit = k.batch_candidates(Q, self._lims, *self.model.kin, *self._geo, True)
+        if len(rows):  # one row per state the spheres cannot clear, in order
+            i = self._kernel_judged(Q[rows[:, 0]])
+            if i is not None:
+                return int(rows[i, 0])
+        return None if limit == len(Q) else limit
+
+    def _numpy_first_invalid(self, Q) -> int | None:
+        """:meth:`first_invalid` without compiled FK: the numpy spheres, then FCL."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         self.states += len(Q)
         bad = np.flatnonzero(
@@ -321,13 +342,9 @@ class SphereChecker(StateChecker):
         limit = int(bad[0]) if len(bad) else len(Q)
         if limit == 0:
             return 0
-        rows = np.arange(limit)
-        if self._kernel is not None:
-            rows = np.flatnonzero(~self.clears(Q[:limit]))
-        judge = self._judged_invalid if self._kernel is None else self._kernel_judged
-        i = judge(Q[rows]) if len(rows) else None
+        i = self._judged_invalid(Q[:limit])
         if i is not None:
-            return int(rows[i])
+            return i
         return None if limit == len(Q) else limit
 
     def kernel_candidates(self, Q) -> tuple[list[list[list]], np.ndarray]:
@@ -336,7 +353,10 @@ class SphereChecker(StateChecker):
         pairs, bodies near the held object, arm shapes near it), and the frames."""
         assert self._kernel is not None, "the candidates are compiled"
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        rows, F = self._kernel.batch_candidates(Q, *self.model.kin, *self._geo)
+        rows, F, m = self._kernel.batch_candidates(
+            Q, self._lims, *self.model.kin, *self._geo, False
+        )
+        assert m == len(Q), "configurations within the joint limits"
         out: list[list[list]] = [[[], [], [], []] for _ in range(len(Q))]
         for i, kind, a, b in rows.tolist():
             out[i][kind].append([a, b] if kind == 0 else a)

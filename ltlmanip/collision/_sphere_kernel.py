@@ -23,7 +23,7 @@ that no motion moving every point less than it can use up; an edge walk weighs e
 pair by how fast its distance can change along the edge (docs/collision.md,
 "Adaptive edge stepping"). A state not cleared gets :data:`NOT_CLEARED`.
 
-:func:`edge_walk` certifies an edge with those slacks (see there). numba does not
+:func:`walk_edge` certifies an edge with those slacks (see there). numba does not
 track a cached kernel's callees: after editing ``fk_into``, delete this package's
 ``__pycache__/_sphere_kernel*.nb?`` files (a fresh install compiles afresh).
 
@@ -39,11 +39,21 @@ and ``held_ok`` (n_bodies,): pair checked (1) or allowed (0); ``hinfo``: held fr
 first and end index of its spheres (equal: nothing held); ``hloc`` (1, 4): the held
 object's origin in the held frame, its bounding radius; ``box`` (6, n_bodies): the
 bodies' boxes again, lo and hi as rows (loops over them vectorise). :func:`pack` builds them.
+
+Compile time (a fresh install's first plan compiles everything here; see
+``bench/bench_compile.py`` and docs/collision.md, "Compile time"): the planner calls two
+kernels, :func:`batch_candidates` and :func:`walk_edge`, each with one argument layout
+(C-contiguous float64 and int64 arrays, made so at the Python boundary); the kernels
+they call are :data:`_inner` (no wrappers for calls from Python) and get no literal
+arguments (``True``, ``0``: numba would compile them once more for those); there are no
+slice copies between arrays (numba compiles string formatting for their shape errors)
+and no ``np.sort``.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
@@ -55,10 +65,26 @@ _fk_into = kernels().fk_into
 NOT_CLEARED = -1.0
 """Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
 
+_OPTIONS: dict[str, Any] = {
+    "cache": True,
+    "nogil": True,
+    "error_model": "numpy",
+    "no_cfunc_wrapper": True,
+}
+"""Every kernel's: cached on disk; no ZeroDivisionError paths (no divisor here is ever
+zero); no C callback wrapper, which nothing uses (a dict: numba's type stubs do not know
+the wrapper options)."""
+_kernel = numba.njit(**_OPTIONS)
+"""An entry point (called from Python)."""
+_INNER: dict[str, Any] = {**_OPTIONS, "no_cpython_wrapper": True}
+_inner = numba.njit(**_INNER)
+"""A kernel called only by kernels: without the wrappers a call from Python (or C) needs,
+which would be compiled for nothing (boxing a tuple of arrays is much code)."""
+
 _BOX, _CYLINDER = 0, 1  # the forms of ltlmanip.collision._shapes (SPHERE: any other)
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _aabb_d2(x, y, z, bod, b):
     """Squared distance from point (x, y, z) to body ``b``'s world box (rows of ``bod`` are
     indexed in place: a row view would cost a reference count per call)."""
@@ -68,28 +94,7 @@ def _aabb_d2(x, y, z, bod, b):
     return o0 * o0 + o1 * o1 + o2 * o2
 
 
-@numba.njit(cache=True, nogil=True)
-def _form_d2(x, y, z, bod, b):
-    """Squared distance from point (x, y, z) to body ``b``'s exact form (as
-    ``SphereChecker._body_near`` computes it)."""
-    d0, d1, d2 = x - bod[b, 6], y - bod[b, 7], z - bod[b, 8]
-    p0 = d0 * bod[b, 9] + d1 * bod[b, 12] + d2 * bod[b, 15]
-    p1 = d0 * bod[b, 10] + d1 * bod[b, 13] + d2 * bod[b, 16]
-    p2 = d0 * bod[b, 11] + d1 * bod[b, 14] + d2 * bod[b, 17]
-    q0 = max(abs(p0) - bod[b, 18], 0.0)
-    q1 = max(abs(p1) - bod[b, 19], 0.0)
-    q2 = max(abs(p2) - bod[b, 20], 0.0)
-    form = int(bod[b, 21])
-    if form == _BOX:
-        return q0 * q0 + q1 * q1 + q2 * q2
-    if form == _CYLINDER:
-        radial = max(math.sqrt(p0 * p0 + p1 * p1) - bod[b, 18], 0.0)
-        return radial * radial + q2 * q2
-    ball = max(math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - bod[b, 18], 0.0)
-    return ball * ball
-
-
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _place(T, f, src, row, out, at):
     """``out[at] = T[f] @ (src[row, :3], 1)``: a local point placed in the world."""
     c0, c1, c2 = src[row, 0], src[row, 1], src[row, 2]
@@ -97,25 +102,52 @@ def _place(T, f, src, row, out, at):
         out[at, i] = T[f, i, 0] * c0 + T[f, i, 1] * c1 + T[f, i, 2] * c2 + T[f, i, 3]
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
+def _place_origin(T, hinfo, hloc, out, at):
+    """``out[at]``: the held object's origin placed in the world (as :func:`_place`; its
+    own kernel, as a literal row 0 would compile a second :func:`_place`)."""
+    f = hinfo[0]
+    c0, c1, c2 = hloc[0, 0], hloc[0, 1], hloc[0, 2]
+    for i in range(3):
+        out[at, i] = T[f, i, 0] * c0 + T[f, i, 1] * c1 + T[f, i, 2] * c2 + T[f, i, 3]
+
+
+@_inner
 def _spheres_to_body(X, sph, first, end, bod, b, margin, cap):
-    """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b`` minus the margin,
-    or any value of at least ``cap`` when it is no lower (a square root only for a sphere
-    that may set it); ``NOT_CLEARED`` if one is within reach (the numpy path's
-    ``d2 <= reach**2``)."""
+    """Lower bound of spheres ``first:end`` (centres ``X``) to body ``b``'s exact form minus
+    the margin, or any value of at least ``cap`` when it is no lower (a square root only
+    for a sphere that may set it); ``NOT_CLEARED`` if one is within reach (the numpy
+    path's ``d2 <= reach**2``, its squared distances computed as
+    ``SphereChecker._body_near`` computes them)."""
+    form = int(bod[b, 21])
+    o0, o1, o2 = bod[b, 6], bod[b, 7], bod[b, 8]
     low = cap
     for s in range(first, end):
         reach = sph[s, 3] + margin
-        d2 = _form_d2(X[s, 0], X[s, 1], X[s, 2], bod, b)
-        if d2 <= reach * reach:
+        d0, d1, d2 = X[s, 0] - o0, X[s, 1] - o1, X[s, 2] - o2  # in the form's frame: p
+        p0 = d0 * bod[b, 9] + d1 * bod[b, 12] + d2 * bod[b, 15]
+        p1 = d0 * bod[b, 10] + d1 * bod[b, 13] + d2 * bod[b, 16]
+        p2 = d0 * bod[b, 11] + d1 * bod[b, 14] + d2 * bod[b, 17]
+        q2 = max(abs(p2) - bod[b, 20], 0.0)
+        if form == _BOX:
+            q0 = max(abs(p0) - bod[b, 18], 0.0)
+            q1 = max(abs(p1) - bod[b, 19], 0.0)
+            e2 = q0 * q0 + q1 * q1 + q2 * q2
+        elif form == _CYLINDER:
+            radial = max(math.sqrt(p0 * p0 + p1 * p1) - bod[b, 18], 0.0)
+            e2 = radial * radial + q2 * q2
+        else:
+            ball = max(math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) - bod[b, 18], 0.0)
+            e2 = ball * ball
+        if e2 <= reach * reach:
             return NOT_CLEARED
         t = low + reach
-        if d2 < t * t:
-            low = math.sqrt(d2) - reach
+        if e2 < t * t:
+            low = math.sqrt(e2) - reach
     return low
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _spheres_apart(X, sph, a0, a1, b0, b1, pad, cap):
     """Lower bound of the distance between spheres ``a0:a1`` and ``b0:b1`` minus ``pad``
     (or a value of at least ``cap``, as :func:`_spheres_to_body`); ``NOT_CLEARED`` if two
@@ -134,6 +166,10 @@ def _spheres_apart(X, sph, a0, a1, b0, b1, pad, cap):
     return low
 
 
+GROUP = 4
+"""Shapes (consecutive, so mostly along the chain) sharing a box against which
+:func:`_candidates_at` skips distant bodies before testing the shapes one by one."""
+
 HEADER = 8
 """Leading entries of the packed ints: S, n_shapes, P, n_arm, n_bodies, held frame, first
 and end index of the held object's spheres."""
@@ -150,7 +186,7 @@ def pack(sph, sfr, shp, shi, pairs, arm, bod, env_ok, held_ok, hinfo, hloc):
     return np.ascontiguousarray(floats), np.ascontiguousarray(ints)
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _unpack(F, N):
     """The geometry arrays of (floats ``F``, ints ``N``) as views (see the module)."""
     S, n, P, na, nb = N[0], N[1], N[2], N[3], N[4]
@@ -177,7 +213,7 @@ def _unpack(F, N):
     return sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L):
     """Bounding-sphere bound of every checked pair, times its weight, into ``L`` (-inf:
     within reach, the fitted spheres must decide; nan: not checked), in the order
@@ -229,7 +265,7 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
     return arg
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
     """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order) times its
     weight, or a value of at least ``cap`` when it is no lower; ``NOT_CLEARED`` if
@@ -256,7 +292,7 @@ def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
     return fit if fit == NOT_CLEARED else fit * wk
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _slack_at(T, X, C, L, geo, margin, w):
     """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``
         and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
@@ -269,7 +305,7 @@ def _slack_at(T, X, C, L, geo, margin, w):
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
     if hinfo[2] > hinfo[1]:
-        _place(T, hinfo[0], hloc, 0, C, n_shapes)
+        _place_origin(T, hinfo, hloc, C, n_shapes)
     arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L)
     n_pairs = n_shapes * bod.shape[0] + pairs.shape[0]
     if hinfo[2] > hinfo[1]:
@@ -291,22 +327,16 @@ def _slack_at(T, X, C, L, geo, margin, w):
     return best
 
 
-@numba.njit(cache=True, nogil=True)
-def _scratch(meta, F, N):
-    T = np.empty((meta.shape[0], 4, 4))
-    X = np.empty((N[0], 3))
-    C = np.empty((N[1] + 1, 3))
-    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
-    return T, X, C, L
-
-
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def batch_slack(Q, meta, coef, A, F, N, margin, w):
     """Slack of every configuration of ``Q``: the smallest over checked pairs of the pair's
     bound times its weight ``w`` (per robot shape against the bodies, per self pair, the
     held object against the bodies, per arm shape against the held object; 1/2 for two
     moving pieces gives the module's slack in metres). Shape: (m,)."""
-    T, X, C, L = _scratch(meta, F, N)
+    T = np.empty((meta.shape[0], 4, 4))  # scratch: frames, centres, bounds as in walk_edge
+    X = np.empty((N[0], 3))
+    C = np.empty((N[1] + 1, 3))
+    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
     geo = _unpack(F, N)
     out = np.empty(Q.shape[0])
     for i in range(Q.shape[0]):
@@ -315,13 +345,22 @@ def batch_slack(Q, meta, coef, A, F, N, margin, w):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@_kernel
 def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
-    """:func:`edge_walk` over ``n`` steps of at most ``step`` per joint (as
-    ``interpolate`` takes them), each pair weighted by ``n`` over its distance's rate
-    along the edge (``rates`` @ |q1 - q0|; rows as the kernel's weights). Returns the
-    samples FCL must judge, ``n`` and the number of probes; ``n`` is -1 (and nothing
-    walked) if an end lies outside ``lims`` (rows: lower, upper bounds)."""
+    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``, ``n`` steps of at
+    most ``step`` per joint (as ``interpolate`` takes them). Returns the samples the
+    spheres could not clear (sorted; FCL must judge them), ``n`` and the number of
+    probes; ``n`` is -1 (and nothing walked) if an end lies outside ``lims`` (rows:
+    lower, upper bounds).
+
+    Each pair is weighted by ``n / D``, where ``D`` (``rates`` @ |q1 - q0|; rows as the
+    kernel's weights) bounds how fast (m per unit of edge) the pair's distance changes
+    along this edge, so a slack counts in samples. A sample ``p`` with slack ``s``
+    certifies every sample ``i`` with ``|i - p| < s`` (and the whole motion in between).
+    Probes walk from ``first``: the next probe goes as far past the first uncertified
+    sample as the last probe reached, and closer when it falls short, down to probing
+    every sample where the slack is small.
+    """
     nj = q0.shape[0]
     d = np.empty(nj)
     dmax = 0.0
@@ -337,28 +376,14 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
         for j in range(nj):
             D += rates[r, j] * d[j]
         w[r] = n / max(D, n * 1e-12)  # a pair at rest: 1e12 samples
-    left, probes = edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w)
-    return left, n, probes
-
-
-@numba.njit(cache=True, nogil=True)
-def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
-    """Certify samples ``first..n`` of the edge ``q0 + (i / n)(q1 - q0)``; the weights ``w``
-    are ``n / D`` per pair, where ``D`` bounds how fast (m per unit of edge) the pair's
-    distance changes along this edge, so a slack counts in samples.
-
-    A sample ``p`` with slack ``s`` certifies every sample ``i`` with ``|i - p| < s``
-    (and the whole motion in between). Probes walk from ``first``: the next probe goes
-    as far past the first uncertified sample as the last probe reached, and closer when
-    it falls short, down to probing every sample where the slack is small. Returns the
-    samples the spheres could not clear (sorted; FCL must judge them) and the number
-    of probes.
-    """
-    T, X, C, L = _scratch(meta, F, N)
+    T = np.empty((meta.shape[0], 4, 4))  # scratch: the frames, the sphere centres, the
+    X = np.empty((N[0], 3))  # bounding centres (and the held origin), the pairs' bounds
+    C = np.empty((N[1] + 1, 3))
+    L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
     geo = _unpack(F, N)
-    q = np.empty(q0.shape[0])
+    q = np.empty(nj)
     done = np.zeros(n + 1, dtype=np.bool_)
-    left = np.empty(n + 1, dtype=np.int64)
+    judge = np.zeros(n + 1, dtype=np.bool_)  # the samples left to FCL
     n_left, probes, u, k_est = 0, 0, first, 0
     step = 1.0 / n
     while True:
@@ -368,14 +393,14 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
             break
         p = min(u + k_est, n)
         t = 1.0 if p == n else p * step  # as numpy's linspace
-        for j in range(q0.shape[0]):
+        for j in range(nj):
             q[j] = q0[j] + t * (q1[j] - q0[j])
         _fk_into(q, meta, coef, A, T)
         s = _slack_at(T, X, C, L, geo, margin, w)
         probes += 1
         if s < 0.0:
             if not done[p]:
-                left[n_left] = p
+                judge[p] = True
                 n_left += 1
                 done[p] = True
             k = 0
@@ -388,10 +413,16 @@ def edge_walk(q0, q1, n, first, meta, coef, A, F, N, margin, w):
                 done[i] = True
         k_est = k if done[u] else min(k, p - u - 1)
         k_est = max(k_est, 0)
-    return np.sort(left[:n_left]), probes
+    left = np.empty(n_left, dtype=np.int64)
+    at = 0
+    for i in range(n + 1):  # in order (np.sort would compile a sort for this alone)
+        if judge[i]:
+            left[at] = i
+            at += 1
+    return left, n, probes
 
 
-@numba.njit(cache=True, nogil=True)
+@_inner
 def _ensure(T, X, sph, sfr, first, end, done, k):
     """Place spheres ``first:end`` (piece ``k``) unless ``done[k]`` says they are."""
     if not done[k]:
@@ -400,26 +431,33 @@ def _ensure(T, X, sph, sfr, first, end, done, k):
         done[k] = True
 
 
-@numba.njit(cache=True, nogil=True)
-def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
-    """Append to ``out`` (from row ``n``; columns: kind, first, second index) every pair of
-    the configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
+@_inner
+def _candidates_at(T, X, C, G, done, geo, margin, out):
+    """Write to ``out`` (columns: kind, first, second index) every pair of the
+    configuration whose frames are ``T`` that the spheres cannot clear: kind 0 (shape,
     body), 1 (self pair, -), 2 (body, -) near the held object, 3 (arm index, -) near it,
-    as ``SphereChecker.candidates`` lists them. Returns the new row count (with
-    ``first_only``, right after the first such pair). A shape's fitted spheres are
-    placed the first time a pair needs them (``done``: per shape, then the held object,
-    whether they are)."""
+    as ``SphereChecker.candidates`` lists them, until ``out`` is full (one row: whether
+    there is any). Returns the row count. A shape's fitted spheres are placed the first
+    time a pair needs them (``done``: per shape, then the held object, whether they
+    are). ``G`` is scratch for the boxes around each :data:`GROUP` of shapes."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
+    n, full = 0, out.shape[0]
     done[:] = False
-    lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
-    hi0 = hi1 = hi2 = -np.inf
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
-        R = shp[k, 3] + margin
-        lo0, lo1, lo2 = min(lo0, C[k, 0] - R), min(lo1, C[k, 1] - R), min(lo2, C[k, 2] - R)
-        hi0, hi1, hi2 = max(hi0, C[k, 0] + R), max(hi1, C[k, 1] + R), max(hi2, C[k, 2] + R)
-    for b in range(n_bodies):  # a body outside that box is farther than reach from all
+    lo0 = lo1 = lo2 = np.inf  # the box around every shape's bounding sphere and the margin
+    hi0 = hi1 = hi2 = -np.inf
+    for g in range(G.shape[0]):  # and around each group's (rows of G: lo, hi)
+        g0, g1, g2, h0, h1, h2 = np.inf, np.inf, np.inf, -np.inf, -np.inf, -np.inf
+        for k in range(g * GROUP, min(g * GROUP + GROUP, n_shapes)):
+            R = shp[k, 3] + margin
+            g0, g1, g2 = min(g0, C[k, 0] - R), min(g1, C[k, 1] - R), min(g2, C[k, 2] - R)
+            h0, h1, h2 = max(h0, C[k, 0] + R), max(h1, C[k, 1] + R), max(h2, C[k, 2] + R)
+        G[g, 0], G[g, 1], G[g, 2], G[g, 3], G[g, 4], G[g, 5] = g0, g1, g2, h0, h1, h2
+        lo0, lo1, lo2 = min(lo0, g0), min(lo1, g1), min(lo2, g2)
+        hi0, hi1, hi2 = max(hi0, h0), max(hi1, h1), max(hi2, h2)
+    for b in range(n_bodies):  # a body outside a box is farther than reach from its shapes
         if (
             box[0, b] > hi0
             or box[3, b] < lo0
@@ -429,16 +467,26 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
             or box[5, b] < lo2
         ):
             continue
-        for k in range(n_shapes):
-            R = shp[k, 3] + margin
-            if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
+        for g in range(G.shape[0]):
+            if (
+                box[0, b] > G[g, 3]
+                or box[3, b] < G[g, 0]
+                or box[1, b] > G[g, 4]
+                or box[4, b] < G[g, 1]
+                or box[2, b] > G[g, 5]
+                or box[5, b] < G[g, 2]
+            ):
                 continue
-            _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
-            if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
-                out[n, 0], out[n, 1], out[n, 2] = 0, k, b
-                n += 1
-                if first_only:
-                    return n
+            for k in range(g * GROUP, min(g * GROUP + GROUP, n_shapes)):
+                R = shp[k, 3] + margin
+                if env_ok[k, b] == 0 or _aabb_d2(C[k, 0], C[k, 1], C[k, 2], bod, b) > R * R:
+                    continue
+                _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
+                if _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, 0.0) < 0.0:
+                    out[n, 0], out[n, 1], out[n, 2] = 0, k, b
+                    n += 1
+                    if n == full:
+                        return n
     for p in range(pairs.shape[0]):
         a, c = pairs[p, 0], pairs[p, 1]
         R = shp[a, 3] + shp[c, 3]
@@ -450,11 +498,11 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 1, p, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     if hinfo[2] == hinfo[1]:
         return n
-    _place(T, hinfo[0], hloc, 0, C, n_shapes)
+    _place_origin(T, hinfo, hloc, C, n_shapes)
     hx, hy, hz = C[n_shapes, 0], C[n_shapes, 1], C[n_shapes, 2]
     R = hloc[0, 3] + margin
     for b in range(n_bodies):
@@ -464,7 +512,7 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 2, b, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     for j in range(arm.shape[0]):
         a = arm[j]
@@ -477,51 +525,47 @@ def _candidates_at(T, X, C, done, geo, margin, out, n, first_only):
         if _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, 0.0) < 0.0:
             out[n, 0], out[n, 1], out[n, 2] = 3, j, 0
             n += 1
-            if first_only:
+            if n == full:
                 return n
     return n
 
 
-@numba.njit(cache=True, nogil=True)
-def batch_candidates(Q, meta, coef, A, F, N, margin):
-    """The pairs FCL must judge for every configuration of ``Q`` (see
-    :func:`_candidates_at`), and the configurations' frames (for FCL's poses). Returns
-    rows (state, kind, first, second index), sorted by state, and the frames."""
-    T = np.empty((Q.shape[0], meta.shape[0], 4, 4))
+@_kernel
+def batch_candidates(Q, lims, meta, coef, A, F, N, margin, first):
+    """The pairs FCL must judge for the configurations of ``Q`` before the first one outside
+    ``lims`` (rows: lower, upper bounds; see :func:`_candidates_at`), and their frames
+    (for FCL's poses). Returns rows (state, kind, first, second index), sorted by state,
+    the frames and how many configurations were checked (``Q``'s length if all lie
+    within ``lims``). With ``first``, only the first such pair of each state (a state
+    without a row is cleared: the cheapest test, for a batch that only needs the
+    verdict) and no frames (an empty array)."""
+    m, nj = Q.shape[0], Q.shape[1]
+    T = np.empty((0 if first else m, meta.shape[0], 4, 4))
+    Ti = np.empty((meta.shape[0], 4, 4))
     X = np.empty((N[0], 3))
     C = np.empty((N[1] + 1, 3))
+    G = np.empty(((N[1] + GROUP - 1) // GROUP, 6))
     geo = _unpack(F, N)
-    per_state = N[1] * N[4] + N[2] + N[4] + N[3]
-    out = np.empty((per_state, 3), dtype=np.int64)
+    out = np.empty((1 if first else N[1] * N[4] + N[2] + N[4] + N[3], 3), dtype=np.int64)
     done = np.zeros(N[1] + 1, dtype=np.bool_)
-    rows = np.empty((max(16, 4 * Q.shape[0]), 4), dtype=np.int64)
+    rows = np.empty((max(16, (1 if first else 4) * m), 4), dtype=np.int64)
     total = 0
-    for i in range(Q.shape[0]):
-        _fk_into(Q[i], meta, coef, A, T[i])
-        n = _candidates_at(T[i], X, C, done, geo, margin, out, 0, False)
+    for i in range(m):
+        for j in range(nj):
+            if not (lims[0, j] <= Q[i, j] <= lims[1, j]):
+                return rows[:total], T, i
+        Fi = Ti if first else T[i]
+        _fk_into(Q[i], meta, coef, A, Fi)
+        n = _candidates_at(Fi, X, C, G, done, geo, margin, out)
         if total + n > rows.shape[0]:
             grown = np.empty((2 * (total + n), 4), dtype=np.int64)
-            grown[:total] = rows[:total]
+            for r in range(total):  # element-wise: a slice copy compiles numba's shape errors
+                for c in range(4):
+                    grown[r, c] = rows[r, c]
             rows = grown
         for r in range(n):
             rows[total, 0] = i
-            rows[total, 1:] = out[r]
+            for c in range(3):
+                rows[total, 1 + c] = out[r, c]
             total += 1
-    return rows[:total], T
-
-
-@numba.njit(cache=True, nogil=True)
-def batch_clear(Q, meta, coef, A, F, N, margin):
-    """Whether the spheres clear each configuration of ``Q`` (no slack computed: the
-    cheapest test, for a batch that only needs the verdict). Shape: (m,)."""
-    T = np.empty((meta.shape[0], 4, 4))
-    X = np.empty((N[0], 3))
-    C = np.empty((N[1] + 1, 3))
-    geo = _unpack(F, N)
-    out = np.empty((1, 3), dtype=np.int64)
-    done = np.zeros(N[1] + 1, dtype=np.bool_)
-    clear = np.empty(Q.shape[0], dtype=np.bool_)
-    for i in range(Q.shape[0]):
-        _fk_into(Q[i], meta, coef, A, T)
-        clear[i] = _candidates_at(T, X, C, done, geo, margin, out, 0, True) == 0
-    return clear
+    return rows[:total], T, m
