@@ -179,7 +179,10 @@ def test_an_object_the_open_hand_does_not_clear_is_dragged_after_its_place(plans
     first = plan.actions[:4]  # move, grasp the can at T4, carry it, place it at T3
     assert [a.kind for a in first] == ["move", "grasp", "hold", "place"]
     can = scene.object(first[1].obj)
-    wide = dataclasses.replace(can, geometry=Cylinder(0.04, can.geometry.length))  # 80 mm
+    # 82 mm: 1 mm into each finger of the hand opened to 80 mm. (At exactly 80 mm the drag
+    # depends on the plan's last digits: 20 mm with one TOPP-RA, none with another equal to
+    # it within 1e-5 rad/s², as measured in session 7.)
+    wide = dataclasses.replace(can, geometry=Cylinder(0.041, can.geometry.length))
     objects = tuple(wide if o is can else o for o in scene.objects)
     report = replay_plan(
         dataclasses.replace(scene, objects=objects), dataclasses.replace(plan, actions=first)
