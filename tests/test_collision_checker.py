@@ -173,3 +173,24 @@ def test_batch_agrees_with_brute_force_at_contacts(setup, allowed):
         beyond = np.array(START)
         beyond[3] = 0.5  # outside panda_joint4's limits
         assert c.first_invalid(np.vstack([beyond, Q])) == 0
+
+
+def test_close_pairs_prefilter_keeps_exactly_the_pairs_within_reach():
+    """Pairs ruled out by the boxes around all samples' centres are within reach in no
+    sample: the indices, and their order, are those of measuring every pair."""
+    from ltlmanip.collision._checker import _close_pairs
+
+    rng = np.random.default_rng(3)
+    for m, n in ((0, 5), (1, 5), (40, 12), (200, 3)):
+        A = rng.uniform(-1, 1, (m, n, 3)) + rng.uniform(-2, 2, (1, n, 3))
+        B = rng.uniform(-1, 1, (m, 4, 3))
+        ia = rng.integers(0, n, 30)
+        ib = rng.integers(0, 4, 30)
+        reach2 = rng.uniform(0.0, 2.0, 30) ** 2
+        d = A[:, ia] - B[:, ib]
+        want = np.nonzero(np.einsum("...k,...k->...", d, d) <= reach2)
+        got = _close_pairs(A, ia, B, ib, reach2)
+        assert [g.tolist() for g in got] == [w.tolist() for w in want]
+        assert len(want[0]) > 0 or m == 0
+    empty = _close_pairs(A, ia[:0], B, ib[:0], reach2[:0])
+    assert [len(e) for e in empty] == [0, 0]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ltlmanip.trajectory import DENSE_STEP, Points, dense, evaluate
+from ltlmanip.trajectory import DENSE_STEP, Points, dense, dense_path, evaluate
 
 
 def _poly(t):  # a quintic per joint, and its derivatives
@@ -42,3 +42,15 @@ def test_stretching_time_keeps_the_path_and_scales_the_rates():
     a, b = dense(p, per_interval=8), dense(slow, per_interval=8)
     assert np.allclose(a.q, b.q) and np.allclose(b.t, 2 * a.t)
     assert np.allclose(b.v, a.v / 2) and np.allclose(b.a, a.a / 4)
+
+
+def test_dense_path_is_denses_times_and_positions():
+    t = np.linspace(0, 3, 7)
+    p = Points.of(t, *_poly(t))
+    for step in (DENSE_STEP, 0.01, 0.2):
+        times, q = dense_path(p, step)
+        s = dense(p, step)
+        assert np.array_equal(times, s.t) and np.array_equal(q, s.q)
+    one = Points.of([0.0], *(x[:1] for x in _poly(np.zeros(1))))
+    times, q = dense_path(one)
+    assert np.array_equal(times, one.t) and np.array_equal(q, one.q)

@@ -144,15 +144,13 @@ class StateChecker:
         ``h`` (m, 3) or None. Returns, per check kind (shape-body, self pair, held-body,
         held-arm shape), the ``np.nonzero`` indices (sample first) of candidate pairs."""
         env = self._near_bodies(C, self.radii + self.margin, self.env_allowed)
-        d = C[:, self.sa] - C[:, self.sb]
-        pairs = np.einsum("...k,...k->...", d, d) <= self.srad2
-        kinds = [np.nonzero(env), np.nonzero(pairs)]
+        kinds = [np.nonzero(env), _close_pairs(C, self.sa, C, self.sb, self.srad2)]
         if h is not None:
             near = self._near_bodies(h[:, None], self.held_radius, self.held_allowed[None])
             held_env = near[:, 0]
-            d = C[:, self.arm_ids] - h[:, None]
-            held_arm = np.einsum("...k,...k->...", d, d) <= self.held_reach2
-            kinds += [np.nonzero(held_env), np.nonzero(held_arm)]
+            held = np.zeros(len(self.arm_ids), dtype=int)
+            close = _close_pairs(C, self.arm_ids, h[:, None], held, self.held_reach2)
+            kinds += [np.nonzero(held_env), close]
         return kinds
 
     def _refine(self, F: np.ndarray, kinds: list[tuple[np.ndarray, ...]]):
@@ -286,6 +284,29 @@ def distance(a: fcl.CollisionObject, b: fcl.CollisionObject) -> float:
 def too_close(a: fcl.CollisionObject, b: fcl.CollisionObject, margin: float) -> bool:
     """True if the objects touch or are less than ``margin`` apart (FCL distance)."""
     return distance(a, b) < margin
+
+
+def _close_pairs(
+    A: np.ndarray, ia: np.ndarray, B: np.ndarray, ib: np.ndarray, reach2: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``np.nonzero`` (sample, pair) of the pairs ``p`` whose centres ``A[:, ia[p]]`` and
+    ``B[:, ib[p]]`` (shapes (m, ., 3)) are within ``sqrt(reach2[p])`` of each other.
+
+    A pair whose two boxes around all m centres are farther apart than its reach is
+    within reach in no sample (the boxes' gap is at most any sample's distance), so only
+    the other pairs are measured sample by sample: the same indices, in the same order,
+    as measuring them all.
+    """
+    m = len(A)
+    if m == 0 or len(ia) == 0:
+        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
+    alo, ahi = A.min(axis=0)[ia], A.max(axis=0)[ia]
+    blo, bhi = B.min(axis=0)[ib], B.max(axis=0)[ib]
+    gap = np.maximum(np.maximum(alo - bhi, blo - ahi), 0.0)
+    maybe = np.flatnonzero(np.einsum("pk,pk->p", gap, gap) <= reach2)
+    d = A[:, ia[maybe]] - B[:, ib[maybe]]
+    rows, cols = np.nonzero(np.einsum("...k,...k->...", d, d) <= reach2[maybe])
+    return rows, maybe[cols]
 
 
 def _by_row(nonzero: tuple[np.ndarray, ...], m: int) -> dict[int, list]:

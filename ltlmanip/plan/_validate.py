@@ -19,7 +19,14 @@ from ltlmanip import ltl
 from ltlmanip.automaton import Dfa
 from ltlmanip.plan._model import Plan, PlanAction, PlanStatus
 from ltlmanip.scene import Scene
-from ltlmanip.trajectory import LIMIT_TOLERANCE, RATE_SUBSAMPLES, Points, at_times, dense
+from ltlmanip.trajectory import (
+    LIMIT_TOLERANCE,
+    RATE_SUBSAMPLES,
+    Points,
+    at_times,
+    dense,
+    dense_path,
+)
 from ltlmanip.world import Config, MotionBackend, MultiRobotBackend, World, WorldState
 
 START_TOLERANCE = 1e-6
@@ -221,7 +228,7 @@ class _Replay:
         for a_name, b_name in combinations(sorted(tracks), 2):
             pa, held_a, ma = tracks[a_name]
             pb, held_b, mb = tracks[b_name]
-            t = np.union1d(np.union1d(dense(pa).t, dense(pb).t), [0.0])
+            t = np.union1d(np.union1d(dense_path(pa)[0], dense_path(pb)[0]), [0.0])
             qa, qb = at_times(pa, t), at_times(pb, t)
             found = cast(MultiRobotBackend, self.checkers[a_name]).first_robot_contact(
                 qa, b_name, qb, held=held_a, held_other=held_b, clearance=min(ma, mb)
@@ -275,16 +282,17 @@ class _Replay:
         if gap > START_TOLERANCE:
             self.fail(where, f"starts {gap:.3g} away from where the previous action ended")
         samples = self.executed(where, traj)
-        self.within_joint_limits(where, samples)
+        self.within_joint_limits(where, *samples)
         if contact is None:
-            self.collision_free(where, samples.q, world, dense=traj.timed)
+            self.collision_free(where, samples[1], world, dense=traj.timed)
         else:
             self.controller(where, action.kind, traj, samples, *contact)
         self.waypoints += len(traj.positions)
         self.q = tuple(traj.positions[-1])
 
-    def executed(self, where: str, traj) -> Points:
-        """What the robot executes, densely sampled; its velocity/acceleration checked."""
+    def executed(self, where: str, traj) -> tuple[np.ndarray, np.ndarray]:
+        """What the robot executes, densely sampled (times, positions); its velocities and
+        accelerations checked on a grid of their own."""
         if not traj.timed:
             self.fail(
                 where,
@@ -292,16 +300,16 @@ class _Replay:
                 "unbounded acceleration at every corner); re-plan it with this ltlmanip",
             )
             q = np.asarray(traj.positions, dtype=float)  # waypoints: checked edge by edge
-            return Points(np.asarray(traj.times, dtype=float), q, q * 0, q * 0)
+            return np.asarray(traj.times, dtype=float), q
         points = Points.of(traj.times, traj.positions, traj.velocities, traj.accelerations)
         if np.any(np.diff(points.t) <= 0):
             self.fail(where, "trajectory times do not increase strictly")
-            return Points(points.t[:1], points.q[:1], points.v[:1], points.a[:1])
+            return points.t[:1], points.q[:1]
         for end, k in (("starts", 0), ("ends", -1)):
             if np.max(np.abs(points.v[k])) > REST_TOLERANCE:
                 self.fail(where, f"{end} moving (|v| = {np.max(np.abs(points.v[k])):.3g})")
         self.within_rates(where, dense(points, per_interval=RATE_SUBSAMPLES))
-        return dense(points)
+        return dense_path(points)
 
     def within_rates(self, where: str, samples: Points) -> None:
         """Velocity and acceleration bounds (the scene's scaled limits) on the fine grid."""
@@ -329,16 +337,17 @@ class _Replay:
             return self.scene.robot_named(self.robot)
         return self.scene.robot
 
-    def within_joint_limits(self, where: str, samples: Points) -> None:
+    def within_joint_limits(self, where: str, t: np.ndarray, q: np.ndarray) -> None:
+        """Samples at times ``t`` with positions ``q`` within the joint limits."""
         assert self.checker is not None
         lo, hi = np.asarray(self.checker.joint_limits, dtype=float).T
-        out = (samples.q < lo - 1e-9) | (samples.q > hi + 1e-9)
+        out = (q < lo - 1e-9) | (q > hi + 1e-9)
         if out.any():
             i, j = np.argwhere(out)[0]
             self.fail(
                 where,
-                f"t = {samples.t[i]:.3f} s: joint {self.checker.joint_names[j]} = "
-                f"{samples.q[i, j]:.4f} outside [{lo[j]}, {hi[j]}]",
+                f"t = {t[i]:.3f} s: joint {self.checker.joint_names[j]} = "
+                f"{q[i, j]:.4f} outside [{lo[j]}, {hi[j]}]",
             )
 
     def collision_free(self, where: str, Q: np.ndarray, world, *, dense: bool, **allowance):
@@ -367,6 +376,7 @@ class _Replay:
         Up to contact the gripper may touch the object at rest (grasp) or the
         held object its support (place); after contact the other way round.
         """
+        t, q = samples
         k, dist, angle = self.contact(traj.positions, obj, loc, grasp)
         if dist > POSITION_TOLERANCE or angle > ANGLE_TOLERANCE:
             self.fail(
@@ -378,10 +388,10 @@ class _Replay:
             speed = max(abs(v) for v in traj.velocities[k])
             if speed > REST_TOLERANCE:
                 self.fail(where, f"does not stop at the contact (|v| = {speed:.3g})")
-            at = np.searchsorted(samples.t, traj.times[k])
-            before, after = samples.q[: at + 1], samples.q[at:]
+            at = np.searchsorted(t, traj.times[k])
+            before, after = q[: at + 1], q[at:]
         else:
-            before, after = samples.q[: k + 1], samples.q[k:]
+            before, after = q[: k + 1], q[k:]
         resting_first = kind == "grasp"
         for part, world, resting in (
             (before, world_in, resting_first),

@@ -11,6 +11,7 @@ from ltlmanip.trajectory._quintic import (
     Points,
     at_times,
     dense,
+    dense_path,
     evaluate,
 )
 from ltlmanip.trajectory._timing import (
@@ -34,6 +35,7 @@ __all__ = [
     "TopP",
     "at_times",
     "dense",
+    "dense_path",
     "evaluate",
     "piece_timer",
     "time_motion",

@@ -110,6 +110,33 @@ def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Poin
     if len(p) < 2:
         return p
     C, h = _coefficients(p)
+    interval, tau, samples = _grid(p, C, step, per_interval)
+    s = _points(p, C, h, interval, tau, samples)
+    return Points(
+        np.append(s.t, p.t[-1]),
+        np.vstack([samples, p.q[-1:]]),
+        np.vstack([s.v, p.v[-1:]]),
+        np.vstack([s.a, p.a[-1:]]),
+    )
+
+
+def dense_path(p: Points, step: float = DENSE_STEP) -> tuple[np.ndarray, np.ndarray]:
+    """The times (shape (m,)) and positions (shape (m, n_joints)) of ``dense(p, step)``'s
+    samples, without their velocities and accelerations: what a collision or joint-limit
+    check reads."""
+    if len(p) < 2:
+        return p.t, p.q
+    C, h = _coefficients(p)
+    interval, tau, samples = _grid(p, C, step, 1)
+    t = p.t[interval] + tau * h[interval]
+    return np.append(t, p.t[-1]), np.vstack([samples, p.q[-1:]])
+
+
+def _grid(
+    p: Points, C: np.ndarray, step: float, per_interval: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`dense`'s samples but the last point: (interval, fraction, positions) of each,
+    the counts per interval refined until no joint moves more than ``step``."""
     span = np.max(np.abs(np.diff(p.q, axis=0)), axis=1)
     counts = np.maximum(per_interval, np.ceil(span / step)).astype(int)
     while True:
@@ -123,13 +150,7 @@ def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Poin
         over = np.zeros(len(counts), dtype=bool)
         np.logical_or.at(over, interval, jumps > step * (1 + 1e-9))
         if not over.any():
-            s = _points(p, C, h, interval, tau, samples)
-            return Points(
-                np.append(s.t, p.t[-1]),
-                q,
-                np.vstack([s.v, p.v[-1:]]),
-                np.vstack([s.a, p.a[-1:]]),
-            )
+            return interval, tau, samples
         counts[over] = [
             max(2 * c, math.ceil(c * m / step))
             for c, m in zip(counts[over], _max_per_interval(jumps, interval)[over], strict=True)
