@@ -22,8 +22,9 @@ Each is capped by ``--cap`` seconds (the export too); ``cap`` marks a run
 killed there. Cells: cost, |P| (ours), seconds, peak RSS (``os.wait4``).
 ``--baseline DIR`` also runs our searches with ``PYTHONPATH=DIR`` (another
 checkout, e.g. the landed tree), in the same run, as columns ``<search> (base)``.
-The export needs the minimal DFA: past its size budget (each-eventually
-from k = 11) it exits 7 and FD has nothing to solve ("no export").
+The export writes a conjunction as its conjuncts' DFAs, read in turn
+(``pddl/_export.py``): each-eventually is k two-state components, so FD has a task on
+every row (before, its minimal DFA passed the export's budget from k = 11).
 """
 
 from __future__ import annotations

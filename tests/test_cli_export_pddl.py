@@ -38,7 +38,7 @@ def test_rearrangement_k30_is_linear_in_what_it_writes(tmp_path):
     """k = 30 named objects: 2^30 letters, but one read per guard cube (issue 20)."""
     import time
 
-    from _rearrangement import final_spec, ordered_spec, rearrangement_scene
+    from _rearrangement import eventually_spec, final_spec, ordered_spec, rearrangement_scene
 
     from ltlmanip.automaton import build_dfa
     from ltlmanip.ltl import parse
@@ -68,3 +68,13 @@ def test_rearrangement_k30_is_linear_in_what_it_writes(tmp_path):
     )
     assert result.exit_code == 0, result.output
     assert (tmp_path / "out" / "domain.pddl").stat().st_size < 100_000
+    # each eventually: 2^30 minimal states, written as 30 two-state components
+    (tmp_path / "each.ltl").write_text(eventually_spec(30))
+    args = ["export-pddl", str(tmp_path / "k30.toml"), str(tmp_path / "each.ltl")]
+    t0 = time.perf_counter()
+    result = CliRunner().invoke(cli, [*args, "-o", str(tmp_path / "each")])
+    assert time.perf_counter() - t0 < 2.0
+    assert result.exit_code == 0, result.output
+    assert "DFAs of its 30 conjuncts" in result.output
+    domain = (tmp_path / "each" / "domain.pddl").read_text()
+    assert "(aut-c29-s1)" in domain and domain.count("(:action read-") <= 30 * 3

@@ -54,3 +54,15 @@ def test_match_arguments_come_from_the_base():
             assert (inner, right) == (A, B)
         case _:
             pytest.fail("And(Not(a), F b) did not match")
+
+
+def test_conjuncts_are_the_top_level_operands_left_to_right():
+    from ltlmanip.ltl import conjuncts, parse
+
+    f = parse("F a@x & (b@y | c@z) & (d@w & X e@v)")
+    assert [str(c) for c in conjuncts(f)] == ["F a@x", "b@y | c@z", "d@w", "X e@v"]
+    assert conjuncts(A) == (A,)
+    deep = A
+    for _ in range(10_000):  # no recursion: programs write long conjunctions
+        deep = And(deep, B)
+    assert len(conjuncts(deep)) == 10_001

@@ -76,3 +76,30 @@ def test_plan_cost(tmp_path):
     plan = tmp_path / "sas_plan"
     plan.write_text("(move i t1)\n; cost = 7 (general cost)\n")
     assert parse_plan_cost(plan) == 7.0
+
+
+def test_a_conjunction_is_exported_as_components_read_in_turn():
+    from ltlmanip.pddl import spec_automata
+
+    dfas = spec_automata(ltl.parse("F Snack@cus1 & (F can@cus2 & !can@cus1 U Snack@cus2)"))
+    assert len(dfas) == 3
+    task = export_pddl(SCENE, dfas, abstraction="manip")
+    assert task.stutter_invariant
+    for c in range(3):
+        assert f"(aut-c{c}-s0)" in task.problem and f"(:action read-c{c}-s0-" in task.domain
+    assert "(sync-c0)" in task.problem and "(sync-c1)" not in task.problem
+    assert "(aut-s0)" not in task.domain and "(sync)" not in task.domain
+    grasp = task.domain.split("(:action grasp-at-t1")[1].split("(:action")[0]
+    assert "(sync-c0)" in grasp and "(sync-c1)" not in grasp  # component 0 reads first
+    reads = task.domain.split("(:action read-")[1:]
+    assert all("(sync-c1)" in r.split(":effect")[1] for r in reads if r.startswith("c0-"))
+    assert all("(ready)" in r.split(":effect")[1] for r in reads if r.startswith("c2-"))
+    accept = task.domain.split("(:action accept\n")[1]
+    assert accept.count("(aut-c") == 3  # every component in its accepting state
+
+
+def test_a_component_that_cannot_accept_leaves_no_accept_action():
+    from ltlmanip.pddl import spec_automata
+
+    task = export_pddl(SCENE, spec_automata(ltl.parse("F can@cus2 & false")))
+    assert "(:action accept" not in task.domain

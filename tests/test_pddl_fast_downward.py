@@ -66,3 +66,54 @@ def test_rearrangement_family(tmp_path, form):
     dfa = build_dfa(parse(form(4)))
     run = run_fast_downward(export_pddl(scene, dfa), search=LMCUT)
     assert run.cost == _ours(scene, dfa, "manip") == 19
+
+
+def _split(formula):
+    from ltlmanip.pddl import spec_automata
+
+    return spec_automata(formula)
+
+
+@pytest.mark.parametrize(("scene_name", "spec"), PAIRS)
+def test_bundled_as_components(scene_name, spec):
+    """The conjuncts' DFAs, read in turn, give FD the optimum of the spec's minimal DFA."""
+    scene = load_scene(ROOT / "scenes" / f"{scene_name}.toml")
+    formula = parse_file(ROOT / "specs" / f"{spec}.ltl")
+    dfa = build_dfa(formula)
+    run = run_fast_downward(export_pddl(scene, _split(formula)), search=LMCUT)
+    assert (run.cost if run.cost is not None else float("inf")) == _ours(scene, dfa, "manip")
+
+
+@pytest.mark.parametrize("seed", [3, 6, 7, 11, 26, 32])
+def test_random_conjunctions_as_components(seed):
+    """A random spec conjoined with ``F`` of a proposition and with a random ``U`` (three
+    components, X in some): FD's optimum on the components is ours on the minimal DFA."""
+    import random
+
+    from _random_problems import random_formula
+
+    from ltlmanip import ltl
+
+    scene, lazy = random_problem(seed)
+    rng = random.Random(seed)
+    atoms = sorted(lazy.propositions)
+    other = ltl.Until(random_formula(rng, atoms, 1), random_formula(rng, atoms, 2))
+    formula = ltl.And(ltl.And(lazy.formula, ltl.Finally(ltl.Atom(*atoms[0].split("@")))), other)
+    dfa = build_dfa(formula)
+    for abstraction in ("manip", "naive"):
+        task = export_pddl(scene, _split(formula), abstraction=abstraction)
+        run = run_fast_downward(task, search=BLIND)
+        ours = _ours(scene, dfa, abstraction)
+        assert (run.cost if run.cost is not None else float("inf")) == ours, abstraction
+
+
+def test_each_eventually_as_components(tmp_path):
+    """k = 4 each-eventually, one two-state component per object: FD's optimum is ours."""
+    path = tmp_path / "rearrange.toml"
+    path.write_text(rearrangement_scene(4))
+    scene = load_scene(path)
+    formula = parse(eventually_spec(4))
+    dfas = _split(formula)
+    assert [d.num_states for d in dfas] == [2, 2, 2, 2]
+    run = run_fast_downward(export_pddl(scene, dfas), search=LMCUT)
+    assert run.cost == _ours(scene, build_dfa(formula), "manip") == 19

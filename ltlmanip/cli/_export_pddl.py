@@ -29,13 +29,14 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
 
     Moves and holds cost 1, grasps and places 0 (the initial weights), so an
     optimal plan of any classical planner costs what ltlmanip's first guide
-    costs. The spec's DFA is compiled into the domain; see docs/search.md.
+    costs. The spec's DFA is compiled into the domain (a conjunction's as the
+    DFAs of its conjuncts, stepped together); see docs/search.md.
     Example: fast-downward.py DIR/domain.pddl DIR/problem.pddl --search "astar(lmcut())".
     """
-    from ltlmanip.pddl import export_pddl, write_pddl
+    from ltlmanip.pddl import export_pddl, spec_automata, write_pddl
     from ltlmanip.problem import load_problem
 
-    problem = load_problem(scene, spec, minimal=True)
+    problem = load_problem(scene, spec)
     if len(problem.scene.robots) > 1:
         from ltlmanip.errors import InputError
 
@@ -44,7 +45,11 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
             f"{len(problem.scene.robots)} robots ({', '.join(problem.scene.robot_names)}); "
             "several robots acting at once are not exported"
         )
-    task = export_pddl(problem.scene, problem.dfa, abstraction=abstraction)
+    # a conjunction as its conjuncts' DFAs: F a1 & ... & F a30 is 30 two-state
+    # components, where its minimal DFA would have 2^30 states
+    dfas = spec_automata(problem.formula, source=spec)
+    task = export_pddl(problem.scene, dfas, abstraction=abstraction)
     domain, prob = write_pddl(task, out_dir, force=force)
     reads = "after grasps and places" if task.stutter_invariant else "after every action"
-    click.echo(f"wrote {domain} and {prob} ({abstraction} abstraction; the DFA is read {reads})")
+    what = "the DFA is" if len(dfas) == 1 else f"the DFAs of its {len(dfas)} conjuncts are"
+    click.echo(f"wrote {domain} and {prob} ({abstraction} abstraction; {what} read {reads})")

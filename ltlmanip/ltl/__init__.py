@@ -1,8 +1,8 @@
 """The spec language: co-safe LTL over atoms ``obj@label``.
 
 Parse (:func:`parse`, :func:`parse_file`), check (:func:`check_cosafe`,
-:func:`check_names`), inspect (:func:`atoms`, :func:`postorder`) and evaluate on finite words
-(:func:`evaluate`). ``str(formula)`` prints text that parses back to it.
+:func:`check_names`), inspect (:func:`atoms`, :func:`conjuncts`, :func:`postorder`) and
+evaluate on finite words (:func:`evaluate`). ``str(formula)`` prints text that parses back to it.
 """
 
 from ltlmanip.ltl._ast import (
@@ -24,6 +24,7 @@ from ltlmanip.ltl._ast import (
     WeakUntil,
     Xor,
     atoms,
+    conjuncts,
     postorder,
 )
 from ltlmanip.ltl._names import check_names
@@ -52,6 +53,7 @@ __all__ = [
     "atoms",
     "check_cosafe",
     "check_names",
+    "conjuncts",
     "evaluate",
     "parse",
     "parse_file",

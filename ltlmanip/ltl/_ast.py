@@ -252,3 +252,17 @@ def postorder(formula: Formula) -> list[Formula]:
 def atoms(formula: Formula) -> frozenset[str]:
     """The propositions (``obj@label`` names) occurring in ``formula``."""
     return frozenset(node.name for node in postorder(formula) if isinstance(node, Atom))
+
+
+def conjuncts(formula: Formula) -> tuple[Formula, ...]:
+    """The operands of ``formula``'s top-level ``&`` nodes, left to right (``formula``
+    itself if it is not an ``&``); their conjunction is ``formula``."""
+    out: list[Formula] = []
+    stack = [formula]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, And):
+            stack += (node.right, node.left)
+        else:
+            out.append(node)
+    return tuple(out)

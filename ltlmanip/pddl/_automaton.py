@@ -1,4 +1,5 @@
-"""The part of the DFA a PDDL export needs: states, the cubes of their guards, acceptance.
+"""The part of the DFA a PDDL export needs: states, the cubes of their guards, acceptance;
+and the DFAs of a conjunction's conjuncts (:func:`spec_automata`).
 
 A read action tests one *cube* of a transition's guard (a conjunction of
 ``lab`` literals), not one whole letter: a state has as many reads as its
@@ -26,6 +27,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+
+def spec_automata(formula, *, source: str = "<formula>", max_size: int | None = None) -> tuple:
+    """The minimal DFAs of ``formula``'s top-level conjuncts (one DFA if it is not a
+    conjunction), each within ``max_size`` (None: the automaton's default budget; past it
+    :class:`~ltlmanip.errors.DfaTooLargeError`). Their product is the spec's automaton,
+    which :func:`~ltlmanip.pddl.export_pddl` writes component by component, so ``F o1@b1
+    & … & F o30@b30`` costs 30 two-state DFAs, not one of 2^30 states."""
+    from ltlmanip import ltl
+    from ltlmanip.automaton import DEFAULT_MAX_SIZE, build_dfa
+
+    budget = DEFAULT_MAX_SIZE if max_size is None else max_size
+    parts = ltl.conjuncts(ltl.check_cosafe(formula, source=source))
+    return tuple(build_dfa(part, source=source, max_size=budget) for part in parts)
+
 
 Read = tuple[int, int, int]
 """(positive proposition mask, negative proposition mask, index of the next state)."""

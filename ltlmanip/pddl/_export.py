@@ -14,6 +14,19 @@ of every spec without ``X``) only grasps and places change the letter and
 need a read; otherwise every action does. Reads into states that can never
 accept are left out, and ``accept-sN`` actions reach the goal ``(done)``.
 See ``docs/search.md`` and :mod:`._automaton`.
+
+A spec that is a conjunction can be exported as the product of its conjuncts' minimal
+DFAs (:func:`~ltlmanip.pddl._automaton.spec_automata`), each a *component* with states
+``(aut-cI-sN)``, read in turn: a world action that may change the letter adds
+``(sync-c0)``, a ``read-cI-sN-K`` of component I turns ``(sync-cI)`` into the next
+component's, the last one's into ``(ready)``; ``accept`` needs every component in its
+accepting state. The fixed order gives a planner one sequence of reads per letter, not
+the n! orders of n independent ones (with those, Fast Downward's lazy greedy FF search
+took 7.7 s at 6 conjuncts against 3.7 s on the minimal DFA, and more than 30 s at 8).
+The accepting state of a co-safe formula's minimal DFA is a sink (a good prefix stays
+good), so the product accepts exactly when the conjunction's DFA does. The export is then
+linear in the conjuncts' cubes, never in the product: ``F o1@b1 & … & F o30@b30``, whose
+minimal DFA has 2^30 states, is 30 components of two states.
 """
 
 from __future__ import annotations
@@ -38,20 +51,30 @@ class PddlTask:
 
 
 def export_pddl(scene: Scene, dfa, *, abstraction: str = "manip") -> PddlTask:
-    """The task-planning problem of ``scene`` and ``dfa`` under ``abstraction`` (manip, naive)."""
+    """The task-planning problem of ``scene`` and ``dfa`` under ``abstraction`` (manip, naive).
+
+    ``dfa`` is the spec's minimal DFA, or a sequence of minimal DFAs whose conjunction
+    is the spec (:func:`~ltlmanip.pddl._automaton.spec_automata`), exported as components.
+    """
     from ltlmanip.abstraction import ABSTRACTIONS
     from ltlmanip.errors import UnknownNameError
 
     if abstraction not in ABSTRACTIONS:
         raise UnknownNameError("abstraction", abstraction, ABSTRACTIONS)
-    table = dfa_table(scene, dfa)
-    return _Writer(scene, dfa, table, abstraction).task()
+    dfas = tuple(dfa) if isinstance(dfa, (tuple, list)) else (dfa,)
+    if not dfas:
+        raise ValueError("export_pddl needs at least one DFA")
+    tables = tuple(dfa_table(scene, d) for d in dfas)
+    return _Writer(scene, dfas, tables, abstraction).task()
 
 
 class _Writer:
-    def __init__(self, scene: Scene, dfa, table: DfaTable, abstraction: str):
-        self.scene, self.table, self.manip = scene, table, abstraction == "manip"
-        self.props = [p.partition("@")[::2] for p in dfa.propositions]
+    def __init__(self, scene: Scene, dfas, tables: tuple[DfaTable, ...], abstraction: str):
+        self.scene, self.tables, self.manip = scene, tables, abstraction == "manip"
+        self.props = [[p.partition("@")[::2] for p in d.propositions] for d in dfas]
+        self.single = len(tables) == 1
+        """One DFA: the original layout (``(aut-sN)``, ``(sync)``), else components."""
+        self.accepting = [_sink(t, i) for i, t in enumerate(tables)] if not self.single else []
         self.names = n = Names()
         self.objs = [n.get("obj", o.name) for o in scene.objects]
         self.locs = [n.get("node", loc.name) for loc in scene.locations]
@@ -62,8 +85,16 @@ class _Writer:
             areas = [] if scene.start_area in names else [scene.start_area]
         self.areas = [n.get("node", a) for a in areas]
         self.labels = [n.get("label", lab) for lab in sorted(scene.labels)]
-        self.sync_moves = not table.stutter_invariant
+        self.sync_moves = not all(t.stutter_invariant for t in tables)
         self.name = n.get("task", scene.name)
+
+    def _state(self, c: int, s: int) -> str:
+        """The predicate of state index ``s`` of component ``c``."""
+        return f"(aut-s{s})" if self.single else f"(aut-c{c}-s{s})"
+
+    def _syncs(self) -> list[str]:
+        """The facts that say which DFA reads next: the one, or one per component."""
+        return ["(sync)"] if self.single else [f"(sync-c{c})" for c in range(len(self.tables))]
 
     def task(self) -> PddlTask:
         return PddlTask(self.domain(), self.problem(), not self.sync_moves)
@@ -78,7 +109,9 @@ class _Writer:
         ]
         if self.labels:
             consts.append(f"    {' '.join(self.labels)} - label")
-        states = " ".join(f"(aut-s{s})" for s in range(len(self.table.states)))
+        states = " ".join(
+            self._state(c, s) for c, t in enumerate(self.tables) for s in range(len(t.states))
+        )
         modes = (
             "(mode-move) (mode-grasp) (mode-hold) (mode-place)" if self.manip else "(hand-empty)"
         )
@@ -94,7 +127,7 @@ class _Writer:
             "  )",
             "  (:predicates (at ?o - obj ?l - node) (free ?l - node) (holding ?o - obj)",
             f"    {where} (is-loc ?n - node) (adj ?a ?b - node) (lab ?o - obj ?b - label)",
-            f"    {modes} (ready) (sync) (done)",
+            f"    {modes} (ready) {' '.join(self._syncs())} (done)",
             f"    {states})",
             "  (:functions (total-cost) - number)",
         ]
@@ -105,7 +138,7 @@ class _Writer:
 
     def _action(self, name, params, pre, eff, cost, sync) -> str:
         pre = ["(ready)", *pre]
-        eff = list(eff) + (["(not (ready))", "(sync)"] if sync else [])
+        eff = list(eff) + (["(not (ready))", self._syncs()[0]] if sync else [])
         if cost:
             eff.append(f"(increase (total-cost) {cost})")
         return (
@@ -166,27 +199,45 @@ class _Writer:
         return out
 
     def _read_actions(self) -> list[str]:
-        t, out = self.table, []
-        lits = [(self.names.get("obj", o), self.names.get("label", lab)) for o, lab in self.props]
+        if self.single:
+            return self._component_reads(0, "", "(ready)", with_accepts=True)
+        out, after = [], [*self._syncs()[1:], "(ready)"]
+        for c in range(len(self.tables)):
+            out += self._component_reads(c, f"c{c}-", after[c], with_accepts=False)
+        sinks = [a for a in self.accepting if a is not None]
+        if len(sinks) == len(self.tables):  # a component that never accepts: no goal
+            goal = " ".join(self._state(c, a) for c, a in enumerate(sinks))
+            out.append(
+                "  (:action accept\n    :parameters ()\n"
+                f"    :precondition (and (ready) {goal})\n    :effect (done))"
+            )
+        return out
+
+    def _component_reads(self, c: int, tag: str, then: str, *, with_accepts: bool) -> list[str]:
+        """Component ``c``'s reads (named ``read-<tag>sN-K``; each adds ``then``, the fact
+        of what comes next) and, ``with_accepts``, its ``accept-sN`` actions."""
+        t, out, sync = self.tables[c], [], self._syncs()[c]
+        names = self.names
+        lits = [(names.get("obj", o), names.get("label", lab)) for o, lab in self.props[c]]
         for s in range(len(t.states)):
             if t.dead[s]:
                 continue
-            if t.accepting[s]:
+            if t.accepting[s] and with_accepts:
                 out.append(
                     f"  (:action accept-s{s}\n    :parameters ()\n"
-                    f"    :precondition (and (ready) (aut-s{s}))\n    :effect (done))"
+                    f"    :precondition (and (ready) {self._state(c, s)})\n    :effect (done))"
                 )
             for i, (pos, neg, nxt) in enumerate(t.reads[s]):
                 if t.dead[nxt]:
                     continue
                 test = [f"(lab {o} {b})" for k, (o, b) in enumerate(lits) if pos >> k & 1]
                 test += [f"(not (lab {o} {b}))" for k, (o, b) in enumerate(lits) if neg >> k & 1]
-                eff = ["(not (sync))", "(ready)"]
+                eff = [f"(not {sync})", then]
                 if nxt != s:
-                    eff += [f"(not (aut-s{s}))", f"(aut-s{nxt})"]
+                    eff += [f"(not {self._state(c, s)})", self._state(c, nxt)]
                 out.append(
-                    f"  (:action read-s{s}-{i}\n    :parameters ()\n"
-                    f"    :precondition (and (sync) (aut-s{s}) {' '.join(test)})\n"
+                    f"  (:action read-{tag}s{s}-{i}\n    :parameters ()\n"
+                    f"    :precondition (and {sync} {self._state(c, s)} {' '.join(test)})\n"
                     f"    :effect (and {' '.join(eff)}))"
                 )
         return out
@@ -195,7 +246,8 @@ class _Writer:
 
     def problem(self) -> str:
         scene, n = self.scene, self.names
-        init = ["(sync)", "(aut-s0)", "(= (total-cost) 0)"]
+        init = [self._syncs()[0], *(self._state(c, 0) for c in range(len(self.tables)))]
+        init.append("(= (total-cost) 0)")
         init.append("(mode-move)" if self.manip else "(hand-empty)")
         start = n.get("node", scene.start_area)
         init.append(f"({'ee' if self.manip else 'robot'} {start})")
@@ -231,3 +283,15 @@ class _Writer:
             return sorted(pairs)
         sources = self.locs + self.areas
         return [(a, b) for a in sources for b in self.locs if a != b]
+
+
+def _sink(table: DfaTable, c: int) -> int | None:
+    """Component ``c``'s accepting state index (None: it never accepts). It must be a
+    sink, as a co-safe formula's minimal DFA's one accepting state ("true") is, for the
+    product of the components to accept as the conjunction does."""
+    accepting = [s for s, a in enumerate(table.accepting) if a]
+    if not accepting:
+        return None
+    if len(accepting) > 1 or any(nxt != accepting[0] for _, _, nxt in table.reads[accepting[0]]):
+        raise ValueError(f"component {c}'s accepting states {accepting} are not one sink")
+    return accepting[0]
