@@ -53,11 +53,11 @@ and no ``np.sort``.
 from __future__ import annotations
 
 import math
-from typing import Any
 
-import numba
 import numpy as np
 
+from ltlmanip._numba import inner as _inner
+from ltlmanip._numba import kernel as _kernel
 from ltlmanip.robot import kernels
 
 _fk_into = kernels().fk_into
@@ -65,21 +65,6 @@ _fk_into = kernels().fk_into
 NOT_CLEARED = -1.0
 """Slack of a state the spheres cannot clear (every cleared state has slack >= 0)."""
 
-_OPTIONS: dict[str, Any] = {
-    "cache": True,
-    "nogil": True,
-    "error_model": "numpy",
-    "no_cfunc_wrapper": True,
-}
-"""Every kernel's: cached on disk; no ZeroDivisionError paths (no divisor here is ever
-zero); no C callback wrapper, which nothing uses (a dict: numba's type stubs do not know
-the wrapper options)."""
-_kernel = numba.njit(**_OPTIONS)
-"""An entry point (called from Python)."""
-_INNER: dict[str, Any] = {**_OPTIONS, "no_cpython_wrapper": True}
-_inner = numba.njit(**_INNER)
-"""A kernel called only by kernels: without the wrappers a call from Python (or C) needs,
-which would be compiled for nothing (boxing a tuple of arrays is much code)."""
 
 _BOX, _CYLINDER = 0, 1  # the forms of ltlmanip.collision._shapes (SPHERE: any other)
 

@@ -10,25 +10,11 @@ arguments (numba's dispatch costs per argument). Callers go through
 from __future__ import annotations
 
 import math
-from typing import Any
 
-import numba
 import numpy as np
 
-_OPTIONS: dict[str, Any] = {
-    "cache": True,
-    "nogil": True,
-    "error_model": "numpy",
-    "no_cfunc_wrapper": True,
-}
-"""Every kernel's: cached on disk; no ZeroDivisionError paths (no divisor here is ever
-zero); no C callback wrapper, which nothing uses (a dict: numba's type stubs do not know
-the wrapper options)."""
-_kernel = numba.njit(**_OPTIONS)
-"""A kernel Python calls."""
-_INNER: dict[str, Any] = {**_OPTIONS, "no_cpython_wrapper": True}
-_inner = numba.njit(**_INNER)
-"""A kernel only kernels call: without the wrappers a call from Python (or C) needs."""
+from ltlmanip._numba import inner as _inner
+from ltlmanip._numba import kernel as _kernel
 
 STALL_ITERS = 6
 """The IK descent stops when its cost fell less than :data:`STALL_RATIO` over this many steps."""
