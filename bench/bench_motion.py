@@ -102,9 +102,26 @@ def collect_worker(scene_name: str, seed: int, path: Path) -> None:
     path.write_text(json.dumps(out))
 
 
-def world_of(q: dict):
-    from ltlmanip.world import WorldState
+def _landed_only() -> None:
+    """In a worker for another tree (``LTLMANIP_BENCH_PATH``), import only that tree's
+    modules: the editable install's finder would otherwise supply this tree's for the
+    modules that tree lacks (5c2056c, before issue 19, has no ``ltlmanip.world``)."""
+    if os.environ.get("LTLMANIP_BENCH_PATH"):
+        sys.meta_path[:] = [f for f in sys.meta_path if "Editable" not in type(f).__name__]
 
+
+def _world_names():
+    """(WorldState, MotionQuery, MotionStatus) of the tree on sys.path: ``ltlmanip.world``,
+    or where 5c2056c kept them (``synergy._protocols``)."""
+    try:
+        from ltlmanip.world import MotionQuery, MotionStatus, WorldState
+    except ImportError:
+        from ltlmanip.synergy._protocols import MotionQuery, MotionStatus, WorldState
+    return WorldState, MotionQuery, MotionStatus
+
+
+def world_of(q: dict):
+    WorldState = _world_names()[0]
     held = q["held"]
     return WorldState(
         tuple(tuple(p) for p in q["placements"]), held, q.get("grasp") if held else None
@@ -114,9 +131,11 @@ def world_of(q: dict):
 # -- 2. workers ------------------------------------------------------------------------------
 def worker(args) -> None:
     """Plan the queries of ``--input`` with the ltlmanip on sys.path; write ``--output``."""
+    _landed_only()
     from ltlmanip.motion import build_backend
     from ltlmanip.scene import load_scene
-    from ltlmanip.world import MotionQuery, MotionStatus
+
+    _, MotionQuery, MotionStatus = _world_names()
 
     job = json.loads(Path(args.input).read_text())
     scene = load_scene(job["scene"])
