@@ -251,41 +251,48 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
 
 
 @_inner
-def _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
+def _pair_fit(T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
     """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order) times its
     weight, or a value of at least ``cap`` when it is no lower; ``NOT_CLEARED`` if
-    spheres are within reach."""
+    spheres are within reach. The pieces' spheres are placed (frames ``T``) the first
+    time a pair needs them (``done``, as in :func:`_candidates_at`)."""
     n_shapes, n_bodies, P = shp.shape[0], bod.shape[0], pairs.shape[0]
     if i < n_shapes * n_bodies:
         k, b = i // n_bodies, i % n_bodies
         wk = w[k]
+        _ensure(T, X, sph, sfr, shi[k, 1], shi[k, 2], done, k)
         fit = _spheres_to_body(X, sph, shi[k, 1], shi[k, 2], bod, b, margin, cap / wk)
     elif i < n_shapes * n_bodies + P:
         p = i - n_shapes * n_bodies
         a, c = pairs[p, 0], pairs[p, 1]
         wk = w[n_shapes + p]
+        _ensure(T, X, sph, sfr, shi[a, 1], shi[a, 2], done, a)
+        _ensure(T, X, sph, sfr, shi[c, 1], shi[c, 2], done, c)
         fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], shi[c, 1], shi[c, 2], 0.0, cap / wk)
     elif i < n_shapes * n_bodies + P + n_bodies:
         wk = w[n_shapes + P]
         b = i - n_shapes * n_bodies - P
+        _ensure(T, X, sph, sfr, hinfo[1], hinfo[2], done, n_shapes)
         fit = _spheres_to_body(X, sph, hinfo[1], hinfo[2], bod, b, margin, cap / wk)
     else:
         j = i - n_shapes * n_bodies - P - n_bodies
         a = arm[j]
         wk = w[n_shapes + P + 1 + j]
+        _ensure(T, X, sph, sfr, shi[a, 1], shi[a, 2], done, a)
+        _ensure(T, X, sph, sfr, hinfo[1], hinfo[2], done, n_shapes)
         fit = _spheres_apart(X, sph, shi[a, 1], shi[a, 2], hinfo[1], hinfo[2], margin, cap / wk)
     return fit if fit == NOT_CLEARED else fit * wk
 
 
 @_inner
-def _slack_at(T, X, C, L, geo, margin, w):
-    """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``
-        and ``L`` are scratch for the sphere centres, the bounding centres (the last row:
-        the held origin) and the pairs' bounds; ``geo`` is :func:`_unpack`'s, ``w`` the
+def _slack_at(T, X, C, L, done, geo, margin, w):
+    """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``,
+    ``L`` and ``done`` are scratch for the sphere centres, the bounding centres (the last
+    row: the held origin), the pairs' bounds and which pieces' spheres are placed (only
+    those of the pairs whose bound needs them); ``geo`` is :func:`_unpack`'s, ``w`` the
     weights (see :func:`batch_slack`)."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
-    for s in range(sph.shape[0]):
-        _place(T, sfr[s], sph, s, X, s)
+    done[:] = False
     n_shapes = shp.shape[0]
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
@@ -298,16 +305,22 @@ def _slack_at(T, X, C, L, geo, margin, w):
     best = np.inf  # the state's slack so far
     for i in range(n_pairs):  # pairs within reach of their bounding spheres first
         if L[i] == -np.inf:
-            fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best)
+            fit = _pair_fit(
+                T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
+            )
             if fit == NOT_CLEARED:
                 return NOT_CLEARED
             best = min(best, max(fit, 0.0))
     if arg >= 0 and L[arg] < best:  # the likely closest pair, then the others that may be
-        fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, arg, best)
+        fit = _pair_fit(
+            T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, arg, best
+        )
         best = min(best, max(L[arg], fit, 0.0))
         for i in range(n_pairs):
             if L[i] < best and i != arg:  # false for nan
-                fit = _pair_fit(X, sph, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best)
+                fit = _pair_fit(
+                    T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
+                )
                 best = min(best, max(L[i], fit, 0.0))
     return best
 
@@ -322,11 +335,12 @@ def batch_slack(Q, meta, coef, A, F, N, margin, w):
     X = np.empty((N[0], 3))
     C = np.empty((N[1] + 1, 3))
     L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
+    done = np.zeros(N[1] + 1, dtype=np.bool_)
     geo = _unpack(F, N)
     out = np.empty(Q.shape[0])
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T)
-        out[i] = _slack_at(T, X, C, L, geo, margin, w)
+        out[i] = _slack_at(T, X, C, L, done, geo, margin, w)
     return out
 
 
@@ -365,6 +379,7 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
     X = np.empty((N[0], 3))  # bounding centres (and the held origin), the pairs' bounds
     C = np.empty((N[1] + 1, 3))
     L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
+    placed = np.zeros(N[1] + 1, dtype=np.bool_)  # which pieces' spheres are placed
     geo = _unpack(F, N)
     q = np.empty(nj)
     done = np.zeros(n + 1, dtype=np.bool_)
@@ -381,7 +396,7 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
         for j in range(nj):
             q[j] = q0[j] + t * (q1[j] - q0[j])
         _fk_into(q, meta, coef, A, T)
-        s = _slack_at(T, X, C, L, geo, margin, w)
+        s = _slack_at(T, X, C, L, placed, geo, margin, w)
         probes += 1
         if s < 0.0:
             if not done[p]:
