@@ -22,7 +22,8 @@ DFAs (:func:`~ltlmanip.pddl._automaton.spec_automata`), each a *component* with 
 component's, the last one's into ``(ready)``; ``accept`` needs every component in its
 accepting state. The fixed order gives a planner one sequence of reads per letter, not
 the n! orders of n independent ones (with those, Fast Downward's lazy greedy FF search
-took 7.7 s at 6 conjuncts against 3.7 s on the minimal DFA, and more than 30 s at 8).
+took 7.7 s at 6 conjuncts against 3.7 s on the minimal DFA, and more than 30 s at 8;
+in turn 0.8 s and 2.4 s, docs/search.md).
 The accepting state of a co-safe formula's minimal DFA is a sink (a good prefix stays
 good), so the product accepts exactly when the conjunction's DFA does. The export is then
 linear in the conjuncts' cubes, never in the product: ``F o1@b1 & … & F o30@b30``, whose
