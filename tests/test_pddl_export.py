@@ -103,3 +103,15 @@ def test_a_component_that_cannot_accept_leaves_no_accept_action():
 
     task = export_pddl(SCENE, spec_automata(ltl.parse("F can@cus2 & false")))
     assert "(:action accept" not in task.domain
+
+
+def test_spec_automata_reuses_the_minimal_dfa_of_a_single_conjunct():
+    from ltlmanip.pddl import spec_automata
+
+    one = ltl.parse("F(Snack@cus1 & F can@cus2)")
+    dfa = build_dfa(one)
+    assert spec_automata(one, built=dfa)[0] is dfa
+    assert spec_automata(one)[0] is not dfa  # built again when not given
+    both = ltl.parse("F Snack@cus1 & F can@cus2")
+    parts = spec_automata(both, built=build_dfa(both))  # a conjunction: per conjunct
+    assert [d.num_states for d in parts] == [2, 2]

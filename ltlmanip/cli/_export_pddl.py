@@ -47,7 +47,7 @@ def export_pddl_command(scene: str, spec: str, abstraction: str, out_dir: str, f
         )
     # a conjunction as its conjuncts' DFAs: F a1 & ... & F a30 is 30 two-state
     # components, where its minimal DFA would have 2^30 states
-    dfas = spec_automata(problem.formula, source=spec)
+    dfas = spec_automata(problem.formula, source=spec, built=problem.dfa)
     task = export_pddl(problem.scene, dfas, abstraction=abstraction)
     domain, prob = write_pddl(task, out_dir, force=force)
     reads = "after grasps and places" if task.stutter_invariant else "after every action"

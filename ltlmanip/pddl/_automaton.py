@@ -29,17 +29,23 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 
-def spec_automata(formula, *, source: str = "<formula>", max_size: int | None = None) -> tuple:
+def spec_automata(
+    formula, *, source: str = "<formula>", max_size: int | None = None, built=None
+) -> tuple:
     """The minimal DFAs of ``formula``'s top-level conjuncts (one DFA if it is not a
     conjunction), each within ``max_size`` (None: the automaton's default budget; past it
     :class:`~ltlmanip.errors.DfaTooLargeError`). Their product is the spec's automaton,
     which :func:`~ltlmanip.pddl.export_pddl` writes component by component, so ``F o1@b1
-    & … & F o30@b30`` costs 30 two-state DFAs, not one of 2^30 states."""
+    & … & F o30@b30`` costs 30 two-state DFAs, not one of 2^30 states. ``built``: the
+    formula's own minimal DFA where the caller has it (a loaded problem's), which is the
+    whole answer for a formula of one conjunct."""
     from ltlmanip import ltl
-    from ltlmanip.automaton import DEFAULT_MAX_SIZE, build_dfa
+    from ltlmanip.automaton import DEFAULT_MAX_SIZE, Dfa, build_dfa
 
-    budget = DEFAULT_MAX_SIZE if max_size is None else max_size
     parts = ltl.conjuncts(ltl.check_cosafe(formula, source=source))
+    if len(parts) == 1 and isinstance(built, Dfa):
+        return (built,)
+    budget = DEFAULT_MAX_SIZE if max_size is None else max_size
     return tuple(build_dfa(part, source=source, max_size=budget) for part in parts)
 
 
