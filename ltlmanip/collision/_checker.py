@@ -221,11 +221,15 @@ class StateChecker:
         return self.first_invalid(interpolate(q0, q1, resolution)) is None
 
     def check_path(self, path, resolution: float = DENSE_RESOLUTION) -> str | None:
-        """Dense re-validation of a waypoint path: None, or what failed and where."""
+        """Dense re-validation of a waypoint path: None, or what failed and where. Each
+        edge is checked by :meth:`edge_valid` (a subclass may walk it faster); an edge that
+        fails is sampled densely to say where."""
         if len(path) == 0:
             return "empty path"
         for k in range(max(1, len(path) - 1)):
             a, b = path[k], path[min(k + 1, len(path) - 1)]
+            if self.edge_valid(a, b, resolution):
+                continue
             Q = interpolate(a, b, resolution)
             i = self.first_invalid(Q)
             if i is not None:

@@ -228,22 +228,6 @@ class SphereChecker(StateChecker):
     def edge_valid(self, q0, q1, resolution: float = DENSE_RESOLUTION) -> bool:
         return self._walk_valid(q0, q1, resolution, 0)
 
-    def check_path(self, path, resolution: float = DENSE_RESOLUTION) -> str | None:
-        """:meth:`StateChecker.check_path`'s verdict and message: each edge walked
-        (:meth:`edge_valid`, the dense verdict with certified steps), an edge that fails
-        then sampled densely to say where."""
-        if len(path) == 0:
-            return "empty path"
-        for k in range(max(1, len(path) - 1)):
-            a, b = path[k], path[min(k + 1, len(path) - 1)]
-            if self.edge_valid(a, b, resolution):
-                continue
-            Q = interpolate(a, b, resolution)
-            i = self.first_invalid(Q)
-            if i is not None:
-                return f"segment {k} (of {len(path) - 1}), state {i}: {self.explain(Q[i])}"
-        return None
-
     def _walk_valid(self, q0, q1, step: float, first: int) -> bool:
         q0 = np.ascontiguousarray(q0, dtype=np.float64)
         q1 = np.ascontiguousarray(q1, dtype=np.float64)
