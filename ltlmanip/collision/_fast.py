@@ -23,6 +23,7 @@ without sampling them (docs/collision.md, "Adaptive edge stepping").
 from __future__ import annotations
 
 import types
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -44,6 +45,33 @@ COARSE_STRIDE = 8
 """An edge of many states is checked every this many states first."""
 
 
+@dataclass(frozen=True)
+class _SphereSet:
+    """The robot's and a held object's fitted spheres, the same for every world state
+    holding that object with that grasp (kept in ``CollisionWorld.sphere_sets``)."""
+
+    ok: np.ndarray
+    """Which of the (n_shapes, k) padded sphere slots are real spheres."""
+    table: np.ndarray
+    """Index of each shape's spheres in the sphere list (padding: 0, masked)."""
+    shape_of: np.ndarray
+    """The shape of each fitted robot sphere."""
+    radius: np.ndarray
+    """Radius of every fitted sphere (the robot's, then the held object's)."""
+    held_ids: np.ndarray
+    """The held object's sphere indices."""
+    n_points: int
+    """How many centres are moved: the spheres', the shapes' and the held origin."""
+    by_frame: list
+    """Per moving frame: sphere indices, their homogeneous local centres (4, n), frame
+    (one small product per frame: a single product over all frames would be mostly
+    zeros, and large enough for a multi-threaded BLAS, slow on a busy machine)."""
+    sph: np.ndarray
+    """The fitted spheres: local centre and radius. Shape: (n, 4)."""
+    frame_of: np.ndarray
+    """The moving frame of each centre."""
+
+
 class SphereChecker(StateChecker):
     """:class:`StateChecker` whose batches pass the sphere broad phase before FCL."""
 
@@ -58,25 +86,11 @@ class SphereChecker(StateChecker):
         key = (state.held, state.grasp if state.held is not None else None)
         if key not in world.sphere_sets:  # the same for every world state holding that
             world.sphere_sets[key] = self._sphere_set(world, state)
-        (
-            self._sph_ok,
-            self._sph_table,
-            shape_of,
-            self.sph_radius,
-            self._held_ids,
-            self._n_points,
-            self._by_frame,
-            sph,
-            frame_of,
-        ) = world.sphere_sets[key]
-        """Which of the (n_shapes, k) padded sphere slots are real spheres; the index of
-        each shape's spheres in the sphere list (padding: 0, masked); the shape of each
-        fitted robot sphere; the radius of every fitted sphere (the robot's, then the held
-        object's); the held object's sphere indices; the number of centres; per moving
-        frame, sphere indices, their homogeneous local centres (4, n) and the frame (one
-        small product per frame: a single product over all frames would be mostly zeros,
-        and large enough for a multi-threaded BLAS, slow on a busy machine); the fitted
-        spheres (centre, radius) and the frame of each centre."""
+        spheres: _SphereSet = world.sphere_sets[key]
+        self._sph_ok, self._sph_table = spheres.ok, spheres.table
+        self.sph_radius, self._held_ids = spheres.radius, spheres.held_ids
+        self._n_points, self._by_frame = spheres.n_points, spheres.by_frame
+        shape_of, sph, frame_of = spheres.shape_of, spheres.sph, spheres.frame_of
         n_shapes = len(self._sph_ok)
         ok = self._sph_ok
         env = self.env
@@ -115,8 +129,8 @@ class SphereChecker(StateChecker):
             self._kernel = import_compiled("ltlmanip.collision._sphere_kernel")
             self._geo = self._kernel_arrays(self._kernel.pack, sph, frame_of[:n_fit], ok)
 
-    def _sphere_set(self, world: CollisionWorld, state: WorldState) -> tuple:
-        """The robot's and the held object's fitted spheres (see ``__init__``)."""
+    def _sphere_set(self, world: CollisionWorld, state: WorldState) -> _SphereSet:
+        """The robot's and the held object's fitted spheres."""
         C, R = world.link_spheres()
         n_shapes, k = R.shape
         ok = np.isfinite(R)
@@ -142,7 +156,9 @@ class SphereChecker(StateChecker):
             by_frame.append((np.flatnonzero(on), np.c_[pts[on], np.ones(on.sum())].T, f))
         n_fit = len(sph_radius)
         sph = np.ascontiguousarray(np.c_[pts[:n_fit], sph_radius])
-        return ok, table, shape_of, sph_radius, held_ids, len(pts), by_frame, sph, frame_of
+        return _SphereSet(
+            ok, table, shape_of, sph_radius, held_ids, len(pts), by_frame, sph, frame_of
+        )
 
     def _pair_rates(self, sph: np.ndarray, sfr: np.ndarray, shape_of: np.ndarray) -> np.ndarray:
         """:attr:`pair_rates`: a shape's own motion bound against the static bodies; for

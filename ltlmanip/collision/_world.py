@@ -33,7 +33,7 @@ from ltlmanip.world import Parked, WorldState
 
 if TYPE_CHECKING:
     from ltlmanip.collision._checker import StateChecker
-    from ltlmanip.collision._fast import SphereChecker
+    from ltlmanip.collision._fast import SphereChecker, _SphereSet
     from ltlmanip.collision._pair import RobotPairChecker
 
 Held = tuple[str, str | None]
@@ -117,7 +117,7 @@ class CollisionWorld:
         self.motion_rates: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         """(held object, grasp) -> the fast checkers' motion bounds (see
         :class:`~ltlmanip.collision._fast.SphereChecker`), shared by every world state."""
-        self.sphere_sets: dict[tuple, tuple] = {}
+        self.sphere_sets: dict[tuple, _SphereSet] = {}
         """(held object, grasp) -> the fast checkers' fitted spheres of the robot and the
         held object, grouped by moving frame (the same for every world state)."""
         for p in parked:
