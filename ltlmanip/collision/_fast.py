@@ -471,11 +471,3 @@ class SphereChecker(StateChecker):
         ok = self._sph_ok[s][:, :, None]
         near = np.any(ok & ((d * d).sum(axis=-1) <= reach**2), axis=(1, 2))
         return i[near], k[near]
-
-
-def _unique_rows(cols: list, m: int) -> dict[int, list]:
-    """Candidate index columns (sample first) without repeats, grouped by sample."""
-    if not cols or len(cols[0]) == 0:
-        return {}
-    stacked = np.unique(np.stack(cols, axis=1), axis=0)
-    return _by_row(tuple(stacked.T), m)
