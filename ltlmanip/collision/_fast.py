@@ -157,7 +157,15 @@ class SphereChecker(StateChecker):
         n_fit = len(sph_radius)
         sph = np.ascontiguousarray(np.c_[pts[:n_fit], sph_radius])
         return _SphereSet(
-            ok, table, shape_of, sph_radius, held_ids, len(pts), by_frame, sph, frame_of
+            ok=ok,
+            table=table,
+            shape_of=shape_of,
+            radius=sph_radius,
+            held_ids=held_ids,
+            n_points=len(pts),
+            by_frame=by_frame,
+            sph=sph,
+            frame_of=frame_of,
         )
 
     def _pair_rates(self, sph: np.ndarray, sfr: np.ndarray, shape_of: np.ndarray) -> np.ndarray:
