@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from heapq import heappop, heappush
 from time import perf_counter
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._budget import (
@@ -40,13 +40,15 @@ from ltlmanip.planning._budget import (
     problem_size,
 )
 from ltlmanip.planning._expand import Successors, product_step
-from ltlmanip.planning._heuristic import ProductHeuristic
 from ltlmanip.planning._moves import ProductBound
 from ltlmanip.planning._objects import ObjectModel
 from ltlmanip.planning._product import Q_BITS, Q_MASK, Product, SteppableDfa
 from ltlmanip.planning._residual import ResidualBound
 from ltlmanip.planning._result import SearchResult, search_result
 from ltlmanip.planning._weights import Weights
+
+if TYPE_CHECKING:
+    from ltlmanip.planning._heuristic import ProductHeuristic
 
 WASTAR_WEIGHT = 2.0
 """Default heuristic weight of ``wastar``: guides cost at most 2x the minimum."""
@@ -107,7 +109,9 @@ class SharedSearch:
         """The relaxed product, when chosen, else None."""
         if use_objects(abstraction, choice):
             self.objects = per_object_bound(abstraction, dfa)
-        else:
+        else:  # here, not at the top: it needs numpy, the per-object bound does not
+            from ltlmanip.planning._heuristic import ProductHeuristic
+
             self.heuristic = ProductHeuristic(abstraction, dfa, limits)
         self.successors: dict[int, Successors] = {}
         """Expanded abstraction node -> its successors."""

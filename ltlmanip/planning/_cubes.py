@@ -12,11 +12,9 @@ the largest thing any cube on the path asks (:func:`bottleneck`).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Protocol
-
-import numpy as np
 
 from ltlmanip.abstraction import SearchGraph
 
@@ -153,31 +151,91 @@ class CubeNeeds:
         return index, edges
 
 
+Row = tuple
+"""One object's values of one quantity, per position (floats, or bools for a yes/no one)."""
+Asks = Mapping[int, Sequence[Row]]
+"""What one edge asks: object -> one row per quantity (an object left out asks the least)."""
+
+
 def bottleneck(
     rows: int,
     accepting: Sequence[int],
     edges: Sequence[CubeEdge],
-    asks: Sequence[tuple],
-    shapes: Sequence[tuple[int, ...]],
-) -> list[np.ndarray]:
-    """Per row (DFA state) and quantity: the least, over paths to an accepting row, of the
-    largest value any edge on the path asks (elementwise; inf where no path exists).
+    asks: Sequence[Asks],
+    bounds: Sequence[tuple[Row, Row]],
+    m: int,
+) -> list[list[list[Row]]]:
+    """Per quantity, row (DFA state) and object: the least, over paths to an accepting row,
+    of the largest value any edge on the path asks (elementwise; the top row where no path
+    exists).
 
-    ``asks[e]`` holds one array per quantity for edge ``edges[e]``, of the quantity's shape
-    in ``shapes``. A bottleneck Bellman-Ford: at most one pass per row.
+    ``asks[e]`` holds, for each object edge ``edges[e]`` names, one row per quantity;
+    ``bounds[k]`` is quantity k's (least, top) row: what an object left out asks, and the
+    value of no path. A bottleneck Bellman-Ford, edges nearest acceptance first. Rows are
+    tuples shared wherever they are equal, so the elementwise max and min run only where
+    two paths ask different things of an object (plain Python: no numpy on this path).
     """
-    out = [np.full((rows, *shape), INF) for shape in shapes]
+    out = [[[top] * m for _ in range(rows)] for _, top in bounds]
     for row in accepting:
-        for arr in out:
-            arr[row] = 0.0
+        for k, (least, _) in enumerate(bounds):
+            out[k][row] = [least] * m
+    ops = _RowOps(bounds)
+    order = list(zip(edges, asks, strict=True))[::-1]
     for _ in range(rows):
         changed = False
-        for (src, dst, _), ask in zip(edges, asks, strict=True):
-            through = [np.maximum(a, arr[dst]) for a, arr in zip(ask, out, strict=True)]
-            if any((t < arr[src]).any() for t, arr in zip(through, out, strict=True)):
-                for t, arr in zip(through, out, strict=True):
-                    np.minimum(arr[src], t, out=arr[src])
-                changed = True
+        for (src, dst, _), ask in order:
+            for k, values in enumerate(out):
+                have, there = values[src], values[dst]
+                for i in range(m):
+                    through = there[i]
+                    asked = ask.get(i)
+                    if asked is not None:
+                        through = ops.maximum(k, asked[k], through)
+                    now = have[i]
+                    if now is through:
+                        continue
+                    new = ops.minimum(k, now, through)
+                    if new is not now:
+                        have[i] = new
+                        changed = True
         if not changed:
             break
     return out
+
+
+class _RowOps:
+    """Elementwise max and min of rows, memoised, keeping a result identical to an argument
+    it equals (so :func:`bottleneck` sees "unchanged" by identity)."""
+
+    def __init__(self, bounds: Sequence[tuple[Row, Row]]):
+        self.bounds = bounds
+        self._memo: dict[tuple[int, int, int, int], tuple[Row, Row, Row]] = {}
+        """(quantity, op, id a, id b) -> (a, b, result): a and b kept alive for their ids."""
+
+    def maximum(self, k: int, a: Row, b: Row) -> Row:
+        least, top = self.bounds[k]
+        if a is least or b is top or a is b:
+            return b
+        if b is least or a is top:
+            return a
+        return self._apply(k, 0, a, b, max)
+
+    def minimum(self, k: int, a: Row, b: Row) -> Row:
+        least, top = self.bounds[k]
+        if a is top or b is least or a is b:
+            return b
+        if b is top or a is least:
+            return a
+        return self._apply(k, 1, a, b, min)
+
+    def _apply(self, k: int, op: int, a: Row, b: Row, f) -> Row:
+        key = (k, op, id(a), id(b))
+        found = self._memo.get(key)
+        if found is None:
+            out = tuple(map(f, a, b))
+            if out == a:
+                out = a
+            elif out == b:
+                out = b
+            found = self._memo[key] = (a, b, out)
+        return found[2]

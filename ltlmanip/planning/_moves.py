@@ -18,8 +18,6 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Protocol
 
-import numpy as np
-
 from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
 
 INF = math.inf
@@ -49,7 +47,13 @@ class ProductBound(Protocol):
 
 
 class MoveCosts:
-    """All-pairs move distances of one abstraction under the lowest weights seen."""
+    """All-pairs move distances of one abstraction under the lowest weights seen.
+
+    Plain lists, no numpy (a task-only run imports none): the distances start as one
+    breadth-first search per graph node (every move costs 1), and a lowered move cost
+    (:meth:`sync`) updates them in place, one O(size^2) pass per lowered move: a
+    decrease-only change keeps all-pairs distances exact through the new edge alone.
+    """
 
     def __init__(self, abstraction: Abstraction):
         self.abstraction = abstraction
@@ -60,22 +64,21 @@ class MoveCosts:
         """Locations (graph nodes ``0 .. n_loc - 1``; the areas follow)."""
         self.size = size = len(lay.node_names)
         """Graph nodes (locations and areas)."""
-        self._cost = np.full((size, size), INF)
-        """Lowest weight seen of a move between two graph nodes (1, or an override below)."""
-        np.fill_diagonal(self._cost, 0.0)
         if abstraction.moves is Moves.GRAPH:
-            for a, nbs in enumerate(lay.neighbours):
-                self._cost[a, list(nbs)] = 1.0
+            succ = [sorted(set(nbs) - {a}) for a, nbs in enumerate(lay.neighbours)]
         else:  # any location (or the start area) to any other location
-            self._cost[:, :n] = 1.0
-            np.fill_diagonal(self._cost, 0.0)
+            succ = [[b for b in range(n) if b != a] for a in range(size)]
+        self._cost: dict[tuple[int, int], float] = {
+            (a, b): 1.0 for a, nbs in enumerate(succ) for b in nbs
+        }
+        """Lowest weight seen of each move between two graph nodes (1, or an override below)."""
         self._seen: dict[tuple[int, int], float] = {}
         self._carry: dict[frozenset[int], list[float]] = {}
-        self.d: list[list[float]] = []
+        self.d: list[list[float]] = [_unit_distances(succ, a) for a in range(size)]
         """``d[a][b]``: cheapest moves from graph node a to b under the current weights."""
         self.step = INF
         """Least cost between two distinct locations: the least approach to another object."""
-        self._distances()
+        self._least_step()
 
     def sync(self, overrides: Mapping[tuple[int, int], float]) -> bool:
         """Lower move costs to the overrides below them (a solved segment's 0); returns
@@ -90,22 +93,30 @@ class MoveCosts:
             if a.ee == b.ee or a.objects != b.objects:  # not a move
                 continue
             i, j = self._node[a.ee], self._node[b.ee]
-            if w < self._cost[i, j]:
+            if w < self._cost.get((i, j), INF):
                 self._cost[i, j] = w
-                lowered = True
+                lowered = self._lower(i, j, w) or lowered
         if lowered:
-            self._distances()
+            self._least_step()
             self._carry.clear()
         return lowered
 
-    def _distances(self) -> None:
-        d = self._cost.copy()
-        for k in range(len(d)):  # Floyd-Warshall, one numpy row operation per node
-            np.minimum(d, d[:, k, None] + d[None, k, :], out=d)
-        self.d = d.tolist()
-        n = self.n_loc
-        off = d[:n, :n] + np.diag(np.full(n, INF))
-        self.step = float(off.min()) if n > 1 else INF
+    def _lower(self, i: int, j: int, w: float) -> bool:
+        """Distances after move i -> j got cost ``w`` (a path that gets cheaper uses it);
+        whether any changed."""
+        d = self.d
+        after = d[j]
+        changed = False
+        for a, row in enumerate(d):
+            via = row[i] + w
+            if via < row[j]:
+                d[a] = [x if x <= via + y else via + y for x, y in zip(row, after, strict=True)]
+                changed = True
+        return changed
+
+    def _least_step(self) -> None:
+        n, d = self.n_loc, self.d
+        self.step = min((d[a][b] for a in range(n) for b in range(n) if a != b), default=INF)
 
     def carry(self, spots: frozenset[int]) -> list[float]:
         """Per graph node: the cheapest moves from there to one of the locations ``spots``."""
@@ -153,3 +164,21 @@ def object_bound(moves: MoveCosts, node: int, rows: Rows) -> float:
     if held:  # place first, then reach each waiting object from another location
         return carry + waiting * step
     return carry + (waiting - 1) * step + min(step, near)
+
+
+def _unit_distances(succ: Sequence[Sequence[int]], source: int) -> list[float]:
+    """Moves from ``source`` to every graph node when each move costs 1 (breadth first)."""
+    dist = [INF] * len(succ)
+    dist[source] = 0.0
+    frontier = [source]
+    level = 0.0
+    while frontier:
+        level += 1.0
+        nxt = []
+        for a in frontier:
+            for b in succ[a]:
+                if dist[b] == INF:
+                    dist[b] = level
+                    nxt.append(b)
+        frontier = nxt
+    return dist

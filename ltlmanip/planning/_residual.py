@@ -36,8 +36,6 @@ import math
 from collections.abc import Mapping
 from typing import Protocol
 
-import numpy as np
-
 from ltlmanip import ltl
 from ltlmanip.abstraction import Abstraction
 from ltlmanip.planning._cubes import NeedTable
@@ -46,9 +44,10 @@ from ltlmanip.planning._moves import MoveCosts, Rows, object_bound
 
 INF = math.inf
 
-Ask = tuple[np.ndarray, np.ndarray, frozenset[int] | None]
-"""What a formula asks of one object: carry per position, must-leave 0/1 per location, and
-a set of locations it must rest at on some later letter (None: no such set known)."""
+Ask = tuple[tuple[float, ...], tuple[bool, ...], frozenset[int] | None]
+"""What a formula asks of one object: carry per position, whether it must leave each
+location, and a set of locations it must rest at on some later letter (None: no such set
+known)."""
 Asks = dict[int, Ask] | None
 """Object index -> its :data:`Ask` (objects a formula does not constrain are left out);
 None: no world sequence satisfies it."""
@@ -81,7 +80,10 @@ class ResidualBound:
         self._needs = NeedTable(abstraction)
         self._m = len(abstraction.layout.object_names)
         n_loc = self.moves.n_loc
-        self._nothing = ([0.0] * (n_loc + self.moves.size), [False] * n_loc)
+        self._nothing: tuple[tuple[float, ...], tuple[bool, ...]] = (
+            (0.0,) * (n_loc + self.moves.size),
+            (False,) * n_loc,
+        )
         """The rows of an object a residual does not name (shared)."""
         self._parts: dict[int, tuple[ltl.Formula, Part]] = {}
         """id of a subformula -> (the subformula, kept alive so its id stays its own; its part)."""
@@ -132,10 +134,11 @@ class ResidualBound:
         asks = self.asks(self.dfa.residual(state))
         if asks is None:
             return None
-        carries, waits = [self._nothing[0]] * self._m, [self._nothing[1]] * self._m
+        carries: list[tuple[float, ...]] = [self._nothing[0]] * self._m
+        waits: list[tuple[bool, ...]] = [self._nothing[1]] * self._m
         musts: list[frozenset[int] | None] = [None] * self._m
         for i, (carry, leave, must) in asks.items():
-            carries[i], waits[i], musts[i] = carry.tolist(), (leave >= 1.0).tolist(), must
+            carries[i], waits[i], musts[i] = carry, leave, must
         return (carries, waits), musts
 
     def asks(self, formula: ltl.Formula) -> Asks:
@@ -199,12 +202,12 @@ class ResidualBound:
             n_loc = self.moves.n_loc
             found = {}
             for need in needs:
-                carry = np.zeros(n_loc + self.moves.size)
-                if not need.held_ok:
+                if need.held_ok:
+                    carry: tuple[float, ...] = (0.0,) * (n_loc + self.moves.size)
+                else:
                     to = self.moves.carry(need.spots)
-                    carry[:n_loc] = to[:n_loc]
-                    carry[n_loc:] = to
-                leave = np.array([0.0 if loc in need.spots else 1.0 for loc in range(n_loc)])
+                    carry = (*to[:n_loc], *to)
+                leave = tuple(loc not in need.spots for loc in range(n_loc))
                 found[need.obj] = (carry, leave, None if need.held_ok else need.spots)
         self._cubes[key] = found
         return found
@@ -222,7 +225,7 @@ def _meet(a: Asks, b: Asks) -> Asks:
             c, w, m = out[i]
             if m is None or (must is not None and len(must) < len(m)):
                 m = must
-            out[i] = (np.maximum(c, carry), np.maximum(w, leave), m)
+            out[i] = (_larger(c, carry), _larger(w, leave), m)
         else:
             out[i] = (carry, leave, must)
     return out
@@ -239,8 +242,18 @@ def _join(a: Asks, b: Asks) -> Asks:
     for i in a.keys() & b.keys():
         (ca, la, ma), (cb, lb, mb) = a[i], b[i]
         must = None if ma is None or mb is None else ma | mb
-        out[i] = (np.minimum(ca, cb), np.minimum(la, lb), must)
+        out[i] = (_smaller(ca, cb), _smaller(la, lb), must)
     return out
+
+
+def _larger(a: tuple, b: tuple) -> tuple:
+    """Elementwise max of two rows (one of them when they are the same row)."""
+    return a if a is b else tuple(map(max, a, b))
+
+
+def _smaller(a: tuple, b: tuple) -> tuple:
+    """Elementwise min of two rows (one of them when they are the same row)."""
+    return a if a is b else tuple(map(min, a, b))
 
 
 def _placeable(spots: list[frozenset[int]]) -> bool:

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ltlmanip.errors import SceneError, did_you_mean, list_names
 from ltlmanip.geometry import Pose, pose_from_matrix, quat_from_rpy
+
+if TYPE_CHECKING:
+    import numpy as np
 
 _MISSING = object()
 
@@ -169,6 +171,8 @@ class Table:
         )
         if not shaped:
             raise self.error(name, f"must be 4 rows of 4 numbers (a 4x4 matrix), got {_kind(rows)}")
+        import numpy as np  # here: most scenes give poses as xyz and rpy
+
         m = np.array(
             [
                 [self._finite(f"{name}[{i}][{j}]", v) for j, v in enumerate(r)]
@@ -218,6 +222,8 @@ RIGID_TOLERANCE = 1e-6
 
 def _not_rigid(m: np.ndarray) -> str:
     """Why the 4x4 ``m`` is not a rigid transform, or "" if it is one."""
+    import numpy as np
+
     if np.abs(m[3] - [0.0, 0.0, 0.0, 1.0]).max() > RIGID_TOLERANCE:
         return f"the last row is {m[3].tolist()}, not [0, 0, 0, 1]"
     R = m[:3, :3]
