@@ -199,24 +199,30 @@ def _unpack(F, N):
 
 
 @_inner
-def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L):
-    """Bounding-sphere bound of every checked pair, times its weight, into ``L`` (-inf:
-    within reach, the fitted spheres must decide; nan: not checked), in the order
-    shape-body, self pair, held-body, held-arm; returns the index of the smallest finite
-    one (-1: none)."""
+def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L, M):
+    """The pairs' bounding-sphere tests. Shape-body pairs: the squared distance of the
+    shape's bounding centre to the body's box into ``L`` (inf: not checked), and per shape
+    into ``M`` the least of them and the least beyond reach (no square root: a shape's
+    bound is monotone in it). The other pairs (self, held-body, held-arm, in that order):
+    their bound times its weight into ``L`` (-inf: within reach, the fitted spheres must
+    decide; nan: not checked)."""
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
-    at, arg, low_min = 0, -1, np.inf
+    at = 0
     for k in range(n_shapes):  # branch-free over the bodies' boxes (box: rows lo, hi)
         R = shp[k, 3] + margin
+        R2 = R * R
         x, y, z = C[k, 0], C[k, 1], C[k, 2]
+        least, beyond = np.inf, np.inf
         for b in range(n_bodies):
             o0 = max(max(box[0, b] - x, x - box[3, b]), 0.0)
             o1 = max(max(box[1, b] - y, y - box[4, b]), 0.0)
             o2 = max(max(box[2, b] - z, z - box[5, b]), 0.0)
             d2 = o0 * o0 + o1 * o1 + o2 * o2
-            v = (math.sqrt(d2) - R) * w[k]
-            v = v if d2 > R * R else -np.inf
-            L[at + b] = v if env_ok[k, b] != 0 else np.nan
+            d2 = d2 if env_ok[k, b] != 0 else np.inf
+            L[at + b] = d2
+            least = min(least, d2)
+            beyond = min(beyond, d2 if d2 > R2 else np.inf)
+        M[k, 0], M[k, 1] = least, beyond
         at += n_bodies
     for p in range(pairs.shape[0]):
         a, c = pairs[p, 0], pairs[p, 1]
@@ -244,10 +250,7 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
             d2 = e0 * e0 + e1 * e1 + e2 * e2
             L[at] = (math.sqrt(d2) - R) * wa if d2 > R * R else -np.inf
             at += 1
-    for i in range(at):
-        if L[i] < low_min and L[i] > -np.inf:
-            low_min, arg = L[i], i
-    return arg
+    return at
 
 
 @_inner
@@ -285,25 +288,56 @@ def _pair_fit(T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w,
 
 
 @_inner
-def _slack_at(T, X, C, L, done, geo, margin, w):
+def _slack_at(T, X, C, L, M, done, geo, margin, w):
     """Slack of the configuration whose frames are ``T`` (see the module); ``X``, ``C``,
-    ``L`` and ``done`` are scratch for the sphere centres, the bounding centres (the last
-    row: the held origin), the pairs' bounds and which pieces' spheres are placed (only
-    those of the pairs whose bound needs them); ``geo`` is :func:`_unpack`'s, ``w`` the
-    weights (see :func:`batch_slack`)."""
+    ``L``, ``M`` and ``done`` are scratch for the sphere centres, the bounding centres (the
+    last row: the held origin), the pairs' tests (:func:`_pair_lows`) and which pieces'
+    spheres are placed (only those of the pairs whose bound needs them); ``geo`` is
+    :func:`_unpack`'s, ``w`` the weights (see :func:`batch_slack`).
+
+    Every pair within reach of its bounding spheres is refined by its fitted spheres
+    first; then the pair of least bounding bound, then every other pair whose bounding
+    bound is below the slack so far. The slack is the least, over the pairs, of the larger
+    of the two bounds (whatever the order: a pair not refined has a bounding bound no
+    lower than the slack)."""
     sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     done[:] = False
-    n_shapes = shp.shape[0]
+    n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     for k in range(n_shapes):
         _place(T, shi[k, 0], shp, k, C, k)
     if hinfo[2] > hinfo[1]:
         _place_origin(T, hinfo, hloc, C, n_shapes)
-    arg = _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L)
-    n_pairs = n_shapes * bod.shape[0] + pairs.shape[0]
-    if hinfo[2] > hinfo[1]:
-        n_pairs += bod.shape[0] + arm.shape[0]
+    n_pairs = _pair_lows(
+        C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margin, w, L, M
+    )
+    n_env = n_shapes * n_bodies
     best = np.inf  # the state's slack so far
-    for i in range(n_pairs):  # pairs within reach of their bounding spheres first
+    for k in range(n_shapes):  # pairs within reach of their bounding spheres first
+        R = shp[k, 3] + margin
+        if M[k, 0] <= R * R:
+            for b in range(n_bodies):
+                if L[k * n_bodies + b] <= R * R:
+                    fit = _pair_fit(
+                        T,
+                        X,
+                        done,
+                        sph,
+                        sfr,
+                        shp,
+                        shi,
+                        pairs,
+                        arm,
+                        bod,
+                        hinfo,
+                        margin,
+                        w,
+                        k * n_bodies + b,
+                        best,
+                    )
+                    if fit == NOT_CLEARED:
+                        return NOT_CLEARED
+                    best = min(best, max(fit, 0.0))
+    for i in range(n_env, n_pairs):
         if L[i] == -np.inf:
             fit = _pair_fit(
                 T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
@@ -311,12 +345,53 @@ def _slack_at(T, X, C, L, done, geo, margin, w):
             if fit == NOT_CLEARED:
                 return NOT_CLEARED
             best = min(best, max(fit, 0.0))
-    if arg >= 0 and L[arg] < best:  # the likely closest pair, then the others that may be
+    arg, low = -1, np.inf  # the pair of least bounding bound beyond reach
+    for k in range(n_shapes):
+        if M[k, 1] < np.inf:
+            v = (math.sqrt(M[k, 1]) - (shp[k, 3] + margin)) * w[k]
+            if v < low:
+                low, arg = v, k
+    if arg >= 0:
+        for b in range(n_bodies):
+            if L[arg * n_bodies + b] == M[arg, 1]:
+                arg = arg * n_bodies + b
+                break
+    for i in range(n_env, n_pairs):
+        if L[i] < low and L[i] > -np.inf:
+            low, arg = L[i], i
+    if arg >= 0 and low < best:
         fit = _pair_fit(
             T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, arg, best
         )
-        best = min(best, max(L[arg], fit, 0.0))
-        for i in range(n_pairs):
+        best = min(best, max(low, fit, 0.0))
+        for k in range(n_shapes):
+            R = shp[k, 3] + margin
+            if M[k, 1] < np.inf and (math.sqrt(M[k, 1]) - R) * w[k] < best:
+                for b in range(n_bodies):
+                    i = k * n_bodies + b
+                    d2 = L[i]
+                    if d2 > R * R and d2 < np.inf and i != arg:
+                        v = (math.sqrt(d2) - R) * w[k]
+                        if v < best:
+                            fit = _pair_fit(
+                                T,
+                                X,
+                                done,
+                                sph,
+                                sfr,
+                                shp,
+                                shi,
+                                pairs,
+                                arm,
+                                bod,
+                                hinfo,
+                                margin,
+                                w,
+                                i,
+                                best,
+                            )
+                            best = min(best, max(v, fit, 0.0))
+        for i in range(n_env, n_pairs):
             if L[i] < best and i != arg:  # false for nan
                 fit = _pair_fit(
                     T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
@@ -335,12 +410,13 @@ def batch_slack(Q, meta, coef, A, F, N, margin, w):
     X = np.empty((N[0], 3))
     C = np.empty((N[1] + 1, 3))
     L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
+    M = np.empty((N[1], 2))
     done = np.zeros(N[1] + 1, dtype=np.bool_)
     geo = _unpack(F, N)
     out = np.empty(Q.shape[0])
     for i in range(Q.shape[0]):
         _fk_into(Q[i], meta, coef, A, T)
-        out[i] = _slack_at(T, X, C, L, done, geo, margin, w)
+        out[i] = _slack_at(T, X, C, L, M, done, geo, margin, w)
     return out
 
 
@@ -379,6 +455,7 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
     X = np.empty((N[0], 3))  # bounding centres (and the held origin), the pairs' bounds
     C = np.empty((N[1] + 1, 3))
     L = np.empty(N[1] * N[4] + N[2] + N[4] + N[3])
+    M = np.empty((N[1], 2))
     placed = np.zeros(N[1] + 1, dtype=np.bool_)  # which pieces' spheres are placed
     geo = _unpack(F, N)
     q = np.empty(nj)
@@ -396,7 +473,7 @@ def walk_edge(q0, q1, step, first, lims, rates, meta, coef, A, F, N, margin):
         for j in range(nj):
             q[j] = q0[j] + t * (q1[j] - q0[j])
         _fk_into(q, meta, coef, A, T)
-        s = _slack_at(T, X, C, L, placed, geo, margin, w)
+        s = _slack_at(T, X, C, L, M, placed, geo, margin, w)
         probes += 1
         if s < 0.0:
             if not done[p]:
