@@ -262,8 +262,9 @@ class SphereChecker(StateChecker):
             return self.all_valid(interpolate(q0, q1, step)[first:])
         if len(left) == 0:
             return True
-        t = np.linspace(0.0, 1.0, n + 1)[left][:, None]
-        return self.all_valid(q0 + t * (q1 - q0), cleared=False)
+        t = left * (1.0 / n)  # numpy's linspace(0, 1, n + 1)[left], as the kernel steps
+        t[left == n] = 1.0
+        return self.all_valid(q0 + t[:, None] * (q1 - q0), cleared=False)
 
     def edge_walk(self, q0, q1, step: float, first: int = 0) -> tuple[np.ndarray, int]:
         """Samples ``first..n`` of the edge (``n`` steps of at most ``step`` per joint, as
