@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import pytest
+from _rearrangement import eventually_spec, final_spec, ordered_spec, rearrangement_scene
 from click.testing import CliRunner
 
 from ltlmanip.cli._plan import task_only_plan
@@ -16,6 +19,7 @@ from ltlmanip.errors import EXIT_BAD_INPUT, EXIT_NO_PLAN
 ROOT = Path(__file__).resolve().parent.parent
 SERVING = str(ROOT / "scenes" / "serving.toml")
 PHI4 = str(ROOT / "specs" / "serving_phi4.ltl")
+SPEC_FORMS = {"final": final_spec, "each": eventually_spec, "order": ordered_spec}
 
 
 def test_prints_numbered_actions_of_a_checked_guide():
@@ -87,3 +91,29 @@ def test_two_arm_searches_and_robots_are_checked_with_a_clear_error():
     one = runner.invoke(cli, ["plan", TWO_ARMS, TWO_ARMS_SPEC, "--task-only", "--robots", "left"])
     # the left arm alone reaches no right-hand bin: nothing it can do satisfies the spec
     assert one.exit_code in (0, EXIT_NO_PLAN), one.output
+
+
+@pytest.mark.parametrize("form", ["final", "each", "order"])
+def test_a_greedy_task_only_plan_and_its_export_import_no_numpy(tmp_path, form):
+    """Start-up is most of a small task's process (docs/benchmarks.md, issue 20's k = 4 rows):
+    the satisficing search, ``check`` and ``export-pddl`` run in plain Python."""
+    scene, spec = tmp_path / "rearrange.toml", tmp_path / "spec.ltl"
+    scene.write_text(rearrangement_scene(4, [1, 2, 3, 0]), encoding="utf-8")
+    spec.write_text(SPEC_FORMS[form](4) + "\n", encoding="utf-8")
+    runs = [
+        ["plan", str(scene), str(spec), "--task-only", "--search", "gbfs"],
+        ["check", str(scene), str(spec)],
+        ["export-pddl", str(scene), str(spec), "-o", str(tmp_path / "pddl"), "--force"],
+    ]
+    for argv in runs:
+        code = (
+            "import json, sys\n"
+            "from ltlmanip.cli.main import _run\n"
+            f"sys.argv = ['ltlmanip', *{argv!r}]\n"
+            "code = _run()\n"
+            "print(json.dumps([code, 'numpy' in sys.modules]), file=sys.stderr)\n"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path
+        )
+        assert json.loads(out.stderr.strip().splitlines()[-1]) == [0, False], argv
