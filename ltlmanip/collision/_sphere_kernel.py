@@ -254,11 +254,13 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
 
 
 @_inner
-def _pair_fit(T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, cap):
+def _pair_fit(T, X, done, geo, margin, w, i, cap):
     """The fitted spheres' bound of pair ``i`` (in :func:`_pair_lows`' order) times its
     weight, or a value of at least ``cap`` when it is no lower; ``NOT_CLEARED`` if
     spheres are within reach. The pieces' spheres are placed (frames ``T``) the first
-    time a pair needs them (``done``, as in :func:`_candidates_at`)."""
+    time a pair needs them (``done``, as in :func:`_candidates_at`); ``geo`` is
+    :func:`_unpack`'s."""
+    sph, sfr, shp, shi, pairs, arm, bod, _, _, _, hinfo, _ = geo
     n_shapes, n_bodies, P = shp.shape[0], bod.shape[0], pairs.shape[0]
     if i < n_shapes * n_bodies:
         k, b = i // n_bodies, i % n_bodies
@@ -300,7 +302,7 @@ def _slack_at(T, X, C, L, M, done, geo, margin, w):
     bound is below the slack so far. The slack is the least, over the pairs, of the larger
     of the two bounds (whatever the order: a pair not refined has a bounding bound no
     lower than the slack)."""
-    sph, sfr, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
+    _, _, shp, shi, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc = geo
     done[:] = False
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     for k in range(n_shapes):
@@ -317,31 +319,13 @@ def _slack_at(T, X, C, L, M, done, geo, margin, w):
         if M[k, 0] <= R * R:
             for b in range(n_bodies):
                 if L[k * n_bodies + b] <= R * R:
-                    fit = _pair_fit(
-                        T,
-                        X,
-                        done,
-                        sph,
-                        sfr,
-                        shp,
-                        shi,
-                        pairs,
-                        arm,
-                        bod,
-                        hinfo,
-                        margin,
-                        w,
-                        k * n_bodies + b,
-                        best,
-                    )
+                    fit = _pair_fit(T, X, done, geo, margin, w, k * n_bodies + b, best)
                     if fit == NOT_CLEARED:
                         return NOT_CLEARED
                     best = min(best, max(fit, 0.0))
     for i in range(n_env, n_pairs):
         if L[i] == -np.inf:
-            fit = _pair_fit(
-                T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
-            )
+            fit = _pair_fit(T, X, done, geo, margin, w, i, best)
             if fit == NOT_CLEARED:
                 return NOT_CLEARED
             best = min(best, max(fit, 0.0))
@@ -360,9 +344,7 @@ def _slack_at(T, X, C, L, M, done, geo, margin, w):
         if L[i] < low and L[i] > -np.inf:
             low, arg = L[i], i
     if arg >= 0 and low < best:
-        fit = _pair_fit(
-            T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, arg, best
-        )
+        fit = _pair_fit(T, X, done, geo, margin, w, arg, best)
         best = min(best, max(low, fit, 0.0))
         for k in range(n_shapes):
             R = shp[k, 3] + margin
@@ -373,29 +355,11 @@ def _slack_at(T, X, C, L, M, done, geo, margin, w):
                     if d2 > R * R and d2 < np.inf and i != arg:
                         v = (math.sqrt(d2) - R) * w[k]
                         if v < best:
-                            fit = _pair_fit(
-                                T,
-                                X,
-                                done,
-                                sph,
-                                sfr,
-                                shp,
-                                shi,
-                                pairs,
-                                arm,
-                                bod,
-                                hinfo,
-                                margin,
-                                w,
-                                i,
-                                best,
-                            )
+                            fit = _pair_fit(T, X, done, geo, margin, w, i, best)
                             best = min(best, max(v, fit, 0.0))
         for i in range(n_env, n_pairs):
             if L[i] < best and i != arg:  # false for nan
-                fit = _pair_fit(
-                    T, X, done, sph, sfr, shp, shi, pairs, arm, bod, hinfo, margin, w, i, best
-                )
+                fit = _pair_fit(T, X, done, geo, margin, w, i, best)
                 best = min(best, max(L[i], fit, 0.0))
     return best
 
