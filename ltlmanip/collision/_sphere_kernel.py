@@ -205,7 +205,7 @@ def _pair_lows(C, shp, pairs, arm, bod, box, env_ok, held_ok, hinfo, hloc, margi
     into ``M`` the least of them and the least beyond reach (no square root: a shape's
     bound is monotone in it). The other pairs (self, held-body, held-arm, in that order):
     their bound times its weight into ``L`` (-inf: within reach, the fitted spheres must
-    decide; nan: not checked)."""
+    decide; nan: not checked). Returns the number of pairs (entries of ``L`` written)."""
     n_shapes, n_bodies = shp.shape[0], bod.shape[0]
     at = 0
     for k in range(n_shapes):  # branch-free over the bodies' boxes (box: rows lo, hi)
