@@ -214,21 +214,20 @@ class _RowOps:
 
     def maximum(self, k: int, a: Row, b: Row) -> Row:
         least, top = self.bounds[k]
-        if a is least or b is top or a is b:
-            return b
-        if b is least or a is top:
-            return a
-        return self._apply(k, 0, a, b, max)
+        return self._apply(k, 0, a, b, max, least, top)
 
     def minimum(self, k: int, a: Row, b: Row) -> Row:
         least, top = self.bounds[k]
-        if a is top or b is least or a is b:
-            return b
-        if b is top or a is least:
-            return a
-        return self._apply(k, 1, a, b, min)
+        return self._apply(k, 1, a, b, min, top, least)
 
-    def _apply(self, k: int, op: int, a: Row, b: Row, f) -> Row:
+    def _apply(self, k: int, op: int, a: Row, b: Row, f, unit: Row, zero: Row) -> Row:
+        """``f`` elementwise over ``a`` and ``b``; ``unit`` is the row ``f`` leaves the
+        other unchanged for, ``zero`` the row it always gives (the least and the top row
+        for max, the other way round for min)."""
+        if a is unit or b is zero or a is b:
+            return b
+        if b is unit or a is zero:
+            return a
         key = (k, op, id(a), id(b))
         found = self._memo.get(key)
         if found is None:

@@ -110,11 +110,11 @@ def dense(p: Points, step: float = DENSE_STEP, *, per_interval: int = 1) -> Poin
     if len(p) < 2:
         return p
     C, h = _coefficients(p)
-    interval, tau, samples = _grid(p, C, step, per_interval)
-    s = _points(p, C, h, interval, tau, samples)
+    interval, tau, q = _grid(p, C, step, per_interval)
+    s = _points(p, C, h, interval, tau, q[:-1])
     return Points(
         np.append(s.t, p.t[-1]),
-        np.vstack([samples, p.q[-1:]]),
+        q,
         np.vstack([s.v, p.v[-1:]]),
         np.vstack([s.a, p.a[-1:]]),
     )
@@ -127,16 +127,16 @@ def dense_path(p: Points, step: float = DENSE_STEP) -> tuple[np.ndarray, np.ndar
     if len(p) < 2:
         return p.t, p.q
     C, h = _coefficients(p)
-    interval, tau, samples = _grid(p, C, step, 1)
-    t = p.t[interval] + tau * h[interval]
-    return np.append(t, p.t[-1]), np.vstack([samples, p.q[-1:]])
+    interval, tau, q = _grid(p, C, step, 1)
+    return np.append(p.t[interval] + tau * h[interval], p.t[-1]), q
 
 
 def _grid(
     p: Points, C: np.ndarray, step: float, per_interval: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`dense`'s samples but the last point: (interval, fraction, positions) of each,
-    the counts per interval refined until no joint moves more than ``step``."""
+    """:func:`dense`'s samples: the interval and fraction of each but the last point, and
+    the positions of all (the last point's included), the counts per interval refined
+    until no joint moves more than ``step``."""
     span = np.max(np.abs(np.diff(p.q, axis=0)), axis=1)
     counts = np.maximum(per_interval, np.ceil(span / step)).astype(int)
     while True:
@@ -150,7 +150,7 @@ def _grid(
         over = np.zeros(len(counts), dtype=bool)
         np.logical_or.at(over, interval, jumps > step * (1 + 1e-9))
         if not over.any():
-            return interval, tau, samples
+            return interval, tau, q
         counts[over] = [
             max(2 * c, math.ceil(c * m / step))
             for c, m in zip(counts[over], _max_per_interval(jumps, interval)[over], strict=True)
