@@ -2,7 +2,7 @@
 
     python bench/bench_motion.py [--scenes serving shelf cabinet clutter two_tables]
         [--seeds 0 1 2 3 4] [--budget 2] [--landed /work/main] [--mplib]
-        [--planners RRTConnect] [--rates]
+        [--planners RRTConnect] [--rates] [--dump FILE]
 
 1. The queries: every motion query the synergy loop of *this* tree issues while
    planning each scene with each seed (start, goal, resting objects, held object
@@ -23,6 +23,7 @@
    code.
 
 Times are wall-clock medians per query; the machine may be shared (see ``uptime``).
+``--dump FILE`` writes the queries and every run's per-query results (times, paths).
 """
 
 from __future__ import annotations
@@ -431,6 +432,7 @@ def main() -> None:
     )
     ap.add_argument("--no-zero", action="store_true", help="skip our runs without clearance")
     ap.add_argument("--rates-only", action="store_true", help="only the check rates")
+    ap.add_argument("--dump", help="write every run's per-query results to this JSON file")
     ap.add_argument("--worker", choices=["ours", "landed", "collect"], help=argparse.SUPPRESS)
     ap.add_argument("--seed", type=int, default=0, help=argparse.SUPPRESS)
     ap.add_argument("--input", help=argparse.SUPPRESS)
@@ -455,6 +457,7 @@ def main() -> None:
         except (RuntimeError, subprocess.CalledProcessError, OSError) as err:
             print(f"# mplib not run: {err}")
     rows, rate_rows = [], []
+    dumped: dict[str, dict] = {}
     for name in args.scenes:
         path = ROOT / "scenes" / f"{name}.toml"
         queries = [q for s in args.seeds for q in collect(name, s)]
@@ -492,6 +495,7 @@ def main() -> None:
                 except (subprocess.CalledProcessError, ValueError) as err:
                     print(f"# mplib failed on {name}: {err}")
         ref = runs.get("mplib RRTConnect")
+        dumped[name] = {"queries": queries, "runs": runs}
         for label, out in runs.items():
             res = out["results"]
             times = [r["time"] for r in res]
@@ -522,6 +526,8 @@ def main() -> None:
                         got.get("free_batch_states_per_s", float("nan")),
                     )
                 )
+    if args.dump:
+        Path(args.dump).write_text(json.dumps(dumped))
     head = ("scene", "run", "queries", "solved", "dense fail", "median ms", "total s", "x mplib")
     if rows:
         print("| " + " | ".join(head) + " |")

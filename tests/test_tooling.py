@@ -111,6 +111,7 @@ LAYERS: dict[str, int] = {
     "geometry": 0,
     "_lazy": 0,  # lazy package faces (imports no ltlmanip package)
     "_numba": 0,  # the kernels' numba options (imports no ltlmanip package)
+    "_compiled": 0,  # imports a module of cached kernels (imports no ltlmanip package)
     "_output": 1,
     # 1: plain data, formulas, output files
     "ltl": 1,

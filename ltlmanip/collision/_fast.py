@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ltlmanip._compiled import import_compiled
 from ltlmanip.collision._checker import DENSE_RESOLUTION, StateChecker, _by_row, interpolate
 from ltlmanip.collision._lipschitz import (
     common_ancestor,
@@ -38,7 +39,7 @@ from ltlmanip.collision._lipschitz import (
 from ltlmanip.collision._shapes import BOX, CYLINDER
 from ltlmanip.collision._spheres import transformed
 from ltlmanip.collision._world import NO_ALLOWANCE, Allowance, CollisionWorld
-from ltlmanip.robot import frames_batch, import_compiled
+from ltlmanip.robot import frames_batch
 from ltlmanip.world import WorldState
 
 COARSE_STRIDE = 8

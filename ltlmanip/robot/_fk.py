@@ -12,14 +12,13 @@ calls run the same code, so a batch equals its rows computed one at a time.
 
 from __future__ import annotations
 
-import logging
 import types
 
 import numpy as np
 
+from ltlmanip._compiled import import_compiled
 from ltlmanip.robot._model import RobotModel
 
-log = logging.getLogger(__name__)
 _loaded: types.ModuleType | None = None
 
 
@@ -30,52 +29,12 @@ def kernels() -> types.ModuleType:
     the user's cache directory (or ``$NUMBA_CACHE_DIR``), so only a process's first run
     after an install compiles them. Where none of these is writable, numba refuses to
     import them; they are then cached in a scratch directory for this process alone
-    (compiled again by every run, with a warning). See :func:`import_compiled`.
+    (compiled again by every run, with a warning). See :func:`ltlmanip._compiled.import_compiled`.
     """
     global _loaded
     if _loaded is None:
         _loaded = import_compiled("ltlmanip.robot._kernels")
     return _loaded
-
-
-def import_compiled(name: str) -> types.ModuleType:
-    """Import the module ``name`` of numba kernels cached on disk (``cache=True``), as
-    :func:`kernels` does: where numba has nowhere to cache them, in a scratch directory
-    for this process alone (removed at exit, with a warning)."""
-    import importlib
-
-    try:
-        return importlib.import_module(name)
-    except RuntimeError as err:
-        if "no locator available" not in str(err):
-            raise
-    _cache_in_scratch(name)
-    return importlib.import_module(name)
-
-
-_scratch: list[str] = []
-
-
-def _cache_in_scratch(name: str) -> None:
-    """Point numba's cache at a scratch directory removed at exit (once per process)."""
-    import atexit
-    import shutil
-    import tempfile
-
-    import numba
-
-    if not _scratch:
-        _scratch.append(tempfile.mkdtemp(prefix="ltlmanip-numba-"))
-        atexit.register(shutil.rmtree, _scratch[0], ignore_errors=True)
-    log.warning(
-        "numba has nowhere to cache the compiled kernels of %s (neither the package's "
-        "__pycache__ nor the user cache directory is writable): compiling them for this "
-        "run alone, up to half a minute; set NUMBA_CACHE_DIR to a writable directory to "
-        "compile them once",
-        name,
-    )
-    # numba.config's settings are read from the environment at import, so mypy sees none
-    numba.config.CACHE_DIR = _scratch[0]  # type: ignore[attr-defined]
 
 
 def _config(model: RobotModel, q) -> np.ndarray:

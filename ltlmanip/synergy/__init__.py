@@ -2,17 +2,17 @@
 
 The world state and the motion backend's protocol it plans with live below it,
 in :mod:`ltlmanip.world`. A lazy face (:mod:`ltlmanip._lazy`): the statistics record
-a plan file keeps (:class:`IterationStats`) and :class:`LoopStatus` are imported with
-the package, the loops (which import the searches) at their first use.
+a plan file keeps (:class:`IterationStats`) is imported with the package, the loops
+(which import the searches) and their :class:`LoopStatus` at their first use.
 """
 
 from typing import TYPE_CHECKING
 
 from ltlmanip._lazy import lazy_face
-from ltlmanip.synergy._iterate import LoopStatus
 from ltlmanip.synergy._stats import IterationStats
 
 if TYPE_CHECKING:
+    from ltlmanip.synergy._iterate import LoopStatus
     from ltlmanip.synergy._joint import (
         JointLoop,
         JointLoopResult,
@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 __getattr__, __dir__ = lazy_face(
     __name__,
     {
+        "_iterate": ("LoopStatus",),
         "_joint": ("JointLoop", "JointLoopResult", "RobotMotion", "SolvedStep", "StepScheduler"),
         "_loop": ("LoopConfig", "LoopResult", "SolvedAction", "SolvedSegment", "SynergyLoop"),
         "_segments": ("world_of",),

@@ -4,9 +4,11 @@ TOPP-RA (Pham and Pham, "A New Approach to Time-Optimal Path Parameterization
 Based on Reachability Analysis", 2018), as toppra computes it with its
 ``JointVelocityConstraint``, ``JointAccelerationConstraint`` (interpolation
 discretisation) and ``ParametrizeConstAccel``, for the one case ltlmanip uses:
-from rest to rest, box limits. Numpy only: importing toppra imports
-``scipy.interpolate`` (and ``scipy.optimize``), most of a short plan's timing
-(docs/benchmarks.md); ``tests/test_trajectory_reach.py`` holds the two equal.
+from rest to rest, box limits. Numpy and one compiled banded solve
+(:mod:`ltlmanip.trajectory._band`), no scipy: importing toppra imports
+``scipy.interpolate`` (and ``scipy.optimize``), and ``scipy.linalg`` alone takes
+about 0.2 s, most of a short plan's timing (docs/benchmarks.md);
+``tests/test_trajectory_reach.py`` holds toppra's and ours equal.
 
 Per stage ``i`` (grid point ``s_i``, step ``Δ_i``) the variables are ``x = ṡ²`` at
 ``s_i`` and ``y = ṡ²`` at ``s_{i+1}`` (toppra's ``u = (y - x) / 2Δ``). Each joint's
@@ -26,6 +28,7 @@ import math
 
 import numpy as np
 
+from ltlmanip._compiled import import_compiled
 from ltlmanip.errors import TimingError
 from ltlmanip.trajectory._blend import BlendedPath
 from ltlmanip.trajectory._limits import Limits
@@ -217,7 +220,6 @@ def rest_quintic(t: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     N, n = q.shape
     if N <= 2:
         return np.zeros_like(q), np.zeros_like(q)
-    from scipy.linalg import solve_banded  # imported with numba's BLAS (scipy.linalg) already
 
     h = np.diff(t)
     d = np.diff(q, axis=0)
@@ -225,11 +227,11 @@ def rest_quintic(t: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     dl, dr = d[:-1], d[1:]
     # unknowns z[2k] = v_k, z[2k+1] = a_k; rows 2k, 2k+1 (interior k): jerk, snap continuous
     m = 2 * N
-    band = np.zeros((7, m))  # solve_banded's layout, (l, u) = (3, 3): band[3 + r - c, c]
+    band = np.zeros((m, 10))  # 3 sub- and 3 super-diagonals, by rows (trajectory/_band.py)
     rhs = np.zeros((m, n))
 
     def put(rows: np.ndarray, cols: np.ndarray, values: np.ndarray) -> None:
-        band[3 + rows - cols, cols] = values
+        band[rows, cols - rows + 3] = values
 
     k = np.arange(1, N - 1)
     r = 2 * k
@@ -256,5 +258,6 @@ def rest_quintic(t: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     rhs[r + 1] = (-360 * dr / hr[:, None] ** 4 - 360 * dl / hl[:, None] ** 4) * s[:, None]
     ends = np.array([0, 1, m - 2, m - 1])  # at rest: v = a = 0
     put(ends, ends, np.ones(4))
-    z = solve_banded((3, 3), band, rhs)
-    return z[0::2], z[1::2]
+    if not import_compiled("ltlmanip.trajectory._band").solve(band, rhs, 3, 3):
+        raise TimingError(f"the spline through {N} points is singular: two share a time")
+    return rhs[0::2], rhs[1::2]
