@@ -63,6 +63,31 @@ def test_plan_writes_a_valid_plan_and_refuses_to_overwrite_it(tmp_path, spec):
 
 
 @pytest.mark.slow
+def test_a_plan_process_times_its_paths_without_scipy_linalg(tmp_path):
+    """numba's BLAS probe (ltlmanip/_numba.py) and the timing's banded solve
+    (trajectory/_band.py) would each import all of scipy.linalg."""
+    code = (
+        "import atexit, json, sys\n"
+        "probe = ('scipy.linalg', 'scipy.optimize', 'scipy.interpolate', "
+        "'ltlmanip.trajectory._band')\n"
+        "atexit.register(lambda: print(json.dumps([m for m in probe if m in sys.modules])))\n"
+        "sys.argv = ['ltlmanip', *sys.argv[1:]]\n"
+        "from ltlmanip.cli.main import main\n"
+        "main()\n"
+    )
+    out = tmp_path / "plan.json"
+    spec = str(ROOT / "specs" / "serving_phi4.ltl")
+    proc = subprocess.run(
+        [sys.executable, "-c", code, "plan", SERVING, spec, "-o", str(out), "-q"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == EXIT_OK, proc.stderr
+    assert json.loads(proc.stdout.strip().splitlines()[-1]) == ["ltlmanip.trajectory._band"]
+
+
+@pytest.mark.slow
 def test_validate_catches_a_tampered_plan(tmp_path, spec):
     out = tmp_path / "plan.json"
     assert CliRunner().invoke(cli, ["plan", SERVING, spec, "-o", str(out), "-q"]).exit_code == 0
