@@ -69,6 +69,20 @@ class _EdgeValidator(ob.MotionValidator):
         return bool(self._motion([s1[i] for i in range(n)], [s2[i] for i in range(n)]))
 
 
+def shorten(simplifier, path) -> None:
+    """Shorten a solution ``path`` in place: RRT-Rope's shortcuts (OMPL's
+    ``ropeShortcutPath``: deterministic, the farthest pairs of states first, through
+    points between the vertices too), then a pass that drops the vertices a straight edge
+    can skip.
+
+    Not ``simplifyMax``: its B-spline smoothing and repeated random shortcuts made about
+    nine in ten of a query's edge checks (two_tables, clutter) for paths no shorter than
+    these; the timing layer smooths corners itself (docs/benchmarks.md, "Shortcuts").
+    """
+    simplifier.ropeShortcutPath(path)
+    simplifier.reduceVertices(path)
+
+
 class OmplQuery:
     """One start/goal query over a joint box, resumable across :meth:`solve` calls.
 
@@ -132,7 +146,7 @@ class OmplQuery:
         if solved:
             geo = self.ss.getSolutionPath()
             if simplify:
-                og.PathSimplifier(self.si).simplifyMax(geo)
+                shorten(og.PathSimplifier(self.si), geo)
             path = tuple(
                 tuple(float(geo.getState(k)[i]) for i in range(self.n))
                 for k in range(geo.getStateCount())
