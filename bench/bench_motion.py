@@ -2,7 +2,7 @@
 
     python bench/bench_motion.py [--scenes serving shelf cabinet clutter two_tables]
         [--seeds 0 1 2 3 4] [--budget 2] [--landed /work/main] [--mplib]
-        [--planners RRTConnect] [--rates] [--dump FILE]
+        [--planners RRTConnect] [--rates] [--dump FILE] [--mplib-unsimplified]
 
 1. The queries: every motion query the synergy loop of *this* tree issues while
    planning each scene with each seed (start, goal, resting objects, held object
@@ -15,7 +15,8 @@
    FCL, driven in a venv of its own because it needs numpy < 2; its SRDF disables the
    link pairs our self-collision check skips). Runs are interleaved scene by scene.
 3. Every returned path is re-checked densely (0.002 rad, FCL, zero clearance) by this
-   tree's reference checker; the table counts the paths that fail.
+   tree's reference checker; the table counts the paths that fail, and sums the solved
+   paths' lengths in joint space (how much the simplifier shortened them).
 4. ``--rates``: state checks/s (single configurations, uniform in the joint box),
    edge checks/s (edges of 0.3 rad from each query's start, as each planner checks
    them) and states/s of the free ones among those edges checked densely as one batch
@@ -24,6 +25,10 @@
 
 Times are wall-clock medians per query; the machine may be shared (see ``uptime``).
 ``--dump FILE`` writes the queries and every run's per-query results (times, paths).
+``--mplib-unsimplified`` adds mplib without its path simplification (OMPL's
+``simplifyMax``, its default; ours shortens with RRT-Rope instead, ``motion/_planner.py``),
+to show what the choice of simplifier accounts for; the ratios stay against mplib's
+default.
 """
 
 from __future__ import annotations
@@ -296,7 +301,8 @@ for q in job["queries"]:
     s = full_s[move]
     g = full.copy(); g[order] = goal; g = g[move]
     t0 = time.perf_counter()
-    status, path = planner.planner.plan(s, [g], time=job["budget"], range=0.0, simplify=True)
+    simplify = job["simplify"]
+    status, path = planner.planner.plan(s, [g], time=job["budget"], range=0.0, simplify=simplify)
     dt = time.perf_counter() - t0
     ok = status == "Exact solution"
     P = []
@@ -405,6 +411,12 @@ def run_mplib(py: Path, job: dict, tmp: Path) -> dict:
 
 
 # -- 3. the table ------------------------------------------------------------------------------
+def path_length(path: list) -> float:
+    """A path's length in joint space (the sum of its edges' Euclidean lengths)."""
+    p = np.asarray(path, dtype=float)
+    return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()) if len(p) > 1 else 0.0
+
+
 def dense_failures(scene, model, queries, results) -> int:
     from ltlmanip.collision import CollisionWorld, checked_pairs
 
@@ -425,6 +437,11 @@ def main() -> None:
         "--landed", default=None, help="a checkout of the landed code (e.g. /work/main)"
     )
     ap.add_argument("--mplib", action="store_true", help=f"also run {MPLIB} (venv of its own)")
+    ap.add_argument(
+        "--mplib-unsimplified",
+        action="store_true",
+        help="with --mplib, also a run without mplib's simplification (simplifyMax)",
+    )
     ap.add_argument("--planners", nargs="+", default=["RRTConnect"], help="our planners")
     ap.add_argument("--rates", action="store_true", help="state and edge checks/s")
     ap.add_argument(
@@ -488,12 +505,15 @@ def main() -> None:
                 job = {**base, "planner": "RRTConnect", "clearance": None, "rates": args.rates}
                 runs["landed RRTConnect"] = run_worker("landed", args.landed, job)
             if py is not None:
-                try:
-                    runs["mplib RRTConnect"] = run_mplib(
-                        py, mplib_job(scene, model, queries, args.budget, tmp), tmp
-                    )
-                except (subprocess.CalledProcessError, ValueError) as err:
-                    print(f"# mplib failed on {name}: {err}")
+                mjob = mplib_job(scene, model, queries, args.budget, tmp)
+                variants = [("mplib RRTConnect", True)]
+                if args.mplib_unsimplified:
+                    variants.append(("mplib RRTConnect unsimplified", False))
+                for label, simplify in variants:
+                    try:
+                        runs[label] = run_mplib(py, {**mjob, "simplify": simplify}, tmp)
+                    except (subprocess.CalledProcessError, ValueError) as err:
+                        print(f"# {label} failed on {name}: {err}")
         ref = runs.get("mplib RRTConnect")
         dumped[name] = {"queries": queries, "runs": runs}
         for label, out in runs.items():
@@ -513,6 +533,7 @@ def main() -> None:
                     med * 1000,
                     sum(times),
                     ratio,
+                    sum(path_length(r["path"]) for r in res if r["solved"]),
                 )
             )
             if "rates" in out:
@@ -529,11 +550,13 @@ def main() -> None:
     if args.dump:
         Path(args.dump).write_text(json.dumps(dumped))
     head = ("scene", "run", "queries", "solved", "dense fail", "median ms", "total s", "x mplib")
+    head += ("path length (rad)",)
     if rows:
         print("| " + " | ".join(head) + " |")
         print("|" + "---|" * len(head))
     for r in rows:
-        print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]:.1f} | {r[6]:.2f} | {r[7]} |")
+        cells = f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]:.1f} | {r[6]:.2f} | {r[7]} |"
+        print(f"{cells} {r[8]:.1f} |")
     if rate_rows:
         print()
         print("| scene | run | state checks/s | edge checks/s | free-edge batch states/s |")
