@@ -53,3 +53,24 @@ def test_a_point_with_the_wrong_number_of_joints_is_a_clear_error():
     doc["actions"][0]["trajectory"]["points"][0]["velocities"].pop()
     with pytest.raises(PlanFileError, match=r"malformed plan.*6 values for 7 joints"):
         plan_from_dict(doc, source="bad.json")
+
+
+def test_a_plan_with_non_finite_numbers_is_read_as_json_writes_it(tmp_path):
+    """orjson refuses NaN and Infinity, which json writes: the standard parser reads them."""
+    doc = plan_to_dict(timed_plan())
+    doc["diagnostics"] = [{"weight": float("inf"), "ratio": float("nan")}]
+    path = tmp_path / "p.json"
+    path.write_text(json.dumps(doc, indent=1))
+    assert "Infinity" in path.read_text()
+    assert load_plan(path).actions == plan_from_dict(doc, source="p.json").actions
+
+
+def test_malformed_and_binary_plan_files_are_clear_errors(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{\n "format": "ltlmanip-plan",\n "version": 3,,\n}\n')
+    with pytest.raises(PlanFileError, match=r"bad.json:3:15: invalid JSON"):
+        load_plan(bad)
+    binary = tmp_path / "binary.json"
+    binary.write_bytes(b'{"format": "\xff\xfe"}')
+    with pytest.raises(PlanFileError, match=r"binary.json: not UTF-8 text \(byte 12\)"):
+        load_plan(binary)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
+
+import orjson
 
 from ltlmanip._output import write_output
 from ltlmanip.errors import OutputExistsError, PlanFileError
@@ -156,12 +159,25 @@ def load_plan(path: str | Path) -> Plan:
     """Read ``plan.json``."""
     path = Path(path)
     try:
-        doc = json.loads(path.read_text())
+        doc = parse_json(path.read_bytes())
     except FileNotFoundError:
         raise PlanFileError(f"{path}: no such plan file") from None
     except json.JSONDecodeError as err:
         raise PlanFileError(f"{path}:{err.lineno}:{err.colno}: invalid JSON: {err.msg}") from None
+    except UnicodeDecodeError as err:
+        raise PlanFileError(f"{path}: not UTF-8 text (byte {err.start}): not a plan file") from None
     return plan_from_dict(doc, source=str(path))
+
+
+def parse_json(data: bytes) -> Any:
+    """A JSON document: orjson's parser, about a third of the standard library's time on a
+    plan's many floats (docs/benchmarks.md); where it refuses the text (NaN and Infinity,
+    which ``json`` writes for a plan's non-finite numbers, or text that is not JSON),
+    ``json``'s, which also names the line and column of an error."""
+    try:
+        return orjson.loads(data)
+    except orjson.JSONDecodeError:
+        return json.loads(data)
 
 
 def write_plan(plan: Plan, path: str | Path, *, force: bool = False) -> None:
