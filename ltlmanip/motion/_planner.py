@@ -75,9 +75,10 @@ def shorten(simplifier, path) -> None:
     points between the vertices too), then a pass that drops the vertices a straight edge
     can skip.
 
-    Not ``simplifyMax``: its B-spline smoothing and repeated random shortcuts made about
-    nine in ten of a query's edge checks (two_tables, clutter) for paths no shorter than
-    these; the timing layer smooths corners itself (docs/benchmarks.md, "Shortcuts").
+    Not ``simplifyMax``: its repeated random shortcuts and B-spline smoothing made 97 % of
+    two_tables' edge checks, for paths no shorter than these on the bundled scenes; the
+    timing layer smooths the corners itself (docs/benchmarks.md, "Shortcuts instead of
+    simplifyMax").
     """
     simplifier.ropeShortcutPath(path)
     simplifier.reduceVertices(path)
