@@ -8,9 +8,9 @@ import subprocess
 import sys
 
 import numpy as np
+from _motion_scene import JOINTS, PANDA, START
 
 from ltlmanip.robot import link_pose, load_robot
-from tests._motion_scene import JOINTS, PANDA, START
 
 
 def _fresh(code: str) -> dict:
