@@ -1,5 +1,5 @@
 """The options every ltlmanip kernel is compiled with, and the two decorators that apply
-them (``robot/_kernels.py``, ``collision/_sphere_kernel.py``).
+them (``robot/_kernels.py``, ``collision/_sphere_kernel.py``, ``trajectory/_band.py``).
 
 Imported only by the kernels' modules, which import numba anyway. Importing it starts
 numba's CPU target without its BLAS probe (:func:`_start_cpu_target`).
