@@ -492,3 +492,12 @@ def test_planner_graph_and_mesh_numbers(tmp_path, text, message):
     with pytest.raises(SceneError) as err:
         load_scene(path, check_files=False)
     assert f"{path.resolve()}: {message}" in str(err.value), str(err.value)
+
+
+def test_a_scene_that_is_not_utf8_names_its_line(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(
+        GOOD.replace('name = "mini"', 'name = "mini"\ndescription = "caf\xe9"').encode("latin-1")
+    )
+    with pytest.raises(SceneError, match=r"latin1.toml.*line 3: not UTF-8 text \(byte \d+\)"):
+        load_scene(path)

@@ -53,11 +53,21 @@ def load_scene(path: str | Path, *, check_files: bool = True) -> Scene:
         raise SceneError(file, "", "no such scene file") from None
     except OSError as err:
         raise SceneError(file, "", f"cannot read: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        line = text_line(file.read_bytes(), err.start)
+        raise SceneError(
+            file, "", f"line {line}: not UTF-8 text (byte {err.start}); TOML files are UTF-8"
+        ) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise SceneError(file, "", f"not valid TOML: {err}") from None
     return parse_scene(data, file=file.resolve(), check_files=check_files)
+
+
+def text_line(data: bytes, offset: int) -> int:
+    """The 1-based line of byte ``offset`` in ``data``."""
+    return data.count(b"\n", 0, offset) + 1
 
 
 def parse_scene(data: dict, *, file: Path, check_files: bool = True) -> Scene:
