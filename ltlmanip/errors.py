@@ -49,6 +49,14 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
+def not_utf8(err: UnicodeDecodeError) -> str:
+    """Where a file's bytes stop being UTF-8, for a message naming the file:
+    ``'byte 0xe9 on line 9 (offset 580) is not UTF-8 text'``."""
+    data = err.object
+    line = data[: err.start].count(b"\n") + 1
+    return f"byte {data[err.start]:#04x} on line {line} (offset {err.start}) is not UTF-8 text"
+
+
 def list_names(choices: Iterable[str]) -> str:
     """Format valid names for an error message: 'a, b, c' or '(none)'."""
     names = sorted(set(choices))

@@ -132,3 +132,11 @@ def test_errors_name_file_key_and_choices(tmp_path, problem, body, expected):
 def test_missing_manifest_file(tmp_path):
     with pytest.raises(ManifestError, match="no such manifest file"):
         load_manifest(tmp_path / "absent.toml")
+
+
+def test_a_manifest_that_is_not_utf8_names_the_byte_and_line(tmp_path):
+    path = tmp_path / "m.toml"
+    path.write_bytes(b'# runs\nname = "caf\xe9"\n')
+    where = r"byte 0xe9 on line 2 \(offset 18\) is not UTF-8 text"
+    with pytest.raises(ManifestError, match=rf"m.toml.*{where}; a manifest is a TOML file"):
+        load_manifest(path)

@@ -134,3 +134,11 @@ def test_deep_and_wide_formulas_parse_print_compare_and_hash():
     assert ltl.check_cosafe(parse("!" * 10_001 + "a@x")) == ltl.Not(ltl.Atom("a", "x"))
     negated = ltl.check_cosafe(ltl.Not(ltl.Globally(ltl.Not(deep))))
     assert negated == ltl.Finally(deep)
+
+
+def test_a_spec_file_that_is_not_utf8_names_the_byte_and_line(tmp_path):
+    spec = tmp_path / "bad.ltl"
+    spec.write_bytes(b"# latin-1\nF caf\xe9@x\n")
+    where = r"byte 0xe9 on line 2 \(offset 15\) is not UTF-8 text"
+    with pytest.raises(InputError, match=rf"bad.ltl: {where}; a spec is a text file in UTF-8"):
+        parse_file(spec)

@@ -72,5 +72,6 @@ def test_malformed_and_binary_plan_files_are_clear_errors(tmp_path):
         load_plan(bad)
     binary = tmp_path / "binary.json"
     binary.write_bytes(b'{"format": "\xff\xfe"}')
-    with pytest.raises(PlanFileError, match=r"binary.json: not UTF-8 text \(byte 12\)"):
+    where = r"byte 0xff on line 1 \(offset 12\) is not UTF-8 text"
+    with pytest.raises(PlanFileError, match=rf"binary.json: {where}"):
         load_plan(binary)

@@ -499,5 +499,6 @@ def test_a_scene_that_is_not_utf8_names_its_line(tmp_path):
     path.write_bytes(
         GOOD.replace('name = "mini"', 'name = "mini"\ndescription = "caf\xe9"').encode("latin-1")
     )
-    with pytest.raises(SceneError, match=r"latin1.toml.*line 3: not UTF-8 text \(byte \d+\)"):
+    where = r"byte 0xe9 on line 3 \(offset \d+\) is not UTF-8 text"
+    with pytest.raises(SceneError, match=rf"latin1.toml.*{where}"):
         load_scene(path)

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ltlmanip.api import PlanOptions
-from ltlmanip.errors import ManifestError, did_you_mean, list_names
+from ltlmanip.errors import ManifestError, did_you_mean, list_names, not_utf8
 
 SWEEP_KEYS = (
     "name",
@@ -104,7 +104,10 @@ def load_manifest(path: str | Path) -> Manifest:
         doc = tomllib.loads(path.read_text())
     except FileNotFoundError:
         raise ManifestError(path, "", "no such manifest file") from None
-    except (OSError, UnicodeDecodeError) as err:
+    except UnicodeDecodeError as err:
+        why = f"{not_utf8(err)}; a manifest is a TOML file in UTF-8"
+        raise ManifestError(path, "", why) from None
+    except OSError as err:
         raise ManifestError(path, "", f"cannot read manifest: {err}") from None
     except tomllib.TOMLDecodeError as err:
         raise ManifestError(path, "", f"invalid TOML: {err}") from None

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ltlmanip.errors import InputError, SpecSyntaxError
+from ltlmanip.errors import InputError, SpecSyntaxError, not_utf8
 from ltlmanip.ltl._ast import (
     And,
     Atom,
@@ -214,6 +214,8 @@ def parse_file(path: Path | str) -> Formula:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(f"{path}: spec file not found") from None
-    except (OSError, UnicodeDecodeError) as err:
+    except UnicodeDecodeError as err:
+        raise InputError(f"{path}: {not_utf8(err)}; a spec is a text file in UTF-8") from None
+    except OSError as err:
         raise InputError(f"{path}: cannot read spec file: {err}") from None
     return parse(text, source=str(path))

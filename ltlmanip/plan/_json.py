@@ -9,7 +9,7 @@ from typing import Any
 import orjson
 
 from ltlmanip._output import write_output
-from ltlmanip.errors import OutputExistsError, PlanFileError
+from ltlmanip.errors import OutputExistsError, PlanFileError, not_utf8
 from ltlmanip.plan._indent import dumps_indented
 from ltlmanip.plan._model import (
     ACTION_KINDS,
@@ -165,7 +165,7 @@ def load_plan(path: str | Path) -> Plan:
     except json.JSONDecodeError as err:
         raise PlanFileError(f"{path}:{err.lineno}:{err.colno}: invalid JSON: {err.msg}") from None
     except UnicodeDecodeError as err:
-        raise PlanFileError(f"{path}: not UTF-8 text (byte {err.start}): not a plan file") from None
+        raise PlanFileError(f"{path}: {not_utf8(err)}; a plan is a JSON file in UTF-8") from None
     return plan_from_dict(doc, source=str(path))
 
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ltlmanip.errors import RobotError, UnknownRobotPartError
+from ltlmanip.errors import RobotError, UnknownRobotPartError, not_utf8
 from ltlmanip.robot._mesh_uri import resolve_mesh
 from ltlmanip.robot._model import LinkShape, RobotModel
 from ltlmanip.robot._urdf_xml import parse_urdf
@@ -135,10 +135,8 @@ def _urdf_text(path: Path) -> str:
     except OSError as err:
         raise RobotError(f"{path}: cannot read URDF: {err.strerror or err}") from None
     except UnicodeDecodeError as err:
-        line = err.object[: err.start].count(b"\n") + 1
         raise RobotError(
-            f"{path}: not a URDF: byte {err.object[err.start]:#04x} on line {line} "
-            f"(offset {err.start}) is not UTF-8 text; a URDF is an XML file in UTF-8"
+            f"{path}: not a URDF: {not_utf8(err)}; a URDF is an XML file in UTF-8"
         ) from None
 
 

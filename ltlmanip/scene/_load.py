@@ -10,7 +10,7 @@ import tomllib
 from collections import deque
 from pathlib import Path
 
-from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_names
+from ltlmanip.errors import SceneError, UnknownNameError, did_you_mean, list_names, not_utf8
 from ltlmanip.geometry import Pose
 from ltlmanip.scene._fields import (
     MAX_COORDINATE,
@@ -54,20 +54,12 @@ def load_scene(path: str | Path, *, check_files: bool = True) -> Scene:
     except OSError as err:
         raise SceneError(file, "", f"cannot read: {err.strerror}") from None
     except UnicodeDecodeError as err:
-        line = text_line(file.read_bytes(), err.start)
-        raise SceneError(
-            file, "", f"line {line}: not UTF-8 text (byte {err.start}); TOML files are UTF-8"
-        ) from None
+        raise SceneError(file, "", f"{not_utf8(err)}; a scene is a TOML file in UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise SceneError(file, "", f"not valid TOML: {err}") from None
     return parse_scene(data, file=file.resolve(), check_files=check_files)
-
-
-def text_line(data: bytes, offset: int) -> int:
-    """The 1-based line of byte ``offset`` in ``data``."""
-    return data.count(b"\n", 0, offset) + 1
 
 
 def parse_scene(data: dict, *, file: Path, check_files: bool = True) -> Scene:
