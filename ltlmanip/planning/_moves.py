@@ -21,6 +21,10 @@ from typing import Protocol
 from ltlmanip.abstraction import GRIPPER, Abstraction, Moves
 
 INF = math.inf
+CarryRow = tuple[float, ...]
+"""Per position of one object (see :meth:`MoveCosts.asked`): moves to carry it somewhere."""
+LeaveRow = tuple[bool, ...]
+"""Per location: whether one object must leave it."""
 
 Rows = tuple[Sequence[Sequence[float]], Sequence[Sequence[bool]]]
 """Per object (scene order): its carry per position, and whether it must leave each
@@ -74,6 +78,7 @@ class MoveCosts:
         """Lowest weight seen of each move between two graph nodes (1, or an override below)."""
         self._seen: dict[tuple[int, int], float] = {}
         self._carry: dict[frozenset[int], list[float]] = {}
+        self._asked: dict[tuple[frozenset[int], bool], tuple[CarryRow, LeaveRow]] = {}
         self.d: list[list[float]] = [_unit_distances(succ, a) for a in range(size)]
         """``d[a][b]``: cheapest moves from graph node a to b under the current weights."""
         self.step = INF
@@ -99,6 +104,7 @@ class MoveCosts:
         if lowered:
             self._least_step()
             self._carry.clear()
+            self._asked.clear()
         return lowered
 
     def _lower(self, i: int, j: int, w: float) -> bool:
@@ -124,6 +130,24 @@ class MoveCosts:
         if found is None:
             d, ordered = self.d, sorted(spots)
             found = self._carry[spots] = [min((row[s] for s in ordered), default=INF) for row in d]
+        return found
+
+    def asked(self, spots: frozenset[int], held_ok: bool) -> tuple[CarryRow, LeaveRow]:
+        """What a need asks of its object (to rest at one of ``spots``, or be held if
+        ``held_ok``), memoised so that equal asks are one tuple: per position (resting at
+        location l, index l; held at graph node e, ``n_loc + e``) the cheapest carry to a
+        spot, 0 everywhere when being held satisfies it; and whether it must leave each
+        location."""
+        key = (spots, held_ok)
+        found = self._asked.get(key)
+        if found is None:
+            n = self.n_loc
+            if held_ok:
+                carry: CarryRow = (0.0,) * (n + self.size)
+            else:
+                to = self.carry(spots)
+                carry = (*to[:n], *to)
+            found = self._asked[key] = (carry, tuple(loc not in spots for loc in range(n)))
         return found
 
     def world(self, node: int) -> tuple[int, bool, list[int]]:

@@ -35,7 +35,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from ltlmanip.abstraction import Abstraction
-from ltlmanip.planning._cubes import CubeEdge, CubeNeeds, GuardedDfa, Need, Row, bottleneck
+from ltlmanip.planning._cubes import CubeEdge, CubeNeeds, GuardedDfa, bottleneck
 from ltlmanip.planning._cycles import Musts, cycle_extra
 from ltlmanip.planning._moves import MoveCosts, object_bound
 
@@ -102,30 +102,16 @@ class ObjectModel:
         m = len(self._cubes.bits)
         index, edges = self._cubes.graph()
         accepting = [j for q, j in index.items() if self.dfa.is_accepting(q)]
-        rows: dict[Need, tuple[Row, Row]] = {}
-        asks = [{need.obj: self._ask(need, rows) for need in needs} for _, _, needs in edges]
+        asks = [
+            {need.obj: self.moves.asked(need.spots, need.held_ok) for need in needs}
+            for _, _, needs in edges
+        ]
         bounds = [((0.0,) * (n + size), (INF,) * (n + size)), ((False,) * n, (True,) * n)]
         carry, waits = bottleneck(len(index), accepting, edges, asks, bounds, m)
         self._row = index
         if not self._musts:  # they do not depend on the weights
             self._musts = must_rest(len(index), accepting, edges, m)
         return carry, waits
-
-    def _ask(self, need: Need, rows: dict[Need, tuple[Row, Row]]) -> tuple[Row, Row]:
-        """What one need asks of its object (memoised in ``rows``, so equal asks are one
-        tuple): carry per position (0 where being held satisfies it), and whether it must
-        leave each location."""
-        found = rows.get(need)
-        if found is None:
-            n = self.moves.n_loc
-            if need.held_ok:
-                carry: Row = (0.0,) * (n + self.moves.size)
-            else:
-                to = self.moves.carry(need.spots)
-                carry = (*to[:n], *to)
-            leave = tuple(loc not in need.spots for loc in range(n))
-            found = rows[need] = (carry, leave)
-        return found
 
 
 def must_rest(rows: int, accepting: list[int], edges: list[CubeEdge], m: int) -> Sequence[Musts]:

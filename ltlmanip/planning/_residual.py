@@ -199,15 +199,9 @@ class ResidualBound:
         needs = self._needs.needs(pos, neg)
         found: Asks = None
         if needs is not None and _placeable([n.spots for n in needs if not n.held_ok]):
-            n_loc = self.moves.n_loc
             found = {}
             for need in needs:
-                if need.held_ok:
-                    carry: tuple[float, ...] = (0.0,) * (n_loc + self.moves.size)
-                else:
-                    to = self.moves.carry(need.spots)
-                    carry = (*to[:n_loc], *to)
-                leave = tuple(loc not in need.spots for loc in range(n_loc))
+                carry, leave = self.moves.asked(need.spots, need.held_ok)
                 found[need.obj] = (carry, leave, None if need.held_ok else need.spots)
         self._cubes[key] = found
         return found
