@@ -27,23 +27,32 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ltlmanip.automaton import Dfa, LazyDfa
 
 
 def spec_automata(
-    formula, *, source: str = "<formula>", max_size: int | None = None, built=None
+    formula,
+    *,
+    source: str = "<formula>",
+    max_size: int | None = None,
+    built: Dfa | LazyDfa | None = None,
 ) -> tuple:
     """The minimal DFAs of ``formula``'s top-level conjuncts (one DFA if it is not a
     conjunction), each within ``max_size`` (None: the automaton's default budget; past it
     :class:`~ltlmanip.errors.DfaTooLargeError`). Their product is the spec's automaton,
     which :func:`~ltlmanip.pddl.export_pddl` writes component by component, so ``F o1@b1
     & … & F o30@b30`` costs 30 two-state DFAs, not one of 2^30 states. ``built``: the
-    formula's own minimal DFA where the caller has it (a loaded problem's), which is the
-    whole answer for a formula of one conjunct."""
+    formula's automaton where the caller has it (a loaded problem's): if it is the built
+    minimal DFA (not a :class:`~ltlmanip.automaton.LazyDfa`), it is the whole answer for a
+    formula of one conjunct."""
     from ltlmanip import ltl
     from ltlmanip.automaton import DEFAULT_MAX_SIZE, Dfa, build_dfa
 
     parts = ltl.conjuncts(ltl.check_cosafe(formula, source=source))
-    if len(parts) == 1 and isinstance(built, Dfa):
+    if len(parts) == 1 and isinstance(built, Dfa):  # a lazy one has no state table
         return (built,)
     budget = DEFAULT_MAX_SIZE if max_size is None else max_size
     return tuple(build_dfa(part, source=source, max_size=budget) for part in parts)
