@@ -5,7 +5,9 @@ baseline tree (e.g. a checkout of the last landed commit), interleaved in one ru
 
 Per scene, medians over the seeds: the plan's own ``wall_time``, the whole ``plan``
 process (``--no-validate``), and the whole ``validate`` process; the ratios new / baseline
-and the new process over the new ``wall_time`` (start-up's share).
+and the new process over the new ``wall_time`` (start-up's share); and the seconds the
+robot moves (the plan's trajectories' durations). A plan or validate process that fails is
+printed before the table.
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ def timed(cmd: list[str], tree: Path) -> tuple[float, int]:
     return time.perf_counter() - t0, proc.returncode
 
 
-def one(tree: Path, scene: str, seed: int, out: Path) -> tuple[float, float, float] | None:
+def one(tree: Path, scene: str, seed: int, out: Path) -> tuple[float, ...] | None:
     sc, sp = ROOT / "scenes" / f"{scene}.toml", ROOT / "specs" / f"{SCENES[scene]}.ltl"
     cli = [sys.executable, "-m", "ltlmanip.cli.main"]
     plan = [*cli, "plan", str(sc), str(sp), "-o", str(out), "--force", "--seed", str(seed)]
@@ -54,7 +56,18 @@ def one(tree: Path, scene: str, seed: int, out: Path) -> tuple[float, float, flo
     check, code = timed([*cli, "validate", str(sc), str(sp), str(out)], tree)
     if code != 0:
         print(f"{tree} {scene} seed {seed}: validate exited {code}", flush=True)
-    return json.loads(out.read_text())["totals"]["wall_time"], wall, check
+    doc = json.loads(out.read_text())
+    return doc["totals"]["wall_time"], wall, check, executed(doc)
+
+
+def executed(doc: dict) -> float:
+    """Seconds the robot moves in a plan: its trajectories' durations (plan versions 1-3)."""
+    total = 0.0
+    for action in doc["actions"]:
+        traj = action.get("trajectory")
+        if traj:
+            total += traj["points"][-1]["time"] if "points" in traj else traj["times"][-1]
+    return total
 
 
 def main() -> None:
@@ -76,16 +89,16 @@ def main() -> None:
     print(f"load average at end: {os.getloadavg()[0]:.2f}\n")
     head = ("scene", "base wall_time", "new wall_time", "new/base", "base process",
             "new process", "new process/wall_time", "base validate", "new validate",
-            "new/base validate")  # fmt: skip
+            "new/base validate", "base executed", "new executed")  # fmt: skip
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for scene in args.scenes:
         a, b = rows.get((scene, "baseline")), rows.get((scene, "new"))
         if not a or not b:
             continue
-        m = [[statistics.median(r[i] for r in rs) for i in range(3)] for rs in (a, b)]
-        (aw, ap, av), (bw, bp, bv) = m
-        cells = (aw, bw, bw / aw, ap, bp, bp / bw, av, bv, bv / av)
+        m = [[statistics.median(r[i] for r in rs) for i in range(4)] for rs in (a, b)]
+        (aw, ap, av, ax), (bw, bp, bv, bx) = m
+        cells = (aw, bw, bw / aw, ap, bp, bp / bw, av, bv, bv / av, ax, bx)
         print(f"| {scene} | " + " | ".join(f"{c:.2f}" for c in cells) + " |")
 
 
