@@ -25,7 +25,9 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-USER_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+sys.path.insert(0, str(ROOT / "bench"))
+
+from bench_startup import USER_ENV  # noqa: E402  (processes as on a user's machine)
 
 NUMBA = """
 import json, sys, time
